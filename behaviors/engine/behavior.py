@@ -1,0 +1,197 @@
+"""Declarative behavior definitions: Behavior, ControlState, Transition, Policy, Command.
+
+A behavior is a finite state automaton defined as *data*: each control state names the
+sub-behaviors it activates and holds control policies for virtual actuators (VAs); transitions are
+named conditions over virtual sensors and timers.  Definitions are immutable and hold no runtime
+state, so one definition can appear under several parents and be run by many robots at once; the
+engine (``HSM``) owns everything that changes while ticking.
+
+Everything that can be checked without knowing the rest of the hierarchy is checked here, at
+construction, and raises ``HierarchyError`` naming the behavior and state.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Callable, Mapping, NamedTuple, Optional, Sequence, Tuple, Union
+
+from .conditions import condition_name
+from .errors import HierarchyError
+from .hysteresis import Hysteresis
+
+
+class Command(NamedTuple):
+    """What a policy may return to set its weight/priority for this tick only.
+
+    ``None`` fields keep the static values of the ``Policy``.
+    """
+
+    value: Any
+    weight: Optional[float] = None
+    priority: Optional[float] = None
+
+
+@dataclass(frozen=True)
+class Policy:
+    """A control policy for one VA: ``fn(sensors, ctx) -> value | Command | None``.
+
+    ``fn`` may also be a constant (any non-callable), requested as is.  Returning ``None`` abstains
+    (visible in the fusion trace, but contributes nothing).  ``weight`` and ``priority`` are what
+    the VA's fusion uses.  ``overridable``: a policy of a behavior whose active subtree also requests
+    the same VA is a *default* that the subtree overrides (commonality); ``False`` makes it always
+    join fusion alongside its descendants.
+    """
+
+    fn: Any
+    weight: float = 1.0
+    priority: float = 0.0
+    overridable: bool = True
+
+
+@dataclass(frozen=True)
+class Transition:
+    """Go to state ``target`` when ``condition(sensors, ctx)`` is true.
+
+    ``name`` (defaults to the condition's name) is what the transition log records.
+    ``min_dwell``: the source state must have been active this long before the condition is even
+    evaluated.  ``hold``: the condition must have been true continuously this long (debounce).
+    """
+
+    target: str
+    condition: Callable[..., Any]
+    name: Optional[str] = None
+    min_dwell: float = 0.0
+    hold: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.name is None:
+            object.__setattr__(self, "name", condition_name(self.condition))
+        for attr in ("min_dwell", "hold"):
+            if not getattr(self, attr) >= 0.0:
+                raise HierarchyError(f"transition {self.name!r} -> {self.target!r}: {attr} must be >= 0")
+
+
+def _name_of(ref: Any) -> str:
+    return ref.name if isinstance(ref, Behavior) else ref
+
+
+@dataclass(frozen=True)
+class ControlState:
+    """One control state: which sub-behaviors run, which VAs it commands, where it can go.
+
+    ``activates``: behavior names (or ``Behavior`` objects, collected by the engine) run in
+    parallel while this state is active.  ``policies``: ``{va_name: Policy | callable | constant}``.
+    ``joint_policy``: optional ``fn(sensors, ctx) -> {va_name: value}`` for VAs that must be set in
+    coordination (checked against the behavior's declared VAs at tick time).  ``final``: the state
+    is where the behavior idles when done; it may not activate anything or request anything, and
+    the parent can see it with ``ctx.finished(name)``.
+    """
+
+    name: str
+    activates: Sequence[Union[str, "Behavior"]] = ()
+    policies: Mapping[str, Any] = field(default_factory=dict)
+    transitions: Sequence[Transition] = ()
+    joint_policy: Optional[Callable[..., Mapping[str, Any]]] = None
+    final: bool = False
+    doc: str = ""
+    #: Behavior objects given inline in ``activates`` (so the engine can find their definitions)
+    inline: Tuple["Behavior", ...] = field(default=(), init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        refs = tuple(self.activates) if not isinstance(self.activates, (str, Behavior)) else (self.activates,)
+        names = tuple(_name_of(r) for r in refs)
+        object.__setattr__(self, "activates", names)
+        object.__setattr__(self, "inline", tuple(r for r in refs if isinstance(r, Behavior)))
+        pol = {va: p if isinstance(p, Policy) else Policy(p) for va, p in dict(self.policies).items()}
+        object.__setattr__(self, "policies", MappingProxyType(pol))
+        object.__setattr__(self, "transitions", tuple(self.transitions))
+
+
+@dataclass(frozen=True)
+class Behavior:
+    """A behavior: an FSA of control states plus what it declares about itself.
+
+    ``writes``: the VAs its policies may command (a policy for any other VA is an error).
+    ``params``: static parameters, read as ``ctx.params`` and shown in the activation path; make
+    variants with :meth:`variant`.  ``keep_state``: on re-activation resume the state it was in
+    (and its latches and memory) instead of restarting from ``initial``.  ``latches``: hysteresis
+    latches read by policies via ``ctx.latch``; those used in transitions are found automatically.
+    """
+
+    name: str
+    states: Sequence[ControlState]
+    initial: Optional[str] = None
+    writes: Union[str, Sequence[str]] = ()
+    params: Mapping[str, Any] = field(default_factory=dict)
+    keep_state: bool = False
+    latches: Sequence[Hysteresis] = ()
+    doc: str = ""
+
+    def __post_init__(self) -> None:
+        name = self.name
+        if not name or not isinstance(name, str):
+            raise HierarchyError(f"a behavior needs a non-empty string name, got {name!r}")
+        states = (self.states,) if isinstance(self.states, ControlState) else tuple(self.states)
+        if not states:
+            raise HierarchyError(f"behavior {name!r} has no control states")
+        writes = (self.writes,) if isinstance(self.writes, str) else tuple(self.writes)
+        object.__setattr__(self, "states", states)
+        object.__setattr__(self, "writes", writes)
+        object.__setattr__(self, "params", MappingProxyType(dict(self.params)))
+        seen = set()
+        for st in states:
+            if not isinstance(st, ControlState):
+                raise HierarchyError(f"behavior {name!r}: states must be ControlState, got {st!r}")
+            if st.name in seen:
+                raise HierarchyError(f"behavior {name!r} has two states named {st.name!r}")
+            seen.add(st.name)
+        initial = states[0].name if self.initial is None else self.initial
+        if initial not in seen:
+            raise HierarchyError(f"behavior {name!r}: initial state {initial!r} is not one of its states")
+        object.__setattr__(self, "initial", initial)
+        latches = {}
+        for lt in tuple(self.latches) + tuple(l for st in states for t in st.transitions
+                                               for l in getattr(t.condition, "latches", ())):
+            if latches.setdefault(lt.name, lt) is not lt:
+                raise HierarchyError(f"behavior {name!r} uses two different latches named {lt.name!r}")
+        object.__setattr__(self, "latches", tuple(latches.values()))
+        for st in states:
+            self._check_state(st, seen, writes)
+
+    def _check_state(self, st: ControlState, state_names: set, writes: Tuple[str, ...]) -> None:
+        where = f"behavior {self.name!r}, state {st.name!r}"
+        if len(set(st.activates)) != len(st.activates):
+            raise HierarchyError(f"{where} activates the same behavior twice: {list(st.activates)}")
+        for va in st.policies:
+            if va not in writes:
+                raise HierarchyError(f"{where} has a policy for virtual actuator {va!r} that behavior "
+                                     f"{self.name!r} does not declare (writes={list(writes)})")
+        if st.final and (st.activates or st.policies or st.joint_policy):
+            raise HierarchyError(f"{where} is final: a finished behavior idles, so it may not "
+                                 "activate sub-behaviors or hold policies")
+        for tr in st.transitions:
+            if not isinstance(tr, Transition):
+                raise HierarchyError(f"{where}: transitions must be Transition, got {tr!r}")
+            if tr.target not in state_names:
+                raise HierarchyError(f"{where}: transition {tr.name!r} targets unknown state {tr.target!r}")
+            if tr.name is None:
+                raise HierarchyError(f"{where}: the transition to {tr.target!r} needs a name "
+                                     "(pass name=... or use a named Condition)")
+
+    def state(self, name: str) -> ControlState:
+        """The control state called ``name``."""
+        for st in self.states:
+            if st.name == name:
+                return st
+        raise KeyError(f"behavior {self.name!r} has no state {name!r}")
+
+    def variant(self, name: str, **params: Any) -> "Behavior":
+        """A copy under another name with some parameters changed (reuse with other settings)."""
+        return dataclasses.replace(self, name=name, params={**self.params, **params})
+
+    @classmethod
+    def leaf(cls, name: str, policies: Mapping[str, Any], *, state: str = "Active",
+             **kwargs: Any) -> "Behavior":
+        """A one-state command behavior; the VAs it writes are its policies' keys."""
+        return cls(name, [ControlState(state, policies=policies)], writes=tuple(policies), **kwargs)

@@ -1,0 +1,19 @@
+"""The match arena: the KidSize pitch, goals, ball and the robots composed into one MuJoCo world."""
+
+from .field import BallSpec, FieldSpec, add_ball, add_field
+from .world import (
+    MAX_ROBOTS_PER_TEAM,
+    RobotPlacement,
+    TeamSetup,
+    World,
+    WorldConfig,
+    build_world,
+    default_3v3,
+    kickoff_formation,
+    robot_prefix,
+)
+
+__all__ = [
+    "BallSpec", "FieldSpec", "add_ball", "add_field", "MAX_ROBOTS_PER_TEAM", "RobotPlacement",
+    "TeamSetup", "World", "WorldConfig", "build_world", "default_3v3", "kickoff_formation", "robot_prefix",
+]

@@ -1,0 +1,1 @@
+"""Subcommands of the `hsm-soccer` CLI, one module each (see matches/cli.py)."""

@@ -1,0 +1,1 @@
+"""Perception: head-camera rendering, OpenCV detection, ground projection and the world model."""
