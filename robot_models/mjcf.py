@@ -78,6 +78,7 @@ class _RobotBuilder:
             body.explicitinertial = True
             body.mass = link.mass
             body.ipos = [link.com[0], mirror * link.com[1], link.com[2]]
+            body.iquat = [1.0, 0.0, 0.0, 0.0]
             body.inertia = list(link.diag_inertia())
         return body
 

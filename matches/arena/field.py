@@ -185,6 +185,8 @@ def add_ball(spec: mujoco.MjSpec, ball: BallSpec = BallSpec(), pos=(0.0, 0.0)) -
     body.add_freejoint(name="ball_root")
     body.explicitinertial = True
     body.mass = ball.mass
+    body.ipos = [0.0, 0.0, 0.0]  # must be set: unset, MjSpec leaves the centre of mass off the ball
+    body.iquat = [1.0, 0.0, 0.0, 0.0]
     i = ball.shell_inertia()
     body.inertia = [i, i, i]
     body.add_geom(

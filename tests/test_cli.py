@@ -1,0 +1,39 @@
+"""The command line works as the README says."""
+
+import subprocess
+import sys
+
+import cv2
+import mujoco
+
+from matches.cli import COMMANDS, main
+
+
+def test_help_lists_every_subcommand():
+    out = subprocess.run([sys.executable, "-m", "matches.cli", "--help"], capture_output=True, text=True,
+                         check=True).stdout
+    for name in COMMANDS:
+        assert name.replace("_", "-") in out
+
+
+def test_model_writes_files_that_plain_mujoco_loads(tmp_path):
+    assert main(["model", "--out", str(tmp_path)]) == 0
+    for name in ("robot.xml", "robot_placo.xml", "world_3v3.xml"):
+        model = mujoco.MjModel.from_xml_path(str(tmp_path / name))
+        assert model.nbody > 10
+    world = mujoco.MjModel.from_xml_path(str(tmp_path / "world_3v3.xml"))
+    assert world.nu == 6 * 20
+
+
+def test_snapshot_renders_broadcast_and_head_view(tmp_path):
+    out = tmp_path / "snap.png"
+    assert main(["snapshot", "--out", str(out), "--settle", "0.1"]) == 0
+    image = cv2.imread(str(out))
+    assert image.shape == (540, 960 + 720, 3)
+    # Neither half is blank: the field is green and the head view shows the turf.
+    assert image[:, :960].std() > 10 and image[:, 960:].std() > 10
+
+
+def test_unknown_robot_gets_a_clear_error(tmp_path, capsys):
+    assert main(["snapshot", "--out", str(tmp_path / "x.png"), "--robot", "home_9"]) == 2
+    assert "unknown robot 'home_9'" in capsys.readouterr().err
