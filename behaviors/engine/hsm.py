@@ -77,7 +77,8 @@ def _collect(root: Union[str, Behavior], behaviors: Iterable[Behavior]) -> Dict[
     return defs
 
 
-def _check_cycles(defs: Mapping[str, Behavior]) -> None:
+def _check_cycles(defs: Mapping[str, Behavior], root: str) -> None:
+    """Raise on a cycle, naming it as behavior[state] hops (searched from the root first)."""
     grey, black = 1, 2
     color: Dict[str, int] = {}
     path: List[Tuple[str, str]] = []
@@ -96,7 +97,7 @@ def _check_cycles(defs: Mapping[str, Behavior]) -> None:
                 path.pop()
         color[name] = black
 
-    for name in defs:
+    for name in [root, *defs]:
         if name not in color:
             visit(name)
 
@@ -132,7 +133,7 @@ class HSM:
                 if va not in self.actuators:
                     raise HierarchyError(f"behavior {b.name!r} writes unknown virtual actuator {va!r}; "
                                          f"this robot has {list(self.actuators)}")
-        _check_cycles(defs)
+        _check_cycles(defs, self.root)
         self.behaviors: Mapping[str, Behavior] = MappingProxyType(defs)
         self._compile(defs)
         self._vas: Tuple[VirtualActuator, ...] = tuple(self.actuators.values())
