@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Mapping as _AbcMapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Callable, ClassVar, Dict, List, Mapping, NamedTuple, Optional, Sequence, Tuple, Type
@@ -74,8 +75,11 @@ class FusionResult:
         return tuple(c.behavior for c in self.trace if c.outcome == USED)
 
 
+_new = tuple.__new__  # builds a NamedTuple without its Python-level __new__ (hot path)
+
+
 def _contrib(r: Request, share: float, outcome: str) -> Contribution:
-    return Contribution(r.behavior, r.state, r.value, r.weight, r.priority, share, outcome)
+    return _new(Contribution, (r.behavior, r.state, r.value, r.weight, r.priority, share, outcome))
 
 
 def _abstentions(requests: Sequence[Request]) -> List[Contribution]:
@@ -251,7 +255,7 @@ class Voting(FusionMechanism):
         for r in requests:
             if r.value is None:
                 continue
-            votes = r.value.items() if isinstance(r.value, Mapping) else ((r.value, 1.0),)
+            votes = r.value.items() if isinstance(r.value, _AbcMapping) else ((r.value, 1.0),)
             ballot = {}
             for opt, score in votes:
                 if rank and opt not in rank:

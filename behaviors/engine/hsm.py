@@ -26,11 +26,14 @@ from typing import Any, Callable, Deque, Dict, Iterable, List, Mapping, Optional
 
 from .actuators import ActuatorSet, VirtualActuator
 from .behavior import Behavior, Command, ControlState
+from .conditions import Condition
 from .context import BehaviorContext
 from .errors import BehaviorError, FusionError, HierarchyError
 from .fusion import OVERRIDDEN, Contribution, Request
 from .introspection import ActivationRecord, TickResult, TransitionRecord
 from .sensors import read_only
+
+_new = tuple.__new__  # builds a NamedTuple record without its Python-level __new__ (hot path)
 
 
 class _CTransition:
@@ -45,7 +48,7 @@ class _CTransition:
 class _CState:
     """A control state compiled for the tick loop (names resolved to objects)."""
 
-    __slots__ = ("name", "final", "children", "child_names", "transitions", "has_hold",
+    __slots__ = ("name", "final", "children", "children_rev", "child_names", "transitions", "has_hold",
                  "policies", "joint")
 
     def __init__(self, st: ControlState) -> None:
@@ -53,12 +56,18 @@ class _CState:
         self.final = st.final
         self.child_names = tuple(st.activates)
         self.children: Tuple[BehaviorContext, ...] = ()
+        self.children_rev: Tuple[BehaviorContext, ...] = ()  # pushed on the DFS stack
         self.transitions: Tuple[_CTransition, ...] = ()
         self.has_hold = any(t.hold > 0 for t in st.transitions)
         # (va, fn, is_constant, weight, priority, overridable)
         self.policies = tuple((va, p.fn, not callable(p.fn), float(p.weight), float(p.priority), p.overridable)
                               for va, p in st.policies.items())
         self.joint = st.joint_policy
+
+
+def _raw(cond: Callable[..., Any]) -> Callable[..., Any]:
+    """Skip the wrapper of a plain Condition in the tick loop (truthiness is all we need)."""
+    return cond.fn if type(cond) is Condition else cond
 
 
 def _collect(root: Union[str, Behavior], behaviors: Iterable[Behavior]) -> Dict[str, Behavior]:
@@ -151,8 +160,9 @@ class HSM:
             for st in b.states:
                 cs = compiled[name][st.name]
                 cs.children = tuple(nodes[c] for c in st.activates)
+                cs.children_rev = cs.children[::-1]
                 cs.transitions = tuple(
-                    _CTransition(compiled[name][t.target], t.condition, t.name, t.min_dwell, t.hold, i)
+                    _CTransition(compiled[name][t.target], _raw(t.condition), t.name, t.min_dwell, t.hold, i)
                     for i, t in enumerate(st.transitions))
         self._nodes = nodes
         self._writes = {n: frozenset(b.writes) for n, b in defs.items()}
@@ -218,11 +228,12 @@ class HSM:
                     node.resume(now)
                 else:
                     node.restart(now)
-            self._arbitrate(node, sensors, now, fired)
+            if node.latch_steps or node.cstate.transitions:
+                self._arbitrate(node, sensors, now, fired)
             visits.append((node, depth, parent))
-            children = node.cstate.children
-            for i in range(len(children) - 1, -1, -1):
-                stack.append((children[i], depth + 1, node.behavior))
+            if node.cstate.children:
+                d1, me = depth + 1, node.behavior
+                stack.extend([(child, d1, me) for child in node.cstate.children_rev])
 
         deactivated = []
         for node in self._order:
@@ -241,7 +252,10 @@ class HSM:
                     value = fn if const else fn(sensors, node)
                 except Exception as exc:
                     raise self._error(node, f"policy for virtual actuator {va!r}", exc) from exc
-                req = self._request(node, va, value, weight, prio)
+                if value.__class__ is Command:
+                    req = self._request(node, va, value, weight, prio)
+                else:
+                    req = _new(Request, (node.behavior, cs.name, va, value, weight, prio))
                 reqs[va].append(req)
                 if overridable and cs.children and req.value is not None:
                     defaults.append((node, req))
@@ -259,10 +273,10 @@ class HSM:
             results[va.name] = res
             commands[va.name] = res.command
 
-        path = tuple(ActivationRecord(n.behavior, n.cstate.name, d, p, now - n.entered_at,
-                                      now - n.activated_at, n.params, n.cstate.child_names,
-                                      tuple(extra[n.behavior]) if n.behavior in extra else ())
-                     for n, d, p in visits)
+        path = tuple([_new(ActivationRecord, (n.behavior, n.cstate.name, d, p, now - n.entered_at,
+                                              now - n.activated_at, n.params, n.cstate.child_names,
+                                              tuple(extra[n.behavior]) if n.behavior in extra else ()))
+                      for n, d, p in visits])
         self._log.extend(fired)
         result = TickResult(stamp, now, MappingProxyType(commands), MappingProxyType(results), path,
                             tuple(fired), tuple(activated), tuple(deactivated))
@@ -298,7 +312,7 @@ class HSM:
                     continue
             elif not ok:
                 continue
-            fired.append(TransitionRecord(now, self._tick, node.behavior, cs.name, tr.target.name, tr.name))
+            fired.append(_new(TransitionRecord, (now, self._tick, node.behavior, cs.name, tr.target.name, tr.name)))
             node.enter(tr.target, now)
             return
 

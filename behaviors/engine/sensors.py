@@ -9,9 +9,10 @@ Keep nested fields immutable too (tuples, frozen dataclasses): the engine does n
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any, Mapping, Set
+from typing import Any, Set
 
 _READ_ONLY_TYPES: Set[type] = {type(None), MappingProxyType}
 
