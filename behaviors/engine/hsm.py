@@ -214,26 +214,32 @@ class HSM:
 
         # 1. arbitration: top-down, depth-first pre-order, one transition per behavior at most
         stack: List[Tuple[BehaviorContext, int, Optional[str]]] = [(self._nodes[self.root], 0, None)]
-        while stack:
-            node, depth, parent = stack.pop()
-            if node.stamp == stamp:  # reused behavior, already ran this tick
-                extra.setdefault(node.behavior, []).append(parent)  # type: ignore[arg-type]
-                continue
-            node.stamp = stamp
-            node.now = now
-            if not node.active:
-                node.active = True
-                activated.append(node.behavior)
-                if node.definition.keep_state and node.activated_at > -math.inf:
-                    node.resume(now)
-                else:
-                    node.restart(now)
-            if node.latch_steps or node.cstate.transitions:
-                self._arbitrate(node, sensors, now, fired)
-            visits.append((node, depth, parent))
-            if node.cstate.children:
-                d1, me = depth + 1, node.behavior
-                stack.extend([(child, d1, me) for child in node.cstate.children_rev])
+        try:
+            while stack:
+                node, depth, parent = stack.pop()
+                if node.stamp == stamp:  # reused behavior, already ran this tick
+                    extra.setdefault(node.behavior, []).append(parent)  # type: ignore[arg-type]
+                    continue
+                node.stamp = stamp
+                node.now = now
+                if not node.active:
+                    node.active = True
+                    activated.append(node.behavior)
+                    if node.definition.keep_state and node.activated_at > -math.inf:
+                        node.resume(now)
+                    else:
+                        node.restart(now)
+                visits.append((node, depth, parent))
+                if node.latch_steps or node.cstate.transitions:
+                    self._arbitrate(node, sensors, now, fired)
+                if node.cstate.children:
+                    d1, me = depth + 1, node.behavior
+                    stack.extend([(child, d1, me) for child in node.cstate.children_rev])
+        except BaseException:
+            # keep the runtime consistent for the next tick: whatever got activated is tracked
+            self._order = list(dict.fromkeys(self._order + [v[0] for v in visits]))
+            self._log.extend(fired)
+            raise
 
         deactivated = []
         for node in self._order:

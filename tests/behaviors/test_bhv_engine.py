@@ -267,3 +267,15 @@ def test_finished_on_an_unknown_behavior_is_an_error():
     b = Behavior("B", [ControlState("A", transitions=[Transition("A", lambda s, c: c.finished("Nope"), "nope")])])
     with pytest.raises(BehaviorError, match="no such behavior"):
         HSM(b, []).tick({}, 0)
+
+
+def test_the_engine_stays_consistent_after_a_failing_tick():
+    boom = Condition("boom", lambda s, c: 1 / 0 if s.get("boom") else False)
+    x = Behavior("X", [ControlState("S", transitions=[Transition("S", boom)])])
+    root = Behavior("Root", [ControlState("A", activates=[x], transitions=[Transition("B", flag("leave"))]),
+                             ControlState("B")])
+    hsm = HSM(root, [])
+    with pytest.raises(BehaviorError, match="behavior 'X', state 'S', condition 'boom'"):
+        hsm.tick({"boom": True}, 0.0)  # X got activated before it failed
+    r = hsm.tick({"leave": True}, 0.1)
+    assert r.active == ("Root",) and r.deactivated == ("X",) and hsm.state_of("X") is None
