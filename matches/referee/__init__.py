@@ -1,0 +1,24 @@
+"""The referee / game controller (KidSize rules) and the game state it broadcasts."""
+
+from .game_state import GamePhase, GameStateView, SetPlay
+from .referee import (
+    FallCounted,
+    FieldGeometry,
+    Goal,
+    Penalty,
+    PhaseChange,
+    PlaceBall,
+    Referee,
+    RefereeConfig,
+    RefereeOutput,
+    RemoveRobot,
+    Restart,
+    ReturnRobot,
+    RobotTruth,
+)
+
+__all__ = [
+    "GamePhase", "GameStateView", "SetPlay", "FallCounted", "FieldGeometry", "Goal", "Penalty",
+    "PhaseChange", "PlaceBall", "Referee", "RefereeConfig", "RefereeOutput", "RemoveRobot", "Restart",
+    "ReturnRobot", "RobotTruth",
+]

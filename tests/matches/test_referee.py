@@ -1,0 +1,160 @@
+"""The referee's rules, checked with plain numbers (no simulator)."""
+
+import pytest
+
+from matches.referee import (
+    FallCounted,
+    GamePhase,
+    Goal,
+    Penalty,
+    PlaceBall,
+    Referee,
+    RefereeConfig,
+    RemoveRobot,
+    Restart,
+    ReturnRobot,
+    RobotTruth,
+    SetPlay,
+)
+
+FAST = RefereeConfig(half_seconds=60, halves=2, ready_seconds=2, set_seconds=1)
+R = 0.0725
+
+
+def robots(fallen=()):
+    return [RobotTruth("home_1", "home", -1, 0, "home_1" in fallen),
+            RobotTruth("away_1", "away", 1, 0, "away_1" in fallen)]
+
+
+def to_playing(ref, t=0.0):
+    """Steps the referee through INITIAL, READY and SET; returns the time PLAYING began."""
+    while ref.phase != GamePhase.PLAYING:
+        ref.update(t, (0, 0, R), robots(), [])
+        t += 0.01
+    return t
+
+
+def test_phases_run_initial_ready_set_playing():
+    ref = Referee(("home", "away"), FAST)
+    seen = []
+    t = 0.0
+    while ref.phase != GamePhase.PLAYING:
+        ref.update(t, (0, 0, R), robots(), [])
+        if not seen or seen[-1] != ref.phase:
+            seen.append(ref.phase)
+        t += 0.01
+    assert seen == [GamePhase.READY, GamePhase.SET, GamePhase.PLAYING]
+    assert ref.view(t).kicking_team == "home"
+
+
+def test_goal_counts_once_and_restarts_with_kickoff_for_the_other_team():
+    ref = Referee(("home", "away"), FAST)
+    t = to_playing(ref)
+    ref.update(t, (1.0, 0, R), robots(), ["home_1"])  # ball in play, touched by home_1
+    ref.update(t + 0.01, (2.0, 0, R), robots(), ["away_1"])  # and by an opponent: not direct
+    goals = []
+    for i in range(50):  # the ball sits in the goal for half a second
+        out = ref.update(t + 0.02 + i * 0.01, (4.5 + R + 0.05, 0.3, R), robots(), [])
+        goals += [e for e in out.events if isinstance(e, Goal)]
+    assert len(goals) == 1
+    assert goals[0].team == "home" and goals[0].scorer == "away_1"
+    assert ref.score == {"home": 1, "away": 0}
+    assert ref.phase == GamePhase.READY and ref.kicking_team == "away"
+
+
+def test_ball_on_the_line_is_not_a_goal():
+    ref = Referee(("home", "away"), FAST)
+    t = to_playing(ref)
+    ref.update(t, (4.5 + R - 0.01, 0.0, R), robots(), ["home_1", "away_1"])
+    assert ref.score["home"] == 0 and ref.phase == GamePhase.PLAYING
+
+
+def test_ball_wide_of_the_posts_or_over_the_bar_is_not_a_goal():
+    ref = Referee(("home", "away"), FAST)
+    t = to_playing(ref)
+    out = ref.update(t, (4.7, 1.5, R), robots(), ["home_1", "away_1"])
+    assert ref.score["home"] == 0
+    assert any(isinstance(e, Restart) for e in out.events)
+
+
+def test_no_goal_directly_from_kickoff():
+    ref = Referee(("home", "away"), FAST)
+    t = to_playing(ref)
+    out = ref.update(t, (4.7, 0, R), robots(), ["home_1"])
+    assert ref.score["home"] == 0
+    restart = next(e for e in out.events if isinstance(e, Restart))
+    assert restart.kind == SetPlay.GOAL_KICK and restart.team == "away"
+
+
+def test_throw_in_for_the_other_team_where_the_ball_left():
+    ref = Referee(("home", "away"), FAST)
+    t = to_playing(ref)
+    out = ref.update(t, (1.5, 3.0 + R + 0.01, R), robots(), ["home_1"])
+    restart = next(e for e in out.events if isinstance(e, Restart))
+    assert restart.kind == SetPlay.THROW_IN and restart.team == "away"
+    place = next(p for p in out.placements if isinstance(p, PlaceBall))
+    assert (place.x, place.y) == pytest.approx((1.5, 3.0))
+    assert ref.view(t).set_play == SetPlay.THROW_IN
+
+
+def test_goal_line_out_corner_when_defenders_touched_last_else_goal_kick():
+    ref = Referee(("home", "away"), FAST)
+    t = to_playing(ref)
+    out = ref.update(t, (4.7, -2.0, R), robots(), ["home_1", "away_1"])  # away defends +x
+    restart = next(e for e in out.events if isinstance(e, Restart))
+    assert restart.kind == SetPlay.CORNER_KICK and restart.team == "home"
+    assert (restart.x, restart.y) == pytest.approx((4.5, -3.0))
+    out = ref.update(t + 0.01, (-4.7, 2.0, R), robots(), ["away_1"])  # home defends -x
+    restart = next(e for e in out.events if isinstance(e, Restart))
+    assert restart.kind == SetPlay.GOAL_KICK and restart.team == "home"
+    assert restart.x == pytest.approx(-3.5)
+
+
+def test_dropped_ball_when_stuck():
+    ref = Referee(("home", "away"), RefereeConfig(half_seconds=600, ready_seconds=1, set_seconds=1,
+                                                  stuck_seconds=5))
+    t = to_playing(ref)
+    kinds = []
+    for i in range(700):
+        out = ref.update(t + i * 0.01, (1.0, 1.0, R), robots(), [])
+        kinds += [e.kind for e in out.events if isinstance(e, Restart)]
+    assert kinds == [SetPlay.DROPPED_BALL]
+
+
+def test_fall_counted_then_removal_after_twenty_seconds_and_return():
+    ref = Referee(("home", "away"), RefereeConfig(half_seconds=600, ready_seconds=1, set_seconds=1))
+    t = to_playing(ref)
+    events, placements = [], []
+    for i in range(3300):  # 33 s lying down
+        out = ref.update(t + i * 0.01, (0, 0, R), robots(fallen=("home_1",)), [])
+        events += out.events
+        placements += out.placements
+    falls = [e for e in events if isinstance(e, FallCounted)]
+    penalties = [e for e in events if isinstance(e, Penalty)]
+    assert len(falls) >= 1 and falls[0].robot == "home_1"
+    assert penalties and penalties[0].t == pytest.approx(t + 20.0, abs=0.02)
+    assert any(isinstance(p, RemoveRobot) and p.robot == "home_1" for p in placements)
+    ret = [p for p in placements if isinstance(p, ReturnRobot)]
+    assert ret and ret[0].x == pytest.approx(-3.0) and abs(ret[0].y) == pytest.approx(3.0)
+
+
+def test_halves_and_finish():
+    ref = Referee(("home", "away"), RefereeConfig(half_seconds=3, halves=2, ready_seconds=1, set_seconds=1))
+    t = 0.0
+    phases = []
+    while ref.phase != GamePhase.FINISHED and t < 30:
+        ref.update(t, (0, 0, R), robots(), [])
+        if not phases or phases[-1] != (ref.phase, ref.half):
+            phases.append((ref.phase, ref.half))
+        t += 0.01
+    assert (GamePhase.PLAYING, 2) in phases and phases[-1] == (GamePhase.FINISHED, 2)
+    assert 9.5 < t < 11  # 2 x (1 s READY + 1 s SET + 3 s play)
+
+
+def test_bad_config_is_refused():
+    with pytest.raises(ValueError, match="halves"):
+        RefereeConfig(halves=3)
+    with pytest.raises(ValueError, match="ready_seconds"):
+        RefereeConfig(ready_seconds=-1)
+    with pytest.raises(ValueError, match="two differently named teams"):
+        Referee(("home", "home"))
