@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import Any, Iterable, Iterator, Mapping, Tuple
 
 from .errors import HierarchyError
-from .fusion import FusionMechanism, make_fusion
+from .fusion import make_fusion
 
 
 @dataclass(frozen=True)
@@ -84,9 +84,6 @@ class ActuatorSet(Mapping[str, VirtualActuator]):
     @property
     def names(self) -> Tuple[str, ...]:
         return tuple(self._vas)
-
-    def fusion_of(self, name: str) -> FusionMechanism:
-        return self._vas[name].fusion
 
     def __repr__(self) -> str:
         return "ActuatorSet(" + ", ".join(f"{n}:{va.fusion.kind}" for n, va in self._vas.items()) + ")"

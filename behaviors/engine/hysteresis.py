@@ -14,6 +14,7 @@ when the behavior restarts.  Use the latch directly as a transition condition (`
 from __future__ import annotations
 
 import math
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Callable, List, Optional
 
 from .conditions import Condition, Predicate
@@ -104,8 +105,9 @@ class Threshold(Hysteresis):
             leave = lambda s, c: _gt(signal(s, c), off)  # noqa: E731
         super().__init__(name, enter, leave, min_dwell=min_dwell, initial=initial)
         self.signal = signal
-        self.thresholds = {"enter_above": enter_above, "leave_below": leave_below,
-                           "enter_below": enter_below, "leave_above": leave_above}
+        self.thresholds = MappingProxyType({k: v for k, v in (("enter_above", enter_above), ("leave_below", leave_below),
+                                                              ("enter_below", enter_below), ("leave_above", leave_above))
+                                            if v is not None})
 
 
 def _gt(x: Optional[float], t: float) -> bool:

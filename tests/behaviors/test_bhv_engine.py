@@ -279,3 +279,15 @@ def test_the_engine_stays_consistent_after_a_failing_tick():
         hsm.tick({"boom": True}, 0.0)  # X got activated before it failed
     r = hsm.tick({"leave": True}, 0.1)
     assert r.active == ("Root",) and r.deactivated == ("X",) and hsm.state_of("X") is None
+
+
+def test_variant_reuses_a_definition_with_other_params():
+    walk = Behavior.leaf("WalkTo", {"gait": lambda s, c: (c.params["speed"],)}, params={"speed": 0.1})
+    fast = walk.variant("WalkFast", speed=0.3)
+    root = Behavior("R", [ControlState("Slow", activates=[walk], transitions=[Transition("Fast", flag("hurry"))]),
+                          ControlState("Fast", activates=[fast])])
+    hsm = HSM(root, [VirtualActuator("gait", Superposition())])
+    assert hsm.tick({}, 0).commands["gait"] == (0.1,)
+    r = hsm.tick({"hurry": True}, 1)
+    assert r.commands["gait"] == (0.3,) and dict(r.record("WalkFast").params) == {"speed": 0.3}
+    assert dict(walk.params) == {"speed": 0.1}
