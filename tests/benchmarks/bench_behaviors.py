@@ -74,16 +74,17 @@ def main(argv=None) -> int:
         hsm.tick(snaps[k % 1000], 0.01 * k)
     times = []
     clock = time.perf_counter
-    t0 = 500
+    t0, fired = 500, 0
     for k in range(args.ticks):
         s = snaps[k % 1000]
         a = clock()
         r = hsm.tick(s, 0.01 * (t0 + k))
         times.append(clock() - a)
+        fired += len(r.transitions)
     assert len(r.path) == len(hsm.behaviors) == 50, (len(r.path), len(hsm.behaviors))
     ms = sorted(1e3 * t for t in times)
     print(f"behaviors: {len(hsm.behaviors)} (all active), VAs: {len(hsm.actuators)}, ticks: {args.ticks}, "
-          f"transitions fired: {len(hsm.transition_log)} (last {hsm.transition_log.__len__()} kept)")
+          f"transitions fired: {fired}")
     print(f"ms per tick: mean {statistics.fmean(ms):.4f}  median {statistics.median(ms):.4f}  "
           f"p95 {ms[int(0.95 * len(ms))]:.4f}  max {ms[-1]:.4f}   (target <= 0.2 ms)")
     print(f"python {sys.version.split()[0]}")
