@@ -1,0 +1,1 @@
+"""Match outputs: H.264 video, rerun recording, result.json."""
