@@ -13,7 +13,7 @@ import os
 import sys
 
 #: Modules under matches.commands, in the order `--help` lists them.
-COMMANDS = ["model", "snapshot"]
+COMMANDS = ["model", "snapshot", "drill"]
 
 
 def _prepare_environment() -> None:

@@ -1,0 +1,17 @@
+"""The motion layer: walk (placo), kicks, get-ups, fall detection and the per-robot motion manager.
+
+Imports only robot_models (and placo, numpy). Takes proprioception as plain arrays
+(`Proprioception`) and returns joint targets; it never reads simulator ground truth.
+"""
+
+from .fall import FallConfig, FallDetector, FallStatus
+from .limits import Clip, GaitLimits, InvalidGaitVector
+from .manager import ManagerConfig, MotionManager, MotionMode, MotionState
+from .proprioception import JOINTS, Proprioception
+from .walk import WalkConfig, WalkEngine
+
+__all__ = [
+    "FallConfig", "FallDetector", "FallStatus", "Clip", "GaitLimits", "InvalidGaitVector",
+    "ManagerConfig", "MotionManager", "MotionMode", "MotionState", "JOINTS", "Proprioception",
+    "WalkConfig", "WalkEngine",
+]

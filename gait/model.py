@@ -1,0 +1,64 @@
+"""Loads the placo model of a robot from its RobotDescription.
+
+placo reads the same MJCF that MuJoCo simulates (robot_placo.xml: no floor, no free joint), so the
+kinematics the gait plans with are the kinematics the simulator runs. The file is written once per
+distinct description into a cache folder keyed by a hash of the description.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import os
+import sys
+import tempfile
+
+import placo
+
+from robot_models import RobotDescription, joint_names, write_robot_files
+from robot_models.mjcf import REQUIRED_FRAMES
+
+_CACHE_ENV = "HSM_SOCCER_GAIT_CACHE"
+
+
+def placo_model_path(desc: RobotDescription) -> str:
+    """Path of robot_placo.xml for `desc`, written on first use (atomic, so parallel runs are safe)."""
+    key = hashlib.sha1(repr(desc).encode()).hexdigest()[:16]
+    root = os.environ.get(_CACHE_ENV) or os.path.join(tempfile.gettempdir(), "hsm_soccer_gait")
+    folder = os.path.join(root, key)
+    path = os.path.join(folder, "robot_placo.xml")
+    if not os.path.exists(path):
+        write_robot_files(desc, folder)
+    return path
+
+
+@contextlib.contextmanager
+def _quiet_stdout():
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def load_placo_robot(desc: RobotDescription) -> placo.HumanoidRobot:
+    """A placo HumanoidRobot for `desc`, checked for the frames and joints the gait needs.
+
+    Velocity limits are set to the servo's no-load speed: placo reads none from the MJCF (they
+    would be infinite) and a reference the servos cannot follow is a fall.
+    """
+    path = placo_model_path(desc)
+    with _quiet_stdout():  # placo prints "Loading model" on stdout, which drills keep for JSON
+        robot = placo.HumanoidRobot(path, placo.Flags.mjcf)
+    frames = set(robot.frame_names())
+    missing = [f for f in (*REQUIRED_FRAMES, "left_hip_yaw") if f not in frames]
+    joints = set(robot.joint_names())
+    missing += [j for j in joint_names() if j not in joints]
+    if missing:
+        raise ValueError(f"placo model lacks frames/joints the gait needs: {missing}")
+    robot.set_velocity_limits(desc.actuator.no_load_speed)
+    return robot

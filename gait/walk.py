@@ -1,0 +1,274 @@
+"""The walk: placo's footstep planner, ZMP pattern generator and whole-body IK, replanned online.
+
+Why this shape:
+- The gait vector may change every tick; footsteps are replanned at most every `replan_period`
+  and only where placo allows it (not in double support, start or end supports), which is the
+  soonest a new command can take effect without a discontinuity.
+- A zero command must not step in place (placo's repetitive planner would): the walk replans
+  a two-step stop, lets the trajectory end in double support, and then holds that pose.
+- The engine integrates a kinematic model of the robot (placo's floating base), so its own plan
+  is its odometry: the flattened trunk pose in placo's world, differenced between reads.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import placo
+
+from robot_models import DARWIN_OP, RobotDescription
+
+from .limits import Clip, GaitLimits, clip
+from .model import load_placo_robot
+from .proprioception import JOINTS
+
+
+@dataclass(frozen=True)
+class WalkConfig:
+    """placo walk parameters (see docs/gait.md for how each was chosen)."""
+
+    single_support_duration: float = 0.25
+    single_support_timesteps: int = 10
+    double_support_ratio: float = 0.2
+    startend_double_support_ratio: float = 1.5
+    planned_timesteps: int = 48
+    com_height: float = 0.20
+    trunk_pitch: float = 0.0
+    foot_height: float = 0.02
+    foot_rise_ratio: float = 0.2
+    zmp_margin: float = 0.01
+    #: Soonest replan after the last one (s), when the command changed.
+    replan_period: float = 0.1
+    #: Replan at least this often (s) to keep the planned horizon ahead, even on a steady command.
+    refresh_period: float = 0.6
+    #: A command change smaller than this (m/s, rad/s per component) does not trigger a replan.
+    replan_tolerance: float = 0.005
+    plan_steps: int = 6
+    stop_steps: int = 2
+    #: Largest change of the commanded vector per second (m/s^2, rad/s^2): smooth starts and stops.
+    accel_v: float = 0.5
+    accel_wz: float = 3.0
+    #: placo's planner delivers only part of a lateral step: commanded dy is scaled by this.
+    lateral_gain: float = 1.45
+    #: Likewise for turning (measured: 0.64 of the commanded yaw rate without it).
+    turn_gain: float = 1.55
+    #: What the robot really covers per planned metre forward (slip and compliance): odometry scale.
+    odometry_forward_scale: float = 1.0
+    limits: GaitLimits = field(default_factory=GaitLimits)
+    arm_pose: dict[str, float] = field(default_factory=lambda: {
+        "left_shoulder_pitch": 0.0, "right_shoulder_pitch": 0.0,
+        "left_shoulder_roll": math.radians(8.0), "right_shoulder_roll": -math.radians(8.0),
+        "left_elbow": -math.radians(30.0), "right_elbow": -math.radians(30.0),
+    })
+
+    @property
+    def step_period(self) -> float:
+        return self.single_support_duration * (1.0 + self.double_support_ratio)
+
+
+class WalkPhase(enum.Enum):
+    STANDING = "standing"
+    WALKING = "walking"
+    STOPPING = "stopping"
+
+
+def _yaw(T: np.ndarray) -> float:
+    return math.atan2(T[1, 0], T[0, 0])
+
+
+class WalkEngine:
+    """Turns a gait vector into 20 joint targets each control tick (`step`)."""
+
+    def __init__(self, desc: RobotDescription = DARWIN_OP, config: WalkConfig = WalkConfig(),
+                 dt: float = 0.01):
+        self.desc = desc
+        self.config = config
+        self.dt = dt
+        self.robot = load_placo_robot(desc)
+        self.params = self._parameters()
+        self.solver = placo.KinematicsSolver(self.robot)
+        self.solver.enable_velocity_limits(True)
+        self.solver.dt = dt
+        self.tasks = placo.WalkTasks()
+        self.tasks.initialize_tasks(self.solver, self.robot)
+        self.joints_task = self.solver.add_joints_task()
+        self._upper = dict(config.arm_pose)
+        self._upper.update({"head_yaw": 0.0, "head_pitch": 0.0})
+        self.joints_task.set_joints(self._upper)
+        self.joints_task.configure("upper_body", "soft", 1.0)
+        self.planner = placo.FootstepsPlannerRepetitive(self.params)
+        self.pattern = placo.WalkPatternGenerator(self.robot, self.params)
+        self.phase = WalkPhase.STANDING
+        self.t = 0.0
+        self.trajectory = None
+        self._last_replan = -1e9
+        self.command = (0.0, 0.0, 0.0)  # ramped, what the planner is executing
+        self.last_clip = Clip((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        self.replans = 0
+        self.reset_pose()
+
+    def _parameters(self) -> placo.HumanoidParameters:
+        c, d = self.config, self.desc
+        p = placo.HumanoidParameters()
+        p.single_support_duration = c.single_support_duration
+        p.single_support_timesteps = c.single_support_timesteps
+        p.double_support_ratio = c.double_support_ratio
+        p.startend_double_support_ratio = c.startend_double_support_ratio
+        p.planned_timesteps = c.planned_timesteps
+        p.walk_com_height = c.com_height
+        p.walk_foot_height = c.foot_height
+        p.walk_trunk_pitch = c.trunk_pitch
+        p.walk_foot_rise_ratio = c.foot_rise_ratio
+        p.foot_length = d.foot_length
+        p.foot_width = d.foot_width
+        p.feet_spacing = d.stand_feet_spacing
+        p.zmp_margin = c.zmp_margin
+        p.foot_zmp_target_x = 0.0
+        p.foot_zmp_target_y = 0.0
+        L = c.limits
+        T = c.step_period
+        p.walk_max_dx_forward = L.max_vx_forward * T
+        p.walk_max_dx_backward = L.max_vx_backward * T
+        p.walk_max_dy = L.max_vy * T * max(1.0, c.lateral_gain)
+        p.walk_max_dtheta = L.max_wz * T * max(1.0, c.turn_gain)
+        if d.stand_feet_spacing - d.foot_width <= 0.02:
+            raise ValueError("feet_spacing - foot_width must exceed 0.02 m or placo shrinks every step")
+        return p
+
+    # ---- the stand pose ------------------------------------------------------------------------
+
+    def reset_pose(self) -> None:
+        """Puts the kinematic model in the walk's stand pose (feet at the origin), forgets any plan."""
+        self.robot.reset()
+        for name, value in self.desc.standing_pose().items():
+            self.robot.set_joint(name, value)
+        self.robot.update_kinematics()
+        self.tasks.reach_initial_pose(np.eye(4), self.params.feet_spacing, self.config.com_height,
+                                      self.config.trunk_pitch)
+        self.phase = WalkPhase.STANDING
+        self.trajectory = None
+        self.command = (0.0, 0.0, 0.0)
+        self._planned_command = self.command
+        self._odom_ref = self._trunk_pose()
+
+    def stand_targets(self) -> np.ndarray:
+        return self.targets()
+
+    def targets(self) -> np.ndarray:
+        return np.array([self.robot.get_joint(j) for j in JOINTS])
+
+    def set_head(self, yaw: float, pitch: float) -> None:
+        self._upper["head_yaw"] = yaw
+        self._upper["head_pitch"] = pitch
+        self.robot.set_joint("head_yaw", yaw)
+        self.robot.set_joint("head_pitch", pitch)
+        self.joints_task.set_joints(self._upper)
+
+    # ---- ticking --------------------------------------------------------------------------------
+
+    def step(self, vector) -> np.ndarray:
+        """Advances one control tick with gait vector `vector`; returns 20 joint targets (rad).
+
+        Raises InvalidGaitVector for NaN/inf; the clip applied is in `last_clip`.
+        """
+        self.last_clip = clip(vector, self.config.limits)
+        self._ramp(self.last_clip.command)
+        self.t += self.dt
+        want_move = not self.last_clip.is_zero
+        if self.phase is WalkPhase.STANDING:
+            if want_move:
+                self._start()
+            else:
+                self.command = (0.0, 0.0, 0.0)
+                return self.targets()
+        self._maybe_replan(want_move)
+        traj = self.trajectory
+        self.tasks.update_tasks_from_trajectory(traj, self.t)
+        self.robot.update_kinematics()
+        self.solver.solve(True)
+        if not traj.support_is_both(self.t):
+            self.robot.update_support_side(str(traj.support_side(self.t)))
+            self.robot.ensure_on_floor()
+        if self.t >= traj.t_end:
+            self.phase = WalkPhase.STANDING
+            self.trajectory = None
+            self.command = (0.0, 0.0, 0.0)
+        return self.targets()
+
+    def _ramp(self, target: tuple[float, float, float]) -> None:
+        c = self.config
+        lim = (c.accel_v * self.dt, c.accel_v * self.dt, c.accel_wz * self.dt)
+        self.command = tuple(cur + min(max(tgt - cur, -m), m)
+                             for cur, tgt, m in zip(self.command, target, lim))
+
+    def _configure_planner(self, steps: int) -> None:
+        T = self.config.step_period
+        vx, vy, wz = self.command
+        self._planned_command = self.command
+        c = self.config
+        self.planner.configure(vx * T, vy * T * c.lateral_gain, wz * T * c.turn_gain, steps)
+
+    def _start(self) -> None:
+        self._configure_planner(self.config.plan_steps)
+        T_left = placo.flatten_on_floor(self.robot.get_T_world_left())
+        T_right = placo.flatten_on_floor(self.robot.get_T_world_right())
+        footsteps = self.planner.plan(placo.HumanoidRobot_Side.left, T_left, T_right)
+        supports = placo.FootstepsPlanner.make_supports(footsteps, self.t, True,
+                                                        self.params.has_double_support(), True)
+        self.trajectory = self.pattern.plan(supports, self.robot.com_world(), self.t)
+        self._last_replan = self.t
+        self.phase = WalkPhase.WALKING
+        self.replans += 1
+
+    def _maybe_replan(self, want_move: bool) -> None:
+        if self.phase is WalkPhase.STOPPING and not want_move:
+            return  # the stop is planned; let it finish
+        since = self.t - self._last_replan
+        if since < self.config.replan_period:
+            return
+        changed = any(abs(a - b) > self.config.replan_tolerance
+                      for a, b in zip(self.command, self._planned_command))
+        stop_now = not want_move and self.phase is WalkPhase.WALKING
+        if not (changed or stop_now or since >= self.config.refresh_period):
+            return
+        if not self.pattern.can_replan_supports(self.trajectory, self.t):
+            return
+        if want_move:
+            self._configure_planner(self.config.plan_steps)
+            self.phase = WalkPhase.WALKING
+        else:
+            self.command = (0.0, 0.0, 0.0)
+            self._configure_planner(self.config.stop_steps)
+            self.phase = WalkPhase.STOPPING
+        supports = self.pattern.replan_supports(self.planner, self.trajectory, self.t, self._last_replan)
+        self.trajectory = self.pattern.replan(supports, self.trajectory, self.t)
+        self._last_replan = self.t
+        self.replans += 1
+
+    # ---- odometry -------------------------------------------------------------------------------
+
+    def _trunk_pose(self) -> tuple[float, float, float]:
+        T = self.robot.get_T_world_trunk()
+        return float(T[0, 3]), float(T[1, 3]), _yaw(T)
+
+    def read_odometry(self) -> tuple[float, float, float]:
+        """(dx, dy, dyaw) of the trunk since the last read, in the robot frame of the last read.
+
+        This is what the walk *planned* (and the servos were asked to do), not a measurement: slip
+        and pushes are not in it.
+        """
+        x0, y0, a0 = self._odom_ref
+        x1, y1, a1 = self._trunk_pose()
+        self._odom_ref = (x1, y1, a1)
+        c, s = math.cos(a0), math.sin(a0)
+        dx, dy = x1 - x0, y1 - y0
+        dyaw = math.atan2(math.sin(a1 - a0), math.cos(a1 - a0))
+        fwd = (c * dx + s * dy) * (self.config.odometry_forward_scale if c * dx + s * dy > 0 else 1.0)
+        return fwd, -s * dx + c * dy, dyaw
+
+    @property
+    def is_walking(self) -> bool:
+        return self.phase is not WalkPhase.STANDING

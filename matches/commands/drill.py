@@ -1,0 +1,53 @@
+"""`hsm-soccer drill NAME --seed N [--param KEY=VALUE ...] [--json FILE]`: run one drill, print JSON."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("drill", help="run one skill drill (walk, turn, kick, getup, ...) and print metrics")
+    p.add_argument("name", help="drill name; `hsm-soccer drill list` lists them")
+    p.add_argument("--seed", type=int, default=0, help="random seed (same seed, same JSON)")
+    p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a drill parameter (repeatable)")
+    p.add_argument("--json", metavar="FILE", help="also write the metrics to FILE (atomically)")
+    p.set_defaults(func=run)
+
+
+def write_json_atomic(path: str, obj: object) -> None:
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".json")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            json.dump(obj, fh, indent=2, sort_keys=True)
+            fh.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def run(args: argparse.Namespace) -> int:
+    from matches.drills import parse_params, registry, run_drill
+
+    specs = registry()
+    if args.name == "list":
+        for name, spec in sorted(specs.items()):
+            defaults = " ".join(f"{k}={v}" for k, v in spec.params.items())
+            print(f"{name:10s} {spec.help} [{defaults}]")
+        return 0
+    if args.name not in specs:
+        raise ValueError(f"unknown drill {args.name!r}; known: {', '.join(sorted(specs))}")
+    params = parse_params(specs[args.name], args.param)
+    result = run_drill(args.name, args.seed, params)
+    text = json.dumps(result, indent=2, sort_keys=True)
+    print(text)
+    if args.json:
+        write_json_atomic(args.json, result)
+    return 0

@@ -1,0 +1,97 @@
+"""A one-robot field for drills: the world, the robot's IO, ground truth for the metrics only.
+
+The robot's controller sees only `RobotIO.read()`; the drill reads the true trunk and ball poses
+to *score* what happened (distance walked, falls, ball travel), never to steer.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from matches.arena import RobotPlacement, TeamSetup, WorldConfig, build_world, robot_prefix
+from matches.robot_io import RobotIO
+
+CONTROL_DT = 0.01  # 100 Hz control, 5 physics steps of 2 ms each
+
+
+@dataclass
+class TruePose:
+    x: float
+    y: float
+    z: float
+    yaw: float
+    tilt: float  # angle of the trunk z axis from vertical, rad
+
+
+class DrillSim:
+    """One robot (home_1) and the ball on the KidSize field."""
+
+    def __init__(self, x: float = 0.0, y: float = 0.0, yaw: float = 0.0,
+                 ball_xy: tuple[float, float] = (3.0, 2.5)):
+        self.world = build_world(WorldConfig(
+            teams=(TeamSetup("home", (RobotPlacement(1, x, y, yaw),)),), ball_xy=ball_xy))
+        self.model = self.world.model
+        self.data = self.world.make_data()
+        self.prefix = robot_prefix("home", 1)
+        self.io = RobotIO(self.model, self.prefix)
+        self.substeps = max(1, round(CONTROL_DT / self.model.opt.timestep))
+        self.trunk_id = self.model.body(self.prefix + "trunk").id
+        self.ball_id = self.model.body("ball").id
+        self.ball_qadr = self.model.jnt_qposadr[self.model.joint("ball_root").id]
+        self.ball_vadr = self.model.jnt_dofadr[self.model.joint("ball_root").id]
+        root = self.model.joint(self.prefix + "root").id
+        self.root_qadr = self.model.jnt_qposadr[root]
+        self.root_vadr = self.model.jnt_dofadr[root]
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def read(self):
+        return self.io.read(self.data)
+
+    def step(self, targets: np.ndarray, force: np.ndarray | None = None) -> None:
+        """Writes targets, then advances one control tick (optionally pushing the trunk)."""
+        self.io.write(self.data, targets)
+        if force is not None:
+            self.data.xfrc_applied[self.trunk_id, :3] = force
+        for _ in range(self.substeps):
+            mujoco.mj_step(self.model, self.data)
+        if force is not None:
+            self.data.xfrc_applied[self.trunk_id, :3] = 0.0
+
+    def trunk(self) -> TruePose:
+        p = self.data.xpos[self.trunk_id]
+        R = self.data.xmat[self.trunk_id].reshape(3, 3)
+        return TruePose(float(p[0]), float(p[1]), float(p[2]), math.atan2(R[1, 0], R[0, 0]),
+                        math.acos(max(-1.0, min(1.0, R[2, 2]))))
+
+    def ball_xy(self) -> np.ndarray:
+        return self.data.xpos[self.ball_id, :2].copy()
+
+    def ball_speed(self) -> float:
+        return float(np.linalg.norm(self.data.qvel[self.ball_vadr:self.ball_vadr + 3]))
+
+    def place_ball(self, x: float, y: float) -> None:
+        r = self.model.geom("ball").size[0]
+        self.data.qpos[self.ball_qadr:self.ball_qadr + 7] = [x, y, r, 1, 0, 0, 0]
+        self.data.qvel[self.ball_vadr:self.ball_vadr + 6] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
+    def lay_down(self, face: str) -> None:
+        """Puts the robot lying on its front ('front') or back ('back'), joints at their targets."""
+        pitch = math.pi / 2 if face == "front" else -math.pi / 2
+        q = self.data.qpos
+        yaw = self.trunk().yaw
+        qy = np.array([math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)])
+        qp = np.array([math.cos(pitch / 2), 0, math.sin(pitch / 2), 0])
+        quat = np.zeros(4)
+        mujoco.mju_mulQuat(quat, qy, qp)
+        q[self.root_qadr + 2] = 0.08
+        q[self.root_qadr + 3:self.root_qadr + 7] = quat
+        self.data.qvel[self.root_vadr:self.root_vadr + 6] = 0.0
+        mujoco.mj_forward(self.model, self.data)
