@@ -1,0 +1,119 @@
+"""One robot's side of a match: its sensors in, its joint targets out, nothing else.
+
+Per control tick: proprioception (encoders, IMU, foot touch) -> perception/world model (camera
+frames at the camera rate) -> virtual sensors -> the behavior HSM and fusion -> the motion manager
+-> joint targets. The agent sees the simulator only through `RobotIO` (its own sensors and
+actuators) and its head camera; ground truth reaches it only when its perceiver is an oracle,
+which is named so everywhere.
+
+Drills are matches with fewer robots, so they use this same class.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import mujoco
+import numpy as np
+
+from gait import MotionManager, MotionMode
+from matches.robot_io import RobotIO
+
+
+@dataclass(frozen=True)
+class AgentTick:
+    """What one control tick of one robot produced (for actuators, messages, logs and stats)."""
+
+    targets: np.ndarray
+    gait: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    kick: str | None = None
+    kick_started: bool = False
+    message: Any = None
+    role: str | None = None
+    states: dict[str, str] = field(default_factory=dict)
+    label: str = ""
+    hsm_text: str = ""
+    transitions: tuple[str, ...] = ()
+    belief_ball_world: tuple[float, float] | None = None
+    belief_ball_confidence: float = 0.0
+    belief_pose_world: tuple[float, float, float] | None = None
+    camera_frame: Any = None  # (image, ball circle or None, post pixels) when a frame was taken
+
+
+class Brain(Protocol):
+    """Turns a virtual-sensor snapshot into fused commands (behaviors.soccer's robot is one)."""
+
+    def tick(self, sensors: Any, now: float) -> Any: ...
+
+
+def mirror_pose(pose: tuple[float, float, float], sign: float) -> tuple[float, float, float]:
+    """World frame <-> a team's field frame (x toward its opponent goal): a half turn for away."""
+    x, y, yaw = pose
+    if sign > 0:
+        return (x, y, yaw)
+    return (-x, -y, math.atan2(math.sin(yaw + math.pi), math.cos(yaw + math.pi)))
+
+
+def mirror_xy(xy: tuple[float, float] | None, sign: float) -> tuple[float, float] | None:
+    if xy is None:
+        return None
+    return (sign * xy[0], sign * xy[1])
+
+
+class RobotAgent:
+    """The robot-side pipeline for one robot."""
+
+    def __init__(self, name: str, team: str, number: int, io: RobotIO, motion: MotionManager,
+                 brain: Brain, perceiver: Any, side_sign: float):
+        self.name, self.team, self.number = name, team, number
+        self.io = io
+        self.motion = motion
+        self.brain = brain
+        self.perceiver = perceiver
+        self.side_sign = side_sign  # +1: attacks +x in the world frame
+        self._was_kicking = False
+
+    def reset_after_placement(self) -> None:
+        """The referee moved the robot (penalty, re-entry, reset): start motion afresh."""
+        self.motion = MotionManager(self.motion.desc, self.motion.config)
+        self._was_kicking = False
+        if hasattr(self.perceiver, "reset"):
+            self.perceiver.reset()
+
+    def control_tick(self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: Any = None) -> AgentTick:
+        proprio = self.io.read(data)
+        odometry = self.motion.read_odometry()
+        view = self.perceiver.update(t, proprio, odometry, data, self.motion.state, truth)
+        sensors = self.perceiver.sensors(view, self, game, inbox, t)
+        commands = self.brain.tick(sensors, t)
+        targets = self.motion.tick(proprio, gait=commands.gait, kick=commands.kick, head=tuple(commands.head))
+        kicking = self.motion.state.mode is MotionMode.KICKING
+        kick_started = kicking and not self._was_kicking
+        self._was_kicking = kicking
+        return self._report(targets, commands, view, kick_started)
+
+    def _report(self, targets: np.ndarray, commands: Any, view: Any, kick_started: bool) -> AgentTick:
+        result = getattr(commands, "result", None)
+        states: dict[str, str] = {}
+        hsm_text, transitions = "", ()
+        if result is not None:
+            from behaviors import render_text
+
+            states = {r.behavior: r.state for r in result.path}
+            hsm_text = render_text(result)
+            transitions = tuple(f"{tr.behavior}: {tr.source} -> {tr.target} ({tr.condition})"
+                                for tr in result.transitions)
+        leaf = next((r for r in reversed(result.path)), None) if result is not None else None
+        mode = self.motion.state.mode.value
+        label = f"{commands.role or '-'}\n{(leaf.behavior + '.' + leaf.state) if leaf else mode}"
+        ball_world = mirror_xy(view.ball_field, self.side_sign) if view.ball_field is not None else None
+        pose_world = mirror_pose(view.pose_field, self.side_sign) if view.pose_field is not None else None
+        return AgentTick(
+            targets=targets, gait=tuple(commands.gait), kick=commands.kick, kick_started=kick_started,
+            message=commands.message, role=commands.role, states=states, label=label,
+            hsm_text=hsm_text, transitions=transitions, belief_ball_world=ball_world,
+            belief_ball_confidence=view.ball_confidence, belief_pose_world=pose_world,
+            camera_frame=view.camera_frame,
+        )

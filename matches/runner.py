@@ -1,0 +1,439 @@
+"""The match runner: owns the world, the clock and every rate, and wires the layers together.
+
+Rates: physics every `timestep` (2 ms), control (perception update, behaviors, gait) at
+`control_hz`, head cameras at their own rate inside each agent's perceiver, team messages at the
+bus rate, the referee at the control rate, video and recording at their own frame rates.
+
+Faults are isolated per robot: an exception in a robot's pipeline removes that robot from the
+field (logged in result.json and the recording) and the match goes on; a physics blow-up in one
+robot puts that robot back on its feet at its re-entry spot.
+
+result.json is rewritten atomically every few simulated seconds and at the end, so Ctrl-C, a
+SIGTERM or even a kill leaves a valid partial result; the video is a fragmented MP4 for the same
+reason.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import signal
+import sys
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import mujoco
+import numpy as np
+
+from gait import JOINTS
+from matches.agent import AgentTick, RobotAgent
+from matches.arena import World
+from matches.messages import MessageBus, MessageConfig
+from matches.physics_guard import StateCheckpoint, is_blown_up, place_standing, robot_slices
+from matches.referee import (
+    FallCounted,
+    FieldGeometry,
+    GamePhase,
+    Goal,
+    Penalty,
+    PhaseChange,
+    PlaceBall,
+    Referee,
+    RefereeConfig,
+    RemoveRobot,
+    Restart,
+    ReturnRobot,
+    RobotTruth,
+)
+from matches.results import write_json_atomic
+from matches.stats import RobotStats, TeamRoleMonitor
+
+log = logging.getLogger("hsm_soccer.match")
+
+
+@dataclass(frozen=True)
+class RunnerConfig:
+    seconds: float = 60.0
+    seed: int = 0
+    control_hz: float = 100.0
+    video_fps: float = 10.0
+    video_size: tuple[int, int] = (960, 540)
+    record_hz: float = 5.0
+    checkpoint_every_s: float = 5.0
+    referee: RefereeConfig = field(default_factory=RefereeConfig)
+    messages: MessageConfig = field(default_factory=MessageConfig)
+    progress: bool = False
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.seconds) and self.seconds > 0):
+            raise ValueError(f"--seconds must be a positive number, got {self.seconds}")
+        if not (0 < self.control_hz <= 500):
+            raise ValueError(f"control_hz must be in (0, 500], got {self.control_hz}")
+        if self.video_fps <= 0 or self.record_hz <= 0:
+            raise ValueError("video_fps and record_hz must be positive")
+
+
+@dataclass
+class RobotSlot:
+    """The match's view of one robot: its agent, its state slices and bookkeeping."""
+
+    name: str
+    team: str
+    number: int
+    agent: RobotAgent | None
+    slices: Any
+    trunk_body: int
+    geoms: np.ndarray
+    stats: RobotStats
+    active: bool = True  # False once removed for a fault
+    penalized: bool = False
+    last_tick: AgentTick | None = None
+
+
+class MatchRunner:
+    """Runs one match on a built world with one agent per robot."""
+
+    def __init__(self, world: World, agents: dict[str, RobotAgent], config: RunnerConfig,
+                 extra_result: dict | None = None,
+                 on_frame: Callable[[float, mujoco.MjData, dict[str, str], str], None] | None = None,
+                 recorder: Any = None, truth_for_oracle: bool = False):
+        self.world = world
+        self.model = world.model
+        self.data = world.make_data()
+        self.config = config
+        self.extra_result = extra_result or {}
+        self.on_frame = on_frame
+        self.recorder = recorder
+        self.truth_for_oracle = truth_for_oracle
+        teams = tuple(t.name for t in world.config.teams)
+        if len(teams) == 1:  # a drill: a phantom opponent keeps the referee's two-team rules
+            teams = (teams[0], "away" if teams[0] != "away" else "home")
+        fs = world.config.field
+        geometry = FieldGeometry(
+            half_length=fs.half_length, half_width=fs.half_width, goal_half_width=fs.goal_width / 2,
+            goal_height=fs.goal_height, penalty_mark_distance=fs.penalty_mark_distance,
+            goal_area_depth=fs.goal_area_depth, goal_area_half_width=fs.goal_area_width / 2,
+            ball_radius=world.config.ball.radius,
+        )
+        self.referee = Referee(teams, config.referee, geometry)
+        self.standing_qpos = world.initial_qpos()
+        self.sole_height = {t.name: t.description.standing_sole_height() for t in world.config.teams}
+        self.slots: dict[str, RobotSlot] = {}
+        geom_body_names = [self.model.body(self.model.geom_bodyid[g]).name for g in range(self.model.ngeom)]
+        for team in world.config.teams:
+            for r in team.robots:
+                name = f"{team.name}_{r.number}"
+                prefix = name + "/"
+                geoms = np.array([g for g, b in enumerate(geom_body_names) if b.startswith(prefix)])
+                self.slots[name] = RobotSlot(
+                    name=name, team=team.name, number=r.number, agent=agents.get(name),
+                    slices=robot_slices(self.model, prefix),
+                    trunk_body=self.model.body(prefix + "trunk").id, geoms=geoms,
+                    stats=RobotStats(name, team.name),
+                )
+        self.ball_geom = self.model.geom("ball").id
+        self.ball_body = self.model.body("ball").id
+        self.ball_qpos = self.model.jnt_qposadr[self.model.joint("ball_root").id]
+        self.ball_qvel = self.model.jnt_dofadr[self.model.joint("ball_root").id]
+        self._geom_owner = np.full(self.model.ngeom, -1)
+        self._names = list(self.slots)
+        for i, slot in enumerate(self.slots.values()):
+            self._geom_owner[slot.geoms] = i
+        self.buses = {
+            t.name: MessageBus(tuple(f"{t.name}_{r.number}" for r in t.robots), config.messages,
+                               seed=config.seed * 1000 + k)
+            for k, t in enumerate(world.config.teams)
+        }
+        self.role_monitors = {t.name: TeamRoleMonitor(t.name) for t in world.config.teams}
+        self.events: list[dict] = []
+        self.goals: list[dict] = []
+        self.checkpoint = StateCheckpoint(self.model)
+        self._stop = False
+        self._interrupted: str | None = None
+        self.wall_start = time.perf_counter()
+        self.result_path: str | None = None
+
+    # ---- control ---------------------------------------------------------------------------------
+
+    def request_stop(self, reason: str) -> None:
+        self._stop = True
+        self._interrupted = reason
+
+    def _event(self, t: float, kind: str, **fields: Any) -> None:
+        entry = {"t": round(t, 3), "kind": kind, **fields}
+        self.events.append(entry)
+        if self.recorder is not None:
+            self.recorder.log_event(t, f"{kind}: {fields}", level="WARN" if kind == "fault" else "INFO")
+        log.info("t=%.2f %s %s", t, kind, fields)
+
+    def _truth(self) -> dict:
+        """Ground truth for the referee, the stats and (only in oracle mode) the perceivers."""
+        d = self.data
+        robots = {}
+        for name, slot in self.slots.items():
+            pos = d.xpos[slot.trunk_body]
+            R = d.xmat[slot.trunk_body].reshape(3, 3)
+            robots[name] = (float(pos[0]), float(pos[1]), math.atan2(R[1, 0], R[0, 0]), float(R[2, 2]))
+        ball = d.xpos[self.ball_body]
+        vel = d.qvel[self.ball_qvel:self.ball_qvel + 2]
+        return {"ball": (float(ball[0]), float(ball[1]), float(ball[2])),
+                "ball_vel": (float(vel[0]), float(vel[1])), "robots": robots}
+
+    def _fault(self, slot: RobotSlot, t: float, what: str, exc: BaseException | None = None) -> None:
+        detail = f"{type(exc).__name__}: {exc}" if exc else ""
+        slot.stats.faults.append(f"t={t:.2f} {what} {detail}".strip())
+        self._event(t, "fault", robot=slot.name, what=what, error=detail)
+        if exc is not None:
+            log.debug("".join(traceback.format_exception(exc)))
+
+    def _remove_for_fault(self, slot: RobotSlot, t: float) -> None:
+        """Takes a faulty robot off the field for good: it stands beside the touch line, inert."""
+        slot.active = False
+        slot.stats.removed = True
+        k = self._names.index(slot.name)
+        x = -4.0 + 0.6 * k
+        place_standing(self.model, self.data, slot.slices, self.standing_qpos, x, -(3.0 + 0.8), math.pi / 2,
+                       self.sole_height[slot.team])
+        self._hold_standing(slot)
+
+    def _hold_standing(self, slot: RobotSlot) -> None:
+        """An inert robot keeps its standing pose on its position servos."""
+        if slot.agent is None:
+            return
+        team = next(t for t in self.world.config.teams if t.name == slot.team)
+        pose = team.description.standing_pose()
+        slot.agent.io.write(self.data, np.array([pose[j] for j in JOINTS]))
+
+    def _control_tick(self, t: float, dt: float) -> None:
+        truth = self._truth()
+        view = self.referee.view(t)
+        for bus in self.buses.values():
+            bus.deliver(t)
+        for name, slot in self.slots.items():
+            if not slot.active or slot.agent is None:
+                continue
+            if is_blown_up(self.data, slot.slices):
+                self._fault(slot, t, "physics blow-up: robot reset on its feet")
+                self._reset_robot(slot)
+                continue
+            try:
+                tick = slot.agent.control_tick(
+                    self.data, t, view, self.buses[slot.team].latest(name),
+                    truth if self.truth_for_oracle else None,
+                )
+                slot.agent.io.write(self.data, tick.targets)
+            except Exception as exc:  # one robot's fault must not lose the match
+                self._fault(slot, t, "exception in the robot's pipeline: robot removed", exc)
+                self._remove_for_fault(slot, t)
+                continue
+            slot.last_tick = tick
+            bus = self.buses[slot.team]
+            if tick.message is not None and bus.due(name, t):
+                bus.send(name, t, tick.message)
+        self._referee_tick(t, truth)
+        self._stats_tick(t, dt, truth)
+
+    def _reset_robot(self, slot: RobotSlot) -> None:
+        x = -self.referee.attacking_sign(slot.team) * 3.0
+        y = 3.0 if slot.number % 2 else -3.0
+        place_standing(self.model, self.data, slot.slices, self.standing_qpos, x, y,
+                       -math.copysign(math.pi / 2, y), self.sole_height[slot.team])
+        if slot.agent is not None:
+            slot.agent.reset_after_placement()
+        mujoco.mj_forward(self.model, self.data)
+
+    def _referee_tick(self, t: float, truth: dict) -> None:
+        robots = [
+            RobotTruth(name, slot.team, truth["robots"][name][0], truth["robots"][name][1],
+                       fallen=truth["robots"][name][3] < 0.5)
+            for name, slot in self.slots.items() if slot.active
+        ]
+        touching = self._ball_touchers()
+        out = self.referee.update(t, truth["ball"], robots, touching)
+        for ev in out.events:
+            if isinstance(ev, Goal):
+                self.goals.append({"t": round(ev.t, 3), "team": ev.team, "scorer": ev.scorer})
+                self._event(t, "goal", team=ev.team, scorer=ev.scorer, score=dict(self.referee.score))
+            elif isinstance(ev, FallCounted):
+                self.slots[ev.robot].stats.falls += 1
+                self._event(t, "fall", robot=ev.robot)
+            elif isinstance(ev, Penalty):
+                self.slots[ev.robot].penalized = True
+                self._event(t, "penalty", robot=ev.robot, reason=ev.reason, seconds=ev.seconds)
+            elif isinstance(ev, Restart):
+                self._event(t, "restart", set_play=ev.kind.value, team=ev.team, x=ev.x, y=ev.y)
+            elif isinstance(ev, PhaseChange):
+                self._event(t, "phase", phase=ev.phase.value, half=ev.half)
+        for p in out.placements:
+            if isinstance(p, PlaceBall):
+                self.data.qpos[self.ball_qpos:self.ball_qpos + 3] = [p.x, p.y, self.world.config.ball.radius]
+                self.data.qpos[self.ball_qpos + 3:self.ball_qpos + 7] = [1, 0, 0, 0]
+                self.data.qvel[self.ball_qvel:self.ball_qvel + 6] = 0
+            elif isinstance(p, (RemoveRobot, ReturnRobot)):
+                slot = self.slots[p.robot]
+                place_standing(self.model, self.data, slot.slices, self.standing_qpos, p.x, p.y, p.yaw,
+                               self.sole_height[slot.team])
+                slot.penalized = isinstance(p, RemoveRobot)
+                if slot.agent is not None:
+                    slot.agent.reset_after_placement()
+        if out.placements:
+            mujoco.mj_forward(self.model, self.data)
+
+    def _ball_touchers(self) -> list[str]:
+        c = self.data.contact
+        n = self.data.ncon
+        if n == 0:
+            return []
+        g = c.geom[:n]
+        hits = set()
+        for a, b in g:
+            if a == self.ball_geom and self._geom_owner[b] >= 0:
+                hits.add(self._names[self._geom_owner[b]])
+            elif b == self.ball_geom and self._geom_owner[a] >= 0:
+                hits.add(self._names[self._geom_owner[a]])
+        return sorted(hits)
+
+    def _stats_tick(self, t: float, dt: float, truth: dict) -> None:
+        touching = set(self._ball_touchers())
+        roles: dict[str, list[str]] = {team: [] for team in self.role_monitors}
+        for name, slot in self.slots.items():
+            tick = slot.last_tick
+            x, y = truth["robots"][name][:2]
+            slot.stats.on_tick(t, dt, (x, y), tick.role if tick else None, tick.states if tick else {},
+                               name in touching, bool(tick and tick.kick_started))
+            if slot.active and not slot.penalized and tick and tick.role:
+                roles[slot.team].append(tick.role)
+        if self.referee.phase == GamePhase.PLAYING:
+            for team, monitor in self.role_monitors.items():
+                monitor.on_tick(t, roles[team])
+
+    # ---- the loop ---------------------------------------------------------------------------------
+
+    def labels(self) -> dict[str, str]:
+        out = {}
+        for name, slot in self.slots.items():
+            if not slot.active:
+                out[name] = "removed"
+            elif slot.penalized:
+                out[name] = "penalized"
+            else:
+                out[name] = slot.last_tick.label if slot.last_tick else ""
+        return out
+
+    def header(self, t: float) -> str:
+        view = self.referee.view(t)
+        clock = view.seconds_remaining
+        score = " : ".join(f"{team} {goals}" for team, goals in view.score)
+        return f"{score}   {view.phase.value} {view.set_play.value if view.set_play.value != 'NONE' else ''}" \
+               f"  half {view.half}  {int(clock // 60):d}:{int(clock % 60):02d}   sim {t:5.1f}s"
+
+    def run(self, result_path: str | None = None) -> dict:
+        self.result_path = result_path
+        cfg = self.config
+        dt = self.model.opt.timestep
+        steps_per_control = max(1, round(1.0 / (cfg.control_hz * dt)))
+        control_dt = steps_per_control * dt
+        next_frame = 0.0
+        next_record = 0.0
+        next_checkpoint = cfg.checkpoint_every_s
+        total_ticks = int(math.ceil(cfg.seconds / control_dt))
+        previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            signal.signal(signal.SIGINT, lambda *_: self.request_stop("interrupted (SIGINT)"))
+            signal.signal(signal.SIGTERM, lambda *_: self.request_stop("terminated (SIGTERM)"))
+        except ValueError:  # not the main thread: no signal handling
+            pass
+        if self.recorder is not None:
+            self.recorder.log_field(self.model, self.data)
+        try:
+            for tick_index in range(total_ticks):
+                if self._stop or self.referee.phase == GamePhase.FINISHED:
+                    break
+                t = self.data.time
+                self._control_tick(t, control_dt)
+                self.checkpoint.save(self.data)
+                for _ in range(steps_per_control):
+                    mujoco.mj_step(self.model, self.data)
+                if self.data.time < self.checkpoint.time:  # MuJoCo reset the whole model
+                    self._recover_from_reset(t)
+                t = self.data.time
+                if self.on_frame is not None and t >= next_frame:
+                    self.on_frame(t, self.data, self.labels(), self.header(t))
+                    next_frame += 1.0 / cfg.video_fps
+                if self.recorder is not None and t >= next_record:
+                    self._record(t)
+                    next_record += 1.0 / cfg.record_hz
+                if t >= next_checkpoint and result_path:
+                    write_json_atomic(result_path, self.result(partial=True))
+                    next_checkpoint += cfg.checkpoint_every_s
+                if cfg.progress and tick_index % 20 == 0:
+                    _progress(t, cfg.seconds, self.header(t))
+        finally:
+            for s, handler in previous.items():
+                try:
+                    signal.signal(s, handler)
+                except (ValueError, TypeError):
+                    pass
+            if cfg.progress:
+                sys.stderr.write("\n")
+        result = self.result(partial=self._interrupted is not None)
+        if result_path:
+            write_json_atomic(result_path, result)
+        return result
+
+    def _recover_from_reset(self, t: float) -> None:
+        self.checkpoint.restore(self.data)
+        worst = max((s for s in self.slots.values() if s.active),
+                    key=lambda s: float(np.max(np.abs(np.nan_to_num(self.data.qvel[s.slices.qvel], nan=1e9)))),
+                    default=None)
+        if worst is not None:
+            self._fault(worst, t, "physics instability: MuJoCo reset undone, robot reset on its feet")
+            self._reset_robot(worst)
+
+    def _record(self, t: float) -> None:
+        rec = self.recorder
+        rec.log_truth(t, self.model, self.data, self.labels())
+        for name, slot in self.slots.items():
+            tick = slot.last_tick
+            if tick is None:
+                continue
+            rec.log_belief(t, name, tick.belief_ball_world, tick.belief_pose_world, tick.belief_ball_confidence)
+            rec.log_commands(t, name, tick.gait, tick.kick)
+            rec.log_hsm(t, name, tick.hsm_text, list(tick.transitions))
+            if tick.camera_frame is not None:
+                image, circle, posts = tick.camera_frame
+                rec.log_camera(t, name, image, circle, posts)
+
+    # ---- results ----------------------------------------------------------------------------------
+
+    def result(self, partial: bool) -> dict:
+        sim = float(self.data.time)
+        wall = time.perf_counter() - self.wall_start
+        minutes = sim / 60.0
+        return {
+            "score": dict(self.referee.score),
+            "goals": list(self.goals),
+            "robots": {name: slot.stats.as_dict(minutes) for name, slot in self.slots.items()},
+            "teams": {team: {"longest_double_attacker_s": round(m.longest_double_attacker_s, 3)}
+                      for team, m in self.role_monitors.items()},
+            "events": list(self.events),
+            "final_phase": self.referee.phase.value,
+            "sim_seconds": round(sim, 3),
+            "wall_seconds": round(wall, 3),
+            "real_time_factor": round(sim / wall, 3) if wall > 0 else None,
+            "seed": self.config.seed,
+            "partial": partial,
+            "interrupted": self._interrupted,
+            **self.extra_result,
+        }
+
+
+def _progress(t: float, total: float, header: str) -> None:
+    if not sys.stderr.isatty():
+        return
+    width = 30
+    done = int(width * min(1.0, t / total))
+    sys.stderr.write(f"\r[{'#' * done}{'.' * (width - done)}] {t:5.1f}/{total:.0f}s  {header[:60]}")
+    sys.stderr.flush()
