@@ -16,8 +16,15 @@ CHEAP_FLAGS_OFF = (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLE
                    mujoco.mjtRndFlag.mjRND_SKYBOX, mujoco.mjtRndFlag.mjRND_HAZE)
 
 
-def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Renderer:
-    """A renderer of the given size with the expensive effects switched off."""
+def make_renderer(model: mujoco.MjModel, width: int, height: int, msaa_samples: int | None = None,
+                  slices: int | None = None, stacks: int | None = None) -> mujoco.Renderer:
+    """A renderer of the given size with the expensive effects switched off.
+
+    `msaa_samples` overrides the model's offscreen multisampling for this renderer only (0 halves
+    the cost of a frame on llvmpipe); `slices`/`stacks` override the tessellation of spheres,
+    capsules and cylinders (llvmpipe pays per vertex: 16/10 instead of 28/16 saves ~35%). None
+    keeps the model's setting. All three are read once, when the GL context is made.
+    """
     if width <= 0 or height <= 0:
         raise ValueError(f"image size must be positive, got {width}x{height}")
     if width > model.vis.global_.offwidth or height > model.vis.global_.offheight:
@@ -25,7 +32,15 @@ def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Rend
             f"image {width}x{height} exceeds the model's offscreen buffer "
             f"{model.vis.global_.offwidth}x{model.vis.global_.offheight}; raise visual/global offwidth"
         )
-    renderer = mujoco.Renderer(model, height=height, width=width)
+    quality = model.vis.quality
+    saved = (quality.offsamples, quality.numslices, quality.numstacks)
+    for attr, value in (("offsamples", msaa_samples), ("numslices", slices), ("numstacks", stacks)):
+        if value is not None:
+            setattr(quality, attr, int(value))
+    try:
+        renderer = mujoco.Renderer(model, height=height, width=width)
+    finally:
+        quality.offsamples, quality.numslices, quality.numstacks = saved
     for flag in CHEAP_FLAGS_OFF:
         renderer.scene.flags[flag] = False
     return renderer

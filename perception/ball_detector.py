@@ -1,0 +1,181 @@
+"""Finds the orange ball in an RGB image: colour first, then shape, then size against distance.
+
+Colour: an orange hue band with a low value floor, so the shaded half of the ball (and its
+specular highlight, filled as a hole of the outer contour) stays in the blob. Shape: a full ball is
+a filled disc; a ball cut by a robot, a post or the image border is an arc plus a chord, so the
+circle is fitted to the arc only (a deterministic RANSAC over contour points that do not lie on the
+image border). Size: with the camera pose, the circle's centre gives a distance and hence the radius
+the ball must have there; blobs far off that size (or above the horizon, or beyond the field) are
+rejected, which keeps field lines, posts, robots and the far side out.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from .camera import CameraIntrinsics
+from .kinematics import CameraPose
+from .projection import sphere_from_circle
+
+
+@dataclass(frozen=True)
+class BallDetectorConfig:
+    """Thresholds in OpenCV HSV units (H 0-180, S and V 0-255) and pixels."""
+
+    hue_low: int = 4
+    hue_high: int = 24
+    saturation_min: int = 120
+    value_min: int = 30
+    min_area_px: int = 5
+    min_fill: float = 0.30  # blob area / fitted circle area (a half ball is 0.5)
+    size_ratio_min: float = 0.55  # fitted radius / radius expected at the projected distance
+    size_ratio_max: float = 1.7
+    max_range_m: float = 11.0
+    ball_radius: float = 0.0725
+    min_confidence: float = 0.2
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.hue_low < self.hue_high <= 180:
+            raise ValueError(f"ball hue band must satisfy 0 <= low < high <= 180, got {self.hue_low}..{self.hue_high}")
+        if self.min_area_px < 1 or not 0 < self.min_fill <= 1 or self.ball_radius <= 0:
+            raise ValueError("ball detector needs min_area_px >= 1, 0 < min_fill <= 1 and a positive ball radius")
+
+
+@dataclass(frozen=True)
+class BallDetection:
+    """One ball candidate: its image circle, where it is, and how much we believe it."""
+
+    u: float
+    v: float
+    radius_px: float
+    confidence: float
+    fill: float  # blob area over circle area: ~1 for a fully seen ball
+    position: tuple[float, float, float] | None = None  # ball centre in the robot frame (m)
+    distance: float | None = None  # ground distance from the robot origin (m)
+
+
+def orange_mask(hsv: np.ndarray, cfg: BallDetectorConfig) -> np.ndarray:
+    return cv2.inRange(hsv, (cfg.hue_low, cfg.saturation_min, cfg.value_min), (cfg.hue_high, 255, 255))
+
+
+def _circle_3pts(p: np.ndarray) -> tuple[float, float, float] | None:
+    (x1, y1), (x2, y2), (x3, y3) = p
+    d = 2.0 * (x1 * (y2 - y3) + x2 * (y3 - y1) + x3 * (y1 - y2))
+    if abs(d) < 1e-9:
+        return None
+    s1, s2, s3 = x1 * x1 + y1 * y1, x2 * x2 + y2 * y2, x3 * x3 + y3 * y3
+    ux = (s1 * (y2 - y3) + s2 * (y3 - y1) + s3 * (y1 - y2)) / d
+    uy = (s1 * (x3 - x2) + s2 * (x1 - x3) + s3 * (x2 - x1)) / d
+    return ux, uy, math.hypot(x1 - ux, y1 - uy)
+
+
+def _fit_circle_lsq(pts: np.ndarray) -> tuple[float, float, float]:
+    """Algebraic (Kasa) least-squares circle."""
+    a = np.column_stack([2 * pts[:, 0], 2 * pts[:, 1], np.ones(len(pts))])
+    b = (pts ** 2).sum(axis=1)
+    (cx, cy, c), *_ = np.linalg.lstsq(a, b, rcond=None)
+    return float(cx), float(cy), float(math.sqrt(max(c + cx * cx + cy * cy, 1e-9)))
+
+
+def fit_arc(points: np.ndarray, r_max: float, tol: float = 1.0, rel_tol: float = 0.05) -> tuple[float, float, float, float] | None:
+    """Circle through the arc part of a contour: (cx, cy, r, arc fraction supported by inliers)."""
+    n = len(points)
+    if n < 6:
+        return None
+    best, best_in = None, None
+    for step in (n // 3, n // 4, n // 6):
+        if step < 1:
+            continue
+        for start in range(0, n, max(1, n // 8)):
+            c = _circle_3pts(points[[start, (start + step) % n, (start + 2 * step) % n]])
+            if c is None or c[2] > r_max or c[2] < 1.0:
+                continue
+            # Off-axis a sphere images as an ellipse: the tolerance grows with the radius.
+            inl = np.abs(np.hypot(points[:, 0] - c[0], points[:, 1] - c[1]) - c[2]) < max(tol, rel_tol * c[2])
+            if best_in is None or inl.sum() > best_in.sum():
+                best, best_in = c, inl
+    if best is None or best_in.sum() < 5:
+        return None
+    cx, cy, r = _fit_circle_lsq(points[best_in])
+    ang = np.arctan2(points[best_in, 1] - cy, points[best_in, 0] - cx)
+    bins = np.unique(((ang + math.pi) / (2 * math.pi) * 24).astype(int) % 24)
+    return cx, cy, r, len(bins) / 24.0
+
+
+class BallDetector:
+    """Colour + shape + size ball detector; `detect` returns candidates, best first."""
+
+    def __init__(self, config: BallDetectorConfig = BallDetectorConfig()):
+        self.config = config
+
+    def detect(self, image_rgb: np.ndarray, pose: CameraPose | None = None,
+               intrinsics: CameraIntrinsics | None = None, hsv: np.ndarray | None = None) -> list[BallDetection]:
+        cfg = self.config
+        if hsv is None:
+            hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
+        mask = orange_mask(hsv, cfg)
+        h, w = mask.shape
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        out: list[BallDetection] = []
+        for contour in contours:
+            area = cv2.contourArea(contour) + 0.5 * len(contour)  # pixel area, boundary included
+            if area < cfg.min_area_px:
+                continue
+            det = self._candidate(contour.reshape(-1, 2).astype(float), area, w, h, pose, intrinsics)
+            if det is not None and det.confidence >= cfg.min_confidence:
+                out.append(det)
+        out.sort(key=lambda d: -d.confidence)
+        return out
+
+    def _candidate(self, pts: np.ndarray, area: float, w: int, h: int, pose, intr) -> BallDetection | None:
+        cfg = self.config
+        (ex, ey), er = cv2.minEnclosingCircle(pts.astype(np.float32))
+        er += 0.5
+        fill_enc = area / (math.pi * er * er)
+        on_border = (pts[:, 0] <= 0) | (pts[:, 1] <= 0) | (pts[:, 0] >= w - 1) | (pts[:, 1] >= h - 1)
+        arc = 1.0
+        if fill_enc >= 0.8 and not on_border.any():
+            m = cv2.moments(pts.astype(np.float32))
+            cx, cy = m["m10"] / m["m00"], m["m01"] / m["m00"]
+            r = math.sqrt(area / math.pi)
+        else:
+            free = pts[~on_border]
+            fit = fit_arc(free, r_max=max(3.0 * er, 4.0)) if len(free) >= 6 else None
+            if fit is None:
+                if fill_enc < 0.6:
+                    return None
+                cx, cy, r, arc = ex, ey, er, 0.5
+            else:
+                cx, cy, r, arc = fit
+                r += 0.5
+                # The blob must lie inside its circle; a chord-plus-arc blob does, a bar does not.
+                if np.mean(np.hypot(pts[:, 0] - cx, pts[:, 1] - cy) <= 1.1 * r + 1.5) < 0.9:
+                    return None
+        fill = area / (math.pi * r * r)
+        if fill < cfg.min_fill or fill > 1.4:
+            return None
+        u, v = cx + 0.5, cy + 0.5  # contour coordinates are pixel indices; pixel i spans [i, i+1)
+        confidence = min(1.0, fill) * (0.5 + 0.5 * arc)
+        position = distance = None
+        if pose is not None and intr is not None:
+            on_plane, _, cam_dist = sphere_from_circle(pose, intr, u, v, r, cfg.ball_radius)
+            if not np.all(np.isfinite(on_plane)):
+                return None  # above the horizon: not a ball on the ground
+            ray_dist = float(np.linalg.norm(on_plane - pose.translation))
+            expected_r = intr.fy * math.asin(min(1.0, cfg.ball_radius / max(ray_dist, cfg.ball_radius)))
+            ratio = r / expected_r
+            distance = float(math.hypot(on_plane[0], on_plane[1]))
+            if distance > cfg.max_range_m:
+                return None
+            # A partly hidden ball's fitted radius is less certain: allow more slack below.
+            lo = cfg.size_ratio_min * (0.8 if arc < 0.6 else 1.0)
+            if not lo <= ratio <= cfg.size_ratio_max:
+                return None
+            confidence *= max(0.0, 1.0 - abs(math.log(ratio)) / math.log(cfg.size_ratio_max) * 0.5)
+            position = (float(on_plane[0]), float(on_plane[1]), float(on_plane[2]))
+        return BallDetection(u=u, v=v, radius_px=r, confidence=float(confidence), fill=float(fill),
+                             position=position, distance=distance)

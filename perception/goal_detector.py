@@ -1,0 +1,247 @@
+"""Finds the white goal posts and labels them left/right when both of a goal are seen.
+
+White pixels (low saturation, high value) are opened with a vertical kernel, which removes the
+field lines that run across the image and the crossbar; within each remaining blob, runs of "tall"
+columns are post candidates (so a whole goal frame, posts joined by the crossbar, still splits into
+its two posts). A candidate is kept only if it stands like a post: its base, projected onto the
+ground, gives a distance at which a post of the known diameter has about the candidate's width, and
+it rises towards where a post of the known height would end (a field line running away from the
+camera ends at the horizon and narrows upwards). The goal's bearing is that of the midpoint of a
+labelled pair, or of the single post seen.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from .camera import CameraIntrinsics
+from .kinematics import CameraPose
+from .projection import pixel_to_ground, project_points
+
+
+@dataclass(frozen=True)
+class GoalDetectorConfig:
+    value_min: int = 150
+    saturation_max: int = 60
+    # Posts are vertical, so the sun barely lights them: often grey (V ~100-170) in front of a grey
+    # net. A horizontal top-hat keeps what is brighter than its surroundings over `tophat_width`.
+    tophat_width: int = 41
+    tophat_min: int = 28
+    tophat_value_min: int = 85
+    open_rows: int = 5
+    min_height_px: int = 8
+    width_ratio_min: float = 0.35  # only the lit core of the cylinder passes the value floor
+    width_ratio_max: float = 2.2
+    min_height_fraction: float = 0.55  # of the post's expected visible height
+    min_taper: float = 0.55  # top width / bottom width
+    post_diameter: float = 0.10
+    post_height: float = 1.25
+    goal_width: float = 2.7  # between post centres
+    pair_tolerance: float = 0.35  # relative error allowed on that separation
+    max_range_m: float = 10.0
+
+    def __post_init__(self) -> None:
+        if self.open_rows < 1 or self.min_height_px < 1:
+            raise ValueError("goal detector kernel and minimum height must be at least one pixel")
+        if self.post_diameter <= 0 or self.post_height <= 0 or self.goal_width <= 0:
+            raise ValueError("goal detector needs positive post diameter, post height and goal width")
+
+
+@dataclass(frozen=True)
+class PostDetection:
+    """One post: its base in the image and its centre on the ground in the robot frame."""
+
+    u: float
+    v: float
+    width_px: float
+    position: tuple[float, float]
+    distance: float
+    bearing: float  # rad, robot frame, counter-clockwise from x
+    label: str  # 'left', 'right' (as seen from the robot, when both posts of a goal are seen) or 'unknown'
+    confidence: float
+
+
+@dataclass(frozen=True)
+class GoalDetection:
+    """What one frame says about the goal in view."""
+
+    posts: tuple[PostDetection, ...]
+    bearing: float | None  # of the goal centre (pair) or of the single post seen
+    left: PostDetection | None = None
+    right: PostDetection | None = None
+
+    @property
+    def both_posts(self) -> bool:
+        return self.left is not None and self.right is not None
+
+
+def white_mask(hsv: np.ndarray, cfg: GoalDetectorConfig, kernel: np.ndarray | None = None) -> np.ndarray:
+    """Achromatic pixels that are bright, or brighter than their horizontal neighbourhood."""
+    grey = cv2.inRange(hsv, (0, 0, cfg.tophat_value_min), (180, cfg.saturation_max, 255))
+    value = hsv[..., 2]
+    if kernel is None:
+        kernel = np.ones((1, cfg.tophat_width), np.uint8)
+    ridge = cv2.morphologyEx(value, cv2.MORPH_TOPHAT, kernel)
+    bright = cv2.threshold(value, cfg.value_min - 1, 255, cv2.THRESH_BINARY)[1]
+    ridge = cv2.threshold(ridge, cfg.tophat_min - 1, 255, cv2.THRESH_BINARY)[1]
+    return grey & (bright | ridge)
+
+
+def blob_mask(mask: np.ndarray, contour: np.ndarray, x: int, y: int, w: int, h: int) -> np.ndarray:
+    """Boolean pixels of `mask` inside one outer contour, cropped to its bounding box."""
+    roi = np.zeros((h, w), np.uint8)
+    cv2.drawContours(roi, [contour], -1, 1, thickness=-1, offset=(-x, -y))
+    return (roi > 0) & (mask[y:y + h, x:x + w] > 0)
+
+
+def _column_runs(tall: np.ndarray) -> list[tuple[int, int]]:
+    """[start, end) of runs of True, bridging single-column gaps."""
+    runs, start, gap = [], None, 0
+    for i, t in enumerate(tall):
+        if t:
+            if start is None:
+                start = i
+            gap, last = 0, i
+        elif start is not None:
+            gap += 1
+            if gap > 1:
+                runs.append((start, last + 1))
+                start = None
+    if start is not None:
+        runs.append((start, last + 1))
+    return runs
+
+
+class GoalDetector:
+    def __init__(self, config: GoalDetectorConfig = GoalDetectorConfig()):
+        self.config = config
+        self._kernel = np.ones((config.open_rows, 1), np.uint8)
+        self._tophat = np.ones((1, config.tophat_width), np.uint8)
+
+    def detect(self, image_rgb: np.ndarray, pose: CameraPose, intrinsics: CameraIntrinsics,
+               hsv: np.ndarray | None = None, exclude: np.ndarray | None = None) -> GoalDetection:
+        """`exclude`: an optional mask of pixels known to be something else (e.g. the ball)."""
+        cfg = self.config
+        if hsv is None:
+            hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
+        mask = white_mask(hsv, cfg, self._tophat)
+        if exclude is not None:
+            mask[exclude > 0] = 0
+        mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, self._kernel)
+        # findContours is ~20x cheaper than connectedComponents here (OpenCV 5, 320x240).
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        posts: list[PostDetection] = []
+        h_img = mask.shape[0]
+        for contour in contours:
+            x, y, w, h = cv2.boundingRect(contour)
+            if h < cfg.min_height_px:
+                continue
+            sub = blob_mask(mask, contour, x, y, w, h)
+            counts = sub.sum(axis=0)
+            tall = counts >= max(cfg.min_height_px, 0.5 * counts.max())
+            for c0, c1 in _column_runs(tall):
+                post = self._candidate(sub[:, c0:c1], x + c0, y, h_img, pose, intrinsics)
+                if post is None and c1 - c0 >= 4:
+                    post = self._ridge(sub[:, c0:c1], hsv[y:y + h, x + c0:x + c1, 2], x + c0, y, h_img, pose,
+                                       intrinsics)
+                if post is not None:
+                    posts.append(post)
+        return self._label(posts)
+
+    def _candidate(self, cols: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
+                   intr: CameraIntrinsics) -> PostDetection | None:
+        cfg = self.config
+        rows_any = np.flatnonzero(cols.any(axis=1))
+        height = len(rows_any)
+        if height < cfg.min_height_px:
+            return None
+        bottom = y0 + rows_any[-1] + 1.0  # lower edge of the lowest pixel row
+        top = y0 + rows_any[0]
+        if bottom >= h_img - 1:
+            return None  # the base is out of view: no range
+        widths = cols.sum(axis=1)[rows_any]
+        q = max(1, height // 4)
+        w_bottom = float(np.median(widths[-q:]))
+        w_top = float(np.median(widths[:q]))
+        width = float(np.median(widths))
+        u_cols = np.arange(cols.shape[1]) + x0 + 0.5
+        low_rows = cols[rows_any[-q:]]
+        u = float((low_rows * u_cols).sum() / max(low_rows.sum(), 1))
+        base = pixel_to_ground(pose, intr, u, bottom, 0.0)[0]
+        if not np.all(np.isfinite(base)):
+            return None
+        radial = base[:2] - pose.translation[:2]
+        rn = float(np.linalg.norm(radial))
+        if rn < 1e-6:
+            return None
+        center = base[:2] + 0.5 * cfg.post_diameter * radial / rn
+        cam_range = float(np.linalg.norm(np.array([*center, 0.0]) - pose.translation))
+        expected_w = intr.fx * cfg.post_diameter / cam_range
+        ratio = width / expected_w
+        distance = float(np.hypot(*center))
+        if distance > cfg.max_range_m or not cfg.width_ratio_min <= ratio <= cfg.width_ratio_max:
+            return None
+        top_exp = project_points(pose, intr, np.array([[center[0], center[1], cfg.post_height]]))[0, 1]
+        top_exp = max(0.0, float(top_exp)) if np.isfinite(top_exp) else 0.0
+        expected_h = bottom - top_exp
+        if expected_h <= 0 or (bottom - top) < cfg.min_height_fraction * expected_h:
+            return None
+        if w_top < cfg.min_taper * w_bottom:
+            return None
+        confidence = min(1.0, (bottom - top) / expected_h) * max(0.0, 1.0 - abs(math.log(max(ratio, 1e-3) / 0.8)))
+        return PostDetection(u=u, v=bottom, width_px=width, position=(float(center[0]), float(center[1])),
+                             distance=distance, bearing=float(math.atan2(center[1], center[0])),
+                             label="unknown", confidence=float(max(0.05, confidence)))
+
+    def _ridge(self, cols: np.ndarray, value: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
+               intr: CameraIntrinsics) -> PostDetection | None:
+        """A post merged with a bright net panel beside it: try the brightest post-wide window.
+
+        The post is a lit cylinder, a ridge in brightness; the net panel is flat and duller.
+        """
+        rows_any = np.flatnonzero(cols.any(axis=1))
+        if len(rows_any) < self.config.min_height_px:
+            return None
+        base = pixel_to_ground(pose, intr, x0 + cols.shape[1] / 2, y0 + rows_any[-1] + 1.0, 0.0)[0]
+        if not np.all(np.isfinite(base)):
+            return None
+        w_exp = intr.fx * self.config.post_diameter / float(np.linalg.norm(base - pose.translation))
+        win = int(max(2, round(0.7 * w_exp)))
+        if win >= cols.shape[1]:
+            return None
+        profile = np.where(cols, value, 0).sum(axis=0) / np.maximum(cols.sum(axis=0), 1)
+        scores = np.convolve(profile, np.ones(win) / win, mode="valid")
+        k = int(np.argmax(scores))
+        return self._candidate(cols[:, k:k + win], x0 + k, y0, h_img, pose, intr)
+
+    def _label(self, posts: list[PostDetection]) -> GoalDetection:
+        cfg = self.config
+        best, best_err = None, cfg.pair_tolerance
+        for i in range(len(posts)):
+            for j in range(i + 1, len(posts)):
+                sep = math.dist(posts[i].position, posts[j].position)
+                err = abs(sep - cfg.goal_width) / cfg.goal_width
+                if err < best_err:
+                    best, best_err = (i, j), err
+        if best is None:
+            if not posts:
+                return GoalDetection(posts=(), bearing=None)
+            lead = max(posts, key=lambda p: p.confidence)
+            return GoalDetection(posts=tuple(posts), bearing=lead.bearing)
+        a, b = posts[best[0]], posts[best[1]]
+        left, right = (a, b) if a.u < b.u else (b, a)
+        left = _relabel(left, "left")
+        right = _relabel(right, "right")
+        others = [p for k, p in enumerate(posts) if k not in best]
+        mid = ((left.position[0] + right.position[0]) / 2, (left.position[1] + right.position[1]) / 2)
+        return GoalDetection(posts=(left, right, *others), bearing=math.atan2(mid[1], mid[0]), left=left, right=right)
+
+
+def _relabel(p: PostDetection, label: str) -> PostDetection:
+    from dataclasses import replace
+
+    return replace(p, label=label)

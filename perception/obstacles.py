@@ -1,0 +1,106 @@
+"""Robots as obstacles, from the colour blobs of their team jerseys.
+
+Each robot wears its team colour on trunk, cap, upper arms and shins. Those blobs are merged
+vertically into one robot, and the lowest jersey pixel (the bottom of the shins, a few centimetres
+above the ground) is projected onto the ground for a robot-relative position. A robot cut off by
+the bottom of the image is reported as `truncated`: it is nearer than the position says.
+"""
+
+from __future__ import annotations
+
+import colorsys
+import math
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from .camera import CameraIntrinsics
+from .goal_detector import blob_mask
+from .kinematics import CameraPose
+from .projection import pixel_to_ground
+
+DEFAULT_TEAM_COLORS = {"home": (0.10, 0.30, 0.95), "away": (0.80, 0.10, 0.75)}
+
+
+@dataclass(frozen=True)
+class ObstacleDetectorConfig:
+    team_colors: dict[str, tuple[float, float, float]] = field(default_factory=lambda: dict(DEFAULT_TEAM_COLORS))
+    hue_tolerance: int = 10
+    saturation_min: int = 100
+    value_min: int = 40
+    min_area_px: int = 12
+    merge_rows: int = 15
+    shin_height: float = 0.035  # lowest jersey point above the ground
+    min_distance: float = 0.15  # nearer than this is the robot's own body
+
+    def __post_init__(self) -> None:
+        if not self.team_colors:
+            raise ValueError("obstacle detector needs at least one team colour")
+        for team, rgb in self.team_colors.items():
+            if len(rgb) != 3 or any(not 0.0 <= c <= 1.0 for c in rgb):
+                raise ValueError(f"team colour of {team!r} must be three values in 0..1, got {rgb!r}")
+
+
+@dataclass(frozen=True)
+class ObstacleDetection:
+    team: str
+    position: tuple[float, float]  # robot frame, metres
+    distance: float
+    bearing: float
+    truncated: bool
+    u: float
+    v: float
+
+
+def _opencv_hue(rgb: tuple[float, float, float]) -> int:
+    return int(round(colorsys.rgb_to_hsv(*rgb)[0] * 180)) % 180
+
+
+class ObstacleDetector:
+    def __init__(self, config: ObstacleDetectorConfig = ObstacleDetectorConfig()):
+        self.config = config
+        self._hues = {team: _opencv_hue(rgb) for team, rgb in config.team_colors.items()}
+        self._kernel = np.ones((config.merge_rows, 3), np.uint8)
+
+    def _mask(self, hsv: np.ndarray, hue: int) -> np.ndarray:
+        cfg = self.config
+        lo, hi = hue - cfg.hue_tolerance, hue + cfg.hue_tolerance
+        mask = cv2.inRange(hsv, (max(lo, 0), cfg.saturation_min, cfg.value_min), (min(hi, 179), 255, 255))
+        if lo < 0:
+            mask |= cv2.inRange(hsv, (180 + lo, cfg.saturation_min, cfg.value_min), (179, 255, 255))
+        if hi > 179:
+            mask |= cv2.inRange(hsv, (0, cfg.saturation_min, cfg.value_min), (hi - 180, 255, 255))
+        return mask
+
+    def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics) -> list[ObstacleDetection]:
+        cfg = self.config
+        out: list[ObstacleDetection] = []
+        h_img = hsv.shape[0]
+        for team, hue in self._hues.items():
+            mask = self._mask(hsv, hue)
+            if cv2.countNonZero(mask) < cfg.min_area_px:
+                continue
+            merged = cv2.dilate(mask, self._kernel)
+            contours, _ = cv2.findContours(merged, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+            for contour in contours:
+                x, y, w, h = cv2.boundingRect(contour)
+                own = blob_mask(mask, contour, x, y, w, h)
+                if own.sum() < cfg.min_area_px:
+                    continue
+                rows = np.flatnonzero(own.any(axis=1))
+                bottom_row = rows[-1]
+                cols = np.flatnonzero(own[bottom_row - min(3, bottom_row):bottom_row + 1].any(axis=0))
+                u = x + float(cols.mean()) + 0.5
+                v = y + bottom_row + 1.0
+                p = pixel_to_ground(pose, intr, u, v, cfg.shin_height)[0]
+                if not np.all(np.isfinite(p)):
+                    continue
+                dist = float(math.hypot(p[0], p[1]))
+                if dist < cfg.min_distance:
+                    continue
+                out.append(ObstacleDetection(team=team, position=(float(p[0]), float(p[1])), distance=dist,
+                                             bearing=float(math.atan2(p[1], p[0])),
+                                             truncated=bool(v >= h_img - 1), u=u, v=v))
+        out.sort(key=lambda o: o.distance)
+        return out

@@ -1,0 +1,66 @@
+"""One camera frame in, every detection out: the per-frame part of perception.
+
+The HSV conversion is shared by the detectors; the ball's pixels are masked out of the goal
+detector's white mask (the ball's specular highlight is white).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from .ball_detector import BallDetection, BallDetector, BallDetectorConfig
+from .camera import CameraIntrinsics
+from .goal_detector import GoalDetection, GoalDetector, GoalDetectorConfig
+from .kinematics import CameraPose
+from .obstacles import ObstacleDetection, ObstacleDetector, ObstacleDetectorConfig
+
+
+@dataclass(frozen=True)
+class FrameConfig:
+    ball: BallDetectorConfig = field(default_factory=BallDetectorConfig)
+    goal: GoalDetectorConfig = field(default_factory=GoalDetectorConfig)
+    obstacles: ObstacleDetectorConfig | None = field(default_factory=ObstacleDetectorConfig)
+
+
+@dataclass(frozen=True)
+class FrameObservation:
+    """Everything one frame showed, robot-relative, with the pose it was projected through."""
+
+    time: float
+    balls: tuple[BallDetection, ...]
+    goal: GoalDetection
+    obstacles: tuple[ObstacleDetection, ...]
+    camera_pose: CameraPose
+
+    @property
+    def ball(self) -> BallDetection | None:
+        return self.balls[0] if self.balls else None
+
+
+class FramePerception:
+    def __init__(self, intrinsics: CameraIntrinsics, config: FrameConfig = FrameConfig()):
+        self.intrinsics = intrinsics
+        self.config = config
+        self.ball_detector = BallDetector(config.ball)
+        self.goal_detector = GoalDetector(config.goal)
+        self.obstacle_detector = ObstacleDetector(config.obstacles) if config.obstacles else None
+
+    def process(self, image_rgb: np.ndarray, pose: CameraPose, time: float = 0.0) -> FrameObservation:
+        h, w = image_rgb.shape[:2]
+        if (w, h) != (self.intrinsics.width, self.intrinsics.height):
+            raise ValueError(f"image is {w}x{h} but the intrinsics are for "
+                             f"{self.intrinsics.width}x{self.intrinsics.height}")
+        hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
+        balls = self.ball_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv)
+        exclude = None
+        if balls:
+            exclude = np.zeros((h, w), np.uint8)
+            for b in balls:
+                cv2.circle(exclude, (int(b.u), int(b.v)), int(b.radius_px + 2), 255, -1)
+        goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, exclude=exclude)
+        obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics) if self.obstacle_detector else []
+        return FrameObservation(time=time, balls=tuple(balls), goal=goal, obstacles=tuple(obstacles),
+                                camera_pose=pose)

@@ -1,0 +1,75 @@
+"""Pixels to robot-relative ground positions and back, through the intrinsics and the camera pose.
+
+The camera pose is the one the robot computes itself (kinematics.HeadKinematics). Camera frame: x
+along the optical axis, y left, z up; image u to the right, v down, pixel i centred at i + 0.5.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .camera import CameraIntrinsics
+from .kinematics import CameraPose
+
+
+def pixel_rays(intr: CameraIntrinsics, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Unnormalised ray directions (N, 3) in the camera frame for pixel coordinates u, v."""
+    u = np.asarray(u, dtype=float)
+    v = np.asarray(v, dtype=float)
+    return np.stack([np.ones_like(u), -(u - intr.cx) / intr.fx, -(v - intr.cy) / intr.fy], axis=-1)
+
+
+def rays_to_robot(pose: CameraPose, rays_cam: np.ndarray) -> np.ndarray:
+    return rays_cam @ pose.rotation.T
+
+
+def intersect_plane(pose: CameraPose, rays_robot: np.ndarray, plane_z: float = 0.0) -> np.ndarray:
+    """Points (N, 3) where robot-frame rays from the camera meet z = plane_z; NaN where they do not
+    (the ray points at or above the horizon of that plane)."""
+    rays_robot = np.atleast_2d(rays_robot)
+    dz = rays_robot[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = (plane_z - pose.translation[2]) / dz
+    pts = pose.translation + s[:, None] * rays_robot
+    pts[~(s > 0)] = np.nan
+    return pts
+
+
+def pixel_to_ground(pose: CameraPose, intr: CameraIntrinsics, u, v, plane_z: float = 0.0) -> np.ndarray:
+    """Robot-frame points (N, 3) on the plane z = plane_z seen at pixels (u, v); NaN above the horizon."""
+    rays = rays_to_robot(pose, pixel_rays(intr, np.atleast_1d(u), np.atleast_1d(v)))
+    return intersect_plane(pose, rays, plane_z)
+
+
+def project_points(pose: CameraPose, intr: CameraIntrinsics, points_robot: np.ndarray) -> np.ndarray:
+    """Pixel coordinates (N, 2) of robot-frame points; NaN for points behind the camera."""
+    p = np.atleast_2d(np.asarray(points_robot, dtype=float))
+    cam = (p - pose.translation) @ pose.rotation
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = intr.cx - intr.fx * cam[:, 1] / cam[:, 0]
+        v = intr.cy - intr.fy * cam[:, 2] / cam[:, 0]
+    out = np.stack([u, v], axis=-1)
+    out[cam[:, 0] <= 1e-6] = np.nan
+    return out
+
+
+def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float, r_px: float,
+                       radius: float, samples: int = 16) -> tuple[np.ndarray, np.ndarray, float]:
+    """The ball centre from its image circle.
+
+    The rays through the circle's rim are tangent to the sphere; their mean is the cone axis (the
+    direction of the centre, which differs from the ray through the circle centre off-axis), and
+    their half-angle gives the distance R / sin(alpha). Returns (centre on the plane z = radius along
+    the axis, centre from the apparent size, camera-to-centre distance from the size).
+    """
+    a = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
+    rays = pixel_rays(intr, u + r_px * np.cos(a), v + r_px * np.sin(a))
+    rays /= np.linalg.norm(rays, axis=1, keepdims=True)
+    axis = rays.mean(axis=0)
+    axis /= np.linalg.norm(axis)
+    alpha = float(np.mean(np.arccos(np.clip(rays @ axis, -1.0, 1.0))))
+    dist = radius / max(np.sin(alpha), 1e-6)
+    axis_robot = pose.rotation @ axis
+    on_plane = intersect_plane(pose, axis_robot[None, :], radius)[0]
+    by_size = pose.translation + dist * axis_robot
+    return on_plane, by_size, dist

@@ -1,0 +1,40 @@
+"""Reads a robot's own sensors (encoders and IMU) out of MuJoCo sensor data for perception.
+
+Only `data.sensordata` is read: the `{joint}_pos` encoders and the `imu_quat` framequat that
+robot_models/mjcf.py defines. No body pose is touched, so what perception computes from this is
+what the robot could compute on its own.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from robot_models import joint_names
+
+from .kinematics import Proprioception
+
+
+class SensorReader:
+    """Looks the sensor addresses up once; `read(data)` is then a few array reads."""
+
+    def __init__(self, model: mujoco.MjModel, prefix: str):
+        prefix = prefix if prefix.endswith("/") or not prefix else prefix + "/"
+        self.prefix = prefix
+        self._joints: dict[str, int] = {}
+        for name in joint_names():
+            self._joints[name] = self._addr(model, f"{prefix}{name}_pos")
+        self._imu = self._addr(model, f"{prefix}imu_quat")
+
+    @staticmethod
+    def _addr(model: mujoco.MjModel, name: str) -> int:
+        sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, name)
+        if sid < 0:
+            raise ValueError(f"model has no sensor {name!r}: is the robot prefix right?")
+        return int(model.sensor_adr[sid])
+
+    def read(self, data: mujoco.MjData) -> Proprioception:
+        s = data.sensordata
+        joints = {n: float(s[a]) for n, a in self._joints.items()}
+        q = s[self._imu:self._imu + 4]
+        return Proprioception(joint_positions=joints, imu_quat=tuple(float(x) for x in np.asarray(q)))
