@@ -213,7 +213,7 @@ class MotionManager:
         self._stable_since = None
 
     def _start_kick(self, p: Proprioception, name: str) -> np.ndarray:
-        self._motion = KickMotion(KICK_TYPES[name], self.kick_solver)
+        self._motion = KickMotion(KICK_TYPES[name], self.kick_solver, self._stand)
         self._motion.start(p)
         self.state.mode = MotionMode.KICKING
         self.state.kick = name
