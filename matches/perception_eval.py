@@ -419,3 +419,95 @@ def _dump(folder: str, i: int, image: np.ndarray, obs, truth: SceneTruth) -> Non
     cv2.putText(img, text, (2, 10), cv2.FONT_HERSHEY_SIMPLEX, 0.3, (255, 255, 255), 1)
     cv2.imwrite(os.path.join(folder, f"{i:04d}.png"), cv2.resize(img, None, fx=2, fy=2,
                                                                     interpolation=cv2.INTER_NEAREST))
+
+
+# ---- the localization check -------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class OdometryNoise:
+    """How the simulated gait odometry differs from the scripted motion (per camera frame).
+
+    measured = true * (1 + scale_bias) + N(0, relative * |true| + floor), and the heading also
+    drifts by `yaw_drift` rad/s. The biases stand in for a gait that slips and under-steps.
+    """
+
+    scale_bias: tuple[float, float, float] = (-0.08, 0.10, 0.06)
+    relative: float = 0.10
+    floor_xy: float = 0.002
+    floor_theta: float = 0.002
+    yaw_drift: float = 0.01
+
+
+def scripted_path(t: float, period: float = 60.0) -> tuple[float, float, float]:
+    """An ellipse in the home half, once per `period` s (~0.16 m/s), heading along the path."""
+    a, b, cx, cy = 1.8, 1.2, -1.6, 0.0
+    w = 2 * math.pi / period
+    x, y = cx + a * math.cos(w * t), cy + b * math.sin(w * t)
+    yaw = math.atan2(b * math.cos(w * t), -a * math.sin(w * t))
+    return x, y, yaw
+
+
+def localization_check(seconds: float = 60.0, seed: int = 0, rate_hz: float = 15.0,
+                       noise: OdometryNoise = OdometryNoise()) -> dict:
+    """Drive the observer kinematically along `scripted_path` with a scanning head, render its real
+    camera, and let its world model localise from noisy odometry + goal posts."""
+    from perception.robot_perception import RobotPerception
+    from perception.world_model import Odometry
+
+    if seconds <= 0:
+        raise ValueError(f"localization seconds must be positive, got {seconds}")
+    rng = np.random.default_rng(seed)
+    stage = Stage()
+    standing = stage.world.config.teams[0].description.standing_pose()
+    start = scripted_path(0.0)
+    perception = RobotPerception(stage.model, OBSERVER, landmarks_from_field(stage.field), start,
+                                 camera=CameraConfig(rate_hz=rate_hz), rng=np.random.default_rng(seed + 1))
+    dt = 1.0 / rate_hz
+    steps = int(round(seconds * rate_hz))
+    prev = start
+    dead = np.array(start, dtype=float)
+    errors, heading_errors, dead_errors, posts_seen = [], [], [], 0
+    for k in range(steps + 1):
+        t = k * dt
+        x, y, yaw = scripted_path(t)
+        # Gait-like sway the IMU must take out, and a scanning head.
+        roll = math.radians(2.0) * math.sin(2 * math.pi * t / 0.6)
+        pitch = math.radians(1.5) * math.sin(2 * math.pi * t / 0.3)
+        stage.set_robot(OBSERVER, x, y, yaw, roll, pitch)
+        joints = dict(standing)
+        joints["head_yaw"] = 1.2 * math.sin(2 * math.pi * t / 4.0)
+        joints["head_pitch"] = 0.30 + 0.12 * math.sin(2 * math.pi * t / 2.0)
+        stage.set_joints(joints)
+        stage.settle_observer_on_ground()
+        # Odometry: the true increment in the previous robot frame, corrupted.
+        c, s = math.cos(prev[2]), math.sin(prev[2])
+        gx, gy = x - prev[0], y - prev[1]
+        true = np.array([c * gx + s * gy, -s * gx + c * gy, math.remainder(yaw - prev[2], 2 * math.pi)])
+        meas = true * (1 + np.array(noise.scale_bias))
+        meas[:2] += rng.normal(0, noise.relative * np.abs(true[:2]) + noise.floor_xy)
+        meas[2] += rng.normal(0, noise.relative * abs(true[2]) + noise.floor_theta) + noise.yaw_drift * dt
+        if k == 0:
+            meas[:] = 0.0
+        prev = (x, y, yaw)
+        cd, sd = math.cos(dead[2]), math.sin(dead[2])
+        dead += (cd * meas[0] - sd * meas[1], sd * meas[0] + cd * meas[1], meas[2])
+        snap = perception.step(stage.data, t, Odometry(*meas))
+        if perception.last_frame is not None and perception.last_frame.time == t:
+            posts_seen += len(perception.last_frame.goal.posts)
+        errors.append(math.hypot(snap.pose.x - x, snap.pose.y - y))
+        heading_errors.append(abs(math.degrees(math.remainder(snap.pose.theta - yaw, 2 * math.pi))))
+        dead_errors.append(math.hypot(dead[0] - x, dead[1] - y))
+    perception.close()
+    return {
+        "seconds": seconds,
+        "seed": seed,
+        "frames": steps + 1,
+        "posts_detected": posts_seen,
+        "pose_error_median_m": float(np.median(errors)),
+        "pose_error_max_m": float(np.max(errors)),
+        "heading_error_median_deg": float(np.median(heading_errors)),
+        "heading_error_max_deg": float(np.max(heading_errors)),
+        "odometry_only_error_final_m": float(dead_errors[-1]),
+        "odometry_only_error_max_m": float(np.max(dead_errors)),
+    }
