@@ -1,0 +1,129 @@
+"""One soccer robot's behavior stack: ``build_soccer_robot(config)`` is the match runner's entry.
+
+The runner calls it once per robot, then each control tick::
+
+    robot = build_soccer_robot(TeamConfig.load("docs/examples/long_shot.toml"))
+    cmd = robot.tick(sensors, now)        # SoccerSensors -> SoccerCommands
+    cmd.gait, cmd.head, cmd.kick, cmd.message, cmd.role, cmd.result (TickResult)
+
+The fused commands are sanitised for the motion layer here (gait and head clipped to the limits,
+a kick name not in ``sensors.kicks`` dropped), whatever fusion a team configured.
+"""
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import importlib.util
+import os
+from dataclasses import dataclass
+from typing import Any, Dict, Mapping, Optional, Union
+
+from behaviors.engine.behavior import Behavior
+from behaviors.engine.hsm import HSM
+
+from .actuators import actuator_set
+from .commands import HeadTarget, SoccerCommands
+from .game import make_game
+from .geometry import clamp
+from .roles import make_roles
+from .sensors import SoccerSensors
+from .team import make_team
+from .team_config import TeamConfig
+
+
+def flat_params(config: TeamConfig) -> Dict[str, Any]:
+    """All behavior parameters in one flat dict (section keys are unique across sections)."""
+    out: Dict[str, Any] = {}
+    for f in dataclasses.fields(config):
+        value = getattr(config, f.name)
+        if not dataclasses.is_dataclass(value) or f.name == "team":
+            continue
+        for k, v in dataclasses.asdict(value).items():
+            if k in out:
+                raise ValueError(f"parameter {k!r} appears in two config sections")
+            out[k] = v
+    return out
+
+
+def load_plugin(config: TeamConfig) -> Any:
+    """The team's plugin module (``[team] plugin``: a .py path relative to the TOML, or a module)."""
+    ref = config.team.plugin
+    if not ref:
+        return None
+    if ref.endswith(".py"):
+        path = ref if os.path.isabs(ref) else os.path.join(config.base_dir, ref)
+        if not os.path.exists(path):
+            raise ValueError(f"[team] plugin {ref!r}: no such file {path}")
+        spec = importlib.util.spec_from_file_location(f"hsm_team_plugin_{abs(hash(path))}", path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)  # type: ignore[union-attr]
+        return module
+    return importlib.import_module(ref)
+
+
+def build_hierarchy(config: TeamConfig = TeamConfig()) -> Behavior:
+    """The root behavior (Game) of one team's hierarchy, plugin customisations applied."""
+    p = flat_params(config)
+    roles = make_roles(p)
+    plugin = load_plugin(config)
+    if plugin is not None:
+        customize = getattr(plugin, "customize", None)
+        if customize is None:
+            raise ValueError(f"[team] plugin {config.team.plugin!r} defines no customize(roles, params, config)")
+        changed = customize(dict(roles), p, config)
+        roles = dict(changed) if changed is not None else roles
+    team = make_team(p, roles)
+    track = _find(roles["Attacker"], "TrackBall")
+    return make_game(p, team, track)
+
+
+def _find(root: Behavior, name: str) -> Behavior:
+    """A behavior object by name in a definition tree (so SET reuses the same TrackBall)."""
+    seen, stack = set(), [root]
+    while stack:
+        b = stack.pop()
+        if b.name == name:
+            return b
+        if id(b) in seen:
+            continue
+        seen.add(id(b))
+        for st in b.states:
+            stack.extend(st.inline)
+    raise ValueError(f"no behavior {name!r} under {root.name!r}")
+
+
+@dataclass
+class SoccerRobot:
+    """An HSM plus the config it was built from; ``tick`` maps sensors to sanitised commands."""
+
+    hsm: HSM
+    config: TeamConfig
+
+    def tick(self, sensors: SoccerSensors, now: Optional[float] = None) -> SoccerCommands:
+        t = sensors.now if now is None else now
+        result = self.hsm.tick(sensors, t)
+        c = result.commands
+        g = self.config.gait
+        vx, vy, wz = (tuple(float(x) for x in c["gait"]) + (0.0, 0.0, 0.0))[:3]
+        gait = (clamp(vx, -g.max_backward, g.max_forward), clamp(vy, -g.max_side, g.max_side),
+                clamp(wz, -g.max_turn, g.max_turn))
+        h = self.config.head
+        yaw, pitch = c["head"] if c["head"] is not None else (0.0, 0.3)
+        head = HeadTarget(clamp(float(yaw), -h.max_yaw, h.max_yaw), clamp(float(pitch), h.min_pitch, h.max_pitch))
+        kick = c["kick"] if c["kick"] in {k.name for k in sensors.kicks} else None
+        return SoccerCommands(gait=gait, head=head, kick=kick, message=c["message"], role=c["role"],
+                              result=result)
+
+    def reset(self) -> None:
+        self.hsm.reset()
+
+
+def build_soccer_robot(config: Union[TeamConfig, str, None] = None, *,
+                       actuators: Optional[Mapping[str, Mapping[str, Any]]] = None) -> SoccerRobot:
+    """One robot's behavior stack from a TeamConfig or a team TOML path (None: the default team)."""
+    if config is None:
+        config = TeamConfig()
+    elif isinstance(config, (str, os.PathLike)):
+        config = TeamConfig.load(os.fspath(config))
+    root = build_hierarchy(config)
+    return SoccerRobot(HSM(root, actuator_set(config, actuators)), config)

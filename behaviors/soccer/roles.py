@@ -1,0 +1,205 @@
+"""The four roles: Attacker (the paper's Fig. 3), Supporter, Defender, Goalie.
+
+Roles are *decision behaviors*: their control states pick sub-behaviors from ``skills.py`` and
+carry no VA policy of their own.  Transitions read only virtual sensors and are directional with
+hysteresis (paper §5.1): "Ball Close" enters at ``close_enter`` and leaves at ``close_leave``,
+"Ball Lost" must hold for ``lost_hold`` seconds, "Goal In Front" enters within ``align_enter_deg``
+and leaves beyond ``align_leave_deg``.
+
+``make_roles(params)`` returns ``{"Attacker": ..., "Supporter": ..., "Defender": ..., "Goalie": ...}``;
+a team plugin may replace or edit any of them (see docs/researcher-guide.md).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Dict, Mapping, Optional
+
+from behaviors.engine.behavior import Behavior, ControlState, Transition
+from behaviors.engine.conditions import Condition, child_finished, condition
+from behaviors.engine.hysteresis import Hysteresis, Threshold
+
+from . import skills as sk
+from . import targets
+from .geometry import norm, wrap
+from .sensors import SoccerSensors
+from .team_config import pick
+from .world import ball_field, goal_centre_robot, open_aim_robot, own_ball_ok
+
+
+# --- conditions (named: the names label the transitions in logs and graphs) -----------------
+class Conditions:
+    """The perceptual conditions of the roles, bound to one team's parameters."""
+
+    def __init__(self, p: Mapping[str, Any]) -> None:
+        self.p = p
+
+        @condition(name="Ball Found")
+        def ball_found(s: SoccerSensors, ctx: Any) -> bool:
+            return own_ball_ok(s, p["found_confidence"])
+
+        @condition(name="Ball Lost")
+        def ball_lost(s: SoccerSensors, ctx: Any) -> bool:
+            return not own_ball_ok(s, p["lost_confidence"])
+
+        def own_distance(s: SoccerSensors, ctx: Any) -> Optional[float]:
+            return s.ball.distance if own_ball_ok(s, p["lost_confidence"]) else None
+
+        self.ball_found = ball_found
+        self.ball_lost = ball_lost
+        self.ball_close = Threshold("Ball Close", own_distance, enter_below=p["close_enter"],
+                                    leave_above=p["close_leave"])
+
+        def in_region(margin: float):
+            def test(s: SoccerSensors, ctx: Any) -> bool:
+                if not own_ball_ok(s, p["lost_confidence"]):
+                    return False
+                return any(k.contains(s.ball.position_robot, margin) for k in s.kicks)
+            return test
+
+        enter_in, stay_in = in_region(p["kick_margin"]), in_region(-0.02)
+        self.ball_in_region = Hysteresis("Ball In Kick Region", enter=enter_in,
+                                         leave=lambda s, c: not stay_in(s, c))
+
+        def aim_error(s: SoccerSensors, ctx: Any) -> Optional[float]:
+            """Degrees between the wanted shot direction and the best kick holding the ball."""
+            if not own_ball_ok(s, p["lost_confidence"]):
+                return None
+            ball = s.ball.position_robot
+            want = sk.shot_direction(s, p, ball)
+            errs = [abs(wrap(want - k.direction_robot)) for k in s.kicks if k.contains(ball, -0.02)]
+            return math.degrees(min(errs)) if errs else None
+
+        self.goal_in_front = Threshold("Goal In Front", aim_error, enter_below=p["align_enter_deg"],
+                                       leave_above=p["align_leave_deg"])
+
+        @condition(name="Robot In Way")
+        def robot_in_way(s: SoccerSensors, ctx: Any) -> bool:
+            if not own_ball_ok(s, p["lost_confidence"]) or goal_centre_robot(s) is None:
+                return False
+            return open_aim_robot(s, s.ball.position_robot, p["shot_corridor"], p["shot_check_range"]) is None
+
+        self.robot_in_way = robot_in_way
+        both = self.goal_in_front & ~robot_in_way
+        self.open_shot = Condition("Open Shot", both, both.latches)  # goal in front, nobody in the way
+
+        def ball_near_me(enter: float, leave: float, name: str, own_half_only: bool) -> Hysteresis:
+            def dist(s: SoccerSensors, ctx: Any) -> Optional[float]:
+                if not own_ball_ok(s, p["lost_confidence"]):
+                    return None
+                bf = ball_field(s, p)
+                if own_half_only and bf is not None and not _in_own_penalty_area(s, bf, 0.3):
+                    return math.inf
+                return s.ball.distance
+            return Threshold(name, dist, enter_below=enter, leave_above=leave)
+
+        self.goalie_clear = ball_near_me(p["clear_enter"], p["clear_leave"], "Ball In Box", True)
+        self.defender_clear = ball_near_me(p["clear_enter"], p["clear_leave"], "Ball Near Defender", False)
+
+        @condition(name="Shot On Goal")
+        def shot_on_goal(s: SoccerSensors, ctx: Any) -> bool:
+            pose = targets.block_pose(s, ctx)
+            return pose is not None and -s.ball.velocity_field[0] > p["block_speed"]
+
+        self.shot_on_goal = shot_on_goal
+
+
+def _in_own_penalty_area(s: SoccerSensors, b, margin: float) -> bool:
+    f = s.field
+    return b[0] < -f.half_length + f.penalty_area_length + margin and abs(b[1]) < f.penalty_area_half_width + margin
+
+
+# --- roles -----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Skills:
+    """One team's skill definitions (shared by all roles, so each exists once in the tree)."""
+
+    search: Behavior
+    walk_to_ball: Behavior
+    track_ball: Behavior
+    avoid: Behavior
+    line_up: Behavior
+    kick: Behavior
+    stand: Behavior
+
+
+def make_skills(p: Mapping[str, Any]) -> Skills:
+    return Skills(search=sk.make_search_ball(p), walk_to_ball=sk.make_walk_to_ball(p),
+                  track_ball=sk.make_track_ball(p), avoid=sk.make_avoid_obstacle(p),
+                  line_up=sk.make_line_up(p), kick=sk.make_kick_ball(p), stand=sk.make_stand())
+
+
+def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
+    """Fig. 3: SearchBall -> ApproachBall -> LineUp -> Kick, on perceived ball and goal."""
+    kick_done = child_finished("KickBall")
+    return Behavior("Attacker", [
+        ControlState("SearchBall", activates=[k.search],
+                     transitions=[Transition("ApproachBall", c.ball_found)]),
+        ControlState("ApproachBall", activates=[k.walk_to_ball, k.track_ball, k.avoid],
+                     transitions=[Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                                  Transition("LineUp", c.ball_close)]),
+        ControlState("LineUp", activates=[k.line_up, k.track_ball],
+                     transitions=[Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                                  Transition("ApproachBall", ~c.ball_close, name="Ball Far"),
+                                  Transition("Kick", c.ball_in_region & c.open_shot, name="Open Shot"),
+                                  Transition("Kick", c.ball_in_region & c.goal_in_front, name="Blocked Too Long",
+                                             hold=p["blocked_kick_after"])]),
+        ControlState("Kick", activates=[k.kick, k.track_ball],
+                     transitions=[Transition("ApproachBall", kick_done & c.ball_found, name="Kick Done"),
+                                  Transition("SearchBall", kick_done, name="Kick Done, Ball Lost")]),
+    ], initial="SearchBall", params=pick(p, "attacker"), doc="Field Player - Attacker (Hurdus & Hong 2009, Fig. 3)")
+
+
+def make_clear_ball(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
+    """Approach, line up toward the opponent goal and kick, open shot or not (a clearance)."""
+    kick_done = child_finished("KickBall")
+    return Behavior("ClearBall", [
+        ControlState("Approach", activates=[k.walk_to_ball, k.track_ball],
+                     transitions=[Transition("LineUp", c.ball_close)]),
+        ControlState("LineUp", activates=[k.line_up, k.track_ball],
+                     transitions=[Transition("Approach", ~c.ball_close, name="Ball Far"),
+                                  Transition("Kick", c.ball_in_region & c.goal_in_front, name="Lined Up")]),
+        ControlState("Kick", activates=[k.kick, k.track_ball],
+                     transitions=[Transition("Approach", kick_done, name="Kick Done")]),
+    ], doc="Clear the ball upfield")
+
+
+def make_supporter(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
+    walk = sk.make_walk_to_pose(p, "WalkToSupportPose", targets.support_pose, "supporter")
+    return Behavior("Supporter", [
+        ControlState("Support", activates=[walk, k.track_ball, k.avoid]),
+    ], params=pick(p, "supporter"), doc="Stay behind and beside the ball for a rebound")
+
+
+def make_defender(p: Mapping[str, Any], k: Skills, c: Conditions, clear: Behavior) -> Behavior:
+    walk = sk.make_walk_to_pose(p, "WalkToDefendPose", targets.defend_pose, "defender")
+    return Behavior("Defender", [
+        ControlState("Guard", activates=[walk, k.track_ball, k.avoid],
+                     transitions=[Transition("Clear", c.defender_clear)]),
+        ControlState("Clear", activates=[clear],
+                     transitions=[Transition("Guard", ~c.defender_clear, name="Ball Gone")]),
+    ], params=pick(p, "defender"), doc="Block the line from the ball to our goal; clear a ball that comes close")
+
+
+def make_goalie(p: Mapping[str, Any], k: Skills, c: Conditions, clear: Behavior) -> Behavior:
+    guard = sk.make_walk_to_pose(p, "WalkToGuardPose", targets.guard_pose, "goalie")
+    block = sk.make_walk_to_pose({**p, "tolerance": 0.03}, "SideStepToBlock",
+                                 targets.block_pose, "goalie")
+    return Behavior("Goalie", [
+        ControlState("Guard", activates=[guard, k.track_ball],
+                     transitions=[Transition("Block", c.shot_on_goal),
+                                  Transition("Clear", c.goalie_clear)]),
+        ControlState("Block", activates=[block, k.track_ball],
+                     transitions=[Transition("Guard", ~c.shot_on_goal, name="Shot Over", hold=0.5)]),
+        ControlState("Clear", activates=[clear],
+                     transitions=[Transition("Guard", ~c.goalie_clear, name="Ball Out Of Box")]),
+    ], params=pick(p, "goalie"), doc="Stay between ball and goal; block shots; clear balls in the box")
+
+
+def make_roles(p: Mapping[str, Any]) -> Dict[str, Behavior]:
+    """The default role behaviors for one team's parameters."""
+    k = make_skills(p)
+    c = Conditions(p)
+    clear = make_clear_ball(p, k, c)
+    return {"Attacker": make_attacker(p, k, c), "Supporter": make_supporter(p, k, c),
+            "Defender": make_defender(p, k, c, clear), "Goalie": make_goalie(p, k, c, clear)}

@@ -1,0 +1,316 @@
+"""Leaf and small decision behaviors a role is built from (paper Fig. 3's sub-behaviors).
+
+Each skill is a factory ``make_*(params) -> Behavior`` so a team's parameters become the
+behavior's ``params`` (visible in introspection).  Policies are module-level functions of
+``(sensors, ctx)`` reading only ``SoccerSensors``; kick geometry comes from ``sensors.kicks``.
+
+Gait requests are robot-frame (vx, vy, wz); the gait VA superposes them, so WalkToBall and
+AvoidObstacle running side by side produce a detour.  Head requests carry a priority: TrackBall
+(2) beats the common sweep (0) defined once at the top of the tree (``game.py``).
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Callable, Dict, Mapping, Optional
+
+from behaviors.engine.behavior import Behavior, Command, ControlState, Policy, Transition
+from behaviors.engine.conditions import after, condition
+
+from .commands import HeadTarget
+from .geometry import Vec2, bearing, clamp, field_to_robot, norm, wrap
+from .sensors import KickRegion, SoccerSensors
+from .team_config import pick
+from .world import ball_robot, goal_centre_robot, open_aim_robot, own_ball_ok
+
+HEAD_TRACK_PRIORITY = 2.0
+HEAD_LOOK_PRIORITY = 1.0
+HEAD_SCAN_PRIORITY = 0.0
+
+
+# --- gait helpers ----------------------------------------------------------------------------
+def limit_gait(p: Mapping[str, float], vx: float, vy: float, wz: float) -> tuple:
+    """Clip to the walk limits (the fusion clips too; a priority fusion would not)."""
+    return (clamp(vx, -p["max_backward"], p["max_forward"]), clamp(vy, -p["max_side"], p["max_side"]),
+            clamp(wz, -p["max_turn"], p["max_turn"]))
+
+
+def walk_to_point(p: Mapping[str, float], target: Vec2, face: float, gain: float) -> tuple:
+    """Walk toward a robot-frame point while turning to heading ``face`` (rad, robot frame).
+
+    Forward speed fades with the angle to the target so the robot turns first, then walks.
+    """
+    d = norm(target)
+    b = bearing(target) if d > 1e-6 else 0.0
+    speed = min(p["max_forward"], gain * d)
+    vx = speed * max(0.0, math.cos(b)) ** 2
+    vy = clamp(speed * math.sin(b), -p["max_side"], p["max_side"]) if d < 1.0 else 0.0
+    return limit_gait(p, vx, vy, p["turn_gain"] * wrap(face))
+
+
+# --- head ------------------------------------------------------------------------------------
+def head_scan(s: SoccerSensors, ctx: Any) -> Command:
+    """A left-right sweep alternating near and far tilt: the common search policy."""
+    p = ctx.params
+    phase = 2.0 * math.pi * s.now / p["scan_period"]
+    yaw = p["scan_yaw"] * math.sin(phase)
+    pitch = p["scan_pitch_far"] + (p["scan_pitch_near"] - p["scan_pitch_far"]) * 0.5 * (1.0 - math.cos(2 * phase))
+    return Command(HeadTarget(yaw, pitch), priority=HEAD_SCAN_PRIORITY)
+
+
+def look_at(p: Mapping[str, float], point: Vec2, ground_height: float = 0.075) -> HeadTarget:
+    """Head angles to centre a robot-frame ground point (pitch positive looks down)."""
+    d = max(norm(point), 0.05)
+    yaw = clamp(bearing(point), -p["max_yaw"], p["max_yaw"])
+    pitch = clamp(math.atan2(p["camera_height"] - ground_height, d), p["min_pitch"], p["max_pitch"])
+    return HeadTarget(yaw, pitch)
+
+
+def track_ball(s: SoccerSensors, ctx: Any) -> Optional[Command]:
+    """Keep the ball centred; look where it was for a while after losing it; else abstain."""
+    p = ctx.params
+    b = s.ball
+    if b.position_robot is not None and b.seconds_since_seen <= p["track_memory_s"]:
+        return Command(look_at(p, b.position_robot), priority=HEAD_TRACK_PRIORITY)
+    tb = ball_robot(s, p)
+    if tb is not None:  # the team ball: look there, but below tracking priority
+        return Command(look_at(p, tb), priority=HEAD_LOOK_PRIORITY)
+    return None
+
+
+# --- ball approach ---------------------------------------------------------------------------
+def approach_target(s: SoccerSensors, p: Mapping[str, float], ball: Vec2) -> Vec2:
+    """A point behind the ball on the goal->ball line, so the robot arrives facing the goal.
+
+    If the robot is between the ball and the goal the target swings to the side so it walks around
+    the ball instead of pushing it toward its own goal.
+    """
+    goal = goal_centre_robot(s)
+    if goal is None or norm(ball) < p["close_enter"]:
+        return ball
+    ux, uy = goal[0] - ball[0], goal[1] - ball[1]
+    L = math.hypot(ux, uy)
+    if L < 1e-6:
+        return ball
+    ux, uy = ux / L, uy / L
+    off = p["approach_offset"]
+    tx, ty = ball[0] - off * ux, ball[1] - off * uy
+    ahead = -(ball[0] * ux + ball[1] * uy)  # >0: robot is nearer the goal than the ball
+    if ahead > -off:
+        side = 1.0 if (-uy * -ball[0] + ux * -ball[1]) >= 0 else -1.0  # the robot's side of the line
+        tx, ty = tx + side * 0.5 * -uy, ty + side * 0.5 * ux
+    return (tx, ty)
+
+
+def walk_to_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+    p = ctx.params
+    ball = ball_robot(s, p)
+    if ball is None:
+        return None
+    target = approach_target(s, p, ball)
+    return walk_to_point(p, target, bearing(ball), p["walk_gain"])
+
+
+def avoid_obstacle(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+    """Potential field: push away from nearby robots plus a sideways push to go around them.
+
+    Robots behind the robot, or clearly beyond the ball, are ignored so a robot standing at the ball
+    does not stop the approach forever.
+    """
+    p = ctx.params
+    ball = ball_robot(s, p)
+    ball_d = norm(ball) if ball is not None else math.inf
+    vx = vy = 0.0
+    for ob in s.obstacles:
+        x, y = ob.position_robot
+        d = max(math.hypot(x, y) - ob.radius, 0.05)
+        if d > p["radius"] or x < -0.1 or math.hypot(x, y) > ball_d + p["behind_ball_margin"]:
+            continue
+        k = p["gain"] * (1.0 / d - 1.0 / p["radius"]) * 0.4
+        ux, uy = x / math.hypot(x, y), y / math.hypot(x, y)
+        side = -1.0 if y >= 0 else 1.0     # go around on the far side of the obstacle
+        t = p["tangential"] * (1.0 - d / p["radius"])
+        vx += -k * ux
+        vy += -k * uy + side * t
+    if vx == 0.0 and vy == 0.0:
+        return None
+    return (vx, vy, 0.0)
+
+
+# --- line-up and kick ------------------------------------------------------------------------
+def kick_by_name(s: SoccerSensors, name: Optional[str]) -> Optional[KickRegion]:
+    for k in s.kicks:
+        if k.name == name:
+            return k
+    return None
+
+
+def choose_kick(s: SoccerSensors, ball: Vec2, aim_dir: float) -> Optional[KickRegion]:
+    """The kick needing the least rotation and shuffling for this ball and shot direction."""
+    best, best_cost = None, math.inf
+    for k in s.kicks:
+        cx, cy = k.centre_robot
+        cost = 0.6 * abs(wrap(aim_dir - k.direction_robot)) + math.hypot(ball[0] - cx, ball[1] - cy)
+        if cost < best_cost:
+            best, best_cost = k, cost
+    return best
+
+
+def shot_direction(s: SoccerSensors, p: Mapping[str, float], ball: Vec2) -> float:
+    """Desired ball travel direction (robot frame): a free aim point, else the goal centre, else ahead."""
+    aim = open_aim_robot(s, ball, p["shot_corridor"], p["shot_check_range"]) or goal_centre_robot(s)
+    if aim is None:
+        return 0.0
+    return bearing((aim[0] - ball[0], aim[1] - ball[1]))
+
+
+def lined_up_kick(s: SoccerSensors, ctx: Any, ball: Vec2) -> Optional[KickRegion]:
+    """The kick LineUp works toward: chosen once per activation (memory), so noise cannot flip feet."""
+    k = kick_by_name(s, ctx.memory.get("kick"))
+    if k is None:
+        k = choose_kick(s, ball, shot_direction(s, ctx.params, ball))
+        ctx.memory["kick"] = k.name if k is not None else None
+    return k
+
+
+def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+    """Orbit the ball to aim the chosen kick at the goal and shuffle the ball into its region."""
+    p = ctx.params
+    ball = ball_robot(s, p)
+    if ball is None:
+        return None
+    k = lined_up_kick(s, ctx, ball)
+    if k is None:
+        return None
+    err = wrap(shot_direction(s, p, ball) - k.direction_robot)
+    wz = clamp(p["lineup_turn_gain"] * err, -p["max_turn"], p["max_turn"])
+    cx, cy = k.centre_robot
+    bx, by = ball
+    vx = wz * by + p["lineup_gain"] * (bx - cx)
+    vy = -wz * bx + p["lineup_gain"] * (by - cy)
+    return limit_gait(p, vx, vy, wz)
+
+
+def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
+    """Vote for every kick whose region holds the ball; kicks aimed at the goal get more."""
+    p = ctx.params
+    if not own_ball_ok(s, p["lost_confidence"]) or s.motion.current_kick is not None:
+        return None
+    ball = s.ball.position_robot
+    want = shot_direction(s, p, ball)
+    votes = {}
+    for k in s.kicks:
+        if k.contains(ball, p["kick_margin"]):
+            votes[k.name] = 1.0 + max(0.0, math.cos(wrap(want - k.direction_robot)))
+    return votes or None
+
+
+@condition(name="Kick Started")
+def kick_started(s: SoccerSensors, ctx: Any) -> bool:
+    return s.motion.current_kick is not None or s.motion.state == "kicking"
+
+
+@condition(name="Kick Over")
+def kick_over(s: SoccerSensors, ctx: Any) -> bool:
+    return s.motion.kick_done or s.motion.state != "kicking"
+
+
+# --- search ----------------------------------------------------------------------------------
+def turn_in_place(s: SoccerSensors, ctx: Any) -> tuple:
+    """Turn toward the side the ball was last seen on (left if unknown)."""
+    b = s.ball.bearing
+    sign = -1.0 if (b is not None and b < 0) else 1.0
+    return (0.0, 0.0, sign * ctx.params["search_turn_speed"])
+
+
+@condition(name="Team Ball Known")
+def team_ball_known(s: SoccerSensors, ctx: Any) -> bool:
+    return ball_robot(s, ctx.params) is not None
+
+
+# --- poses -----------------------------------------------------------------------------------
+def walk_to_pose(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+    """Walk to ``params['target'](s, ctx)`` (field pose); face the target yaw when close."""
+    p = ctx.params
+    target = p["target"](s, ctx)
+    if target is None or s.pose.confidence <= 0:
+        return None
+    tx, ty, tyaw = target
+    rel = field_to_robot(s.pose.pose_field, (tx, ty))
+    d = norm(rel)
+    if d < p["tolerance"]:
+        err = wrap(tyaw - s.pose.yaw_field)
+        return limit_gait(p, 0.0, 0.0, p["turn_gain"] * err) if abs(err) > 0.1 else (0.0, 0.0, 0.0)
+    if d < 0.6:  # close: side-step and turn to the final heading at the same time
+        err = wrap(tyaw - s.pose.yaw_field)
+        return limit_gait(p, p["walk_gain"] * rel[0], p["walk_gain"] * rel[1], p["turn_gain"] * err)
+    return walk_to_point(p, rel, bearing(rel), p["walk_gain"])
+
+
+# --- factories -------------------------------------------------------------------------------
+def make_head_scan(params: Mapping[str, Any]) -> Behavior:
+    return Behavior.leaf("HeadScan", {"head": head_scan}, params=pick(params, "head"),
+                         doc="Sweep the head left-right, near and far")
+
+
+def make_track_ball(params: Mapping[str, Any]) -> Behavior:
+    return Behavior.leaf("TrackBall", {"head": track_ball}, params=pick(params, "head", "ball"),
+                         doc="Keep the ball in the camera image (priority 2)")
+
+
+def make_walk_to_ball(params: Mapping[str, Any], name: str = "WalkToBall") -> Behavior:
+    return Behavior.leaf(name, {"gait": walk_to_ball}, params=pick(params, "gait", "ball", "attacker"),
+                         doc="Walk to a point behind the ball, facing it")
+
+
+def make_avoid_obstacle(params: Mapping[str, Any]) -> Behavior:
+    return Behavior.leaf("AvoidObstacle", {"gait": Policy(avoid_obstacle, priority=1.0)},
+                         params=pick(params, "avoid", "ball"),
+                         doc="Potential field away from and around seen robots")
+
+
+def make_line_up(params: Mapping[str, Any]) -> Behavior:
+    return Behavior.leaf("LineUpForKick", {"gait": line_up}, params=pick(params, "gait", "ball", "attacker"),
+                         doc="Orbit the ball to aim a kick; put the ball in its region")
+
+
+def make_kick_ball(params: Mapping[str, Any]) -> Behavior:
+    return Behavior("KickBall", [
+        ControlState("Request", policies={"kick": kick_votes},
+                     transitions=[Transition("Kicking", kick_started),
+                                  Transition("Done", after(params["kick_timeout"]), name="Kick Timeout")]),
+        ControlState("Kicking", transitions=[Transition("Done", kick_over, min_dwell=0.2),
+                                             Transition("Done", after(params["kick_timeout"]), name="Kick Timeout")]),
+        ControlState("Done", final=True),
+    ], writes=("kick",), params=pick(params, "ball", "attacker"), doc="Vote for the kicks whose region holds the ball")
+
+
+def make_stand(params: Mapping[str, Any] = None, name: str = "Stand") -> Behavior:
+    return Behavior.leaf(name, {"gait": (0.0, 0.0, 0.0)}, params=dict(params or {}), doc="Stand still")
+
+
+def make_search_ball(params: Mapping[str, Any]) -> Behavior:
+    """Stand and let the common head sweep look; then turn in place; go to the team ball if known.
+
+    The head sweep is not requested here: it is the common policy of the game behavior above, which
+    applies whenever nothing below asks for the head (paper §5.1, behavior commonalities).
+    """
+    walk = make_walk_to_ball(params, name="WalkToTeamBall")
+    return Behavior("SearchBall", [
+        ControlState("Look", policies={"gait": (0.0, 0.0, 0.0)},
+                     transitions=[Transition("GoToTeamBall", team_ball_known, hold=0.5),
+                                  Transition("Turn", after(params["search_look_s"]), name="Looked Around")]),
+        ControlState("Turn", policies={"gait": turn_in_place},
+                     transitions=[Transition("GoToTeamBall", team_ball_known, hold=0.5),
+                                  Transition("Look", after(params["search_turn_s"]), name="Turned")]),
+        ControlState("GoToTeamBall", activates=[walk],
+                     transitions=[Transition("Look", ~team_ball_known, name="Team Ball Gone", hold=1.0)]),
+    ], writes=("gait",), params=pick(params, "gait", "ball", "attacker"), doc="Find the ball: look, turn, or go where the team saw it")
+
+
+def make_walk_to_pose(params: Mapping[str, Any], name: str, target: Callable[[SoccerSensors, Any], Any],
+                      *sections: str) -> Behavior:
+    """Walk to ``target(s, ctx)``; ``sections``: the config sections the target function reads."""
+    return Behavior.leaf(name, {"gait": walk_to_pose},
+                         params={**pick(params, "gait", "ball", *sections), "tolerance": params["tolerance"],
+                                 "target": target},
+                         doc="Walk to a field pose")

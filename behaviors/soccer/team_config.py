@@ -1,0 +1,257 @@
+"""A team's behavior parameters and VA fusion overrides, loadable from a TOML file.
+
+One frozen dataclass per TOML section; every key has a default, so an empty file is the default
+team.  Unknown sections or keys are errors that name the known ones (a typo must not silently
+fall back to a default).  Example (see docs/examples/)::
+
+    [team]
+    name = "long-shot"
+    plugin = "shoot_from_distance.py"     # Python file next to the TOML: customize(roles, config)
+
+    [attacker]
+    close_enter = 0.5
+
+    [actuators.gait]
+    fusion = { type = "priority" }        # replaces the default superposition for "gait"
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+from typing import Any, Dict, Mapping, Optional, Tuple
+
+
+@dataclass(frozen=True)
+class TeamSection:
+    name: str = "default"
+    plugin: Optional[str] = None   # a .py file (relative to the TOML) or a module: customize(roles, config)
+
+
+@dataclass(frozen=True)
+class GaitSection:
+    """Walk limits (robot frame); the gait VA clips to them."""
+    max_forward: float = 0.20      # m/s
+    max_backward: float = 0.08     # m/s
+    max_side: float = 0.08         # m/s
+    max_turn: float = 0.8          # rad/s
+    walk_gain: float = 0.8         # m/s of speed per m of distance to a walk target
+    turn_gain: float = 1.5         # rad/s per rad of heading error
+
+
+@dataclass(frozen=True)
+class HeadSection:
+    camera_height: float = 0.42    # m above the ground
+    scan_period: float = 6.0       # s for one left-right-left sweep
+    scan_yaw: float = 1.4          # rad, sweep amplitude (pan limit is pi/2)
+    scan_pitch_near: float = 0.60  # rad (down)
+    scan_pitch_far: float = 0.15   # rad
+    track_memory_s: float = 2.0    # keep looking where the ball was for this long after losing it
+    min_pitch: float = -0.436      # -25 deg
+    max_pitch: float = 0.96        # 55 deg
+    max_yaw: float = 1.5708
+
+
+@dataclass(frozen=True)
+class BallSection:
+    found_confidence: float = 0.5  # own confidence needed for "Ball Found"
+    lost_confidence: float = 0.2   # below this (or not seen recently) the ball is lost
+    lost_hold: float = 1.0         # s the ball must stay lost before searching
+    team_min_confidence: float = 0.4
+    team_max_age: float = 2.0      # s; older teammate messages do not inform the team ball
+
+
+@dataclass(frozen=True)
+class AttackerSection:
+    close_enter: float = 0.45      # m: Ball Close (LineUp) below this ...
+    close_leave: float = 0.70      # ... and back to ApproachBall above this (hysteresis)
+    approach_offset: float = 0.30  # m behind the ball on the ball->goal line
+    lineup_gain: float = 1.5       # m/s per metre of position error in the kick region
+    lineup_turn_gain: float = 1.2
+    align_enter_deg: float = 8.0   # aimed within this -> Aligned ...
+    align_leave_deg: float = 16.0  # ... until beyond this
+    kick_margin: float = 0.01      # m inside a kick region's edges
+    shot_corridor: float = 0.25    # m: robots closer than this to the shot line block it
+    shot_check_range: float = 2.5  # m: only robots this close along the shot can block it
+    blocked_kick_after: float = 4.0  # s lined up with a blocked shot: kick anyway
+    kick_timeout: float = 4.0      # s
+    search_look_s: float = 3.0     # stand and sweep the head first ...
+    search_turn_s: float = 4.0     # ... then turn in place while sweeping
+    search_turn_speed: float = 0.5  # rad/s
+
+
+@dataclass(frozen=True)
+class AvoidSection:
+    radius: float = 0.8            # m: obstacles beyond this are ignored
+    gain: float = 0.10             # repulsion, m/s at 0.4 m
+    tangential: float = 0.10       # m/s sideways push to go around
+    behind_ball_margin: float = 0.3  # obstacles farther than ball + this are ignored when approaching
+
+
+@dataclass(frozen=True)
+class SupporterSection:
+    offset_back: float = 1.2       # m behind the ball (toward own goal)
+    offset_side: float = 1.0       # m to the side with more room
+
+
+@dataclass(frozen=True)
+class DefenderSection:
+    distance_from_goal: float = 2.2  # m from own goal centre along the ball line
+    max_x: float = -0.5            # never beyond this field x
+
+
+@dataclass(frozen=True)
+class GoalieSection:
+    guard_offset: float = 0.35     # m in front of the goal line
+    clear_enter: float = 0.9       # m: ball this close and in the penalty area -> clear it
+    clear_leave: float = 1.4
+    block_speed: float = 0.3       # m/s toward the goal: block (side-step to the crossing)
+
+
+@dataclass(frozen=True)
+class RolesSection:
+    attacker_bonus_s: float = 2.5  # switching cost: a newcomer must be this much faster to the ball
+    defender_bonus_m: float = 0.6  # the current defender keeps the role unless 0.6 m worse
+    stale_s: float = 2.5           # a teammate silent for longer is missing
+    goalie_number: int = 1
+    no_view_cost: float = 1.0      # s of cost per s the ball has been unseen (capped)
+    no_view_cap: float = 6.0
+    walk_speed: float = 0.18       # m/s for the time-to-ball estimate
+    turn_speed: float = 0.7        # rad/s for the time-to-ball estimate
+    fallen_cost_s: float = 10.0    # a robot getting up counts as this much slower
+
+
+@dataclass(frozen=True)
+class FormationSection:
+    """Kick-off positions (field frame, own half), one [x, y] per player number 1..4."""
+    ours: Tuple[Tuple[float, float], ...] = ((-4.1, 0.0), (-0.5, 0.0), (-1.8, 1.2), (-2.5, -1.2))
+    theirs: Tuple[Tuple[float, float], ...] = ((-4.1, 0.0), (-1.3, 0.0), (-2.2, 1.2), (-2.8, -1.2))
+    tolerance: float = 0.15        # m: close enough to stop
+
+
+_SECTIONS: Dict[str, type] = {
+    "team": TeamSection, "gait": GaitSection, "head": HeadSection, "ball": BallSection,
+    "attacker": AttackerSection, "avoid": AvoidSection, "supporter": SupporterSection,
+    "defender": DefenderSection, "goalie": GoalieSection, "roles": RolesSection,
+    "formation": FormationSection,
+}
+
+
+#: section name -> its keys (behaviors receive only the sections they read, for readable logs)
+SECTION_KEYS: Dict[str, Tuple[str, ...]] = {
+    name: tuple(f.name for f in dataclasses.fields(kind)) for name, kind in _SECTIONS.items()}
+
+
+@dataclass(frozen=True)
+class TeamConfig:
+    """Everything that distinguishes one team's behaviors from another's."""
+
+    team: TeamSection = field(default_factory=TeamSection)
+    gait: GaitSection = field(default_factory=GaitSection)
+    head: HeadSection = field(default_factory=HeadSection)
+    ball: BallSection = field(default_factory=BallSection)
+    attacker: AttackerSection = field(default_factory=AttackerSection)
+    avoid: AvoidSection = field(default_factory=AvoidSection)
+    supporter: SupporterSection = field(default_factory=SupporterSection)
+    defender: DefenderSection = field(default_factory=DefenderSection)
+    goalie: GoalieSection = field(default_factory=GoalieSection)
+    roles: RolesSection = field(default_factory=RolesSection)
+    formation: FormationSection = field(default_factory=FormationSection)
+    #: per-VA overrides, merged over the default ActuatorSet: {"gait": {"fusion": {...}}}
+    actuators: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    #: folder the plugin path is relative to (the TOML file's folder)
+    base_dir: str = "."
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], *, base_dir: str = ".", source: str = "config") -> "TeamConfig":
+        known = sorted([*_SECTIONS, "actuators"])
+        kwargs: Dict[str, Any] = {"base_dir": base_dir}
+        for section, values in data.items():
+            if section == "actuators":
+                kwargs["actuators"] = _check_actuators(values, source)
+                continue
+            if section not in _SECTIONS:
+                raise ValueError(f"{source}: unknown section [{section}]; known sections: {', '.join(known)}")
+            if not isinstance(values, Mapping):
+                raise ValueError(f"{source}: [{section}] must be a table")
+            kwargs[section] = _section(_SECTIONS[section], section, values, source)
+        return cls(**kwargs)
+
+    @classmethod
+    def load(cls, path: str) -> "TeamConfig":
+        """Read a team TOML file (errors name the file, section and key)."""
+        with open(path, "rb") as f:
+            try:
+                data = tomllib.load(f)
+            except tomllib.TOMLDecodeError as exc:
+                raise ValueError(f"{path}: not valid TOML: {exc}") from None
+        return cls.from_dict(data, base_dir=os.path.dirname(os.path.abspath(path)), source=path)
+
+    def replace(self, section: str, **values: Any) -> "TeamConfig":
+        """A copy with some keys of one section changed (checked like a TOML file)."""
+        current = getattr(self, section)
+        return dataclasses.replace(self, **{section: _section(type(current), section, values, "replace",
+                                                              base=current)})
+
+
+def _section(kind: type, name: str, values: Mapping[str, Any], source: str, base: Any = None) -> Any:
+    fields = {f.name: f for f in dataclasses.fields(kind)}
+    out: Dict[str, Any] = {}
+    for key, value in values.items():
+        if key not in fields:
+            raise ValueError(f"{source}: unknown key {key!r} in [{name}]; known keys: {', '.join(fields)}")
+        default = getattr(base if base is not None else kind(), key)
+        out[key] = _coerce(value, default, f"{source}: [{name}] {key}")
+    return dataclasses.replace(base, **out) if base is not None else kind(**out)
+
+
+def _coerce(value: Any, default: Any, where: str) -> Any:
+    """Check a TOML value against the default's type (int accepted for float; lists to tuples)."""
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise ValueError(f"{where} must be true or false, got {value!r}")
+        return value
+    if isinstance(default, float):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ValueError(f"{where} must be a number, got {value!r}")
+        return float(value)
+    if isinstance(default, int):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ValueError(f"{where} must be an integer, got {value!r}")
+        return value
+    if isinstance(default, tuple):
+        if not isinstance(value, (list, tuple)) or not all(
+                isinstance(p, (list, tuple)) and len(p) == 2 and all(isinstance(c, (int, float)) for c in p)
+                for p in value):
+            raise ValueError(f"{where} must be a list of [x, y] pairs, got {value!r}")
+        return tuple((float(p[0]), float(p[1])) for p in value)
+    if default is None or isinstance(default, str):
+        if value is not None and not isinstance(value, str):
+            raise ValueError(f"{where} must be a string, got {value!r}")
+        return value
+    return value
+
+
+def _check_actuators(values: Any, source: str) -> Dict[str, Dict[str, Any]]:
+    if not isinstance(values, Mapping):
+        raise ValueError(f"{source}: [actuators] must be a table of [actuators.<va>] tables")
+    out = {}
+    for va, spec in values.items():
+        if not isinstance(spec, Mapping):
+            raise ValueError(f"{source}: [actuators.{va}] must be a table")
+        unknown = sorted(set(spec) - {"fusion", "default"})
+        if unknown:
+            raise ValueError(f"{source}: unknown key {unknown[0]!r} in [actuators.{va}]; known keys: fusion, default")
+        out[va] = dict(spec)
+    return out
+
+
+def pick(params: Mapping[str, Any], *sections: str) -> Dict[str, Any]:
+    """The keys of some sections out of a flat parameter dict (missing keys are an error)."""
+    out: Dict[str, Any] = {}
+    for s in sections:
+        for k in SECTION_KEYS[s]:
+            out[k] = params[k]
+    return out
