@@ -51,18 +51,18 @@ def make_game(p: Mapping[str, Any], team: Behavior, track_ball: Behavior) -> Beh
             if state == current:
                 continue
             cond = in_phase(phase) & ~penalized
-            if state in ("Ready", "Playing"):
+            if state in ("Initial", "Ready", "Set", "Playing"):
                 cond = cond & ~fallen
             out.append(Transition(state, cond, name=f"{phase}"))
         return out
 
     states = [
         ControlState("Initial", activates=[stand], policies={"message": message},
-                     transitions=to_phase("Initial", False)),
+                     transitions=to_phase("Initial", True)),
         ControlState("Ready", activates=[formation], policies={"head": scan, "message": message},
                      transitions=to_phase("Ready", True)),
         ControlState("Set", activates=[stand, track_ball], policies={"head": scan, "message": message},
-                     transitions=to_phase("Set", False)),
+                     transitions=to_phase("Set", True)),
         ControlState("Playing", activates=[team], policies={"head": scan, "message": message},
                      transitions=to_phase("Playing", True)),
         ControlState("Penalized", activates=[wait], policies={"message": message},

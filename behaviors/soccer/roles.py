@@ -33,6 +33,7 @@ class Conditions:
 
     def __init__(self, p: Mapping[str, Any]) -> None:
         self.p = p
+        team_ctx = _ParamsOnly(p)
 
         @condition(name="Ball Found")
         def ball_found(s: SoccerSensors, ctx: Any) -> bool:
@@ -98,7 +99,7 @@ class Conditions:
 
         @condition(name="Shot On Goal")
         def shot_on_goal(s: SoccerSensors, ctx: Any) -> bool:
-            pose = targets.block_pose(s, ctx)
+            pose = targets.block_pose(s, team_ctx)  # the team's parameters, not the role's
             return pose is not None and -s.ball.velocity_field[0] > p["block_speed"]
 
         self.shot_on_goal = shot_on_goal
@@ -107,6 +108,13 @@ class Conditions:
 def _in_own_penalty_area(s: SoccerSensors, b, margin: float) -> bool:
     f = s.field
     return b[0] < -f.half_length + f.penalty_area_length + margin and abs(b[1]) < f.penalty_area_half_width + margin
+
+
+class _ParamsOnly:
+    """Stands in for a ctx where a condition calls a target function with the team parameters."""
+
+    def __init__(self, params: Mapping[str, Any]) -> None:
+        self.params = params
 
 
 # --- roles -----------------------------------------------------------------------------------

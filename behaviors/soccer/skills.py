@@ -51,7 +51,7 @@ def walk_to_point(p: Mapping[str, float], target: Vec2, face: float, gain: float
 def head_scan(s: SoccerSensors, ctx: Any) -> Command:
     """A left-right sweep alternating near and far tilt: the common search policy."""
     p = ctx.params
-    phase = 2.0 * math.pi * s.now / p["scan_period"]
+    phase = 2.0 * math.pi * ctx.now / p["scan_period"]
     yaw = p["scan_yaw"] * math.sin(phase)
     pitch = p["scan_pitch_far"] + (p["scan_pitch_near"] - p["scan_pitch_far"]) * 0.5 * (1.0 - math.cos(2 * phase))
     return Command(HeadTarget(yaw, pitch), priority=HEAD_SCAN_PRIORITY)

@@ -5,7 +5,8 @@ starts).  Its transitions fire on "Assigned <Role>", computed by ``assignment.as
 this robot's own estimate and the teammates' messages, so every robot reaches the same answer.
 Each role state requests two VAs: ``role`` (the role name) and ``message`` (the broadcast, which
 carries the role claim the assignment's switching cost relies on).  A role change must hold for
-``role_hold`` seconds, so a one-tick glitch in a message does not switch roles.
+``ROLE_HOLD`` seconds, so a one-tick glitch in a message does not switch roles; giving up the
+Attacker role is immediate, so two claimants resolve within one message round.
 """
 from __future__ import annotations
 
@@ -78,8 +79,10 @@ def make_team(p: Mapping[str, Any], roles: Mapping[str, Any], hold: float = ROLE
         raise ValueError(f"make_team: no behavior for roles {missing}")
 
     def to_roles(current: Optional[str]) -> List[Transition]:
-        return [Transition(r, assigned(r), hold=0.0 if current is None else hold)
-                for r in ROLES if r != current]
+        # Giving the Attacker role up is immediate (a conflict must end fast); taking any role
+        # must hold, so one glitchy message does not switch.
+        h = 0.0 if current in (None, "Attacker") else hold
+        return [Transition(r, assigned(r), hold=h) for r in ROLES if r != current]
 
     states = [ControlState("Assign", transitions=to_roles(None),
                            doc="Not yet assigned (just activated): decide this tick")]

@@ -85,7 +85,7 @@ class AttackerSection:
 @dataclass(frozen=True)
 class AvoidSection:
     radius: float = 0.8            # m: obstacles beyond this are ignored
-    gain: float = 0.10             # repulsion, m/s at 0.4 m
+    gain: float = 0.15             # repulsion strength (m/s scale)
     tangential: float = 0.10       # m/s sideways push to go around
     behind_ball_margin: float = 0.3  # obstacles farther than ball + this are ignored when approaching
 
@@ -161,16 +161,23 @@ class TeamConfig:
     formation: FormationSection = field(default_factory=FormationSection)
     #: per-VA overrides, merged over the default ActuatorSet: {"gait": {"fusion": {...}}}
     actuators: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    #: the free-form [plugin] table, handed to the plugin's customize() as config.plugin
+    plugin: Mapping[str, Any] = field(default_factory=dict)
     #: folder the plugin path is relative to (the TOML file's folder)
     base_dir: str = "."
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], *, base_dir: str = ".", source: str = "config") -> "TeamConfig":
-        known = sorted([*_SECTIONS, "actuators"])
+        known = sorted([*_SECTIONS, "actuators", "plugin"])
         kwargs: Dict[str, Any] = {"base_dir": base_dir}
         for section, values in data.items():
             if section == "actuators":
                 kwargs["actuators"] = _check_actuators(values, source)
+                continue
+            if section == "plugin":  # the plugin's own parameters: it checks them
+                if not isinstance(values, Mapping):
+                    raise ValueError(f"{source}: [plugin] must be a table")
+                kwargs["plugin"] = dict(values)
                 continue
             if section not in _SECTIONS:
                 raise ValueError(f"{source}: unknown section [{section}]; known sections: {', '.join(known)}")

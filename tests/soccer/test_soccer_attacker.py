@@ -1,0 +1,139 @@
+"""The Fig. 3 attacker on fake sensors: its path, parallel sub-behaviors, fusion of gait and kick."""
+import math
+
+from behaviors.soccer import (BallBelief, GoalBelief, MotionInfo, Obstacle, PoseBelief, RobotId,
+                              SoccerSensors, build_soccer_robot)
+from behaviors.soccer.sensors import DEFAULT_KICKS
+
+ME = RobotId("home_2", "home", 2)
+POSE = PoseBelief(-1.0, 0.0, 0.0, 0.9)   # facing the opponent goal
+
+
+def ball_at(x, y, seen=True):
+    return BallBelief(seen_recently=seen, confidence=1.0 if seen else 0.0, position_robot=(x, y),
+                      seconds_since_seen=0.0 if seen else 5.0)
+
+
+def snap(now, ball=None, obstacles=(), motion=MotionInfo()):
+    return SoccerSensors(now=now, me=ME, pose=POSE, ball=ball or BallBelief(), obstacles=obstacles, motion=motion)
+
+
+def test_attacker_path_search_approach_lineup_kick():
+    robot = build_soccer_robot()
+    t = 0.0
+    states, cmd = [], None
+
+    def tick(s):
+        nonlocal t, cmd
+        cmd = robot.tick(s, t)
+        states.append(cmd.result.state_of("Attacker"))
+        t += 0.05
+        return cmd
+
+    for _ in range(10):
+        tick(snap(t))                                    # no ball: search, head sweeps
+    assert states[-1] == "SearchBall"
+    assert cmd.gait[2] == 0.0 or abs(cmd.gait[0]) < 1e-9
+    tick(snap(t, ball_at(1.5, 0.3)))                      # ball found
+    cmd = tick(snap(t, ball_at(1.5, 0.3)))
+    assert states[-1] == "ApproachBall"
+    # WalkToBall, TrackBall and AvoidObstacle run in parallel under ApproachBall
+    rec = cmd.result.record("Attacker")
+    assert set(rec.children) >= {"WalkToBall", "TrackBall", "AvoidObstacle"}
+    assert cmd.gait[0] > 0.1 and cmd.head.yaw > 0.1           # walking and looking at the ball
+    tick(snap(t, ball_at(0.3, 0.04)))                     # Ball Close
+    assert states[-1] == "LineUp"
+    for _ in range(3):
+        cmd = tick(snap(t, ball_at(0.15, 0.05)))          # in forward_left's region, goal straight ahead
+    assert states[-1] == "Kick"
+    cmd = tick(snap(t, ball_at(0.15, 0.05)))
+    assert cmd.kick == "forward_left"
+    assert cmd.result.fusion["kick"].detail["tally"]["forward_left"] > 0
+
+
+def test_ball_lost_needs_hold_before_searching():
+    robot = build_soccer_robot()
+    t = 0.0
+    for _ in range(3):
+        robot.tick(snap(t, ball_at(2.0, 0.0)), t)
+        t += 0.05
+    assert robot.tick(snap(t, ball_at(2.0, 0.0)), t).result.state_of("Attacker") == "ApproachBall"
+    t += 0.05
+    # half a second unseen: still approaching (noise-robust); more than lost_hold: search
+    for _ in range(10):
+        cmd = robot.tick(snap(t, ball_at(2.0, 0.0, seen=False)), t)
+        t += 0.05
+    assert cmd.result.state_of("Attacker") == "ApproachBall"
+    for _ in range(15):
+        cmd = robot.tick(snap(t, ball_at(2.0, 0.0, seen=False)), t)
+        t += 0.05
+    assert cmd.result.state_of("Attacker") == "SearchBall"
+
+
+def test_walk_to_ball_plus_avoid_obstacle_is_a_detour():
+    robot = build_soccer_robot()
+    ball = ball_at(2.0, 0.0)
+    free = [robot.tick(snap(i * 0.05, ball), i * 0.05) for i in range(4)][-1]
+    robot = build_soccer_robot()
+    blocked = [robot.tick(snap(i * 0.05, ball, obstacles=(Obstacle((0.5, 0.05)),)), i * 0.05)
+               for i in range(4)][-1]
+    assert blocked.result.state_of("Attacker") == "ApproachBall"
+    trace = {c.behavior: c for c in blocked.result.fusion["gait"].trace}
+    assert trace["WalkToBall"].outcome == "used" and trace["AvoidObstacle"].outcome == "used"
+    assert abs(free.gait[1]) < 0.01
+    assert blocked.gait[1] < -0.03            # obstacle slightly left: sidestep right around it
+    assert blocked.gait[0] < free.gait[0]     # and slow down
+
+
+def test_kick_vote_picks_the_kick_whose_region_holds_the_ball():
+    for region in DEFAULT_KICKS:
+        robot = build_soccer_robot()
+        cx, cy = region.centre_robot
+        # shooting in the kick's direction: put the goal there
+        goal = GoalBelief(source="posts", bearing_robot=region.direction_robot, distance=3.0)
+        s = SoccerSensors(now=0.0, me=ME, pose=PoseBelief(confidence=0.0), ball=ball_at(cx, cy), goal=goal)
+        from behaviors.soccer.skills import kick_votes
+
+        class Ctx:  # kick_votes is a plain policy: call it with the KickBall params
+            params = robot.hsm.behaviors["KickBall"].params
+        votes = kick_votes(s, Ctx)
+        assert max(votes, key=votes.get) == region.name, (region.name, votes)
+
+
+def test_no_kick_request_while_ball_outside_every_region():
+    from behaviors.soccer.skills import kick_votes
+    robot = build_soccer_robot()
+
+    class Ctx:
+        params = robot.hsm.behaviors["KickBall"].params
+    assert kick_votes(snap(0.0, ball_at(0.5, 0.0)), Ctx) is None
+
+
+def test_open_shot_blocked_by_robot_in_the_way_delays_the_kick():
+    robot = build_soccer_robot()
+    t = 0.0
+    wall = tuple(Obstacle((1.0, y)) for y in (-0.6, -0.3, 0.0, 0.3, 0.6))
+    for _ in range(30):
+        cmd = robot.tick(snap(t, ball_at(0.15, 0.05), obstacles=wall), t)
+        t += 0.05
+    assert cmd.result.state_of("Attacker") == "LineUp"       # no Open Shot: wait
+    for _ in range(100):                                      # but not forever
+        cmd = robot.tick(snap(t, ball_at(0.15, 0.05), obstacles=wall), t)
+        t += 0.05
+    assert cmd.result.state_of("Attacker") == "Kick"
+
+
+def test_lineup_tolerates_range_and_bearing_noise():
+    import random
+    rng = random.Random(3)
+    robot = build_soccer_robot()
+    t, flips, last = 0.0, 0, None
+    for _ in range(200):
+        d = 0.55 * (1 + rng.gauss(0, 0.05))
+        b = math.radians(rng.gauss(0, 2.0))
+        cmd = robot.tick(snap(t, ball_at(d * math.cos(b), d * math.sin(b))), t)
+        st = cmd.result.state_of("Attacker")
+        if last is not None and st != last:
+            flips += 1
+        last, t = st, t + 0.05
+    assert flips <= 2   # search->approach at most once more: no ApproachBall/LineUp chatter
