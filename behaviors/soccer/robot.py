@@ -118,12 +118,18 @@ class SoccerRobot:
         self.hsm.reset()
 
 
-def build_soccer_robot(config: Union[TeamConfig, str, None] = None, *,
+def build_soccer_robot(config: Union[TeamConfig, str, None] = None, *, role: Optional[str] = None,
                        actuators: Optional[Mapping[str, Mapping[str, Any]]] = None) -> SoccerRobot:
-    """One robot's behavior stack from a TeamConfig or a team TOML path (None: the default team)."""
+    """One robot's behavior stack from a TeamConfig or a team TOML path (None: the default team).
+
+    ``role`` fixes the role (drills: ``role="Attacker"`` for ``drill score`` / ``drill avoid``);
+    ``actuators`` overrides VA configs like the TOML's ``[actuators]``.
+    """
     if config is None:
         config = TeamConfig()
     elif isinstance(config, (str, os.PathLike)):
         config = TeamConfig.load(os.fspath(config))
+    if role is not None:
+        config = config.replace("roles", fixed_role=role)
     root = build_hierarchy(config)
     return SoccerRobot(HSM(root, actuator_set(config, actuators)), config)

@@ -49,6 +49,9 @@ def assigned_roles(s: SoccerSensors, ctx: Any) -> Dict[int, str]:
 
 
 def my_assigned_role(s: SoccerSensors, ctx: Any) -> str:
+    fixed = ctx.params["fixed_role"]
+    if fixed:
+        return fixed
     return assigned_roles(s, ctx).get(s.me.number, "Supporter")
 
 
@@ -74,6 +77,8 @@ def _message_policy(role: Optional[str], priority: float) -> Policy:
 
 def make_team(p: Mapping[str, Any], roles: Mapping[str, Any], hold: float = ROLE_HOLD) -> Behavior:
     """The Team behavior over the given role behaviors (a mapping role name -> Behavior)."""
+    if p["fixed_role"] and p["fixed_role"] not in ROLES:
+        raise ValueError(f"[roles] fixed_role {p['fixed_role']!r} is not one of {', '.join(ROLES)}")
     missing = [r for r in ROLES if r not in roles]
     if missing:
         raise ValueError(f"make_team: no behavior for roles {missing}")

@@ -121,6 +121,7 @@ class RolesSection:
     walk_speed: float = 0.18       # m/s for the time-to-ball estimate
     turn_speed: float = 0.7        # rad/s for the time-to-ball estimate
     fallen_cost_s: float = 10.0    # a robot getting up counts as this much slower
+    fixed_role: str = ""           # drills: always play this role ("" = assign from the game)
 
 
 @dataclass(frozen=True)

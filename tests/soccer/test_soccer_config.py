@@ -87,3 +87,14 @@ def test_hsm_graph_prints_the_whole_hierarchy(fmt, marker):
     for name in ("Game", "Team", "Attacker", "Supporter", "Defender", "Goalie", "WalkToBall",
                  "TrackBall", "AvoidObstacle", "SearchBall", "LineUpForKick", "KickBall"):
         assert name in out.stdout, name
+
+
+def test_hsm_graph_of_the_example_team_shows_the_new_behavior_in_lineup():
+    out = subprocess.run([sys.executable, "-m", "matches.cli", "hsm-graph", "--team",
+                          os.path.join(EXAMPLES, "long_shot.toml")],
+                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    text = out.stdout
+    assert "gait (priority)" in text
+    lineup = text.index("state LineUp", text.index("  Attacker"))
+    assert text.index("ShootFromDistance") > lineup

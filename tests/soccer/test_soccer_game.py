@@ -81,3 +81,13 @@ def test_finished_and_initial_stand():
     for phase in ("INITIAL", "FINISHED"):
         cmd = robot.tick(at(phase, (-1.0, 0.0, 0.0)), 0.0 if phase == "INITIAL" else 0.05)
         assert cmd.gait == (0.0, 0.0, 0.0) and cmd.kick is None
+
+
+def test_drill_robot_with_fixed_role_plays_attacker_even_as_player_one():
+    import pytest
+    robot = build_soccer_robot(role="Attacker")
+    cmd = robot.tick(SoccerSensors(me=RobotId("home_1", "home", 1)), 0.0)
+    assert cmd.role == "Attacker" and cmd.result.state_of("Attacker") == "SearchBall"
+    assert build_soccer_robot().tick(SoccerSensors(me=RobotId("home_1", "home", 1)), 0.0).role == "Goalie"
+    with pytest.raises(ValueError, match="fixed_role 'Striker'"):
+        build_soccer_robot(role="Striker")
