@@ -397,6 +397,7 @@ def evaluate(frames: int, seed: int, config: CameraConfig = CameraConfig(), blur
         "goal_pairs_labelled": pair_labelled,
         "obstacles_per_frame": obstacle_total / frames,
         "detect_ms_per_frame": 1e3 * float(np.mean(detect_s)),
+        "detect_ms_median": 1e3 * float(np.median(detect_s)),
         "detect_ms_p95": 1e3 * float(np.percentile(detect_s, 95)),
         "render_ms_per_frame": 1e3 * float(np.mean(render_s)),
         "render_plus_detect_ms_per_frame": 1e3 * float(np.mean(np.array(render_s) + np.array(detect_s))),

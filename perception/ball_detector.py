@@ -62,15 +62,17 @@ def orange_mask(hsv: np.ndarray, cfg: BallDetectorConfig) -> np.ndarray:
     return cv2.inRange(hsv, (cfg.hue_low, cfg.saturation_min, cfg.value_min), (cfg.hue_high, 255, 255))
 
 
-def _circle_3pts(p: np.ndarray) -> tuple[float, float, float] | None:
-    (x1, y1), (x2, y2), (x3, y3) = p
+def _circles_3pts(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Circles through point triples (arrays of shape (T, 2)); radius NaN where collinear."""
+    x1, y1, x2, y2, x3, y3 = a[:, 0], a[:, 1], b[:, 0], b[:, 1], c[:, 0], c[:, 1]
     d = 2.0 * (x1 * (y2 - y3) + x2 * (y3 - y1) + x3 * (y1 - y2))
-    if abs(d) < 1e-9:
-        return None
     s1, s2, s3 = x1 * x1 + y1 * y1, x2 * x2 + y2 * y2, x3 * x3 + y3 * y3
-    ux = (s1 * (y2 - y3) + s2 * (y3 - y1) + s3 * (y1 - y2)) / d
-    uy = (s1 * (x3 - x2) + s2 * (x1 - x3) + s3 * (x2 - x1)) / d
-    return ux, uy, math.hypot(x1 - ux, y1 - uy)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ux = (s1 * (y2 - y3) + s2 * (y3 - y1) + s3 * (y1 - y2)) / d
+        uy = (s1 * (x3 - x2) + s2 * (x1 - x3) + s3 * (x2 - x1)) / d
+    r = np.hypot(x1 - ux, y1 - uy)
+    r[np.abs(d) < 1e-9] = np.nan
+    return ux, uy, r
 
 
 def _fit_circle_lsq(pts: np.ndarray) -> tuple[float, float, float]:
@@ -86,19 +88,23 @@ def fit_arc(points: np.ndarray, r_max: float, tol: float = 1.0, rel_tol: float =
     n = len(points)
     if n < 6:
         return None
-    best, best_in = None, None
-    for step in (n // 3, n // 4, n // 6):
-        if step < 1:
-            continue
+    # Deterministic hypotheses: triples spaced a third, a quarter and a sixth of the contour apart.
+    idx = []
+    for step in {n // 3, n // 4, n // 6} - {0}:
         for start in range(0, n, max(1, n // 8)):
-            c = _circle_3pts(points[[start, (start + step) % n, (start + 2 * step) % n]])
-            if c is None or c[2] > r_max or c[2] < 1.0:
-                continue
-            # Off-axis a sphere images as an ellipse: the tolerance grows with the radius.
-            inl = np.abs(np.hypot(points[:, 0] - c[0], points[:, 1] - c[1]) - c[2]) < max(tol, rel_tol * c[2])
-            if best_in is None or inl.sum() > best_in.sum():
-                best, best_in = c, inl
-    if best is None or best_in.sum() < 5:
+            idx.append((start, (start + step) % n, (start + 2 * step) % n))
+    idx = np.array(idx)
+    ux, uy, r = _circles_3pts(points[idx[:, 0]], points[idx[:, 1]], points[idx[:, 2]])
+    ok = np.isfinite(r) & (r <= r_max) & (r >= 1.0)
+    if not ok.any():
+        return None
+    ux, uy, r = ux[ok], uy[ok], r[ok]
+    dist = np.hypot(points[None, :, 0] - ux[:, None], points[None, :, 1] - uy[:, None])
+    # Off-axis a sphere images as an ellipse: the tolerance grows with the radius.
+    inliers = np.abs(dist - r[:, None]) < np.maximum(tol, rel_tol * r)[:, None]
+    best = int(np.argmax(inliers.sum(axis=1)))
+    best_in = inliers[best]
+    if best_in.sum() < 5:
         return None
     cx, cy, r = _fit_circle_lsq(points[best_in])
     ang = np.arctan2(points[best_in, 1] - cy, points[best_in, 0] - cx)

@@ -20,7 +20,7 @@ import numpy as np
 
 from .camera import CameraIntrinsics
 from .kinematics import CameraPose
-from .projection import pixel_to_ground, project_points
+from .projection import project_points
 
 
 @dataclass(frozen=True)
@@ -82,7 +82,7 @@ class GoalDetection:
 def white_mask(hsv: np.ndarray, cfg: GoalDetectorConfig, kernel: np.ndarray | None = None) -> np.ndarray:
     """Achromatic pixels that are bright, or brighter than their horizontal neighbourhood."""
     grey = cv2.inRange(hsv, (0, 0, cfg.tophat_value_min), (180, cfg.saturation_max, 255))
-    value = hsv[..., 2]
+    value = cv2.extractChannel(hsv, 2)  # contiguous: morphology on a strided view would copy
     if kernel is None:
         kernel = np.ones((1, cfg.tophat_width), np.uint8)
     ridge = cv2.morphologyEx(value, cv2.MORPH_TOPHAT, kernel)
@@ -96,6 +96,15 @@ def blob_mask(mask: np.ndarray, contour: np.ndarray, x: int, y: int, w: int, h: 
     roi = np.zeros((h, w), np.uint8)
     cv2.drawContours(roi, [contour], -1, 1, thickness=-1, offset=(-x, -y))
     return (roi > 0) & (mask[y:y + h, x:x + w] > 0)
+
+
+def _ground_point(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float) -> np.ndarray | None:
+    """Robot-frame (x, y) where the pixel's ray meets the ground, None above the horizon."""
+    ray = pose.rotation @ np.array([1.0, -(u - intr.cx) / intr.fx, -(v - intr.cy) / intr.fy])
+    if ray[2] >= -1e-9:
+        return None
+    s = -pose.translation[2] / ray[2]
+    return pose.translation[:2] + s * ray[:2]
 
 
 def _column_runs(tall: np.ndarray) -> list[tuple[int, int]]:
@@ -144,8 +153,8 @@ class GoalDetector:
             counts = sub.sum(axis=0)
             tall = counts >= max(cfg.min_height_px, 0.5 * counts.max())
             for c0, c1 in _column_runs(tall):
-                post = self._candidate(sub[:, c0:c1], x + c0, y, h_img, pose, intrinsics)
-                if post is None and c1 - c0 >= 4:
+                post, why = self._check(sub[:, c0:c1], x + c0, y, h_img, pose, intrinsics)
+                if why == "wide" and c1 - c0 >= 4:
                     post = self._ridge(sub[:, c0:c1], hsv[y:y + h, x + c0:x + c1, 2], x + c0, y, h_img, pose,
                                        intrinsics)
                 if post is not None:
@@ -154,48 +163,57 @@ class GoalDetector:
 
     def _candidate(self, cols: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
                    intr: CameraIntrinsics) -> PostDetection | None:
+        post, _ = self._check(cols, x0, y0, h_img, pose, intr)
+        return post
+
+    def _check(self, cols: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
+               intr: CameraIntrinsics) -> tuple[PostDetection | None, str]:
+        """A post candidate from a run of columns, or None and why ('wide' lets _ridge retry)."""
         cfg = self.config
-        rows_any = np.flatnonzero(cols.any(axis=1))
+        row_counts = cols.sum(axis=1)
+        rows_any = np.flatnonzero(row_counts)
         height = len(rows_any)
         if height < cfg.min_height_px:
-            return None
+            return None, "short"
         bottom = y0 + rows_any[-1] + 1.0  # lower edge of the lowest pixel row
         top = y0 + rows_any[0]
         if bottom >= h_img - 1:
-            return None  # the base is out of view: no range
-        widths = cols.sum(axis=1)[rows_any]
+            return None, "base out of view"  # no range
+        widths = row_counts[rows_any]
         q = max(1, height // 4)
-        w_bottom = float(np.median(widths[-q:]))
-        w_top = float(np.median(widths[:q]))
-        width = float(np.median(widths))
-        u_cols = np.arange(cols.shape[1]) + x0 + 0.5
+        w_bottom = float(np.sort(widths[-q:])[q // 2])
+        w_top = float(np.sort(widths[:q])[q // 2])
+        if w_top < cfg.min_taper * w_bottom:
+            return None, "taper"
+        width = float(np.sort(widths)[height // 2])
         low_rows = cols[rows_any[-q:]]
-        u = float((low_rows * u_cols).sum() / max(low_rows.sum(), 1))
-        base = pixel_to_ground(pose, intr, u, bottom, 0.0)[0]
-        if not np.all(np.isfinite(base)):
-            return None
-        radial = base[:2] - pose.translation[:2]
-        rn = float(np.linalg.norm(radial))
+        u = float((low_rows.sum(axis=0) * (np.arange(cols.shape[1]) + x0 + 0.5)).sum() / max(low_rows.sum(), 1))
+        base = _ground_point(pose, intr, u, bottom)
+        if base is None:
+            return None, "above horizon"
+        radial = base - pose.translation[:2]
+        rn = float(math.hypot(radial[0], radial[1]))
         if rn < 1e-6:
-            return None
-        center = base[:2] + 0.5 * cfg.post_diameter * radial / rn
-        cam_range = float(np.linalg.norm(np.array([*center, 0.0]) - pose.translation))
-        expected_w = intr.fx * cfg.post_diameter / cam_range
-        ratio = width / expected_w
-        distance = float(np.hypot(*center))
-        if distance > cfg.max_range_m or not cfg.width_ratio_min <= ratio <= cfg.width_ratio_max:
-            return None
+            return None, "degenerate"
+        center = base + 0.5 * cfg.post_diameter * radial / rn
+        cam_range = math.sqrt(rn * rn + float(pose.translation[2]) ** 2)
+        ratio = width / (intr.fx * cfg.post_diameter / cam_range)
+        distance = float(math.hypot(center[0], center[1]))
+        if distance > cfg.max_range_m:
+            return None, "far"
+        if ratio > cfg.width_ratio_max:
+            return None, "wide"
+        if ratio < cfg.width_ratio_min:
+            return None, "narrow"
         top_exp = project_points(pose, intr, np.array([[center[0], center[1], cfg.post_height]]))[0, 1]
         top_exp = max(0.0, float(top_exp)) if np.isfinite(top_exp) else 0.0
         expected_h = bottom - top_exp
         if expected_h <= 0 or (bottom - top) < cfg.min_height_fraction * expected_h:
-            return None
-        if w_top < cfg.min_taper * w_bottom:
-            return None
+            return None, "low"
         confidence = min(1.0, (bottom - top) / expected_h) * max(0.0, 1.0 - abs(math.log(max(ratio, 1e-3) / 0.8)))
         return PostDetection(u=u, v=bottom, width_px=width, position=(float(center[0]), float(center[1])),
                              distance=distance, bearing=float(math.atan2(center[1], center[0])),
-                             label="unknown", confidence=float(max(0.05, confidence)))
+                             label="unknown", confidence=float(max(0.05, confidence))), "post"
 
     def _ridge(self, cols: np.ndarray, value: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
                intr: CameraIntrinsics) -> PostDetection | None:
@@ -206,10 +224,10 @@ class GoalDetector:
         rows_any = np.flatnonzero(cols.any(axis=1))
         if len(rows_any) < self.config.min_height_px:
             return None
-        base = pixel_to_ground(pose, intr, x0 + cols.shape[1] / 2, y0 + rows_any[-1] + 1.0, 0.0)[0]
-        if not np.all(np.isfinite(base)):
+        base = _ground_point(pose, intr, x0 + cols.shape[1] / 2, y0 + rows_any[-1] + 1.0)
+        if base is None:
             return None
-        w_exp = intr.fx * self.config.post_diameter / float(np.linalg.norm(base - pose.translation))
+        w_exp = intr.fx * self.config.post_diameter / float(np.linalg.norm(np.append(base, 0.0) - pose.translation))
         win = int(max(2, round(0.7 * w_exp)))
         if win >= cols.shape[1]:
             return None

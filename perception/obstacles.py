@@ -30,7 +30,8 @@ class ObstacleDetectorConfig:
     saturation_min: int = 100
     value_min: int = 40
     min_area_px: int = 12
-    merge_rows: int = 15
+    merge_rows: int = 8  # at the working scale
+    downsample: int = 2  # robots are big: half resolution finds them at a quarter of the cost
     shin_height: float = 0.035  # lowest jersey point above the ground
     min_distance: float = 0.15  # nearer than this is the robot's own body
 
@@ -62,37 +63,43 @@ class ObstacleDetector:
         self.config = config
         self._hues = {team: _opencv_hue(rgb) for team, rgb in config.team_colors.items()}
         self._kernel = np.ones((config.merge_rows, 3), np.uint8)
+        self._lut = self._team_lut()
 
-    def _mask(self, hsv: np.ndarray, hue: int) -> np.ndarray:
-        cfg = self.config
-        lo, hi = hue - cfg.hue_tolerance, hue + cfg.hue_tolerance
-        mask = cv2.inRange(hsv, (max(lo, 0), cfg.saturation_min, cfg.value_min), (min(hi, 179), 255, 255))
-        if lo < 0:
-            mask |= cv2.inRange(hsv, (180 + lo, cfg.saturation_min, cfg.value_min), (179, 255, 255))
-        if hi > 179:
-            mask |= cv2.inRange(hsv, (0, cfg.saturation_min, cfg.value_min), (hi - 180, 255, 255))
-        return mask
+    def _team_lut(self) -> np.ndarray:
+        """Hue (0-179) -> team index + 1 (0: no team); hue bands wrap around red."""
+        lut = np.zeros(256, np.uint8)
+        for i, hue in enumerate(self._hues.values()):
+            for h in range(hue - self.config.hue_tolerance, hue + self.config.hue_tolerance + 1):
+                lut[h % 180] = i + 1
+        return lut
 
     def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics) -> list[ObstacleDetection]:
         cfg = self.config
         out: list[ObstacleDetection] = []
         h_img = hsv.shape[0]
-        for team, hue in self._hues.items():
-            mask = self._mask(hsv, hue)
-            if cv2.countNonZero(mask) < cfg.min_area_px:
+        k = max(1, int(cfg.downsample))
+        if k > 1:
+            hsv = np.ascontiguousarray(hsv[::k, ::k])
+        # One pass for all teams: saturated-and-lit pixels, then a hue lookup table.
+        vivid = cv2.inRange(hsv, (0, cfg.saturation_min, cfg.value_min), (180, 255, 255))
+        team_of = cv2.LUT(cv2.extractChannel(hsv, 0), self._lut)
+        team_of[vivid == 0] = 0
+        for i, team in enumerate(self._hues):
+            mask = cv2.compare(team_of, i + 1, cv2.CMP_EQ)
+            if cv2.countNonZero(mask) * k * k < cfg.min_area_px:
                 continue
             merged = cv2.dilate(mask, self._kernel)
             contours, _ = cv2.findContours(merged, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
             for contour in contours:
                 x, y, w, h = cv2.boundingRect(contour)
                 own = blob_mask(mask, contour, x, y, w, h)
-                if own.sum() < cfg.min_area_px:
+                if own.sum() * k * k < cfg.min_area_px:
                     continue
                 rows = np.flatnonzero(own.any(axis=1))
                 bottom_row = rows[-1]
                 cols = np.flatnonzero(own[bottom_row - min(3, bottom_row):bottom_row + 1].any(axis=0))
-                u = x + float(cols.mean()) + 0.5
-                v = y + bottom_row + 1.0
+                u = (x + float(cols.mean()) + 0.5) * k
+                v = (y + bottom_row + 1.0) * k
                 p = pixel_to_ground(pose, intr, u, v, cfg.shin_height)[0]
                 if not np.all(np.isfinite(p)):
                     continue
@@ -101,6 +108,6 @@ class ObstacleDetector:
                     continue
                 out.append(ObstacleDetection(team=team, position=(float(p[0]), float(p[1])), distance=dist,
                                              bearing=float(math.atan2(p[1], p[0])),
-                                             truncated=bool(v >= h_img - 1), u=u, v=v))
+                                             truncated=bool(v >= h_img - k), u=u, v=v))
         out.sort(key=lambda o: o.distance)
         return out

@@ -1,0 +1,50 @@
+"""`hsm-soccer perception-eval --frames N --seed S [--json FILE] [--localization SECONDS]`.
+
+Renders N random scenes from a robot's head camera, runs the detectors and scores them against
+ground truth (see matches/perception_eval.py); with --localization, also walks a robot along a
+scripted path with camera perception and reports its pose error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("perception-eval", help="score the ball/goal detectors (and localization) on random scenes")
+    p.add_argument("--frames", type=int, default=200, help="random scenes to render (default 200)")
+    p.add_argument("--seed", type=int, default=0, help="random seed: same seed, same scenes and scores")
+    p.add_argument("--json", help="write the results to this JSON file")
+    p.add_argument("--width", type=int, default=320, help="camera width in pixels (default 320)")
+    p.add_argument("--height", type=int, default=240, help="camera height in pixels (default 240)")
+    p.add_argument("--localization", type=float, default=0.0, metavar="SECONDS",
+                   help="also run the localization check for this many simulated seconds (e.g. 60)")
+    p.add_argument("--dump", help="folder for annotated PNGs of every scene (for looking at failures)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from matches.perception_eval import evaluate, localization_check
+    from perception.camera import CameraConfig
+
+    if args.frames <= 0:
+        raise ValueError(f"--frames must be positive, got {args.frames}")
+    if args.localization < 0 or not math.isfinite(args.localization):
+        raise ValueError(f"--localization must be a non-negative number of seconds, got {args.localization}")
+    config = CameraConfig(width=args.width, height=args.height)
+    results = evaluate(args.frames, args.seed, config=config, dump_dir=args.dump)
+    if args.localization > 0:
+        results["localization"] = localization_check(args.localization, args.seed)
+    text = json.dumps(results, indent=2, sort_keys=True)
+    print(text)
+    if args.json:
+        folder = os.path.dirname(os.path.abspath(args.json))
+        os.makedirs(folder, exist_ok=True)
+        tmp = os.path.join(folder, ".tmp-" + os.path.basename(args.json))
+        with open(tmp, "w") as fh:
+            fh.write(text + "\n")
+        os.replace(tmp, args.json)
+    return 0
