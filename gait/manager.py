@@ -179,7 +179,7 @@ class MotionManager:
         st.fall_side = self.fall.side
         st.falls = self.fall.falls
         if status is FallStatus.FALLEN:
-            self._motion = make_getup(self.fall.side, self.desc)
+            self._motion = make_getup(self.fall.side, self.desc, self._stand)
             self._motion.start(p)
             st.mode = MotionMode.GETTING_UP
             return self._motion.step(p, self.dt)

@@ -1,0 +1,116 @@
+"""Kicks, fall detection, get-ups and the motion manager's arbitration."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gait import FallDetector, FallStatus, MotionManager, MotionMode
+from gait.kicks import KICK_TYPES
+from matches.drills import run_drill
+from matches.drills.runner import DrillRunner
+from matches.drills.sim import DrillSim
+
+
+def test_every_kick_declares_a_region_and_direction():
+    assert {"forward_left", "forward_right", "side_left", "side_right"} <= set(KICK_TYPES)
+    for k in KICK_TYPES.values():
+        assert math.isclose(math.hypot(*k.direction), 1.0)
+        assert k.region.contains(*k.region.center())
+    assert KICK_TYPES["forward_left"].region.center()[1] > 0 > KICK_TYPES["forward_right"].region.center()[1]
+
+
+@pytest.mark.parametrize("name", ["forward_left", "forward_right"])
+def test_forward_kick_moves_ball_forward_without_falling(name):
+    out = run_drill("kick", 0, {"kick": name})
+    assert out["accepted"], out["refusal"]
+    assert not out["fell"]
+    assert out["ball_distance_m"] >= 0.7  # measured ~0.95 m; see docs/gait.md
+    assert abs(out["ball_direction_error_deg"]) <= 10.0
+
+
+def test_push_is_detected_as_a_fall_with_its_side():
+    sim = DrillSim()
+    r = DrillRunner(sim)
+    r.settle(1.0)
+    r.force = np.array([60.0, 0.0, 0.0])  # 3 N*s forward: no stance survives it
+    r.run(0.05)
+    r.force = None
+    seen = set()
+    for _ in range(300):
+        r.tick()
+        seen.add(r.manager.mode)
+    assert MotionMode.FALLEN in seen
+    assert r.manager.state.fall_side == "front"
+    assert r.manager.state.falls >= 1
+
+
+def test_fall_detector_from_imu_alone():
+    from gait.proprioception import Proprioception
+
+    det = FallDetector()
+    up = Proprioception(time=0.0)
+    assert det.update(up) is FallStatus.UPRIGHT
+    s = math.sin(math.pi / 4)  # lying on the back: trunk pitched -90 deg
+    lying = np.array([s, 0.0, -s, 0.0])
+    for i in range(40):
+        st = det.update(Proprioception(time=0.01 * (i + 1), imu_quat=lying))
+    assert st is FallStatus.FALLEN and det.side == "back" and det.falls == 1
+
+
+def test_manager_refuses_kick_while_walking_and_while_fallen():
+    sim = DrillSim()
+    r = DrillRunner(sim)
+    r.settle(1.0)
+    r.run(1.0, (0.15, 0.0, 0.0))
+    r.tick((0.15, 0.0, 0.0), kick="forward_left")
+    st = r.manager.state
+    assert st.mode is MotionMode.WALKING and "walking" in st.refusal
+    r.tick((0.0, 0.0, 0.0), kick="no_such_kick")
+    assert "unknown kick" in r.manager.state.refusal
+    sim.lay_down("front")
+    for _ in range(80):
+        r.tick()
+    r.tick(kick="forward_left")
+    st = r.manager.state
+    assert st.mode in (MotionMode.FALLEN, MotionMode.GETTING_UP)
+    assert st.refusal is not None and ("fallen" in st.refusal or "getting_up" in st.refusal)
+
+
+def test_kick_runs_to_done_and_manager_reports_it():
+    sim = DrillSim()
+    r = DrillRunner(sim)
+    assert r.stand_until_stable(3.0)
+    r.tick(kick="forward_right")
+    assert r.manager.state.refusal is None and r.manager.mode is MotionMode.KICKING
+    assert r.manager.state.kick == "forward_right"
+    done = None
+    for _ in range(400):
+        r.tick((0.1, 0.0, 0.0))  # ignored while kicking: never two motions at once
+        if r.manager.state.last_kick_done:
+            done = r.manager.state.last_kick_done
+            break
+        assert r.manager.mode is MotionMode.KICKING
+    assert done == "forward_right"
+
+
+@pytest.mark.xfail(strict=True, reason="get-up motions reach ~40-55 deg tilt but do not stand yet (docs/gait.md)")
+@pytest.mark.parametrize("side", ["front", "back"])
+def test_getup_succeeds(side):
+    out = run_drill("getup", 0, {"side": side})
+    assert out["detected_side"] == side
+    assert out["success"] and out["duration_s"] <= 8.0
+
+
+@pytest.mark.parametrize("side", ["front", "back"])
+def test_getup_is_started_for_the_side_lain_on(side):
+    sim = DrillSim()
+    r = DrillRunner(sim)
+    r.settle(0.5)
+    sim.lay_down(side)
+    modes = []
+    for _ in range(120):
+        r.tick()
+        modes.append(r.manager.mode)
+    assert MotionMode.GETTING_UP in modes
+    assert r.manager.state.fall_side == side
