@@ -85,7 +85,7 @@ class RobotAgent:
     def control_tick(self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: Any = None) -> AgentTick:
         proprio = self.io.read(data)
         odometry = self.motion.read_odometry()
-        view = self.perceiver.update(t, proprio, odometry, data, self.motion.state, truth)
+        view = self.perceiver.update(t, proprio, odometry, data, truth, inbox)
         sensors = self.perceiver.sensors(view, self, game, inbox, t)
         commands = self.brain.tick(sensors, t)
         targets = self.motion.tick(proprio, gait=commands.gait, kick=commands.kick, head=tuple(commands.head))

@@ -89,6 +89,7 @@ class RobotSlot:
     stats: RobotStats
     active: bool = True  # False once removed for a fault
     penalized: bool = False
+    fallen: bool = False  # the referee's view, with hysteresis: down below 60 deg up, up again above 35 deg
     last_tick: AgentTick | None = None
 
 
@@ -245,9 +246,11 @@ class MatchRunner:
         mujoco.mj_forward(self.model, self.data)
 
     def _referee_tick(self, t: float, truth: dict) -> None:
+        for name, slot in self.slots.items():
+            up = truth["robots"][name][3]
+            slot.fallen = up < 0.8 if slot.fallen else up < 0.5
         robots = [
-            RobotTruth(name, slot.team, truth["robots"][name][0], truth["robots"][name][1],
-                       fallen=truth["robots"][name][3] < 0.5)
+            RobotTruth(name, slot.team, truth["robots"][name][0], truth["robots"][name][1], fallen=slot.fallen)
             for name, slot in self.slots.items() if slot.active
         ]
         touching = self._ball_touchers()

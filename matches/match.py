@@ -1,0 +1,167 @@
+"""Assembles and runs one match: world, agents, referee, video and recording, result.json.
+
+    result = run_match(MatchSetup(seconds=60, seed=1, out_dir="out/match"))
+
+Everything a match needs is in `MatchSetup`; the CLI (`hsm-soccer match`) only parses into it.
+A drill is a match with fewer robots and a scripted start (see matches/drills/soccer.py).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field, replace
+from typing import Callable
+
+import numpy as np
+
+from behaviors.soccer import build_soccer_robot
+from gait import ManagerConfig, MotionManager
+from matches.agent import RobotAgent
+from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation
+from matches.messages import MessageConfig
+from matches.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain
+from matches.referee import RefereeConfig
+from matches.robot_io import RobotIO
+from matches.runner import MatchRunner, RunnerConfig
+from matches.team_file import TeamFile, load_team_file
+
+PERCEPTION_MODES = ("camera", "oracle", "noisy-oracle")
+
+
+@dataclass(frozen=True)
+class MatchSetup:
+    seconds: float = 60.0
+    seed: int = 0
+    out_dir: str | None = None
+    perception: str = "camera"
+    video: bool = False
+    rerun: bool = True
+    home: TeamFile = field(default_factory=TeamFile)
+    away: TeamFile = field(default_factory=TeamFile)
+    ready_seconds: float = 5.0  # the rules allow up to 45 s; short matches use less
+    set_seconds: float = 1.0
+    halves: int = 1
+    messages: MessageConfig = field(default_factory=MessageConfig)
+    progress: bool = False
+    #: For drills and tests: replace the default formation (team name -> placements).
+    placements: dict[str, tuple[RobotPlacement, ...]] | None = None
+    ball_xy: tuple[float, float] = (0.0, 0.0)
+    fixed_roles: dict[str, str] | None = None  # robot -> role (drills)
+    referee: RefereeConfig | None = None
+
+    def __post_init__(self) -> None:
+        if self.perception not in PERCEPTION_MODES:
+            raise ValueError(f"unknown perception mode {self.perception!r}; choose one of "
+                             f"{', '.join(PERCEPTION_MODES)}")
+        if not (math.isfinite(self.seconds) and self.seconds > 0):
+            raise ValueError(f"--seconds must be positive, got {self.seconds}")
+
+    def referee_config(self) -> RefereeConfig:
+        if self.referee is not None:
+            return self.referee
+        play = max(1.0, self.seconds / self.halves - self.ready_seconds - self.set_seconds)
+        return RefereeConfig(half_seconds=play, halves=self.halves, ready_seconds=self.ready_seconds,
+                             set_seconds=self.set_seconds)
+
+    def describe(self) -> dict:
+        return {
+            "seconds": self.seconds, "seed": self.seed, "perception": self.perception, "video": self.video,
+            "rerun": self.rerun, "halves": self.halves, "ready_seconds": self.ready_seconds,
+            "home": self.home.describe(), "away": self.away.describe(),
+            "messages": vars(self.messages),
+        }
+
+
+def _world(setup: MatchSetup) -> World:
+    teams = []
+    for name, team in (("home", setup.home), ("away", setup.away)):
+        if setup.placements is not None:
+            robots = setup.placements.get(name)
+            if not robots:
+                continue
+        else:
+            robots = kickoff_formation(name, team.robots)
+        teams.append(TeamSetup(name, tuple(robots)))
+    return build_world(WorldConfig(teams=tuple(teams), ball_xy=setup.ball_xy))
+
+
+def make_agents(world: World, setup: MatchSetup) -> dict[str, RobotAgent]:
+    from perception.field_model import FieldLandmarks
+    from perception.robot_perception import RobotPerception
+    from perception.world_model import WorldModelConfig
+
+    agents = {}
+    fs = world.config.field
+    landmarks = FieldLandmarks(half_length=fs.half_length, half_width=fs.half_width,
+                               goal_inner_width=fs.goal_width, goal_height=fs.goal_height,
+                               post_diameter=fs.post_diameter, ball_radius=world.config.ball.radius)
+    for k, team in enumerate(world.config.teams):
+        team_file = setup.home if team.name == "home" else setup.away
+        side = 1.0 if team.name == "home" else -1.0
+        for r in team.robots:
+            name = f"{team.name}_{r.number}"
+            io = RobotIO(world.model, name + "/")
+            motion = MotionManager(team.description, ManagerConfig())
+            if team_file.brain == "stand":
+                brain, perceiver = StandStillBrain(), BlindPerceiver()
+            else:
+                role = (setup.fixed_roles or {}).get(name)
+                brain = build_soccer_robot(team_file.behavior, role=role)
+                rng = np.random.default_rng([setup.seed, k, r.number])
+                perception = RobotPerception(
+                    world.model, name, landmarks, initial_pose=(r.x, r.y, r.yaw),
+                    world=WorldModelConfig(mode=setup.perception), description=team.description, rng=rng,
+                )
+                perceiver = SoccerPerceiver(perception, side)
+            agents[name] = RobotAgent(name, team.name, r.number, io, motion, brain, perceiver, side)
+    return agents
+
+
+def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None = None) -> dict:
+    """Runs the match; writes result.json (and match.mp4, match.rrd) into setup.out_dir if given."""
+    world = _world(setup)
+    agents = make_agents(world, setup)
+    robots = [f"{t.name}_{r.number}" for t in world.config.teams for r in t.robots]
+    recorder = video = None
+    out = setup.out_dir
+    if out:
+        os.makedirs(out, exist_ok=True)
+    if out and setup.rerun:
+        from matches.recording.rerun_log import MatchRecorder
+
+        recorder = MatchRecorder(os.path.join(out, "match.rrd"), robots, recording_id=f"match-seed-{setup.seed}")
+    on_frame = None
+    config = RunnerConfig(seconds=setup.seconds, seed=setup.seed, referee=setup.referee_config(),
+                          messages=setup.messages, progress=setup.progress)
+    if out and setup.video:
+        from matches.broadcast import BroadcastView
+        from matches.recording.video import VideoWriter
+
+        width, height = config.video_size
+        view = BroadcastView(world.model, width, height)
+        video = VideoWriter(os.path.join(out, "match.mp4"), width, height, fps=int(config.video_fps))
+
+        def on_frame(t, data, labels, header):
+            video.write(view.frame(data, header, labels))
+
+    runner = MatchRunner(world, agents, config, extra_result={"config": setup.describe()},
+                         on_frame=on_frame, recorder=recorder,
+                         truth_for_oracle=setup.perception != "camera")
+    if on_runner is not None:
+        on_runner(runner)
+    try:
+        return runner.run(os.path.join(out, "result.json") if out else None)
+    finally:
+        if video is not None:
+            video.close()
+        if recorder is not None:
+            recorder.close()
+        for agent in agents.values():
+            close = getattr(getattr(agent.perceiver, "perception", None), "close", None)
+            if close:
+                close()
+
+
+def with_seed(setup: MatchSetup, seed: int, out_dir: str | None = None) -> MatchSetup:
+    return replace(setup, seed=seed, out_dir=out_dir)

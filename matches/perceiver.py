@@ -1,0 +1,239 @@
+"""From a robot's perception to its virtual sensors.
+
+`SoccerPerceiver` runs the robot's `perception.RobotPerception` (its camera, detectors and world
+model) and fills `behaviors.soccer.SoccerSensors` from the world model's snapshot, the motion
+state, the referee's broadcast and the team messages. Its mode is the world model's: `camera`
+(the robot acts on what its head camera sees) or the explicitly named `oracle` / `noisy-oracle`.
+
+Frames: perception works in the world frame (x toward the away goal); behaviors always attack +x,
+so for a team that attacks -x every field position is turned by a half turn on the way in (and the
+runner turns beliefs back for the recording).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from behaviors.soccer.commands import TeamMessageOut
+from behaviors.soccer.sensors import (
+    BallBelief,
+    FieldDims,
+    GameInfo,
+    GoalBelief,
+    KickRegion,
+    MotionInfo,
+    Obstacle,
+    PoseBelief,
+    RobotId,
+    SoccerSensors,
+    TeammateInfo,
+)
+from gait import JOINTS
+from gait.kicks import KICK_TYPES
+from matches.agent import mirror_pose, mirror_xy
+from perception.world_model import Odometry, OracleTruth
+
+_HEAD_YAW, _HEAD_PITCH = JOINTS.index("head_yaw"), JOINTS.index("head_pitch")
+#: A ball seen within this long counts as "seen recently" for the behaviors.
+SEEN_RECENTLY_S = 1.0
+
+
+def kick_regions() -> tuple[KickRegion, ...]:
+    """The motion layer's kicks as behavior data: where the ball must be and where it goes."""
+    out = []
+    for kind in KICK_TYPES.values():
+        r = kind.region
+        out.append(KickRegion(kind.name, r.x_min, r.x_max, r.y_min, r.y_max,
+                              direction_robot=math.atan2(kind.direction[1], kind.direction[0]),
+                              distance=1.0 if kind.direction[0] > 0.5 else 0.6))
+    return tuple(out)
+
+
+KICKS = kick_regions()
+
+
+@dataclass(frozen=True)
+class PerceptionView:
+    """What the agent reports about its beliefs this tick (world frame, for logs)."""
+
+    snapshot: Any
+    ball_field: tuple[float, float] | None  # in this team's field frame
+    ball_confidence: float
+    pose_field: tuple[float, float, float] | None
+    camera_frame: Any = None
+    head: tuple[float, float] = (0.0, 0.0)  # measured head yaw, pitch (encoders)
+
+
+def _game_info(game: Any, team: str, robot: str) -> GameInfo:
+    if game is None:
+        return GameInfo()
+    penalty_left = next((s for name, s in game.penalized if name == robot), 0.0)
+    return GameInfo(
+        phase=game.phase.value, set_play=game.set_play.value,
+        kicking_team_is_us=None if game.kicking_team is None else game.kicking_team == team,
+        penalized=game.is_penalized(robot), penalty_seconds_remaining=penalty_left,
+        seconds_remaining=game.seconds_remaining, secondary_seconds_remaining=game.secondary_seconds_remaining,
+        first_half=game.half == 1, score_us=game.score_of(team),
+        score_them=sum(goals for name, goals in game.score if name != team),
+    )
+
+
+def _teammates(inbox: dict, now: float) -> tuple[TeammateInfo, ...]:
+    out = []
+    for sender, msg in sorted(inbox.items()):
+        p: TeamMessageOut = msg.payload
+        out.append(TeammateInfo(
+            name=p.name, number=p.number, pose_field=tuple(p.pose_field), pose_confidence=p.pose_confidence,
+            ball_field=p.ball_field, ball_confidence=p.ball_confidence, time_to_ball_s=p.time_to_ball_s,
+            role=p.role, fallen=p.fallen, penalized=p.penalized, age_s=max(0.0, now - msg.sent_at),
+        ))
+    return tuple(out)
+
+
+class SoccerPerceiver:
+    """Perception + virtual sensors for one soccer robot."""
+
+    def __init__(self, perception: Any, side_sign: float, field: FieldDims = FieldDims()):
+        self.perception = perception
+        self.side_sign = side_sign
+        self.field = field
+        self.mode = perception.mode
+        self._frame_shown: Any = None
+
+    def reset(self) -> None:
+        """After the referee placed the robot: keep beliefs; localization re-converges from posts."""
+
+    def update(self, t: float, proprio: Any, odometry: tuple[float, float, float], data: Any,
+               truth: dict | None, inbox: dict) -> PerceptionView:
+        oracle = None
+        if self.mode != "camera":
+            oracle = self._oracle_truth(truth)
+        if inbox:
+            fused_teammate_ball(self.perception.world, inbox, self.side_sign, t)
+        snap = self.perception.step(data, t, Odometry(*odometry), oracle=oracle)
+        frame = None
+        last = self.perception.last_frame
+        if self.mode == "camera" and last is not None and last is not self._frame_shown:
+            self._frame_shown = last
+            ball = last.ball
+            circle = (ball.u, ball.v, ball.radius_px) if ball is not None else None
+            posts = [(p.u, p.v) for p in last.goal.posts] if hasattr(last.goal, "posts") else []
+            frame = (self.perception.last_image, circle, posts)
+        ball_world = tuple(snap.ball.position_field) if snap.ball.confidence > 0 else None
+        pose_world = (snap.pose.x, snap.pose.y, snap.pose.theta)
+        return PerceptionView(
+            snapshot=snap,
+            ball_field=mirror_xy(ball_world, self.side_sign),
+            ball_confidence=float(snap.ball.confidence),
+            pose_field=mirror_pose(pose_world, self.side_sign),
+            camera_frame=frame,
+            head=(float(proprio.joint_pos[_HEAD_YAW]), float(proprio.joint_pos[_HEAD_PITCH])),
+        )
+
+    def _oracle_truth(self, truth: dict | None) -> OracleTruth:
+        if truth is None:
+            raise ValueError(f"perception mode {self.mode!r} needs simulator truth; the runner passes it only "
+                             "in the oracle modes")
+        me = self.perception.robot
+        x, y, yaw, _ = truth["robots"][me]
+        others = tuple((rx, ry, name.split("_")[0]) for name, (rx, ry, _, _) in truth["robots"].items()
+                       if name != me)
+        return OracleTruth(robot_pose=(x, y, yaw), ball_xy=truth["ball"][:2], ball_velocity=truth["ball_vel"],
+                           obstacles=others)
+
+    def sensors(self, view: PerceptionView, agent: Any, game: Any, inbox: dict, now: float) -> SoccerSensors:
+        snap = view.snapshot
+        s = self.side_sign
+        b = snap.ball
+        has_ball = b.confidence > 0 and math.isfinite(b.time_since_seen)
+        ball = BallBelief(
+            seen_recently=bool(has_ball and b.time_since_seen <= SEEN_RECENTLY_S),
+            confidence=float(b.confidence),
+            position_robot=tuple(b.position_robot) if has_ball else None,
+            position_field=view.ball_field if has_ball else None,
+            velocity_field=(s * b.velocity_field[0], s * b.velocity_field[1]),
+            seconds_since_seen=float(b.time_since_seen),
+        )
+        pose_std = snap.pose.std_xy
+        px, py, pyaw = view.pose_field
+        pose = PoseBelief(px, py, pyaw, confidence=float(max(0.0, min(1.0, 1.0 - pose_std / 1.0))))
+        goal = self._goal_belief(snap, pose)
+        team = agent.team
+        obstacles = tuple(
+            Obstacle(tuple(o.position), team_is_mine=(o.team == team) if o.team in ("home", "away") else None)
+            for o in snap.obstacles
+        )
+        motion = agent.motion.state
+        return SoccerSensors(
+            now=now, me=RobotId(agent.name, team, agent.number), ball=ball, pose=pose, goal=goal,
+            obstacles=obstacles, game=_game_info(game, team, agent.name), team=_teammates(inbox, now),
+            motion=MotionInfo(
+                state=motion.mode.value, current_kick=motion.kick, last_kick_done=motion.last_kick_done,
+                can_kick=bool(motion.stable), head_yaw=view.head[0], head_pitch=view.head[1],
+            ),
+            kicks=KICKS, field=self.field,
+        )
+
+    def _goal_belief(self, snap: Any, pose: PoseBelief) -> GoalBelief:
+        g = snap.goal
+        opp = (self.field.half_length, 0.0)
+        # Which goal did the robot see? The one its pose says the posts are nearer to.
+        if g.seen and g.bearing is not None and g.distance is not None:
+            c, s_ = math.cos(pose.yaw_field), math.sin(pose.yaw_field)
+            gx = pose.x_field + c * g.distance * math.cos(g.bearing) - s_ * g.distance * math.sin(g.bearing)
+            if gx > 0 or pose.confidence < 0.2:
+                return GoalBelief(source="posts", bearing_robot=g.bearing, distance=g.distance,
+                                  posts_visible=len(g.posts), left_post_robot=g.left_post,
+                                  right_post_robot=g.right_post, seconds_since_seen=g.time_since_seen)
+        dx, dy = opp[0] - pose.x_field, opp[1] - pose.y_field
+        bearing = math.atan2(dy, dx) - pose.yaw_field
+        bearing = math.atan2(math.sin(bearing), math.cos(bearing))
+        return GoalBelief(source="pose", bearing_robot=bearing, distance=math.hypot(dx, dy), posts_visible=0,
+                          seconds_since_seen=g.time_since_seen)
+
+
+class BlindPerceiver:
+    """For robots that need no perception (the stand-still baseline): sees nothing, costs nothing."""
+
+    mode = "none"
+
+    def update(self, t, proprio, odometry, data, truth, inbox) -> PerceptionView:
+        return PerceptionView(snapshot=None, ball_field=None, ball_confidence=0.0, pose_field=None)
+
+    def sensors(self, view, agent, game, inbox, now) -> None:
+        return None
+
+
+@dataclass(frozen=True)
+class _StandCommands:
+    gait: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    head: tuple[float, float] = (0.0, 0.35)
+    kick: str | None = None
+    message: Any = None
+    role: str | None = None
+    result: Any = None
+
+
+class StandStillBrain:
+    """A team that stands still: the baseline a working team must beat."""
+
+    def tick(self, sensors: Any, now: float) -> _StandCommands:
+        return _StandCommands()
+
+
+def fused_teammate_ball(world_model: Any, inbox: dict, side_sign: float, now: float) -> None:
+    """Lets the world model borrow the freshest confident teammate ball (field frame of the team)."""
+    best = None
+    for msg in inbox.values():
+        p = msg.payload
+        if p.ball_field is None or p.ball_confidence <= 0:
+            continue
+        if best is None or p.ball_confidence > best[1]:
+            best = (p.ball_field, p.ball_confidence, now - msg.sent_at)
+    if best is not None:
+        xy = mirror_xy(best[0], side_sign)
+        world_model.fuse_teammate_ball(tuple(np.asarray(xy, dtype=float)), float(best[1]), max(0.0, best[2]))

@@ -1,0 +1,64 @@
+"""Team files for matches: a TOML file with the line-up and the team's behavior configuration.
+
+```toml
+[lineup]
+robots = 3            # 1..4
+brain = "soccer"      # "soccer": the behavior HSM; "stand": robots that stand still (a baseline)
+
+[attacker]            # every other section is behaviors.soccer.TeamConfig's
+close_enter = 0.5
+```
+
+With no file, a team is the default soccer team with three robots.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from dataclasses import dataclass, field
+from typing import Any
+
+from behaviors.soccer.team_config import TeamConfig
+
+BRAINS = ("soccer", "stand")
+
+
+@dataclass(frozen=True)
+class TeamFile:
+    robots: int = 3
+    brain: str = "soccer"
+    behavior: TeamConfig = field(default_factory=TeamConfig)
+    source: str = "default"
+    raw: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.robots, int) or not 1 <= self.robots <= 4:
+            raise ValueError(f"{self.source}: [lineup] robots must be 1 to 4, got {self.robots!r}")
+        if self.brain not in BRAINS:
+            raise ValueError(f"{self.source}: [lineup] brain must be one of {', '.join(BRAINS)}, got {self.brain!r}")
+
+    def describe(self) -> dict[str, Any]:
+        """What result.json records as the config used."""
+        return {"source": self.source, "robots": self.robots, "brain": self.brain, "toml": self.raw}
+
+
+def load_team_file(path: str | None) -> TeamFile:
+    if path is None:
+        return TeamFile()
+    if not os.path.isfile(path):
+        raise ValueError(f"team file {path!r} does not exist")
+    with open(path, "rb") as fh:
+        try:
+            data = tomllib.load(fh)
+        except tomllib.TOMLDecodeError as exc:
+            raise ValueError(f"{path}: not valid TOML: {exc}") from None
+    raw = dict(data)
+    lineup = dict(data.pop("lineup", {}))
+    known = {"robots", "brain"}
+    unknown = set(lineup) - known
+    if unknown:
+        raise ValueError(f"{path}: unknown key {sorted(unknown)[0]!r} in [lineup]; known keys: brain, robots")
+    behavior = TeamConfig.from_dict(data, base_dir=os.path.dirname(os.path.abspath(path)), source=path)
+    return TeamFile(robots=lineup.get("robots", 3), brain=lineup.get("brain", "soccer"), behavior=behavior,
+                    source=path, raw=raw)
