@@ -9,8 +9,9 @@ to score.
 Ground truth for "how much of the ball is visible": a segmentation render (geom ids per pixel)
 counts the ball's visible pixels; the ball's full image disc is rasterised analytically (the pixels
 whose ray passes within the ball's angular radius of its centre), over a grid wider than the image,
-so both occlusion and the image border count as hidden. A post counts as seen when it is within
-5 m, its base point projects into the image and the segmentation shows the post there.
+so both occlusion and the image border count as hidden. A post counts as seen (for post recall)
+when it is within 5 m and points on it at 5, 15 and 30 cm height all project into the image and
+the segmentation shows the post there: its foot, from which it is ranged, is in view.
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ from .arena.world import TEAM_COLORS
 
 OBSERVER = "home_1"
 DISTRACTORS = ("home_2", "home_3", "away_1", "away_2", "away_3")
+#: Heights (m) on a post that must all be visible for it to count as seen by the scoring.
+POST_VISIBLE_HEIGHTS = (0.05, 0.15, 0.30)
 
 
 def landmarks_from_field(field: FieldSpec = FieldSpec(), ball: BallSpec = BallSpec()) -> FieldLandmarks:
@@ -260,13 +263,21 @@ class SceneGenerator:
                 seen = False
                 if bc[0] > 0.05:
                     u = intr.cx - intr.fx * bc[1] / bc[0]
-                    v = intr.cy - intr.fy * bc[2] / bc[0]
-                    if 2 <= u < intr.width - 2 and 2 <= v < intr.height - 2:
-                        patch = seg[int(v) - 1:int(v) + 2, int(u) - 1:int(u) + 2]
-                        on_post = (patch[..., 1] == mujoco.mjtObj.mjOBJ_GEOM) & (patch[..., 0] == g)
-                        count = int(np.count_nonzero(is_geom & (seg[..., 0] == g)))
-                        seen = bool(on_post.any()) and count >= 20
-                    posts.append(dict(robot=rob, distance=dist, seen=seen, u=u if bc[0] > 0.05 else None,
+                    # Seen = its lowest 30 cm are in view and unoccluded: a post can only be ranged
+                    # from its base, so one whose foot is hidden or out of the image does not count.
+                    seen = True
+                    for z in POST_VISIBLE_HEIGHTS:
+                        pc = cam_r.T @ (np.array([c[0], c[1], z]) - cam_p)
+                        pu = intr.cx - intr.fx * pc[1] / pc[0]
+                        pv = intr.cy - intr.fy * pc[2] / pc[0]
+                        if not (1 <= pu < intr.width - 1 and 1 <= pv < intr.height - 1):
+                            seen = False
+                            break
+                        patch = seg[int(pv) - 1:int(pv) + 2, int(pu) - 1:int(pu) + 2]
+                        if not ((patch[..., 1] == mujoco.mjtObj.mjOBJ_GEOM) & (patch[..., 0] == g)).any():
+                            seen = False
+                            break
+                    posts.append(dict(robot=rob, distance=dist, seen=seen, u=u,
                                       width_px=intr.fx * st.field.post_diameter / max(np.linalg.norm(base), 0.1)))
                 else:
                     posts.append(dict(robot=rob, distance=dist, seen=False, u=None, width_px=0.0))
