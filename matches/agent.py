@@ -105,9 +105,14 @@ class RobotAgent:
             hsm_text = render_text(result)
             transitions = tuple(f"{tr.behavior}: {tr.source} -> {tr.target} ({tr.condition})"
                                 for tr in result.transitions)
-        leaf = next((r for r in reversed(result.path)), None) if result is not None else None
+        # The label names the role and the role behavior's control state (Fig. 3's states for the
+        # Attacker); before roles exist, the deepest decision behavior's state.
+        focus = None
+        if result is not None:
+            focus = next((r for r in result.path if r.behavior == commands.role), None)
+            focus = focus or next((r for r in reversed(result.path) if r.children), None)
         mode = self.motion.state.mode.value
-        label = f"{commands.role or '-'}\n{(leaf.behavior + '.' + leaf.state) if leaf else mode}"
+        label = f"{commands.role or '-'}\n{(focus.behavior + '.' + focus.state) if focus else mode}"
         ball_world = mirror_xy(view.ball_field, self.side_sign) if view.ball_field is not None else None
         pose_world = mirror_pose(view.pose_field, self.side_sign) if view.pose_field is not None else None
         return AgentTick(

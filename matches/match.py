@@ -118,7 +118,8 @@ def make_agents(world: World, setup: MatchSetup) -> dict[str, RobotAgent]:
     return agents
 
 
-def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None = None) -> dict:
+def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None = None,
+              stop_when: Callable[[MatchRunner], bool] | None = None) -> dict:
     """Runs the match; writes result.json (and match.mp4, match.rrd) into setup.out_dir if given."""
     world = _world(setup)
     agents = make_agents(world, setup)
@@ -147,7 +148,7 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
 
     runner = MatchRunner(world, agents, config, extra_result={"config": setup.describe()},
                          on_frame=on_frame, recorder=recorder,
-                         truth_for_oracle=setup.perception != "camera")
+                         truth_for_oracle=setup.perception != "camera", stop_when=stop_when)
     if on_runner is not None:
         on_runner(runner)
     try:

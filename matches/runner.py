@@ -99,7 +99,8 @@ class MatchRunner:
     def __init__(self, world: World, agents: dict[str, RobotAgent], config: RunnerConfig,
                  extra_result: dict | None = None,
                  on_frame: Callable[[float, mujoco.MjData, dict[str, str], str], None] | None = None,
-                 recorder: Any = None, truth_for_oracle: bool = False):
+                 recorder: Any = None, truth_for_oracle: bool = False,
+                 stop_when: Callable[["MatchRunner"], bool] | None = None):
         self.world = world
         self.model = world.model
         self.data = world.make_data()
@@ -108,6 +109,8 @@ class MatchRunner:
         self.on_frame = on_frame
         self.recorder = recorder
         self.truth_for_oracle = truth_for_oracle
+        self.stop_when = stop_when
+        self._robot_pairs_touching: set[tuple[int, int]] = set()
         teams = tuple(t.name for t in world.config.teams)
         if len(teams) == 1:  # a drill: a phantom opponent keeps the referee's two-team rules
             teams = (teams[0], "away" if teams[0] != "away" else "home")
@@ -284,6 +287,18 @@ class MatchRunner:
         if out.placements:
             mujoco.mj_forward(self.model, self.data)
 
+    def _robot_contacts(self) -> set[tuple[int, int]]:
+        """Pairs of robots (indices into the slot order) whose geoms touch now."""
+        n = self.data.ncon
+        if n == 0:
+            return set()
+        owners = self._geom_owner[self.data.contact.geom[:n]]
+        pairs = set()
+        for a, b in owners:
+            if a >= 0 and b >= 0 and a != b:
+                pairs.add((min(a, b), max(a, b)))
+        return pairs
+
     def _ball_touchers(self) -> list[str]:
         c = self.data.contact
         n = self.data.ncon
@@ -300,6 +315,11 @@ class MatchRunner:
 
     def _stats_tick(self, t: float, dt: float, truth: dict) -> None:
         touching = set(self._ball_touchers())
+        pairs = self._robot_contacts()
+        for a, b in pairs - self._robot_pairs_touching:
+            for k in (a, b):
+                self.slots[self._names[k]].stats.robot_contacts += 1
+        self._robot_pairs_touching = pairs
         roles: dict[str, list[str]] = {team: [] for team in self.role_monitors}
         for name, slot in self.slots.items():
             tick = slot.last_tick
@@ -353,6 +373,8 @@ class MatchRunner:
         try:
             for tick_index in range(total_ticks):
                 if self._stop or self.referee.phase == GamePhase.FINISHED:
+                    break
+                if self.stop_when is not None and self.stop_when(self):
                     break
                 t = self.data.time
                 self._control_tick(t, control_dt)

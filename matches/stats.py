@@ -30,6 +30,7 @@ class RobotStats:
     distance_walked_m: float = 0.0
     kicks: int = 0
     ball_touches: int = 0
+    robot_contacts: int = 0  # contact onsets with other robots
     faults: list[str] = field(default_factory=list)
     removed: bool = False
     role_changes: int = 0
@@ -78,6 +79,7 @@ class RobotStats:
             "distance_walked_m": round(self.distance_walked_m, 3),
             "kicks": self.kicks,
             "ball_touches": self.ball_touches,
+            "robot_contacts": self.robot_contacts,
             "role_changes": self.role_changes,
             "role_changes_per_minute": per_min(self.role_changes),
             "time_per_role_s": {k: round(v, 2) for k, v in sorted(self.time_per_role.items())},

@@ -174,8 +174,9 @@ def _add_lights_and_cameras(spec: mujoco.MjSpec, field: FieldSpec) -> None:
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 720
     # A broadcast view from the side of the field, and one from above.
-    world.add_camera(name="broadcast", pos=[0, -(field.half_width + 4.5), 5.0],
-                     xyaxes=[1, 0, 0, 0, 0.6, 0.8], fovy=55)
+    # Looks at the centre spot from 8 m behind the touch line, 4.2 m up (27.7 deg down).
+    world.add_camera(name="broadcast", pos=[0, -(field.half_width + 5.0), 4.2],
+                     xyaxes=[1, 0, 0, 0, 0.465, 0.885], fovy=42)
     world.add_camera(name="top", pos=[0, 0, 10.5], xyaxes=[1, 0, 0, 0, 1, 0], fovy=50)
 
 

@@ -15,7 +15,7 @@ from typing import Any, Callable
 DrillFn = Callable[[int, dict[str, Any]], dict[str, Any]]
 
 #: Modules whose import registers drills (others add theirs here, e.g. score/avoid).
-DRILL_MODULES = ["matches.drills.motion"]
+DRILL_MODULES = ["matches.drills.motion", "matches.drills.soccer"]
 
 
 @dataclass(frozen=True)

@@ -40,6 +40,8 @@ class RefereeConfig:
     stuck_seconds: float = 120.0
     fallen_penalty_after_seconds: float = 20.0
     removal_seconds: float = 10.0
+    #: Drills start in PLAYING with the ball free (no READY/SET, no kick-off restrictions).
+    start_playing: bool = False
 
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
@@ -228,7 +230,11 @@ class Referee:
             self._touched_since_kickoff.update(touches)
             if self._kicker is None:
                 self._kicker = touches[0]
-        if self.phase == GamePhase.INITIAL:
+        if self.phase == GamePhase.INITIAL and self.config.start_playing:
+            self._enter(GamePhase.PLAYING, t, out)
+            self._start_play(t, ball_xyz)
+            self.set_play, self.kicking_team, self._ball_in_play = SetPlay.NONE, None, True
+        elif self.phase == GamePhase.INITIAL:
             self._enter(GamePhase.READY, t, out)
         elif self.phase == GamePhase.READY and t - self._phase_since >= self.config.ready_seconds:
             self._enter(GamePhase.SET, t, out)

@@ -1,0 +1,107 @@
+"""Soccer drills: `score` and `avoid` (issue 6). Each is a short match with fewer robots.
+
+Both use the full robot-side pipeline (camera perception by default, the behavior HSM with the
+Attacker role fixed, the motion manager) and the match runner; only the start is scripted.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from matches.arena import RobotPlacement
+from matches.match import MatchSetup, run_match
+from matches.referee import RefereeConfig
+from matches.team_file import TeamFile
+
+from . import drill
+
+#: The attacker "reaches" the ball when its trunk is this close to the ball centre.
+REACH_DISTANCE_M = 0.35
+
+
+def _drill_referee(seconds: float) -> RefereeConfig:
+    return RefereeConfig(half_seconds=seconds + 5.0, halves=1, start_playing=True,
+                         stuck_seconds=max(120.0, seconds + 10.0))
+
+
+def _random_ball_near_goal(rng: np.random.Generator, max_from_goal: float = 3.5) -> tuple[float, float]:
+    while True:
+        x, y = rng.uniform(4.5 - max_from_goal, 4.2), rng.uniform(-2.7, 2.7)
+        if math.hypot(4.5 - x, y) <= max_from_goal:
+            return float(x), float(y)
+
+
+@drill("score", help="one attacker 1-3 m from a ball within 3.5 m of the empty goal: score within the time",
+       seconds=90.0, perception="camera")
+def score(seed: int, params: dict[str, Any]) -> dict[str, Any]:
+    rng = np.random.default_rng(seed)
+    bx, by = _random_ball_near_goal(rng)
+    while True:
+        d, a = rng.uniform(1.0, 3.0), rng.uniform(-math.pi, math.pi)
+        x, y = bx + d * math.cos(a), by + d * math.sin(a)
+        if abs(x) < 4.3 and abs(y) < 2.8:
+            break
+    yaw = float(rng.uniform(-math.pi, math.pi))
+    seconds = float(params["seconds"])
+    setup = MatchSetup(
+        seconds=seconds, seed=seed, perception=params["perception"], rerun=False,
+        home=TeamFile(robots=1), placements={"home": (RobotPlacement(2, float(x), float(y), yaw),)},
+        ball_xy=(bx, by), fixed_roles={"home_2": "Attacker"}, referee=_drill_referee(seconds),
+    )
+    result = run_match(setup, stop_when=lambda runner: bool(runner.goals))
+    goals = result["goals"]
+    scored = bool(goals) and goals[0]["team"] == "home"
+    return {
+        "drill": "score", "seed": seed, "scored": scored,
+        "time_to_goal_s": goals[0]["t"] if scored else None,
+        "falls": result["robots"]["home_2"]["falls"],
+        "kicks": result["robots"]["home_2"]["kicks"],
+        "start": {"robot": [round(x, 3), round(y, 3), round(yaw, 3)], "ball": [round(bx, 3), round(by, 3)]},
+        "sim_seconds": result["sim_seconds"], "perception": params["perception"],
+    }
+
+
+@drill("avoid", help="an opponent stands between the attacker and the ball: reach the ball without contact",
+       seconds=60.0, perception="camera")
+def avoid(seed: int, params: dict[str, Any]) -> dict[str, Any]:
+    rng = np.random.default_rng(seed)
+    ax, ay = float(rng.uniform(-2.5, -1.5)), float(rng.uniform(-1.0, 1.0))
+    heading = float(rng.uniform(-0.4, 0.4))
+    dist = float(rng.uniform(2.2, 2.8))
+    bx, by = ax + dist * math.cos(heading), ay + dist * math.sin(heading)
+    frac = float(rng.uniform(0.45, 0.55))
+    side = float(rng.uniform(-0.05, 0.05))
+    ox = ax + frac * (bx - ax) - side * math.sin(heading)
+    oy = ay + frac * (by - ay) + side * math.cos(heading)
+    seconds = float(params["seconds"])
+    setup = MatchSetup(
+        seconds=seconds, seed=seed, perception=params["perception"], rerun=False,
+        home=TeamFile(robots=1), away=TeamFile(robots=1, brain="stand"),
+        placements={"home": (RobotPlacement(2, ax, ay, heading),),
+                    "away": (RobotPlacement(2, ox, oy, heading + math.pi),)},
+        ball_xy=(bx, by), fixed_roles={"home_2": "Attacker"}, referee=_drill_referee(seconds),
+    )
+    reached_at: list[float] = []
+
+    def reached(runner) -> bool:
+        d = runner.data
+        trunk = d.xpos[runner.slots["home_2"].trunk_body]
+        ball = d.xpos[runner.ball_body]
+        if math.hypot(trunk[0] - ball[0], trunk[1] - ball[1]) <= REACH_DISTANCE_M:
+            reached_at.append(float(d.time))
+            return True
+        return False
+
+    result = run_match(setup, stop_when=reached)
+    return {
+        "drill": "avoid", "seed": seed, "reached_ball": bool(reached_at),
+        "time_to_ball_s": reached_at[0] if reached_at else None,
+        "contacts": result["robots"]["home_2"]["robot_contacts"],
+        "falls": result["robots"]["home_2"]["falls"],
+        "start": {"robot": [round(ax, 3), round(ay, 3), round(heading, 3)], "ball": [round(bx, 3), round(by, 3)],
+                  "opponent": [round(ox, 3), round(oy, 3)]},
+        "sim_seconds": result["sim_seconds"], "perception": params["perception"],
+    }
