@@ -58,7 +58,7 @@ class Conditions:
                 return any(k.contains(s.ball.position_robot, margin) for k in s.kicks)
             return test
 
-        enter_in, stay_in = in_region(p["kick_margin"]), in_region(-0.02)
+        enter_in, stay_in = in_region(p["kick_margin"]), in_region(p["kick_stay_margin"])
         self.ball_in_region = Hysteresis("Ball In Kick Region", enter=enter_in,
                                          leave=lambda s, c: not stay_in(s, c))
 
@@ -68,7 +68,7 @@ class Conditions:
                 return None
             ball = s.ball.position_robot
             want = sk.shot_direction(s, p, ball)
-            errs = [abs(wrap(want - k.direction_robot)) for k in s.kicks if k.contains(ball, -0.02)]
+            errs = [abs(wrap(want - k.direction_robot)) for k in s.kicks if k.contains(ball, p["kick_stay_margin"])]
             return math.degrees(min(errs)) if errs else None
 
         self.goal_in_front = Threshold("Goal In Front", aim_error, enter_below=p["align_enter_deg"],

@@ -191,7 +191,11 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
 
 
 def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
-    """Vote for every kick whose region holds the ball; kicks aimed at the goal get more."""
+    """Vote for every kick whose region holds the ball; kicks aimed at the goal get more.
+
+    Uses the lenient stay margin of the Kick state's hysteresis: the walk takes a step or two to stop,
+    and a ball that drifted a centimetre past a region's edge meanwhile is still kickable.
+    """
     p = ctx.params
     if not own_ball_ok(s, p["lost_confidence"]) or s.motion.current_kick is not None:
         return None
@@ -199,7 +203,7 @@ def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
     want = shot_direction(s, p, ball)
     votes = {}
     for k in s.kicks:
-        if k.contains(ball, p["kick_margin"]):
+        if k.contains(ball, p["kick_stay_margin"]):
             votes[k.name] = 1.0 + max(0.0, math.cos(wrap(want - k.direction_robot)))
     return votes or None
 

@@ -72,7 +72,8 @@ class AttackerSection:
     lineup_turn_gain: float = 1.2
     align_enter_deg: float = 8.0   # aimed within this -> Aligned ...
     align_leave_deg: float = 16.0  # ... until beyond this
-    kick_margin: float = 0.01      # m inside a kick region's edges
+    kick_margin: float = 0.01      # m inside a kick region's edges to enter Kick ...
+    kick_stay_margin: float = -0.02  # ... and up to 2 cm outside them while the robot stops and kicks
     shot_corridor: float = 0.25    # m: robots closer than this to the shot line block it
     shot_check_range: float = 2.5  # m: only robots this close along the shot can block it
     blocked_kick_after: float = 4.0  # s lined up with a blocked shot: kick anyway
