@@ -1,0 +1,43 @@
+"""`hsm-soccer match`: a 3v3 match that writes result.json, and optionally match.mp4 and match.rrd."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("match", help="run a match; writes DIR/result.json, match.mp4, match.rrd")
+    p.add_argument("--seconds", type=float, default=60.0, help="simulated seconds (default 60)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--perception", default="camera", choices=["camera", "oracle", "noisy-oracle"],
+                   help="camera: robots act on their head cameras; oracle modes read simulator truth")
+    p.add_argument("--video", action="store_true", help="write an H.264 broadcast video (match.mp4)")
+    p.add_argument("--no-rerun", action="store_true", help="do not write the rerun recording (match.rrd)")
+    p.add_argument("--home", help="home team TOML file (default: the default team, 3 robots)")
+    p.add_argument("--away", help="away team TOML file")
+    p.add_argument("--halves", type=int, default=1, choices=[1, 2])
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from matches.match import MatchSetup, run_match
+    from matches.team_file import load_team_file
+
+    setup = MatchSetup(
+        seconds=args.seconds, seed=args.seed, out_dir=args.out, perception=args.perception, video=args.video,
+        rerun=not args.no_rerun, home=load_team_file(args.home), away=load_team_file(args.away),
+        halves=args.halves, progress=sys.stderr.isatty(),
+    )
+    result = run_match(setup)
+    score = result["score"]
+    print(f"home {score.get('home', 0)} : {score.get('away', 0)} away   "
+          f"{result['sim_seconds']:.1f} s simulated in {result['wall_seconds']:.1f} s "
+          f"({result['real_time_factor']}x real time){'  [interrupted]' if result['partial'] else ''}")
+    for name in ("result.json", "match.mp4", "match.rrd"):
+        path = os.path.join(args.out, name)
+        if os.path.exists(path):
+            print(f"  {path}")
+    return 130 if result["interrupted"] else 0

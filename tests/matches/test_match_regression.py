@@ -1,0 +1,177 @@
+"""Regression matches: whole matches through the runner, referee, agents and outputs."""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from matches.match import MatchSetup, run_match
+from matches.recording.video import probe_video
+from matches.referee import RefereeConfig
+from matches.team_file import TeamFile
+
+STAND = TeamFile(brain="stand")
+#: Short phases: READY 1 s, SET 1 s, then PLAYING; the kick-off protection lasts 10 s.
+QUICK = dict(ready_seconds=1.0, set_seconds=1.0)
+
+
+def _teleport_ball_once(at: float, xyz, vel=(0.0, 0.0, 0.0)):
+    done = []
+
+    def hook(runner) -> bool:
+        if not done and runner.data.time >= at:
+            d, q, v = runner.data, runner.ball_qpos, runner.ball_qvel
+            d.qpos[q:q + 3] = xyz
+            d.qvel[v:v + 3] = vel
+            d.qvel[v + 3:v + 6] = 0
+            done.append(True)
+        return False
+
+    return hook
+
+
+def test_goal_is_counted_exactly_once_when_the_ball_is_put_over_the_line(tmp_path):
+    setup = MatchSetup(seconds=20, seed=1, out_dir=str(tmp_path), perception="oracle", rerun=False,
+                       home=STAND, away=STAND, **QUICK)
+    result = run_match(setup, stop_when=_teleport_ball_once(13.0, (4.5 + 0.2, 0.3, 0.0725)))
+    assert result["score"] == {"home": 1, "away": 0}
+    assert len(result["goals"]) == 1 and result["goals"][0]["team"] == "home"
+    on_disk = json.loads((tmp_path / "result.json").read_text())
+    assert on_disk["score"] == {"home": 1, "away": 0}
+    phases = [e["phase"] for e in result["events"] if e["kind"] == "phase"]
+    assert phases[:3] == ["READY", "SET", "PLAYING"] and "READY" in phases[3:]  # kick-off again
+
+
+def test_ball_out_over_the_touch_line_is_placed_back_for_a_throw_in():
+    placed = []
+
+    def hook(runner) -> bool:
+        t = runner.data.time
+        if 13.0 <= t < 13.02:
+            d, q, v = runner.data, runner.ball_qpos, runner.ball_qvel
+            d.qpos[q:q + 3] = (1.0, 3.0 + 0.2, 0.0725)
+            d.qvel[v:v + 6] = 0
+        if t > 13.5 and not placed:
+            placed.append(runner.data.xpos[runner.ball_body].copy())
+        return False
+
+    result = run_match(MatchSetup(seconds=14, seed=2, perception="oracle", rerun=False, home=STAND,
+                                  away=STAND, **QUICK), stop_when=hook)
+    restarts = [e for e in result["events"] if e["kind"] == "restart"]
+    assert restarts and restarts[0]["set_play"] == "THROW_IN"
+    assert placed[0][:2] == pytest.approx([1.0, 3.0], abs=0.05)  # on the touch line, inside the field
+
+
+def _strip_wall(result: dict) -> dict:
+    return {k: v for k, v in result.items() if k not in ("wall_seconds", "real_time_factor")}
+
+
+def test_same_seed_gives_the_same_result():
+    setup = MatchSetup(seconds=8, seed=5, perception="noisy-oracle", rerun=False, **QUICK)
+    first, second = run_match(setup), run_match(setup)
+    assert _strip_wall(first) == _strip_wall(second)
+    assert any(r["distance_walked_m"] > 0.2 for r in first["robots"].values())  # they did play
+
+
+class _RaisingBrain:
+    def tick(self, sensors, now):
+        raise RuntimeError("behavior bug for the test")
+
+
+def test_a_robot_whose_behavior_raises_is_removed_and_the_match_completes(tmp_path):
+    def break_home_2(runner) -> bool:
+        if runner.data.time >= 3.0 and not isinstance(runner.slots["home_2"].agent.brain, _RaisingBrain):
+            runner.slots["home_2"].agent.brain = _RaisingBrain()
+        return False
+
+    result = run_match(MatchSetup(seconds=8, seed=3, out_dir=str(tmp_path), perception="oracle", rerun=False,
+                                  **QUICK), stop_when=break_home_2)
+    assert result["sim_seconds"] == pytest.approx(8.0, abs=0.02)
+    robot = result["robots"]["home_2"]
+    assert robot["removed"] and "RuntimeError: behavior bug for the test" in robot["faults"][0]
+    assert any(e["kind"] == "fault" and e["robot"] == "home_2" for e in result["events"])
+    others = [r for name, r in result["robots"].items() if name != "home_2"]
+    assert not any(r["removed"] for r in others)
+
+
+def test_a_physics_blow_up_in_one_robot_resets_it_and_the_match_completes():
+    broken = []
+
+    def blow_up_away_3(runner) -> bool:
+        if runner.data.time >= 3.0 and not broken:
+            runner.data.qvel[runner.slots["away_3"].slices.qvel[8]] = float("nan")
+            broken.append(True)
+        return False
+
+    result = run_match(MatchSetup(seconds=6, seed=4, perception="oracle", rerun=False, **QUICK),
+                       stop_when=blow_up_away_3)
+    assert result["sim_seconds"] == pytest.approx(6.0, abs=0.02)
+    faults = result["robots"]["away_3"]["faults"]
+    assert faults and "blow-up" in faults[0]
+    assert not result["robots"]["away_3"]["removed"]
+    assert sum(1 for e in result["events"] if e["kind"] == "fault") == 1
+
+
+def _start_match(out, seconds=120):
+    env = dict(os.environ, MUJOCO_GL="egl")
+    return subprocess.Popen(
+        [sys.executable, "-m", "matches.cli", "match", "--seconds", str(seconds), "--seed", "1", "--out", str(out),
+         "--perception", "oracle", "--video"],
+        env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )
+
+
+def _wait_for(path, timeout=240.0):
+    start = time.time()
+    while not os.path.exists(path):
+        if time.time() - start > timeout:
+            raise AssertionError(f"{path} never appeared")
+        time.sleep(0.5)
+
+
+@pytest.mark.parametrize("how", ["SIGINT", "SIGKILL"])
+def test_ctrl_c_or_kill_leaves_a_valid_partial_result_and_a_playable_video(tmp_path, how):
+    proc = _start_match(tmp_path)
+    try:
+        _wait_for(tmp_path / "result.json")  # the first checkpoint: 5 simulated seconds
+        time.sleep(2.0)
+        proc.send_signal(signal.SIGINT if how == "SIGINT" else signal.SIGKILL)
+        proc.wait(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    result = json.loads((tmp_path / "result.json").read_text())
+    assert result["partial"] is True
+    assert 4.9 <= result["sim_seconds"] < 120
+    if how == "SIGINT":
+        assert result["interrupted"] == "interrupted (SIGINT)"
+    video = probe_video(str(tmp_path / "match.mp4"))
+    assert video["codec"] == "h264" and video["frames"] >= 40  # at 10 fps: 4 s or more of play
+
+
+def test_match_writes_video_recording_and_result(tmp_path):
+    from matches.cli import main
+
+    code = main(["match", "--seconds", "4", "--seed", "2", "--out", str(tmp_path), "--video"])
+    assert code == 0
+    result = json.loads((tmp_path / "result.json").read_text())
+    for key in ("score", "goals", "robots", "sim_seconds", "wall_seconds", "real_time_factor", "seed", "config"):
+        assert key in result
+    assert result["config"]["perception"] == "camera"
+    robot = result["robots"]["home_2"]
+    for key in ("falls", "distance_walked_m", "kicks", "ball_touches", "time_per_role_s", "time_per_state_s",
+                "state_transitions", "flip_flops"):
+        assert key in robot
+    video = probe_video(str(tmp_path / "match.mp4"))
+    assert video["codec"] == "h264" and video["frames"] >= 35 and (video["width"], video["height"]) == (960, 540)
+    rrd = tmp_path / "match.rrd"
+    assert rrd.stat().st_size > 10_000
+    stats = subprocess.run([os.path.join(os.path.dirname(sys.executable), "rerun"), "rrd", "stats", str(rrd)],
+                           capture_output=True, text=True)
+    assert stats.returncode == 0, stats.stderr
