@@ -25,7 +25,7 @@ def test_forward_kick_moves_ball_forward_without_falling(name):
     out = run_drill("kick", 0, {"kick": name})
     assert out["accepted"], out["refusal"]
     assert not out["fell"]
-    assert out["ball_distance_m"] >= 0.7  # measured ~0.95 m; see docs/gait.md
+    assert out["ball_distance_m"] >= 0.8  # measured ~1.0 m; see docs/gait.md
     assert abs(out["ball_direction_error_deg"]) <= 10.0
 
 
