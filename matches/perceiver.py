@@ -42,14 +42,18 @@ _HEAD_YAW, _HEAD_PITCH = JOINTS.index("head_yaw"), JOINTS.index("head_pitch")
 SEEN_RECENTLY_S = 1.0
 
 
+#: Median ball travel of each kick (m), measured by tests/benchmarks/bench_gait.py (docs/gait.md).
+MEASURED_KICK_TRAVEL_M = {"forward_left": 0.95, "forward_right": 0.95, "side_left": 0.20, "side_right": 0.20}
+
+
 def kick_regions() -> tuple[KickRegion, ...]:
-    """The motion layer's kicks as behavior data: where the ball must be and where it goes."""
+    """The motion layer's kicks as behavior data: where the ball must be, where and how far it goes."""
     out = []
     for kind in KICK_TYPES.values():
         r = kind.region
         out.append(KickRegion(kind.name, r.x_min, r.x_max, r.y_min, r.y_max,
                               direction_robot=math.atan2(kind.direction[1], kind.direction[0]),
-                              distance=1.0 if kind.direction[0] > 0.5 else 0.6))
+                              distance=MEASURED_KICK_TRAVEL_M.get(kind.name, 0.5)))
     return tuple(out)
 
 

@@ -144,12 +144,21 @@ def kick_by_name(s: SoccerSensors, name: Optional[str]) -> Optional[KickRegion]:
     return None
 
 
+#: Cost (as metres of shuffling) per 1/m of a kick's expected travel: weak kicks are a last resort.
+WEAK_KICK_COST = 0.3
+
+
 def choose_kick(s: SoccerSensors, ball: Vec2, aim_dir: float) -> Optional[KickRegion]:
-    """The kick needing the least rotation and shuffling for this ball and shot direction."""
+    """The kick needing the least rotation and shuffling for this ball and shot direction.
+
+    A kick that sends the ball less far (`KickRegion.distance`, measured by the motion layer) costs
+    more, so a 1 m forward kick beats a 0.2 m side kick unless the side kick saves a big turn.
+    """
     best, best_cost = None, math.inf
     for k in s.kicks:
         cx, cy = k.centre_robot
-        cost = 0.6 * abs(wrap(aim_dir - k.direction_robot)) + math.hypot(ball[0] - cx, ball[1] - cy)
+        cost = (0.6 * abs(wrap(aim_dir - k.direction_robot)) + math.hypot(ball[0] - cx, ball[1] - cy)
+                + WEAK_KICK_COST / max(k.distance, 0.1))
         if cost < best_cost:
             best, best_cost = k, cost
     return best
@@ -204,7 +213,7 @@ def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
     votes = {}
     for k in s.kicks:
         if k.contains(ball, p["kick_stay_margin"]):
-            votes[k.name] = 1.0 + max(0.0, math.cos(wrap(want - k.direction_robot)))
+            votes[k.name] = (1.0 + max(0.0, math.cos(wrap(want - k.direction_robot)))) * min(1.0, k.distance)
     return votes or None
 
 
