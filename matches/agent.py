@@ -34,7 +34,7 @@ class AgentTick:
     role: str | None = None
     states: dict[str, str] = field(default_factory=dict)
     label: str = ""
-    hsm_text: str = ""
+    hsm_result: Any = None  # behaviors.TickResult: the activation path, rendered only when recorded
     transitions: tuple[str, ...] = ()
     belief_ball_world: tuple[float, float] | None = None
     belief_ball_confidence: float = 0.0
@@ -97,12 +97,9 @@ class RobotAgent:
     def _report(self, targets: np.ndarray, commands: Any, view: Any, kick_started: bool) -> AgentTick:
         result = getattr(commands, "result", None)
         states: dict[str, str] = {}
-        hsm_text, transitions = "", ()
+        transitions: tuple[str, ...] = ()
         if result is not None:
-            from behaviors import render_text
-
             states = {r.behavior: r.state for r in result.path}
-            hsm_text = render_text(result)
             transitions = tuple(f"{tr.behavior}: {tr.source} -> {tr.target} ({tr.condition})"
                                 for tr in result.transitions)
         # The label names the role and the role behavior's control state (Fig. 3's states for the
@@ -118,7 +115,7 @@ class RobotAgent:
         return AgentTick(
             targets=targets, gait=tuple(commands.gait), kick=commands.kick, kick_started=kick_started,
             message=commands.message, role=commands.role, states=states, label=label,
-            hsm_text=hsm_text, transitions=transitions, belief_ball_world=ball_world,
+            hsm_result=result, transitions=transitions, belief_ball_world=ball_world,
             belief_ball_confidence=view.ball_confidence, belief_pose_world=pose_world,
             camera_frame=view.camera_frame,
         )

@@ -27,6 +27,7 @@ from typing import Any, Callable
 import mujoco
 import numpy as np
 
+from behaviors import render_text
 from gait import JOINTS
 from matches.agent import AgentTick, RobotAgent
 from matches.arena import World
@@ -91,6 +92,7 @@ class RobotSlot:
     penalized: bool = False
     fallen: bool = False  # the referee's view, with hysteresis: down below 60 deg up, up again above 35 deg
     last_tick: AgentTick | None = None
+    unrecorded_transitions: list[str] = field(default_factory=list)  # since the last rerun frame
 
 
 class MatchRunner:
@@ -233,6 +235,8 @@ class MatchRunner:
                 self._remove_for_fault(slot, t)
                 continue
             slot.last_tick = tick
+            if self.recorder is not None and tick.transitions:
+                slot.unrecorded_transitions.extend(f"t={t:.2f} {line}" for line in tick.transitions)
             bus = self.buses[slot.team]
             if tick.message is not None and bus.due(name, t):
                 bus.send(name, t, tick.message)
@@ -426,7 +430,9 @@ class MatchRunner:
                 continue
             rec.log_belief(t, name, tick.belief_ball_world, tick.belief_pose_world, tick.belief_ball_confidence)
             rec.log_commands(t, name, tick.gait, tick.kick)
-            rec.log_hsm(t, name, tick.hsm_text, list(tick.transitions))
+            text = render_text(tick.hsm_result) if tick.hsm_result is not None else ""
+            rec.log_hsm(t, name, text, slot.unrecorded_transitions)
+            slot.unrecorded_transitions = []
             if tick.camera_frame is not None:
                 image, circle, posts = tick.camera_frame
                 rec.log_camera(t, name, image, circle, posts)
