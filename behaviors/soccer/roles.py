@@ -132,8 +132,9 @@ class Skills:
 
 
 def make_skills(p: Mapping[str, Any]) -> Skills:
-    return Skills(search=sk.make_search_ball(p), walk_to_ball=sk.make_walk_to_ball(p),
-                  track_ball=sk.make_track_ball(p), avoid=sk.make_avoid_obstacle(p),
+    avoid = sk.make_avoid_obstacle(p)
+    return Skills(search=sk.make_search_ball(p, avoid), walk_to_ball=sk.make_walk_to_ball(p),
+                  track_ball=sk.make_track_ball(p), avoid=avoid,
                   line_up=sk.make_line_up(p), kick=sk.make_kick_ball(p), stand=sk.make_stand())
 
 

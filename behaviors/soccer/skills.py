@@ -301,23 +301,51 @@ def make_stand(params: Mapping[str, Any] = None, name: str = "Stand") -> Behavio
     return Behavior.leaf(name, {"gait": (0.0, 0.0, 0.0)}, params=dict(params or {}), doc="Stand still")
 
 
-def make_search_ball(params: Mapping[str, Any]) -> Behavior:
+@condition(name="Searched Long")
+def searched_long(s: SoccerSensors, ctx: Any) -> bool:
+    """Looked and turned for a while from one spot: the ball may be hidden behind a robot."""
+    return ctx.time_since_activation >= ctx.params["search_wander_after_s"]
+
+
+def wander(s: SoccerSensors, ctx: Any) -> tuple:
+    """Walk to a new vantage point: toward the field centre, or straight on when already near it."""
+    p = ctx.params
+    if s.pose.confidence > 0.2:
+        rel = field_to_robot(s.pose.pose_field, (0.0, 0.0))
+        if norm(rel) > 1.0:
+            return walk_to_point(p, rel, bearing(rel), p["search_wander_speed"] / 0.5)
+    return (p["search_wander_speed"], 0.0, 0.0)
+
+
+def make_search_ball(params: Mapping[str, Any], avoid: Optional[Behavior] = None) -> Behavior:
     """Stand and let the common head sweep look; then turn in place; go to the team ball if known.
+
+    After `search_wander_after_s` of looking and turning from one spot, the robot walks to a new
+    vantage point for `search_wander_s` (with `avoid`, if given, in parallel), then looks again: a
+    ball hidden behind a robot is found by moving, not by turning.
 
     The head sweep is not requested here: it is the common policy of the game behavior above, which
     applies whenever nothing below asks for the head (paper §5.1, behavior commonalities).
     """
     walk = make_walk_to_ball(params, name="WalkToTeamBall")
+    wander_leaf = Behavior.leaf("WalkToVantagePoint", {"gait": wander},
+                                params=pick(params, "gait", "attacker"),
+                                doc="Walk somewhere else to look for the ball")
     return Behavior("SearchBall", [
         ControlState("Look", policies={"gait": (0.0, 0.0, 0.0)},
                      transitions=[Transition("GoToTeamBall", team_ball_known, hold=0.5),
                                   Transition("Turn", after(params["search_look_s"]), name="Looked Around")]),
         ControlState("Turn", policies={"gait": turn_in_place},
                      transitions=[Transition("GoToTeamBall", team_ball_known, hold=0.5),
+                                  Transition("Wander", after(params["search_turn_s"]) & searched_long,
+                                             name="Turned, Still Nothing"),
                                   Transition("Look", after(params["search_turn_s"]), name="Turned")]),
+        ControlState("Wander", activates=[wander_leaf] + ([avoid] if avoid is not None else []),
+                     transitions=[Transition("GoToTeamBall", team_ball_known, hold=0.5),
+                                  Transition("Look", after(params["search_wander_s"]), name="Moved")]),
         ControlState("GoToTeamBall", activates=[walk],
                      transitions=[Transition("Look", ~team_ball_known, name="Team Ball Gone", hold=1.0)]),
-    ], writes=("gait",), params=pick(params, "gait", "ball", "attacker"), doc="Find the ball: look, turn, or go where the team saw it")
+    ], writes=("gait",), params=pick(params, "gait", "ball", "attacker"), doc="Find the ball: look, turn, move, or go where the team saw it")
 
 
 def make_walk_to_pose(params: Mapping[str, Any], name: str, target: Callable[[SoccerSensors, Any], Any],
