@@ -43,6 +43,11 @@ class GoalDetectorConfig:
     goal_width: float = 2.7  # between post centres
     pair_tolerance: float = 0.35  # relative error allowed on that separation
     max_range_m: float = 10.0
+    border_px: int = 1  # a candidate touching the left/right image border is cut: unranged
+    # Row centres must follow the image of a world vertical: a ground line cut to a column window
+    # (a slanted line at the image border, a corner, a line cut by the ball) drifts sideways.
+    max_drift_fraction: float = 0.45  # of the post's width, top quarter vs bottom quarter
+    max_drift_px: float = 1.5  # allowed on top of that (pixel quantisation)
 
     def __post_init__(self) -> None:
         if self.open_rows < 1 or self.min_height_px < 1:
@@ -179,6 +184,8 @@ class GoalDetector:
         top = y0 + rows_any[0]
         if bottom >= h_img - 1:
             return None, "base out of view"  # no range
+        if x0 < cfg.border_px or x0 + cols.shape[1] > intr.width - cfg.border_px:
+            return None, "cut by the border"  # its centre, so its bearing and width, are unknown
         widths = row_counts[rows_any]
         q = max(1, height // 4)
         w_bottom = float(np.sort(widths[-q:])[q // 2])
@@ -205,6 +212,8 @@ class GoalDetector:
             return None, "wide"
         if ratio < cfg.width_ratio_min:
             return None, "narrow"
+        if self._drifts(cols, rows_any, q, x0, u, bottom, center, width, pose, intr):
+            return None, "not vertical"
         top_exp = project_points(pose, intr, np.array([[center[0], center[1], cfg.post_height]]))[0, 1]
         top_exp = max(0.0, float(top_exp)) if np.isfinite(top_exp) else 0.0
         expected_h = bottom - top_exp
@@ -214,6 +223,25 @@ class GoalDetector:
         return PostDetection(u=u, v=bottom, width_px=width, position=(float(center[0]), float(center[1])),
                              distance=distance, bearing=float(math.atan2(center[1], center[0])),
                              label="unknown", confidence=float(max(0.05, confidence))), "post"
+
+    def _drifts(self, cols: np.ndarray, rows_any: np.ndarray, q: int, x0: int, u: float, bottom: float,
+                center: np.ndarray, width: float, pose: CameraPose, intr: CameraIntrinsics) -> bool:
+        """True when the candidate's top leans off the image of the vertical through its base."""
+        cfg = self.config
+        axis = project_points(pose, intr, np.array([[center[0], center[1], 0.0], [center[0], center[1], 0.3]]))
+        if not np.all(np.isfinite(axis)) or abs(axis[1, 1] - axis[0, 1]) < 1e-6:
+            return False
+        slope = (axis[1, 0] - axis[0, 0]) / (axis[1, 1] - axis[0, 1])  # du per dv along the vertical
+        xs = np.arange(cols.shape[1]) + x0 + 0.5
+        top_rows = cols[rows_any[:q]]
+        n_top = top_rows.sum()
+        if n_top == 0:
+            return False
+        u_top = float((top_rows.sum(axis=0) * xs).sum() / n_top)
+        v_top = float(rows_any[: q].mean()) + 0.5
+        v_low = float(rows_any[-q:].mean()) + 0.5
+        expected = u + slope * (v_top - v_low)
+        return abs(u_top - expected) > cfg.max_drift_px + cfg.max_drift_fraction * width
 
     def _ridge(self, cols: np.ndarray, value: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
                intr: CameraIntrinsics) -> PostDetection | None:

@@ -1,11 +1,26 @@
-"""The robot's own field pose: a particle filter over (x, y, theta).
+"""The robot's own field pose: a particle filter over (x, y, theta), gated by its own prior.
 
-Prediction uses the gait's odometry (dx, dy, dtheta in the robot frame since the last update),
-with noise proportional to the motion plus a small floor. Correction uses goal posts: a single post
-could be any of the four (the two goals look alike), so each particle takes its best-matching post;
-a labelled pair (left/right as seen) must match one goal's posts in that order. A mixture with a
-uniform outlier term keeps a false post from collapsing the cloud. The field's symmetry means the
-filter is a tracker: it is started from a known pose (kick-off positions are known).
+Prediction uses the gait's odometry (dx, dy, dtheta in the robot frame since the last update).
+The gait's odometry error is mostly a *scale* error that persists for seconds (the walk covers
+~10-15% more or less than planned, turns differ from plan), not white noise per tick: white noise
+per 10 ms tick averages out and leaves the cloud far narrower than the real error. So each particle
+carries its own odometry scale (forward, sideways, turn), drawn around 1 and slowly drifting; the
+particles whose scale matches the real gait survive the post corrections. White noise on top is
+per second (sqrt(dt)), not per call, so a robot standing still does not diffuse.
+
+Correction uses goal posts. The two goals look alike and the detector also reports false posts
+(mostly field lines), so every observation is first *gated* against the current pose prior: it is
+predicted from the cloud's mean and covariance for each post it could be, and kept only if the
+Mahalanobis distance to the best one is inside a chi-square gate. A labelled pair (left/right as
+seen, 2.7 m apart: 99% right in walking drills) must match one goal's posts in that order. Accepted
+posts reweight the particles through a range/bearing likelihood with a uniform outlier term.
+Finally no single frame may move the mean by more than `max_step_xy` / `max_step_theta`: the
+reweighting is blended with the prior weights until it does not (the mean is linear in the
+weights, so the blend factor is exact).
+
+The filter is a tracker: it is started from a known pose (kick-off positions are known). If it does
+get lost, labelled pairs keep being rejected; after `lost_after` such frames in a row the cloud is
+widened so that the gate opens and the pairs pull it back.
 """
 
 from __future__ import annotations
@@ -17,19 +32,42 @@ from typing import Sequence
 import numpy as np
 
 from .field_model import FieldLandmarks
+from .line_map import LineMap
 
 
 @dataclass(frozen=True)
 class LocalizationConfig:
     particles: int = 300
-    odom_trans_noise: float = 0.15  # std as a fraction of the step's translation
-    odom_rot_noise: float = 0.15  # std as a fraction of the step's rotation
-    odom_floor_xy: float = 0.004  # std per update (m), so the cloud never collapses
-    odom_floor_theta: float = 0.004  # std per update (rad)
-    range_sigma_abs: float = 0.08
-    range_sigma_rel: float = 0.08
-    bearing_sigma: float = 0.06
+    # Odometry: per-particle scale factors ~ N(1, sigma), drifting by `odom_scale_drift` per sqrt(s).
+    odom_scale_sigma: tuple[float, float, float] = (0.15, 0.25, 0.15)  # forward, sideways, turn
+    odom_scale_drift: float = 0.03
+    odom_trans_noise: float = 0.05  # white std as a fraction of the step's translation
+    odom_rot_noise: float = 0.05  # white std as a fraction of the step's rotation
+    odom_floor_xy: float = 0.015  # m per sqrt(s): pushes, slip, sway
+    odom_floor_theta: float = 0.015  # rad per sqrt(s)
+    odom_walk_theta: float = 0.04  # rad per metre walked (the gait's heading drift)
+    # Measurement model (measured on walking drills: range error median 4%, p90 25%;
+    # bearing median 0.3 deg, p90 1.8 deg).
+    range_sigma_abs: float = 0.05
+    range_sigma_rel: float = 0.12
+    bearing_sigma: float = 0.035
     outlier_probability: float = 0.15
+    gate_chi2: float = 11.8  # 2 dof, 99.7%
+    max_step_xy: float = 0.12  # m one frame may move the mean
+    max_step_theta: float = 0.08  # rad
+    lost_after: int = 20  # frames in a row with a rejected labelled pair
+    lost_spread_xy: float = 0.4  # m added to the cloud when lost
+    lost_spread_theta: float = 0.2
+    min_std_xy: float = 0.02  # the reported covariance never claims better than this
+    min_std_theta: float = 0.01
+    # Field-line points (line_detector.py) scored against the line distance map (line_map.py).
+    line_sigma_abs: float = 0.04  # m
+    line_sigma_rel: float = 0.04  # per metre of range
+    line_truncate: float = 0.25  # m: a point farther from any line is an outlier, not evidence
+    line_effective_points: float = 6.0  # points per frame are correlated: count N as this many
+    line_min_points: int = 5
+    line_gate_fraction: float = 0.35  # of points within line_gate_m at the prior mean, or skip
+    line_gate_m: float = 0.3
     resample_ratio: float = 0.5
 
     def __post_init__(self) -> None:
@@ -37,6 +75,8 @@ class LocalizationConfig:
             raise ValueError(f"a particle filter needs at least 10 particles, got {self.particles}")
         if not 0.0 <= self.outlier_probability < 1.0:
             raise ValueError("outlier_probability must be in [0, 1)")
+        if self.gate_chi2 <= 0 or self.max_step_xy <= 0 or self.max_step_theta <= 0:
+            raise ValueError("gate_chi2, max_step_xy and max_step_theta must be positive")
 
 
 @dataclass(frozen=True)
@@ -66,6 +106,16 @@ class PostObservation:
     label: str = "unknown"
 
 
+@dataclass(frozen=True)
+class GateResult:
+    """What the gate made of one frame's posts (for logs and tests)."""
+
+    accepted: int
+    rejected: int
+    moved_xy: float  # m the mean moved in this frame
+    limited: bool  # the step cap was hit
+
+
 def wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
 
@@ -79,7 +129,11 @@ class ParticleFilter:
         self.rng = rng
         n = config.particles
         self.p = np.empty((n, 3))
+        self.scale = np.ones((n, 3))
+        self.lost_frames = 0
+        self.last_gate: GateResult | None = None
         self.reset(initial, initial_std)
+        self._line_map: LineMap | None = None
         posts = landmarks.all_posts()
         self._posts = np.array([xy for _, _, xy in posts])  # (4, 2)
         # Pairs (left, right) as seen from the field, one per goal.
@@ -87,20 +141,36 @@ class ParticleFilter:
                        if s == s2 and lab == "left" and lab2 == "right"]
 
     def reset(self, pose: tuple[float, float, float], std: tuple[float, float, float]) -> None:
-        n = self.config.particles
+        n, cfg = self.config.particles, self.config
         self.p[:] = np.asarray(pose, dtype=float) + self.rng.normal(size=(n, 3)) * np.asarray(std)
         self.p[:, 2] = wrap(self.p[:, 2])
+        self.scale = 1.0 + self.rng.normal(size=(n, 3)) * np.asarray(cfg.odom_scale_sigma)
+        np.clip(self.scale, 0.5, 1.6, out=self.scale)
         self.w = np.full(n, 1.0 / n)
+        self.lost_frames = 0
 
-    def predict(self, dx: float, dy: float, dtheta: float) -> None:
+    # ---- prediction ----------------------------------------------------------------------------
+
+    def predict(self, dx: float, dy: float, dtheta: float, dt: float = 0.01) -> None:
+        """Move every particle by the odometry increment through its own scale, plus noise.
+
+        `dt` (s) is the time the increment covers: the floor noise and the scale drift are per
+        sqrt(second), so calling at 100 Hz or 15 Hz diffuses the cloud alike.
+        """
         cfg, n = self.config, self.config.particles
+        dt = max(0.0, dt)
         trans = math.hypot(dx, dy)
-        sx = cfg.odom_trans_noise * abs(dx) + cfg.odom_floor_xy + 0.3 * cfg.odom_trans_noise * trans
-        sy = cfg.odom_trans_noise * abs(dy) + cfg.odom_floor_xy + 0.3 * cfg.odom_trans_noise * trans
-        st = cfg.odom_rot_noise * abs(dtheta) + cfg.odom_floor_theta + 0.05 * trans
-        ddx = dx + self.rng.normal(0, sx, n)
-        ddy = dy + self.rng.normal(0, sy, n)
-        ddt = dtheta + self.rng.normal(0, st, n)
+        moving = trans > 1e-6 or abs(dtheta) > 1e-6
+        if moving and dt > 0:
+            drift = cfg.odom_scale_drift * math.sqrt(dt)
+            self.scale += self.rng.normal(0.0, drift, (n, 3)) + 0.02 * dt * (1.0 - self.scale)
+            np.clip(self.scale, 0.5, 1.6, out=self.scale)
+        root = math.sqrt(dt)
+        sx = cfg.odom_trans_noise * trans + cfg.odom_floor_xy * root
+        st = cfg.odom_rot_noise * abs(dtheta) + cfg.odom_floor_theta * root + cfg.odom_walk_theta * trans
+        ddx = dx * self.scale[:, 0] + self.rng.normal(0, sx, n)
+        ddy = dy * self.scale[:, 1] + self.rng.normal(0, sx, n)
+        ddt = dtheta * self.scale[:, 2] + self.rng.normal(0, st, n)
         c, s = np.cos(self.p[:, 2]), np.sin(self.p[:, 2])
         self.p[:, 0] += c * ddx - s * ddy
         self.p[:, 1] += s * ddx + c * ddy
@@ -110,41 +180,163 @@ class ParticleFilter:
         np.clip(self.p[:, 0], -lim_x, lim_x, out=self.p[:, 0])
         np.clip(self.p[:, 1], -lim_y, lim_y, out=self.p[:, 1])
 
+    # ---- correction ----------------------------------------------------------------------------
+
+    def _sigmas(self, r_obs: float) -> tuple[float, float]:
+        cfg = self.config
+        return cfg.range_sigma_abs + cfg.range_sigma_rel * r_obs, cfg.bearing_sigma
+
     def _post_likelihood(self, obs: PostObservation, idx: np.ndarray) -> np.ndarray:
         """(particles, len(idx)) likelihood of one observed post being each landmark in idx."""
-        cfg = self.config
         r_obs, b_obs = math.hypot(obs.x, obs.y), math.atan2(obs.y, obs.x)
         d = self._posts[idx][None, :, :] - self.p[:, None, :2]
         r_pred = np.hypot(d[..., 0], d[..., 1])
         b_pred = wrap(np.arctan2(d[..., 1], d[..., 0]) - self.p[:, None, 2])
-        sr = cfg.range_sigma_abs + cfg.range_sigma_rel * r_obs
-        return np.exp(-0.5 * (((r_pred - r_obs) / sr) ** 2 + (wrap(b_pred - b_obs) / cfg.bearing_sigma) ** 2))
+        sr, sb = self._sigmas(r_obs)
+        return np.exp(-0.5 * (((r_pred - r_obs) / sr) ** 2 + (wrap(b_pred - b_obs) / sb) ** 2))
 
-    def update_posts(self, posts: Sequence[PostObservation]) -> None:
+    def mahalanobis(self, obs: PostObservation, landmark: int, mean: np.ndarray, cov: np.ndarray) -> float:
+        """Squared Mahalanobis distance of an observed post from its prediction for `landmark`,
+        with the prior's covariance propagated (linearised) into range/bearing."""
+        lx, ly = self._posts[landmark]
+        dx, dy = lx - mean[0], ly - mean[1]
+        q = dx * dx + dy * dy
+        r = math.sqrt(max(q, 1e-9))
+        h = np.array([[-dx / r, -dy / r, 0.0], [dy / q, -dx / q, -1.0]])
+        r_obs = math.hypot(obs.x, obs.y)
+        sr, sb = self._sigmas(r_obs)
+        s = h @ cov @ h.T + np.diag([sr * sr, sb * sb])
+        nu = np.array([r_obs - r, float(wrap(math.atan2(obs.y, obs.x) - (math.atan2(dy, dx) - mean[2])))])
+        return float(nu @ np.linalg.solve(s, nu))
+
+    def _moments(self) -> tuple[np.ndarray, np.ndarray]:
+        w = self.w
+        x, y = float(w @ self.p[:, 0]), float(w @ self.p[:, 1])
+        theta = float(math.atan2(w @ np.sin(self.p[:, 2]), w @ np.cos(self.p[:, 2])))
+        d = np.column_stack([self.p[:, 0] - x, self.p[:, 1] - y, wrap(self.p[:, 2] - theta)])
+        cov = (d * w[:, None]).T @ d
+        return np.array([x, y, theta]), cov
+
+    def _gate(self, obs: PostObservation, candidates: Sequence[int], mean, cov) -> tuple[int | None, float]:
+        best, best_d = None, math.inf
+        for k in candidates:
+            d2 = self.mahalanobis(obs, k, mean, cov)
+            if d2 < best_d:
+                best, best_d = k, d2
+        return (best if best_d <= self.config.gate_chi2 else None), best_d
+
+    def update_posts(self, posts: Sequence[PostObservation]) -> GateResult:
+        """Gate, then fuse, one frame's posts. Returns what the gate did."""
+        cfg = self.config
         if not posts:
-            return
-        eps = self.config.outlier_probability
+            self.last_gate = GateResult(0, 0, 0.0, False)
+            return self.last_gate
+        mean, cov = self._moments()
+        cov = cov + np.diag([cfg.min_std_xy ** 2, cfg.min_std_xy ** 2, cfg.min_std_theta ** 2])
+        eps = cfg.outlier_probability
         like = np.ones(len(self.w))
+        accepted = rejected = 0
         left = [p for p in posts if p.label == "left"]
         right = [p for p in posts if p.label == "right"]
         single = [p for p in posts if p.label not in ("left", "right")]
+        pair_rejected = False
         if left and right:
-            la = self._post_likelihood(left[0], np.array([i for i, _ in self._pairs]))
-            ra = self._post_likelihood(right[0], np.array([j for _, j in self._pairs]))
-            pair = ((1 - eps) * la + eps) * ((1 - eps) * ra + eps)
-            like *= pair.max(axis=1)
+            pair_ok = []
+            for i, j in self._pairs:
+                kl, dl = self._gate(left[0], (i,), mean, cov)
+                kr, dr = self._gate(right[0], (j,), mean, cov)
+                if kl is not None and kr is not None:
+                    pair_ok.append((dl + dr, i, j))
+            if pair_ok:
+                _, i, j = min(pair_ok)
+                la = self._post_likelihood(left[0], np.array([i]))[:, 0]
+                ra = self._post_likelihood(right[0], np.array([j]))[:, 0]
+                like *= ((1 - eps) * la + eps) * ((1 - eps) * ra + eps)
+                accepted += 2
+            else:
+                # The pair as a whole does not fit; a post of it may still (a mislabelled pair).
+                pair_rejected = True
+                single += left[:1] + right[:1]
+            single += left[1:] + right[1:]
         else:
             single += left + right
+        everything = range(len(self._posts))
         for p in single:
-            like *= (1 - eps) * self._post_likelihood(p, np.arange(len(self._posts))).max(axis=1) + eps
-        self.w *= like
-        total = self.w.sum()
+            k, _ = self._gate(p, everything, mean, cov)
+            if k is None:
+                rejected += 1
+                continue
+            accepted += 1
+            # Near the gated landmark only: the other goal's posts must not take the particle.
+            like *= (1 - eps) * self._post_likelihood(p, np.array([k]))[:, 0] + eps
+        moved, limited = 0.0, False
+        if accepted:
+            moved, limited = self._reweight(like, mean)
+            self.lost_frames = 0
+        elif pair_rejected:
+            self.lost_frames += 1
+            if self.lost_frames >= cfg.lost_after:
+                self._widen()
+        self.last_gate = GateResult(accepted, rejected, moved, limited)
+        return self.last_gate
+
+    def update_lines(self, points: np.ndarray, ranges: np.ndarray) -> GateResult:
+        """Fuse field-line points (robot frame, (N, 2)) through the line distance map.
+
+        Gate: at the prior mean, enough of the points must lie near some line; otherwise the frame
+        shows something else (robots, a post's foot) or the prior is off, and it is skipped.
+        """
+        cfg = self.config
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        n_pts = len(pts)
+        if n_pts < cfg.line_min_points:
+            self.last_gate = GateResult(0, n_pts, 0.0, False)
+            return self.last_gate
+        if self._line_map is None:
+            self._line_map = LineMap(self.landmarks)
+        mean, _ = self._moments()
+        c, s = math.cos(mean[2]), math.sin(mean[2])
+        d_mean = self._line_map.lookup(mean[0] + c * pts[:, 0] - s * pts[:, 1], mean[1] + s * pts[:, 0] + c * pts[:, 1])
+        if np.mean(d_mean <= cfg.line_gate_m) < cfg.line_gate_fraction:
+            self.last_gate = GateResult(0, n_pts, 0.0, False)
+            return self.last_gate
+        cp, sp = np.cos(self.p[:, 2])[:, None], np.sin(self.p[:, 2])[:, None]
+        fx = self.p[:, 0:1] + cp * pts[None, :, 0] - sp * pts[None, :, 1]
+        fy = self.p[:, 1:2] + sp * pts[None, :, 0] + cp * pts[None, :, 1]
+        d = np.minimum(self._line_map.lookup(fx, fy), cfg.line_truncate)
+        sigma = cfg.line_sigma_abs + cfg.line_sigma_rel * np.asarray(ranges, dtype=float).reshape(-1)
+        cost = ((d / sigma[None, :]) ** 2).sum(axis=1) * min(1.0, cfg.line_effective_points / n_pts)
+        like = np.exp(-0.5 * (cost - cost.min()))
+        moved, limited = self._reweight(like, mean)
+        self.last_gate = GateResult(n_pts, 0, moved, limited)
+        return self.last_gate
+
+    def _reweight(self, like: np.ndarray, prior_mean: np.ndarray) -> tuple[float, bool]:
+        """Apply the likelihood, but move the mean at most max_step per frame."""
+        cfg = self.config
+        old = self.w.copy()
+        new = old * like
+        total = new.sum()
         if not np.isfinite(total) or total <= 1e-300:
-            self.w[:] = 1.0 / len(self.w)
-        else:
-            self.w /= total
-        if 1.0 / np.sum(self.w ** 2) < self.config.resample_ratio * len(self.w):
+            return 0.0, False
+        new /= total
+        self.w = new
+        mean, _ = self._moments()
+        dxy = float(math.hypot(mean[0] - prior_mean[0], mean[1] - prior_mean[1]))
+        dth = abs(float(wrap(mean[2] - prior_mean[2])))
+        alpha = min(1.0, cfg.max_step_xy / max(dxy, 1e-12), cfg.max_step_theta / max(dth, 1e-12))
+        if alpha < 1.0:
+            self.w = old + alpha * (new - old)
+            self.w /= self.w.sum()
+        if 1.0 / np.sum(self.w ** 2) < cfg.resample_ratio * len(self.w):
             self._resample()
+        return min(dxy, alpha * dxy), alpha < 1.0
+
+    def _widen(self) -> None:
+        cfg, n = self.config, self.config.particles
+        self.p[:, :2] += self.rng.normal(0.0, cfg.lost_spread_xy, (n, 2))
+        self.p[:, 2] = wrap(self.p[:, 2] + self.rng.normal(0.0, cfg.lost_spread_theta, n))
+        self.lost_frames = 0
 
     def _resample(self) -> None:
         """Low-variance (systematic) resampling."""
@@ -152,12 +344,12 @@ class ParticleFilter:
         positions = (self.rng.random() + np.arange(n)) / n
         idx = np.minimum(np.searchsorted(np.cumsum(self.w), positions), n - 1)
         self.p = self.p[idx]
+        self.scale = self.scale[idx]
         self.w = np.full(n, 1.0 / n)
 
     def estimate(self) -> PoseEstimate:
-        w = self.w
-        x, y = float(w @ self.p[:, 0]), float(w @ self.p[:, 1])
-        theta = float(math.atan2(w @ np.sin(self.p[:, 2]), w @ np.cos(self.p[:, 2])))
-        d = np.column_stack([self.p[:, 0] - x, self.p[:, 1] - y, wrap(self.p[:, 2] - theta)])
-        cov = (d * w[:, None]).T @ d
-        return PoseEstimate(x=x, y=y, theta=theta, covariance=tuple(tuple(float(v) for v in row) for row in cov))
+        cfg = self.config
+        mean, cov = self._moments()
+        cov = cov + np.diag([cfg.min_std_xy ** 2 / 2, cfg.min_std_xy ** 2 / 2, cfg.min_std_theta ** 2])
+        return PoseEstimate(x=float(mean[0]), y=float(mean[1]), theta=float(mean[2]),
+                            covariance=tuple(tuple(float(v) for v in row) for row in cov))

@@ -1,6 +1,6 @@
 """One camera frame in, every detection out: the per-frame part of perception.
 
-The HSV conversion is shared by the detectors; the ball's pixels are masked out of the goal
+The HSV conversion is shared by the detectors (ball, goal posts, obstacles, field-line points); the ball's pixels are masked out of the goal
 detector's white mask (the ball's specular highlight is white).
 """
 
@@ -15,6 +15,7 @@ from .ball_detector import BallDetection, BallDetector, BallDetectorConfig
 from .camera import CameraIntrinsics
 from .goal_detector import GoalDetection, GoalDetector, GoalDetectorConfig
 from .kinematics import CameraPose
+from .line_detector import LineDetector, LineDetectorConfig, LinePoints
 from .obstacles import ObstacleDetection, ObstacleDetector, ObstacleDetectorConfig
 
 
@@ -23,6 +24,7 @@ class FrameConfig:
     ball: BallDetectorConfig = field(default_factory=BallDetectorConfig)
     goal: GoalDetectorConfig = field(default_factory=GoalDetectorConfig)
     obstacles: ObstacleDetectorConfig | None = field(default_factory=ObstacleDetectorConfig)
+    lines: LineDetectorConfig | None = field(default_factory=LineDetectorConfig)
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,7 @@ class FrameObservation:
     goal: GoalDetection
     obstacles: tuple[ObstacleDetection, ...]
     camera_pose: CameraPose
+    lines: LinePoints = field(default_factory=LinePoints.empty)
 
     @property
     def ball(self) -> BallDetection | None:
@@ -47,6 +50,7 @@ class FramePerception:
         self.ball_detector = BallDetector(config.ball)
         self.goal_detector = GoalDetector(config.goal)
         self.obstacle_detector = ObstacleDetector(config.obstacles) if config.obstacles else None
+        self.line_detector = LineDetector(config.lines) if config.lines else None
 
     def process(self, image_rgb: np.ndarray, pose: CameraPose, time: float = 0.0) -> FrameObservation:
         h, w = image_rgb.shape[:2]
@@ -62,5 +66,7 @@ class FramePerception:
                 cv2.circle(exclude, (int(b.u), int(b.v)), int(b.radius_px + 2), 255, -1)
         goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, exclude=exclude)
         obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics) if self.obstacle_detector else []
+        lines = self.line_detector.detect(hsv, pose, self.intrinsics, exclude) if self.line_detector \
+            else LinePoints.empty()
         return FrameObservation(time=time, balls=tuple(balls), goal=goal, obstacles=tuple(obstacles),
-                                camera_pose=pose)
+                                camera_pose=pose, lines=lines)

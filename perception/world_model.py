@@ -153,7 +153,7 @@ class WorldModel:
         od = odometry or Odometry()
         self.ball.predict(dt, od.dx, od.dy, od.dtheta)
         if self.mode == "camera":
-            self.localization.predict(od.dx, od.dy, od.dtheta)
+            self.localization.predict(od.dx, od.dy, od.dtheta, dt)
 
     # ---- corrections ---------------------------------------------------------------------------
 
@@ -191,6 +191,8 @@ class WorldModel:
                                          self._goal.left_post, self._goal.right_post, self._goal.posts)
         self._obstacles = tuple(Obstacle(o.position, o.team, o.distance, o.bearing, o.truncated)
                                 for o in frame.obstacles)
+        if len(frame.lines):
+            self.localization.update_lines(frame.lines.points, frame.lines.ranges)
 
     def _should_see_ball(self, frame: FrameObservation) -> bool:
         if self.intrinsics is None:

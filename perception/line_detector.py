@@ -1,0 +1,109 @@
+"""Field-line points: white marking pixels on the ground, projected into the robot frame.
+
+Posts are few (and near a goal the head usually looks down at the ball), but some field line is in
+view almost always: touch and goal lines, goal-area and penalty-area lines, the halfway line and
+the centre circle. This detector does not fit lines; it returns a sparse set of ground points on
+white markings, which localization scores against a distance map of the field's lines. That needs
+no line-to-landmark association at all (the map says how far any point is from *some* line), so a
+wrong association cannot happen; the pose prior keeps the symmetric field unambiguous.
+
+Sampling is sparse on purpose (every `row_step`-th row and `col_step`-th column): a white run
+across a sampled row or column is a line crossing; its centre is one point. Runs much wider than a
+line at that range (a robot's white body, a post seen from close, a line seen lengthwise) are
+dropped, and so is everything beyond `max_range_m` (a pixel's ground range error grows with the
+square of the range).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from .camera import CameraIntrinsics
+from .kinematics import CameraPose
+from .projection import pixel_to_ground
+
+
+@dataclass(frozen=True)
+class LineDetectorConfig:
+    value_min: int = 150
+    saturation_max: int = 60
+    row_step: int = 6
+    col_step: int = 8
+    line_width: float = 0.05  # m
+    width_slack: float = 2.5  # a run may be this many times the expected width ...
+    width_slack_px: float = 3.0  # ... plus this many pixels (blur, oblique crossings)
+    max_range_m: float = 4.0
+    max_points: int = 48
+
+    def __post_init__(self) -> None:
+        if self.row_step < 1 or self.col_step < 1 or self.max_points < 1:
+            raise ValueError("line detector steps and max_points must be at least 1")
+
+
+@dataclass(frozen=True)
+class LinePoints:
+    """Ground points on field markings, robot frame (N, 2), and their ranges (N,)."""
+
+    points: np.ndarray
+    ranges: np.ndarray
+
+    @staticmethod
+    def empty() -> "LinePoints":
+        return LinePoints(np.zeros((0, 2)), np.zeros(0))
+
+    def __len__(self) -> int:
+        return len(self.ranges)
+
+
+def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(line index, start, end) of the True runs along axis 1 of a 2-D boolean array."""
+    padded = np.zeros((mask.shape[0], mask.shape[1] + 2), np.int8)
+    padded[:, 1:-1] = mask
+    d = np.diff(padded, axis=1)
+    rs, cs = np.nonzero(d == 1)
+    re, ce = np.nonzero(d == -1)
+    return rs, cs, ce  # np.nonzero is row-major, so starts and ends pair up
+
+
+class LineDetector:
+    def __init__(self, config: LineDetectorConfig = LineDetectorConfig()):
+        self.config = config
+
+    def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics,
+               exclude: np.ndarray | None = None) -> LinePoints:
+        cfg = self.config
+        h, w = hsv.shape[:2]
+        low, high = (0, 0, cfg.value_min), (180, cfg.saturation_max, 255)
+        r0 = cfg.row_step // 2
+        c0 = cfg.col_step // 2
+        rows = cv2.inRange(np.ascontiguousarray(hsv[r0::cfg.row_step]), low, high) > 0
+        cols = cv2.inRange(np.ascontiguousarray(hsv[:, c0::cfg.col_step]), low, high).T > 0
+        if exclude is not None:
+            rows &= exclude[r0::cfg.row_step] == 0
+            cols &= exclude[:, c0::cfg.col_step].T == 0
+        ri, rs, re = _runs(rows)
+        ci, cs, ce = _runs(cols)
+        u = np.concatenate([(rs + re) / 2.0, ci * cfg.col_step + c0 + 0.5])
+        v = np.concatenate([ri * cfg.row_step + r0 + 0.5, (cs + ce) / 2.0])
+        length = np.concatenate([re - rs, ce - cs]).astype(float)
+        # Runs touching the image border may be cut: their centre is not the line's.
+        inside = np.concatenate([(rs > 0) & (re < w), (cs > 0) & (ce < h)])
+        if not inside.any():
+            return LinePoints.empty()
+        u, v, length = u[inside], v[inside], length[inside]
+        ground = pixel_to_ground(pose, intr, u, v)
+        ok = np.isfinite(ground[:, 0])
+        rel = ground[:, :2] - pose.translation[:2]
+        cam_range = np.sqrt((rel ** 2).sum(axis=1) + pose.translation[2] ** 2)
+        expected = intr.fx * cfg.line_width / np.where(ok, cam_range, 1.0)
+        ranges = np.hypot(ground[:, 0], ground[:, 1])
+        ok &= length <= cfg.width_slack * expected + cfg.width_slack_px
+        ok &= ranges <= cfg.max_range_m
+        pts, rng = ground[ok, :2], ranges[ok]
+        if len(rng) > cfg.max_points:
+            keep = np.linspace(0, len(rng) - 1, cfg.max_points).round().astype(int)
+            pts, rng = pts[keep], rng[keep]
+        return LinePoints(pts, rng)
