@@ -35,6 +35,7 @@ from behaviors.soccer.sensors import (
 from gait import JOINTS
 from gait.kicks import KICK_TYPES
 from matches.agent import mirror_pose, mirror_xy
+from perception.obstacle_memory import ObstacleMemory
 from perception.world_model import Odometry, OracleTruth
 
 _HEAD_YAW, _HEAD_PITCH = JOINTS.index("head_yaw"), JOINTS.index("head_pitch")
@@ -107,9 +108,11 @@ class SoccerPerceiver:
         self.field = field
         self.mode = perception.mode
         self._frame_shown: Any = None
+        self.obstacles = ObstacleMemory()
 
     def reset(self) -> None:
-        """After the referee placed the robot: keep beliefs; localization re-converges from posts."""
+        """After the referee placed the robot: forget nearby robots; localization re-converges from posts."""
+        self.obstacles.reset()
 
     def update(self, t: float, proprio: Any, odometry: tuple[float, float, float], data: Any,
                truth: dict | None, inbox: dict) -> PerceptionView:
@@ -119,6 +122,10 @@ class SoccerPerceiver:
         if inbox:
             fused_teammate_ball(self.perception.world, inbox, self.side_sign, t)
         snap = self.perception.step(data, t, Odometry(*odometry), oracle=oracle)
+        self.obstacles.move(*odometry)
+        if snap.frame_processed:
+            self.obstacles.observe(t, [(o.position[0], o.position[1], o.team, o.truncated) for o in snap.obstacles])
+        self.obstacles.forget(t)
         frame = None
         last = self.perception.last_frame
         if self.mode == "camera" and last is not None and last is not self._frame_shown:
@@ -168,8 +175,8 @@ class SoccerPerceiver:
         goal = self._goal_belief(snap, pose)
         team = agent.team
         obstacles = tuple(
-            Obstacle(tuple(o.position), team_is_mine=(o.team == team) if o.team in ("home", "away") else None)
-            for o in snap.obstacles
+            Obstacle((o.x, o.y), team_is_mine=(o.team == team) if o.team in ("home", "away") else None)
+            for o in self.obstacles.tracks
         )
         motion = agent.motion.state
         return SoccerSensors(

@@ -308,8 +308,24 @@ def searched_long(s: SoccerSensors, ctx: Any) -> bool:
 
 
 def wander(s: SoccerSensors, ctx: Any) -> tuple:
-    """Walk to a new vantage point: toward the field centre, or straight on when already near it."""
+    """Walk to a new vantage point.
+
+    A robot close ahead may hide the ball: step sideways around it (the side is chosen once per
+    activation, away from the robot's centre line). Otherwise walk toward the field centre, or
+    straight on when already near it.
+    """
     p = ctx.params
+    side = ctx.memory.get("side")
+    if side is None:
+        ahead = [o for o in s.obstacles if o.distance < 2.0 and abs(bearing(o.position_robot)) < math.radians(45)]
+        if ahead:
+            nearest = min(ahead, key=lambda o: o.distance)
+            side = -1.0 if nearest.position_robot[1] > 0 else 1.0
+        else:
+            side = 0.0
+        ctx.memory["side"] = side
+    if side:
+        return limit_gait(p, 0.3 * p["search_wander_speed"], side * p["max_side"], 0.0)
     if s.pose.confidence > 0.2:
         rel = field_to_robot(s.pose.pose_field, (0.0, 0.0))
         if norm(rel) > 1.0:

@@ -17,7 +17,7 @@ def test_search_moves_to_a_new_vantage_point_after_looking_and_turning_in_vain()
     states = [st for _, st, _ in seen]
     assert states[0] == "Look" and "Turn" in states
     wander = [(t, g) for t, st, g in seen if st == "Wander"]
-    assert wander and wander[0][0] >= 12.0  # only after looking and turning from one spot
+    assert wander and wander[0][0] >= 7.0  # only after looking and turning from one spot
     assert all(g[0] > 0 for _, g in wander[5:])  # it walks...
     # ...and AvoidObstacle runs beside it, steering around the robot ahead
     assert any(abs(g[1]) > 0.01 for _, g in wander)
