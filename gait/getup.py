@@ -3,16 +3,17 @@
 Why keyframes, not the IK: on the ground the robot is supported by hands, knees and feet at
 once, which placo's walk model does not describe; a posture script is what works on real
 kid-size robots too. The sequence for both sides:
-1. arms out sideways (shoulder roll ~75 deg): the pitch joints can then turn without sweeping
+1. arms out sideways (shoulder roll ~65 deg): the pitch joints can then turn without sweeping
    the arms through the ground;
-2. arms turned overhead (front: pitch -2.5, back: +2.5) and brought in: hands on the ground;
-3. legs tucked (hips and knees fully bent, ankles flexed) while the arms push the chest up
-   (front) or sit the trunk up (back);
-4. the arms push the trunk over the feet, then the robot rises from the squat into the stand.
+2. arms turned overhead (front: pitch -2.4, back: +2.9) and brought in: hands on the ground;
+3. legs folded fully under the hips while the arms push the chest up (front) or sit the trunk
+   up (back);
+4. a throw: the arms swing through (their reaction pitches the trunk over the feet) while the
+   knees spread (hip roll out, soles kept flat by the ankle roll), which lets the pelvis drop
+   between the knees so the CoM can pass over the feet; from that squat, rise into the stand.
 
-STATUS (measured, docs/gait.md): steps 1-3 work from both sides (the trunk reaches ~40-55 deg
-from vertical); step 4 does not yet bring the CoM over the feet, so these motions do NOT yet
-get the robot up. The manager retries them; the drills report `success: false`.
+Measured (docs/gait.md): 20/20 from the front (5.8 s) and 20/20 from the back (5.4 s) in the
+getup drill. Lying on a flank, the robot first rolls onto its back (`ROLL`, then the back get-up).
 """
 
 from __future__ import annotations
@@ -41,24 +42,74 @@ def _both(pose: dict[str, float]) -> dict[str, float]:
     return out
 
 
-def _script(arm_over: float, arm_push: float, arm_over_feet: float) -> list[tuple[float, dict[str, float]]]:
-    flat = dict(shoulder_pitch=0.0, shoulder_roll=1.3, elbow=0.0, hip_pitch=0.0, knee=0.0,
-                ankle_pitch=0.0, hip_roll=0.0, ankle_roll=0.0, hip_yaw=0.0, head_pitch=0.0, head_yaw=0.0)
-    return [
-        (0.4, flat),
-        (0.9, dict(shoulder_pitch=arm_over)),
-        (1.3, dict(shoulder_roll=0.1)),
-        (2.0, dict(hip_pitch=-1.7, knee=2.27, ankle_pitch=-1.2, shoulder_pitch=arm_push)),
-        (2.8, dict(shoulder_pitch=arm_over_feet)),
-        (3.4, dict(shoulder_pitch=0.0)),
-        (4.2, dict(hip_pitch=-0.9, knee=1.8, ankle_pitch=-0.9)),
-    ]
+# Keyframes (t in s from the start; left-side values, mirrored onto the right by `_both`).
+# Found by a cross-entropy search over 7 keyframes x (time + 7 sagittal/roll joints) in the drill
+# simulation, starting from the hand-written script (docs/gait.md), then checked on 20 seeds.
+# Joints not named keep the previous keyframe's value; hip_yaw and the head stay at zero.
+_FRONT = [
+    # Flat, arms out sideways so the shoulders can turn without sweeping the ground.
+    (0.35, dict(shoulder_pitch=-0.07, shoulder_roll=1.10, elbow=0.47, hip_pitch=-0.31, knee=0.16,
+                ankle_pitch=-0.04, hip_roll=-0.08, hip_yaw=0.0, head_pitch=0.0, head_yaw=0.0)),
+    # Arms turned overhead, then brought in: hands on the ground ahead of the head.
+    (0.65, dict(shoulder_pitch=-2.38, shoulder_roll=1.09, elbow=-0.01, hip_pitch=0.02, knee=-0.10,
+                ankle_pitch=-0.24, hip_roll=-0.30)),
+    (0.93, dict(shoulder_pitch=-2.46, shoulder_roll=0.21, elbow=0.33, hip_pitch=-0.10, knee=-0.09,
+                ankle_pitch=-0.01, hip_roll=-0.05)),
+    # Arms push the chest up while the legs fold fully under the hips (hands and toes).
+    (1.59, dict(shoulder_pitch=-1.41, shoulder_roll=-0.03, elbow=0.05, hip_pitch=-1.69, knee=2.11,
+                ankle_pitch=-1.26, hip_roll=-0.16)),
+    # Arms back overhead (hands reach further ahead), hips opening a little.
+    (2.33, dict(shoulder_pitch=-2.82, shoulder_roll=-0.13, elbow=-0.13, hip_pitch=-1.29, knee=2.27,
+                ankle_pitch=-0.84, hip_roll=0.18)),
+    # The throw: arms swept from overhead down (0.6 s) while the hips close again and the knees
+    # spread (hip roll out): the spread legs let the pelvis drop between the knees, so the CoM
+    # passes back over the feet, and the arms' swing carries it there.
+    (2.95, dict(shoulder_pitch=-0.44, shoulder_roll=0.05, elbow=0.01, hip_pitch=-1.74, knee=2.27,
+                ankle_pitch=-1.26, hip_roll=0.34)),
+    # Squat with the arms behind (a counterweight), knees apart; then rise into the stand.
+    (3.69, dict(shoulder_pitch=0.26, shoulder_roll=-0.20, elbow=0.01, hip_pitch=-1.00, knee=2.08,
+                ankle_pitch=-1.07, hip_roll=0.43)),
+]
+_BACK = [
+    (0.39, dict(shoulder_pitch=0.25, shoulder_roll=1.14, elbow=0.11, hip_pitch=0.21, knee=-0.10,
+                ankle_pitch=0.61, hip_roll=-0.31, hip_yaw=0.0, head_pitch=0.0, head_yaw=0.0)),
+    # Arms turned overhead past the head, then in: hands on the ground behind the shoulders.
+    (0.83, dict(shoulder_pitch=2.92, shoulder_roll=1.31, elbow=-0.01, hip_pitch=-0.31, knee=-0.10,
+                ankle_pitch=-0.06, hip_roll=0.40)),
+    (1.14, dict(shoulder_pitch=2.82, shoulder_roll=-0.05, elbow=-0.03, hip_pitch=-0.46, knee=0.34,
+                ankle_pitch=-0.28, hip_roll=0.05)),
+    # Sit up: the arms push the trunk up from behind while the legs fold (feet by the hips).
+    (1.76, dict(shoulder_pitch=1.54, shoulder_roll=0.07, elbow=-0.24, hip_pitch=-1.74, knee=2.16,
+                ankle_pitch=-1.16, hip_roll=-0.14)),
+    (2.55, dict(shoulder_pitch=2.17, shoulder_roll=-0.09, elbow=-0.13, hip_pitch=-1.48, knee=2.27,
+                ankle_pitch=-1.26, hip_roll=-0.18)),
+    # The rock forward: arms swung from behind to down (their reaction pitches the trunk forward)
+    # with the knees spread wide (hip roll 45 deg, a frog squat): the pelvis passes between the
+    # knees onto the feet.
+    (3.17, dict(shoulder_pitch=0.13, shoulder_roll=0.02, elbow=0.28, hip_pitch=-1.74, knee=2.27,
+                ankle_pitch=-0.22, hip_roll=0.78)),
+    (3.93, dict(shoulder_pitch=0.64, shoulder_roll=0.09, elbow=0.19, hip_pitch=-1.74, knee=2.27,
+                ankle_pitch=-0.96, hip_roll=0.62)),
+]
+
+
+def _with_ankle_roll(script):
+    """Soles kept parallel to the ground: the ankle roll undoes the hip roll."""
+    out = []
+    for t, pose in script:
+        pose = dict(pose)
+        if "hip_roll" in pose:
+            pose["ankle_roll"] = -pose["hip_roll"]
+        out.append((t, pose))
+    return out
 
 
 GETUP_SCRIPTS = {
-    "front": _script(-2.5, -1.6, -2.5),
-    "back": _script(2.5, 1.2, 2.3),
+    "front": _with_ankle_roll(_FRONT),
+    "back": _with_ankle_roll(_BACK),
 }
+#: Time from the last keyframe into the walk's stand pose (s).
+GETUP_RISE = {"front": 1.13, "back": 1.04}
 
 
 class Brace:
@@ -81,8 +132,9 @@ def make_getup(side: str, desc: RobotDescription, stand_pose: np.ndarray | None 
     """
     if side == "brace":
         return Brace(desc)
-    script = GETUP_SCRIPTS["back" if side == "back" else "front"]
+    key = "back" if side == "back" else "front"
+    script = GETUP_SCRIPTS[key]
     frames = [Keyframe(t, _both(p)) for t, p in script]
     final = dict(zip(JOINTS, stand_pose)) if stand_pose is not None else desc.standing_pose()
-    frames.append(Keyframe(script[-1][0] + 1.0, final))
+    frames.append(Keyframe(script[-1][0] + GETUP_RISE[key], final))
     return KeyframeMotion(f"getup_{side}", frames)

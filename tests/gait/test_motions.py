@@ -94,7 +94,6 @@ def test_kick_runs_to_done_and_manager_reports_it():
     assert done == "forward_right"
 
 
-@pytest.mark.xfail(strict=True, reason="get-up motions reach ~40-55 deg tilt but do not stand yet (docs/gait.md)")
 @pytest.mark.parametrize("side", ["front", "back"])
 def test_getup_succeeds(side):
     out = run_drill("getup", 0, {"side": side})
