@@ -68,6 +68,9 @@ class LocalizationConfig:
     line_min_points: int = 5
     line_gate_fraction: float = 0.35  # of points within line_gate_m at the prior mean, or skip
     line_gate_m: float = 0.3
+    # After a fall the gait's odometry knows nothing of how the robot rolled and got up.
+    fall_spread_xy: float = 0.25  # m added to the cloud when the robot is up again
+    fall_spread_theta: float = 0.3  # rad, on top of the IMU's measured yaw change
     resample_ratio: float = 0.5
 
     def __post_init__(self) -> None:
@@ -331,6 +334,14 @@ class ParticleFilter:
         if 1.0 / np.sum(self.w ** 2) < cfg.resample_ratio * len(self.w):
             self._resample()
         return min(dxy, alpha * dxy), alpha < 1.0
+
+    def after_fall(self, yaw_change: float) -> None:
+        """The robot fell and stood up again: turn the cloud by the yaw change the IMU measured
+        across the fall (a gyro-integrated relative yaw) and widen it, so that the gate opens."""
+        cfg, n = self.config, self.config.particles
+        self.p[:, :2] += self.rng.normal(0.0, cfg.fall_spread_xy, (n, 2))
+        self.p[:, 2] = wrap(self.p[:, 2] + yaw_change + self.rng.normal(0.0, cfg.fall_spread_theta, n))
+        self.lost_frames = 0
 
     def _widen(self) -> None:
         cfg, n = self.config, self.config.particles

@@ -10,6 +10,8 @@ The camera fires at its own rate; between frames the world model only predicts. 
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -37,6 +39,7 @@ class RobotPerception:
         self.world = WorldModel(landmarks, initial_pose, world, rng=rng, intrinsics=self.camera.intrinsics)
         self.last_frame: FrameObservation | None = None
         self.last_image: np.ndarray | None = None
+        self.fall = FallGuard()
 
     @property
     def mode(self) -> str:
@@ -47,7 +50,13 @@ class RobotPerception:
         self.world.predict(sim_time, odometry)
         if self.camera.due(sim_time):
             if self.mode == "camera":
-                pose = self.kinematics.camera_pose(self.sensors.read(data))
+                proprio = self.sensors.read(data)
+                state = self.fall.update(proprio.imu_quat)
+                if state == "up again":
+                    self.world.localization.after_fall(self.fall.yaw_change)
+                if state != "upright":  # rolling on the ground: the image is of no use
+                    return self.world.snapshot()
+                pose = self.kinematics.camera_pose(proprio)
                 self.last_image = self.camera.render(data)
                 self.last_frame = self.frames.process(self.last_image, pose, sim_time)
                 self.world.observe(self.last_frame, self.camera.period)
@@ -59,3 +68,47 @@ class RobotPerception:
 
     def close(self) -> None:
         self.camera.close()
+
+
+class FallGuard:
+    """Tells from the IMU when the robot lies down and when it is up again.
+
+    Tilt above `down_deg` is a fall; below `up_deg` for `settle_frames` camera frames it is up
+    again, and `yaw_change` is the IMU's yaw then minus its yaw before the fall (only the change
+    is used: a gyro gives it over a few seconds, the absolute yaw of an IMU drifts).
+    """
+
+    def __init__(self, down_deg: float = 45.0, up_deg: float = 20.0, settle_frames: int = 8):
+        self.down = math.radians(down_deg)
+        self.up = math.radians(up_deg)
+        self.settle_frames = settle_frames
+        self.fallen = False
+        self._settled = 0
+        self._yaw_upright = 0.0
+        self.yaw_change = 0.0
+
+    @staticmethod
+    def tilt_and_yaw(q) -> tuple[float, float]:
+        w, x, y, z = (float(v) for v in q)
+        n = math.sqrt(w * w + x * x + y * y + z * z)
+        w, x, y, z = w / n, x / n, y / n, z / n
+        up_z = 1.0 - 2.0 * (x * x + y * y)  # the body z axis's vertical component
+        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        return math.acos(max(-1.0, min(1.0, up_z))), yaw
+
+    def update(self, q) -> str:
+        """'upright', 'down' (fallen or getting up) or 'up again' (once, when it stood up)."""
+        tilt, yaw = self.tilt_and_yaw(q)
+        if not self.fallen:
+            if tilt > self.down:
+                self.fallen, self._settled = True, 0
+                return "down"
+            self._yaw_upright = yaw
+            return "upright"
+        self._settled = self._settled + 1 if tilt < self.up else 0
+        if self._settled < self.settle_frames:
+            return "down"
+        self.fallen = False
+        self.yaw_change = math.remainder(yaw - self._yaw_upright, 2 * math.pi)
+        self._yaw_upright = yaw
+        return "up again"

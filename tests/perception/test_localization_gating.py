@@ -1,0 +1,96 @@
+"""Localization must not be dragged off by false or wrongly associated posts.
+
+The recorded sequence is the score drill (seed 5) in which the ungated filter lost the attacker: 32 s
+of the walking gait's odometry at 100 Hz and the post detector's output per camera frame, about
+half of it false posts (field lines seen at the image border or cut by the ball), with the truth.
+The old filter ended 0.7-1.0 m off (every rng seed); the gated one stays within ~0.25 m.
+"""
+
+import gzip
+import json
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+from perception.field_model import FieldLandmarks
+from perception.line_map import LineMap
+from perception.localization import ParticleFilter, PostObservation
+
+DATA = pathlib.Path(__file__).parent / "data" / "score_seed5_posts.json.gz"
+
+
+def _replay(seed: int) -> tuple[float, float]:
+    rec = json.load(gzip.open(DATA, "rt"))
+    dt = 1.0 / rec["rate_hz"]
+    pf = ParticleFilter(FieldLandmarks(), tuple(rec["truth"][0]), np.random.default_rng(seed))
+    worst, worst_step, prev = 0.0, 0.0, None
+    for odo, truth, posts in zip(rec["odometry"], rec["truth"], rec["posts"]):
+        pf.predict(*odo, dt=dt)
+        if posts is None:
+            continue
+        pf.update_posts([PostObservation(x, y, label) for x, y, label in posts])
+        est = pf.estimate()
+        worst = max(worst, math.hypot(est.x - truth[0], est.y - truth[1]))
+        if prev is not None:
+            worst_step = max(worst_step, math.hypot(est.x - prev[0], est.y - prev[1]))
+        prev = (est.x, est.y)
+    return worst, worst_step
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_recorded_drill_near_goal_stays_localised(seed):
+    worst, worst_step = _replay(seed)
+    assert worst < 0.4, f"pose error reached {worst:.2f} m"
+    assert worst_step < 0.25, f"one frame moved the estimate {worst_step:.2f} m"
+
+
+def test_gate_rejects_a_post_far_from_its_prediction_and_caps_the_step():
+    lm = FieldLandmarks()
+    pf = ParticleFilter(lm, (3.6, 1.8, -1.4), np.random.default_rng(0))
+    before = pf.estimate()
+    # A "post" 0.8 m nearer than the real one (a line end): outside the gate, ignored.
+    lx, ly = lm.post_xy(1.0, "left")
+    c, s = math.cos(-1.4), math.sin(-1.4)
+    rx, ry = c * (lx - 3.6) + s * (ly - 1.8), -s * (lx - 3.6) + c * (ly - 1.8)
+    gate = pf.update_posts([PostObservation(rx * 0.4, ry * 0.4)])
+    assert gate.accepted == 0 and gate.rejected == 1
+    after = pf.estimate()
+    assert math.hypot(after.x - before.x, after.y - before.y) < 0.02
+    # A wide prior (lost): a matching post may pull it, but no more than max_step_xy per frame.
+    pf.reset((3.6, 1.8, -1.4), (0.6, 0.6, 0.05))
+    before = pf.estimate()
+    gate = pf.update_posts([PostObservation(rx, ry, "unknown")])
+    after = pf.estimate()
+    assert math.hypot(after.x - before.x, after.y - before.y) <= pf.config.max_step_xy + 1e-6
+
+
+def test_the_other_goal_is_not_an_explanation():
+    """Posts seen as a pair where the *other* goal would be are rejected, not a jump across the field."""
+    lm = FieldLandmarks()
+    pf = ParticleFilter(lm, (3.0, 0.0, 0.0), np.random.default_rng(0))
+    # What a robot at (-3, 0) facing -x would see of the -x goal: the same image as ours.
+    posts = [PostObservation(1.55, 1.35, "left"), PostObservation(1.55, -1.35, "right")]
+    for _ in range(5):
+        pf.update_posts(posts)
+    est = pf.estimate()
+    assert est.x == pytest.approx(3.0, abs=0.05)  # the +x goal is at 1.55 m: consistent, kept
+    far = [PostObservation(4.0, 1.35, "left"), PostObservation(4.0, -1.35, "right")]
+    gate = pf.update_posts(far)
+    assert gate.accepted == 0
+
+
+def test_line_points_correct_a_drift_along_the_field():
+    lm = FieldLandmarks()
+    true = (3.2, 0.0, 0.0)  # 0.3 m in front of the goal-area line (x = 3.5)
+    pf = ParticleFilter(lm, (3.0, 0.0, 0.0), np.random.default_rng(0), initial_std=(0.15, 0.15, 0.02))
+    ys = np.linspace(-1.0, 1.0, 12)
+    line_x = lm.half_length - lm.goal_area_depth + lm.line_width / 2
+    pts = np.column_stack([np.full_like(ys, line_x - true[0]), ys])
+    for _ in range(30):
+        pf.predict(0.0, 0.0, 0.0, dt=1 / 15)
+        pf.update_lines(pts, np.hypot(pts[:, 0], pts[:, 1]))
+    est = pf.estimate()
+    assert est.x == pytest.approx(true[0], abs=0.06)
+    assert LineMap(lm).lookup(np.array([0.0]), np.array([0.0]))[0] < 0.02  # the halfway line
