@@ -48,12 +48,17 @@ class FallDetector:
 
     @staticmethod
     def lying_side(p: Proprioception) -> str:
-        """Which face is down: from the trunk's x (front) and y (left) axes' vertical parts."""
+        """Which face is down: 'front', 'back', 'left' or 'right' (the flank on the ground).
+
+        From the earth-z parts of the trunk's x (forward) and y (left) axes: the axis that points
+        most steeply down names the face on the ground (y down: lying on the left flank). Front
+        and back win ties, as the get-ups start from there.
+        """
         R = p.rotation()
         fx, fy = R[2, 0], R[2, 1]  # earth-z components of the trunk's x and y axes
         if abs(fx) >= abs(fy):
             return "front" if fx < 0 else "back"
-        return "left" if fy > 0 else "right"
+        return "left" if fy < 0 else "right"
 
     def update(self, p: Proprioception) -> FallStatus:
         c = self.config

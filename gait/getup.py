@@ -108,6 +108,16 @@ GETUP_SCRIPTS = {
     "front": _with_ankle_roll(_FRONT),
     "back": _with_ankle_roll(_BACK),
 }
+#: Lying on a flank (written for the left flank down; the right is mirrored): the lower arm
+#: reaches forward and props the chest, the upper arm swings back over the trunk, the legs
+#: stretch: the body tips onto its back, where the manager starts the back get-up.
+ROLL = [
+    (0.4, dict(shoulder_pitch=-1.6, shoulder_roll=0.3, elbow=0.0, hip_pitch=0.2, knee=0.0,
+               ankle_pitch=0.0, hip_roll=0.0, ankle_roll=0.0, hip_yaw=0.0, head_pitch=0.0, head_yaw=0.0)),
+    (1.0, dict()),
+]
+_ROLL_UPPER = dict(shoulder_pitch=2.0, shoulder_roll=0.6)
+
 #: Time from the last keyframe into the walk's stand pose (s).
 GETUP_RISE = {"front": 1.13, "back": 1.04}
 
@@ -132,9 +142,25 @@ def make_getup(side: str, desc: RobotDescription, stand_pose: np.ndarray | None 
     """
     if side == "brace":
         return Brace(desc)
+    if side in ("left", "right"):
+        return _roll(side)
     key = "back" if side == "back" else "front"
     script = GETUP_SCRIPTS[key]
     frames = [Keyframe(t, _both(p)) for t, p in script]
     final = dict(zip(JOINTS, stand_pose)) if stand_pose is not None else desc.standing_pose()
     frames.append(Keyframe(script[-1][0] + GETUP_RISE[key], final))
     return KeyframeMotion(f"getup_{side}", frames)
+
+
+def _roll(side: str) -> KeyframeMotion:
+    """Tip from the `side` flank onto the back (then the manager sees 'back' and gets up)."""
+    upper = "right" if side == "left" else "left"
+    sign = 1.0 if upper == "left" else -1.0
+    frames = []
+    for t, pose in ROLL:
+        full = _both(pose)
+        if pose:
+            full[f"{upper}_shoulder_pitch"] = _ROLL_UPPER["shoulder_pitch"]
+            full[f"{upper}_shoulder_roll"] = sign * _ROLL_UPPER["shoulder_roll"]
+        frames.append(Keyframe(t, full))
+    return KeyframeMotion(f"roll_{side}", frames)

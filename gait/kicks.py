@@ -123,27 +123,37 @@ def _forward_left() -> KickType:
     )
 
 
-def _side_left() -> KickType:
-    """Kick outward with the left foot: the ball sits beside it and goes left."""
+def _side_right() -> KickType:
+    """An inside-of-foot sweep: the left foot swings across in front of the right foot, ball goes right.
+
+    The ball lies in front of the *support* foot (its centre ~0.15 m ahead, where the forward
+    kick's ball also sits). The kicking foot steps forward to clear the support toe, winds up
+    outward, then sweeps inward with the hip's adduction (and the support hip's yaw): a faster
+    and stronger swing than the outward hip-roll one, which moved the ball ~0.2 m. The sweep
+    stops 2 cm past the ball and the foot comes back slowly (a hard follow-through across the
+    body threw the CoM behind the support heel). Keys found by a cross-entropy search in the
+    kick drill (docs/gait.md); the kicking-side arm swings forward a little with the shot.
+    """
     return KickType(
-        name="side_left", foot="left", direction=(0.0, 1.0),
-        region=KickRegion(-0.02, 0.02, 0.12, 0.16),
+        name="side_right", foot="left", direction=(0.0, -1.0),
+        region=KickRegion(0.131, 0.161, -0.062, -0.022),
         foot_keys=(
             Key(0.0, (0.0, 0.0, 0.0)), Key(0.6, (0.0, 0.0, 0.0)),
-            Key(0.85, (0.0, 0.0, 0.04)), Key(1.1, (0.0, -0.025, 0.04)),
-            Key(1.25, (0.0, 0.09, 0.04), (0.0, 1.0, 0.0)),
-            Key(1.5, (0.0, 0.03, 0.04)), Key(1.8, (0.0, 0.0, 0.03)), Key(2.0, (0.0, 0.0, 0.0)),
+            Key(0.85, (0.03, 0.01, 0.04)), Key(1.1, (0.10, 0.047, 0.044)),
+            Key(1.23, (0.10, -0.057, 0.044), (0.0, -1.57, 0.0)),
+            Key(1.33, (0.10, -0.08, 0.044)), Key(2.14, (0.05, 0.0, 0.04)),
+            Key(2.44, (0.0, 0.0, 0.03)), Key(2.64, (0.0, 0.0, 0.0)),
         ),
-        support_keys=(Key(0.0, (0.0, 0.0, 0.0)), Key(2.8, (0.0, 0.0, 0.0))),
-        com_keys=((0.0, 0.0, 0.0), (0.6, 0.01, -0.9), (1.1, 0.01, -0.9), (1.6, 0.01, -0.9),
-                  (2.0, 0.01, -0.9), (2.6, 0.0, 0.0), (2.8, 0.0, 0.0)),
-        duration=2.8, shot=(1.1, 1.3),
+        support_keys=(Key(0.0, (0.0, 0.0, 0.0)), Key(3.44, (0.0, 0.0, 0.0))),
+        com_keys=((0.0, 0.0, 0.0), (0.6, 0.012, -0.9), (1.1, 0.012, -0.9), (1.73, 0.0025, -0.9),
+                  (2.64, 0.0, -0.9), (3.24, 0.0, 0.0), (3.44, 0.0, 0.0)),
+        duration=3.44, shot=(1.1, 1.23), arm_swing=-0.27,
     )
 
 
 def _registry() -> dict[str, KickType]:
-    fl, sl = _forward_left(), _side_left()
-    kinds = (fl, fl.mirrored("right", "forward_right"), sl, sl.mirrored("right", "side_right"))
+    fl, sr = _forward_left(), _side_right()
+    kinds = (fl, fl.mirrored("right", "forward_right"), sr, sr.mirrored("right", "side_left"))
     return {k.name: k for k in kinds}
 
 

@@ -29,6 +29,23 @@ def test_forward_kick_moves_ball_forward_without_falling(name):
     assert abs(out["ball_direction_error_deg"]) <= 10.0
 
 
+@pytest.mark.parametrize("name", ["side_left", "side_right"])
+def test_side_kick_moves_ball_sideways_without_falling(name):
+    out = run_drill("kick", 0, {"kick": name})
+    assert out["accepted"], out["refusal"]
+    assert not out["fell"]
+    sideways = out["ball_left_m"] if name == "side_left" else -out["ball_left_m"]
+    assert sideways >= 0.6  # measured 0.71-0.77 m over 20 kicks; see docs/gait.md
+    assert abs(out["ball_direction_error_deg"]) <= 10.0
+
+
+def test_side_kick_is_an_inside_sweep_with_the_other_foot():
+    # The ball lies ahead of the support foot; the foot on the far side sweeps it across.
+    left, right = KICK_TYPES["side_left"], KICK_TYPES["side_right"]
+    assert left.direction == (0.0, 1.0) and left.foot == "right" and left.region.center()[1] > 0
+    assert right.direction == (0.0, -1.0) and right.foot == "left" and right.region.center()[1] < 0
+
+
 def test_push_is_detected_as_a_fall_with_its_side():
     sim = DrillSim()
     r = DrillRunner(sim)
@@ -56,6 +73,33 @@ def test_fall_detector_from_imu_alone():
     for i in range(40):
         st = det.update(Proprioception(time=0.01 * (i + 1), imu_quat=lying))
     assert st is FallStatus.FALLEN and det.side == "back" and det.falls == 1
+
+
+@pytest.mark.parametrize("roll,side", [(-90.0, "left"), (90.0, "right"), (-75.0, "left")])
+def test_fall_detector_names_the_flank_lain_on(roll, side):
+    from gait.proprioception import Proprioception
+
+    det = FallDetector()
+    a = math.radians(roll) / 2  # rotation about the trunk's x: -90 deg puts the left flank down
+    quat = np.array([math.cos(a), math.sin(a), 0.0, 0.0])
+    for i in range(40):
+        st = det.update(Proprioception(time=0.01 * i, imu_quat=quat))
+    assert st is FallStatus.FALLEN and det.side == side
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_lying_on_a_flank_starts_a_roll_onto_the_back(side):
+    from gait.getup import make_getup
+    from robot_models import DARWIN_OP
+
+    m = make_getup(side, DARWIN_OP)
+    assert m.name == f"roll_{side}" and 0.5 <= m.duration <= 2.0
+    # The arm on top swings back over the trunk (it tips the body onto the back).
+    upper = "right" if side == "left" else "left"
+    from gait.proprioception import JOINTS, Proprioception
+    m.start(Proprioception(time=0.0))
+    q = m.step(Proprioception(time=0.0), m.duration)
+    assert q[JOINTS.index(f"{upper}_shoulder_pitch")] > 1.0
 
 
 def test_manager_refuses_kick_while_walking_and_while_fallen():
