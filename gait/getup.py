@@ -108,15 +108,17 @@ GETUP_SCRIPTS = {
     "front": _with_ankle_roll(_FRONT),
     "back": _with_ankle_roll(_BACK),
 }
-#: Lying on a flank (written for the left flank down; the right is mirrored): the lower arm
-#: reaches forward and props the chest, the upper arm swings back over the trunk, the legs
-#: stretch: the body tips onto its back, where the manager starts the back get-up.
+#: Lying on a flank (written for the left flank down; the arm on top is set by `_ROLL_UPPER`):
+#: legs stretched back and apart, knees a little bent, the upper arm swung back over the trunk:
+#: the body tips onto its back, where the manager starts the back get-up. (A short search over
+#: these values in the simulation, pushes from the left and the right; docs/gait.md.)
 ROLL = [
-    (0.4, dict(shoulder_pitch=-1.6, shoulder_roll=0.3, elbow=0.0, hip_pitch=0.2, knee=0.0,
-               ankle_pitch=0.0, hip_roll=0.0, ankle_roll=0.0, hip_yaw=0.0, head_pitch=0.0, head_yaw=0.0)),
+    (0.4, dict(shoulder_pitch=0.07, shoulder_roll=0.47, elbow=0.37, hip_pitch=0.5, knee=0.61,
+               ankle_pitch=0.0, hip_roll=0.32, ankle_roll=-0.32, hip_yaw=0.0, head_pitch=0.0,
+               head_yaw=0.0)),
     (1.0, dict()),
 ]
-_ROLL_UPPER = dict(shoulder_pitch=2.0, shoulder_roll=0.6)
+_ROLL_UPPER = dict(shoulder_pitch=1.43, shoulder_roll=0.49)
 
 #: Time from the last keyframe into the walk's stand pose (s).
 GETUP_RISE = {"front": 1.13, "back": 1.04}
