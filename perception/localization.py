@@ -14,9 +14,10 @@ predicted from the cloud's mean and covariance for each post it could be, and ke
 Mahalanobis distance to the best one is inside a chi-square gate. A labelled pair (left/right as
 seen, 2.7 m apart: 99% right in walking drills) must match one goal's posts in that order. Accepted
 posts reweight the particles through a range/bearing likelihood with a uniform outlier term.
-Finally no single frame may move the mean by more than `max_step_xy` / `max_step_theta`: the
-reweighting is blended with the prior weights until it does not (the mean is linear in the
-weights, so the blend factor is exact).
+Finally no single frame may move the mean by more than `max_step_xy` / `max_step_theta`, and
+corrections together by no more than `correction_rate_xy` per second: the reweighting is blended
+with the prior weights until it does not (the mean is linear in the weights, so the blend factor
+is exact).
 
 The filter is a tracker: it is started from a known pose (kick-off positions are known). If it does
 get lost, labelled pairs keep being rejected; after `lost_after` such frames in a row the cloud is
@@ -39,13 +40,18 @@ from .line_map import LineMap
 class LocalizationConfig:
     particles: int = 300
     # Odometry: per-particle scale factors ~ N(1, sigma), drifting by `odom_scale_drift` per sqrt(s).
-    odom_scale_sigma: tuple[float, float, float] = (0.15, 0.25, 0.15)  # forward, sideways, turn
+    # forward, sideways, turn (turn: the IMU yaw change by default, see RobotPerception.gyro_heading)
+    odom_scale_sigma: tuple[float, float, float] = (0.15, 0.25, 0.05)
     odom_scale_drift: float = 0.03
     odom_trans_noise: float = 0.05  # white std as a fraction of the step's translation
     odom_rot_noise: float = 0.05  # white std as a fraction of the step's rotation
     odom_floor_xy: float = 0.015  # m per sqrt(s): pushes, slip, sway
     odom_floor_theta: float = 0.015  # rad per sqrt(s)
     odom_walk_theta: float = 0.04  # rad per metre walked (the gait's heading drift)
+    # The gait's odometry sometimes jumps (measured: -1.1 m in one 10 ms tick around a fall/get-up,
+    # score drill seed 5): an increment faster than this is dropped and the cloud widened instead.
+    odom_max_speed: float = 0.6  # m/s
+    odom_jump_spread_xy: float = 0.05  # m added when an increment is dropped
     # Measurement model (measured on walking drills: range error median 4%, p90 25%;
     # bearing median 0.3 deg, p90 1.8 deg).
     range_sigma_abs: float = 0.05
@@ -55,6 +61,7 @@ class LocalizationConfig:
     gate_chi2: float = 11.8  # 2 dof, 99.7%
     max_step_xy: float = 0.12  # m one frame may move the mean
     max_step_theta: float = 0.08  # rad
+    correction_rate_xy: float = 0.5  # m/s: the per-frame cap refills at this rate (no 1 m in 2 s)
     lost_after: int = 20  # frames in a row with a rejected labelled pair
     lost_spread_xy: float = 0.4  # m added to the cloud when lost
     lost_spread_theta: float = 0.2
@@ -134,6 +141,8 @@ class ParticleFilter:
         self.p = np.empty((n, 3))
         self.scale = np.ones((n, 3))
         self.lost_frames = 0
+        self.odometry_jumps = 0  # increments dropped as impossible (a gait odometry fault)
+        self.step_budget = config.max_step_xy
         self.last_gate: GateResult | None = None
         self.reset(initial, initial_std)
         self._line_map: LineMap | None = None
@@ -162,7 +171,12 @@ class ParticleFilter:
         """
         cfg, n = self.config, self.config.particles
         dt = max(0.0, dt)
+        self.step_budget = min(cfg.max_step_xy, self.step_budget + cfg.correction_rate_xy * dt)
         trans = math.hypot(dx, dy)
+        if trans > cfg.odom_max_speed * max(dt, 0.01) + 0.01:
+            self.odometry_jumps += 1
+            self.p[:, :2] += self.rng.normal(0.0, cfg.odom_jump_spread_xy, (n, 2))
+            dx = dy = trans = 0.0
         moving = trans > 1e-6 or abs(dtheta) > 1e-6
         if moving and dt > 0:
             drift = cfg.odom_scale_drift * math.sqrt(dt)
@@ -327,13 +341,15 @@ class ParticleFilter:
         mean, _ = self._moments()
         dxy = float(math.hypot(mean[0] - prior_mean[0], mean[1] - prior_mean[1]))
         dth = abs(float(wrap(mean[2] - prior_mean[2])))
-        alpha = min(1.0, cfg.max_step_xy / max(dxy, 1e-12), cfg.max_step_theta / max(dth, 1e-12))
+        alpha = min(1.0, self.step_budget / max(dxy, 1e-12), cfg.max_step_theta / max(dth, 1e-12))
         if alpha < 1.0:
             self.w = old + alpha * (new - old)
             self.w /= self.w.sum()
         if 1.0 / np.sum(self.w ** 2) < cfg.resample_ratio * len(self.w):
             self._resample()
-        return min(dxy, alpha * dxy), alpha < 1.0
+        moved = min(dxy, alpha * dxy)
+        self.step_budget = max(0.0, self.step_budget - moved)
+        return moved, alpha < 1.0
 
     def after_fall(self, yaw_change: float) -> None:
         """The robot fell and stood up again: turn the cloud by the yaw change the IMU measured

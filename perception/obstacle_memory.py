@@ -3,7 +3,7 @@
 The head camera sees 58 degrees at a time and the head sweeps, so a robot just ahead is out of view
 most of the time. Obstacle avoidance needs it anyway: each track keeps its robot-frame position,
 moved by odometry every tick and corrected whenever the camera sees it again, and is forgotten after
-`memory_s` unseen. Detections closer than `merge_radius` are one robot (a jersey seen in pieces).
+`memory_s` unseen. Detections closer than `merge_radius`, or along one bearing, are one robot (a jersey seen in pieces).
 """
 
 from __future__ import annotations
@@ -15,7 +15,9 @@ from dataclasses import dataclass
 @dataclass(frozen=True)
 class ObstacleMemoryConfig:
     memory_s: float = 3.0
-    merge_radius: float = 0.3  # m: detections this close are the same robot
+    merge_radius: float = 0.3  # m: detections this close are the same robot ...
+    merge_bearing: float = 0.12  # rad: ... and so are detections along one bearing (a robot's feet,
+    # jersey and cap project to different ground ranges); the nearest range is kept
     smoothing: float = 0.5  # weight of a new detection against the track
 
     def __post_init__(self) -> None:
@@ -59,7 +61,10 @@ class ObstacleMemory:
         merged: list[list] = []
         for x, y, team, truncated in detections:
             for m in merged:
-                if math.hypot(m[0] - x, m[1] - y) < self.config.merge_radius and m[2] == team:
+                same_bearing = abs(math.remainder(math.atan2(m[1], m[0]) - math.atan2(y, x), math.tau)) \
+                    < self.config.merge_bearing
+                close = math.hypot(m[0] - x, m[1] - y) < self.config.merge_radius
+                if m[2] == team and (close or same_bearing):
                     if math.hypot(x, y) < math.hypot(m[0], m[1]):  # keep the nearer estimate
                         m[0], m[1] = x, y
                     break

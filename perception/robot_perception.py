@@ -40,6 +40,10 @@ class RobotPerception:
         self.last_frame: FrameObservation | None = None
         self.last_image: np.ndarray | None = None
         self.fall = FallGuard()
+        #: Turn from the IMU's yaw change (a gyro) instead of the gait's planned turn: the plan
+        #: misses pushes, contacts and falls (a 3v3 match: 30 deg unseen in a centre-circle shove).
+        self.gyro_heading = True
+        self._imu_yaw: float | None = None
 
     @property
     def mode(self) -> str:
@@ -47,14 +51,17 @@ class RobotPerception:
 
     def step(self, data: mujoco.MjData, sim_time: float, odometry: Odometry | None = None,
              oracle: OracleTruth | None = None) -> WorldSnapshot:
+        if self.mode == "camera" and self.gyro_heading:
+            odometry = self._with_imu_turn(data, odometry or Odometry())
         self.world.predict(sim_time, odometry)
         if self.camera.due(sim_time):
             if self.mode == "camera":
                 proprio = self.sensors.read(data)
                 state = self.fall.update(proprio.imu_quat)
-                if state == "up again":
-                    self.world.localization.after_fall(self.fall.yaw_change)
-                if state != "upright":  # rolling on the ground: the image is of no use
+                if state == "up again":  # the IMU already turned the cloud if gyro_heading
+                    self.world.localization.after_fall(0.0 if self.gyro_heading else self.fall.yaw_change)
+                if state != "upright" or self.fall.tilt > self.fall.unsteady:
+                    # Falling or down: the camera pose is too uncertain to project anything.
                     return self.world.snapshot()
                 pose = self.kinematics.camera_pose(proprio)
                 self.last_image = self.camera.render(data)
@@ -65,6 +72,14 @@ class RobotPerception:
                     raise ValueError(f"mode {self.mode!r} needs the simulator truth (oracle=OracleTruth(...))")
                 self.world.observe_oracle(oracle)
         return self.world.snapshot()
+
+    def _with_imu_turn(self, data: mujoco.MjData, odometry: Odometry) -> Odometry:
+        """The odometry with its dtheta replaced by the IMU's yaw change since the last tick."""
+        _, yaw = FallGuard.tilt_and_yaw(self.sensors.read_imu(data))
+        previous, self._imu_yaw = self._imu_yaw, yaw
+        if previous is None:
+            return odometry
+        return Odometry(odometry.dx, odometry.dy, math.remainder(yaw - previous, 2 * math.pi))
 
     def close(self) -> None:
         self.camera.close()
@@ -78,8 +93,11 @@ class FallGuard:
     is used: a gyro gives it over a few seconds, the absolute yaw of an IMU drifts).
     """
 
-    def __init__(self, down_deg: float = 45.0, up_deg: float = 20.0, settle_frames: int = 8):
+    def __init__(self, down_deg: float = 45.0, up_deg: float = 20.0, settle_frames: int = 8,
+                 unsteady_deg: float = 15.0):
         self.down = math.radians(down_deg)
+        self.unsteady = math.radians(unsteady_deg)  # walking tilts < 5 deg; beyond this it is falling
+        self.tilt = 0.0
         self.up = math.radians(up_deg)
         self.settle_frames = settle_frames
         self.fallen = False
@@ -99,6 +117,7 @@ class FallGuard:
     def update(self, q) -> str:
         """'upright', 'down' (fallen or getting up) or 'up again' (once, when it stood up)."""
         tilt, yaw = self.tilt_and_yaw(q)
+        self.tilt = tilt
         if not self.fallen:
             if tilt > self.down:
                 self.fallen, self._settled = True, 0

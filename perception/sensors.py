@@ -38,3 +38,8 @@ class SensorReader:
         joints = {n: float(s[a]) for n, a in self._joints.items()}
         q = s[self._imu:self._imu + 4]
         return Proprioception(joint_positions=joints, imu_quat=tuple(float(x) for x in np.asarray(q)))
+
+    def read_imu(self, data: mujoco.MjData) -> tuple[float, float, float, float]:
+        """Only the IMU quaternion (w, x, y, z): what the world model reads every control tick."""
+        q = data.sensordata[self._imu:self._imu + 4]
+        return (float(q[0]), float(q[1]), float(q[2]), float(q[3]))

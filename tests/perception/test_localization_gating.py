@@ -16,7 +16,7 @@ import pytest
 
 from perception.field_model import FieldLandmarks
 from perception.line_map import LineMap
-from perception.localization import ParticleFilter, PostObservation
+from perception.localization import LocalizationConfig, ParticleFilter, PostObservation
 
 DATA = pathlib.Path(__file__).parent / "data" / "score_seed5_posts.json.gz"
 
@@ -24,7 +24,9 @@ DATA = pathlib.Path(__file__).parent / "data" / "score_seed5_posts.json.gz"
 def _replay(seed: int) -> tuple[float, float]:
     rec = json.load(gzip.open(DATA, "rt"))
     dt = 1.0 / rec["rate_hz"]
-    pf = ParticleFilter(FieldLandmarks(), tuple(rec["truth"][0]), np.random.default_rng(seed))
+    # The recorded turn is the gait's plan (not the IMU's), so its scale is as uncertain as the rest.
+    config = LocalizationConfig(odom_scale_sigma=(0.15, 0.25, 0.15))
+    pf = ParticleFilter(FieldLandmarks(), tuple(rec["truth"][0]), np.random.default_rng(seed), config)
     worst, worst_step, prev = 0.0, 0.0, None
     for odo, truth, posts in zip(rec["odometry"], rec["truth"], rec["posts"]):
         pf.predict(*odo, dt=dt)

@@ -31,3 +31,9 @@ def test_a_new_detection_corrects_the_track():
     m.observe(0.0, [(1.0, 0.0, "home", False)])
     m.observe(0.1, [(1.1, 0.1, "home", False)])
     assert len(m.tracks) == 1 and (m.tracks[0].x, m.tracks[0].y) == pytest.approx((1.1, 0.1))
+
+
+def test_detections_along_one_bearing_are_one_robot_at_the_nearest_range():
+    m = ObstacleMemory()
+    m.observe(0.0, [(1.31, 0.04, "away", False), (2.27, -0.02, "away", False), (3.46, 0.19, "away", False)])
+    assert len(m.tracks) == 1 and m.tracks[0].x == pytest.approx(1.31)
