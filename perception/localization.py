@@ -163,17 +163,19 @@ class ParticleFilter:
 
     # ---- prediction ----------------------------------------------------------------------------
 
-    def predict(self, dx: float, dy: float, dtheta: float, dt: float = 0.01) -> None:
+    def predict(self, dx: float, dy: float, dtheta: float, dt: float | None = None) -> None:
         """Move every particle by the odometry increment through its own scale, plus noise.
 
         `dt` (s) is the time the increment covers: the floor noise and the scale drift are per
-        sqrt(second), so calling at 100 Hz or 15 Hz diffuses the cloud alike.
+        sqrt(second), so calling at 100 Hz or 15 Hz diffuses the cloud alike. Without `dt` the call
+        is taken as one camera frame (1/15 s) and the speed check on the increment is skipped.
         """
         cfg, n = self.config, self.config.particles
-        dt = max(0.0, dt)
+        check_speed = dt is not None
+        dt = max(0.0, dt) if dt is not None else 1.0 / 15.0
         self.step_budget = min(cfg.max_step_xy, self.step_budget + cfg.correction_rate_xy * dt)
         trans = math.hypot(dx, dy)
-        if trans > cfg.odom_max_speed * max(dt, 0.01) + 0.01:
+        if check_speed and trans > cfg.odom_max_speed * max(dt, 0.01) + 0.01:
             self.odometry_jumps += 1
             self.p[:, :2] += self.rng.normal(0.0, cfg.odom_jump_spread_xy, (n, 2))
             dx = dy = trans = 0.0
