@@ -310,22 +310,19 @@ def searched_long(s: SoccerSensors, ctx: Any) -> bool:
 def wander(s: SoccerSensors, ctx: Any) -> tuple:
     """Walk to a new vantage point.
 
-    A robot close ahead may hide the ball: step sideways around it (the side is chosen once per
-    activation, away from the robot's centre line). Otherwise walk toward the field centre, or
-    straight on when already near it.
+    A robot nearby may hide the ball: walk to a point 0.6 m beside it, to look behind it (the side
+    is chosen once per activation: its left as seen from here). Otherwise walk toward the field
+    centre, or straight on when already near it.
     """
     p = ctx.params
-    side = ctx.memory.get("side")
-    if side is None:
-        ahead = [o for o in s.obstacles if o.distance < 2.0 and abs(bearing(o.position_robot)) < math.radians(45)]
-        if ahead:
-            nearest = min(ahead, key=lambda o: o.distance)
-            side = -1.0 if nearest.position_robot[1] > 0 else 1.0
-        else:
-            side = 0.0
-        ctx.memory["side"] = side
-    if side:
-        return limit_gait(p, 0.3 * p["search_wander_speed"], side * p["max_side"], 0.0)
+    near = [o for o in s.obstacles if o.distance < 2.5]
+    if near:
+        ox, oy = min(near, key=lambda o: o.distance).position_robot
+        d = math.hypot(ox, oy)
+        side = ctx.memory.setdefault("side", 1.0)
+        tx, ty = (ox - side * 0.6 * oy / d, oy + side * 0.6 * ox / d)
+        # Omnidirectional: side-step and walk at once rather than turning to face the point first.
+        return limit_gait(p, 0.5 * tx, 0.5 * ty, 0.5 * bearing((tx, ty)))
     if s.pose.confidence > 0.2:
         rel = field_to_robot(s.pose.pose_field, (0.0, 0.0))
         if norm(rel) > 1.0:

@@ -82,7 +82,7 @@ class AttackerSection:
     search_turn_s: float = 4.0     # ... then turn in place while sweeping
     search_turn_speed: float = 0.5  # rad/s
     search_wander_after_s: float = 7.0  # s of looking and turning from one spot before moving ...
-    search_wander_s: float = 4.0   # ... for this long to a new vantage point
+    search_wander_s: float = 6.0   # ... for this long to a new vantage point
     search_wander_speed: float = 0.15  # m/s
 
 

@@ -175,3 +175,20 @@ def test_match_writes_video_recording_and_result(tmp_path):
     stats = subprocess.run([os.path.join(os.path.dirname(sys.executable), "rerun"), "rrd", "stats", str(rrd)],
                            capture_output=True, text=True)
     assert stats.returncode == 0, stats.stderr
+
+
+def _score_against_stand_still(seed: int) -> dict:
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    setup = MatchSetup(seconds=180, seed=seed, perception="camera", rerun=False, away=STAND)
+    result = run_match(setup, stop_when=lambda runner: runner.referee.score["home"] > 0)
+    return {"seed": seed, "home": result["score"]["home"], "t": result["sim_seconds"]}
+
+
+def test_our_team_scores_against_a_team_that_stands_still():
+    """>= 4 of 5 seeds score within 3 simulated minutes, camera perception (two processes)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        outcomes = list(pool.map(_score_against_stand_still, range(1, 6)))
+    scored = [o for o in outcomes if o["home"] > 0]
+    assert len(scored) >= 4, outcomes
