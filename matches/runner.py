@@ -35,7 +35,6 @@ from matches.messages import MessageBus, MessageConfig
 from matches.physics_guard import StateCheckpoint, is_blown_up, place_standing, robot_slices
 from matches.referee import (
     FallCounted,
-    FieldGeometry,
     GamePhase,
     Goal,
     Penalty,
@@ -116,14 +115,7 @@ class MatchRunner:
         teams = tuple(t.name for t in world.config.teams)
         if len(teams) == 1:  # a drill: a phantom opponent keeps the referee's two-team rules
             teams = (teams[0], "away" if teams[0] != "away" else "home")
-        fs = world.config.field
-        geometry = FieldGeometry(
-            half_length=fs.half_length, half_width=fs.half_width, goal_half_width=fs.goal_width / 2,
-            goal_height=fs.goal_height, penalty_mark_distance=fs.penalty_mark_distance,
-            goal_area_depth=fs.goal_area_depth, goal_area_half_width=fs.goal_area_width / 2,
-            ball_radius=world.config.ball.radius,
-        )
-        self.referee = Referee(teams, config.referee, geometry)
+        self.referee = Referee(teams, config.referee, world.config.field, world.config.ball.radius)
         self.standing_qpos = world.initial_qpos()
         self.sole_height = {t.name: t.description.standing_sole_height() for t in world.config.teams}
         self.slots: dict[str, RobotSlot] = {}

@@ -3,7 +3,6 @@
 from .game_state import GamePhase, GameStateView, SetPlay
 from .referee import (
     FallCounted,
-    FieldGeometry,
     Goal,
     Penalty,
     PhaseChange,
@@ -18,7 +17,7 @@ from .referee import (
 )
 
 __all__ = [
-    "GamePhase", "GameStateView", "SetPlay", "FallCounted", "FieldGeometry", "Goal", "Penalty",
+    "GamePhase", "GameStateView", "SetPlay", "FallCounted", "Goal", "Penalty",
     "PhaseChange", "PlaceBall", "Referee", "RefereeConfig", "RefereeOutput", "RemoveRobot", "Restart",
     "ReturnRobot", "RobotTruth",
 ]

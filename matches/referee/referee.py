@@ -25,6 +25,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from matches.field_spec import FieldSpec
+
 from .game_state import GamePhase, GameStateView, SetPlay
 
 
@@ -51,20 +53,6 @@ class RefereeConfig:
             raise ValueError(f"RefereeConfig.halves must be 1 or 2, got {self.halves}")
         if self.half_seconds <= 0:
             raise ValueError("RefereeConfig.half_seconds must be positive")
-
-
-@dataclass(frozen=True)
-class FieldGeometry:
-    """The few numbers the rules need (metres)."""
-
-    half_length: float = 4.5
-    half_width: float = 3.0
-    goal_half_width: float = 1.3
-    goal_height: float = 1.2
-    penalty_mark_distance: float = 1.5
-    goal_area_depth: float = 1.0
-    goal_area_half_width: float = 1.5
-    ball_radius: float = 0.0725
 
 
 @dataclass(frozen=True)
@@ -156,12 +144,13 @@ class Referee:
     """Call `update` once per control tick with the truth; read `view()` for the robots."""
 
     def __init__(self, teams: tuple[str, str], config: RefereeConfig = RefereeConfig(),
-                 geometry: FieldGeometry = FieldGeometry(), first_kickoff: str | None = None):
+                 field: FieldSpec = FieldSpec(), ball_radius: float = 0.0725, first_kickoff: str | None = None):
         if len(teams) != 2 or teams[0] == teams[1]:
             raise ValueError(f"a match needs two differently named teams, got {teams!r}")
         self.teams = teams
         self.config = config
-        self.geo = geometry
+        self.field = field
+        self.ball_radius = ball_radius
         self.score = {t: 0 for t in teams}
         self.half = 1
         self.phase = GamePhase.INITIAL
@@ -264,7 +253,7 @@ class Referee:
         self._stuck_anchor = (ball_xyz[0], ball_xyz[1], t)
 
     def _play(self, t: float, ball_xyz, touches: list[str], out: RefereeOutput) -> None:
-        cfg, geo = self.config, self.geo
+        cfg, f = self.config, self.field
         bx, by, bz = ball_xyz
         if not self._ball_in_play:
             moved = math.hypot(bx - self._kickoff_spot[0], by - self._kickoff_spot[1])
@@ -276,28 +265,28 @@ class Referee:
         if self._clock >= cfg.half_seconds:
             self._end_half(t, out)
             return
-        r = geo.ball_radius
-        if abs(bx) > geo.half_length + r:
+        r = self.ball_radius
+        if abs(bx) > f.half_length + r:
             defending = self.teams[0] if bx < 0 else self.teams[1]
             attacking = self.other(defending)
-            if abs(by) < geo.goal_half_width - r and bz < geo.goal_height - r:
+            if abs(by) < f.goal_width / 2 - r and bz < f.goal_height - r:
                 self._goal(t, attacking, defending, out)
             else:
                 self._goal_line_out(t, bx, by, attacking, defending, out)
             return
-        if abs(by) > geo.half_width + r:
+        if abs(by) > f.half_width + r:
             last_team = self._team_of(self._last_touch)
             team = self.other(last_team) if last_team else None
-            x = max(-geo.half_length + 0.5, min(geo.half_length - 0.5, bx))
-            y = math.copysign(geo.half_width, by)
+            x = max(-f.half_length + 0.5, min(f.half_length - 0.5, bx))
+            y = math.copysign(f.half_width, by)
             self._restart(t, SetPlay.THROW_IN, team, x, y, out)
             return
         ax, ay, since = self._stuck_anchor or (bx, by, t)
         if math.hypot(bx - ax, by - ay) >= cfg.ball_moved_in_play_m:
             self._stuck_anchor = (bx, by, t)
         elif t - since >= cfg.stuck_seconds:
-            x = max(-geo.half_length + 0.5, min(geo.half_length - 0.5, bx))
-            y = max(-geo.half_width + 0.5, min(geo.half_width - 0.5, by))
+            x = max(-f.half_length + 0.5, min(f.half_length - 0.5, bx))
+            y = max(-f.half_width + 0.5, min(f.half_width - 0.5, by))
             self._restart(t, SetPlay.DROPPED_BALL, None, x, y, out)
 
     def _team_of(self, robot: str | None) -> str | None:
@@ -324,17 +313,17 @@ class Referee:
     def _goal_line_out(self, t: float, bx: float, by: float, attacking: str, defending: str,
                        out: RefereeOutput) -> None:
         if self._team_of(self._last_touch) == defending:
-            x = math.copysign(self.geo.half_length, bx)
-            y = math.copysign(self.geo.half_width, by)
+            x = math.copysign(self.field.half_length, bx)
+            y = math.copysign(self.field.half_width, by)
             self._restart(t, SetPlay.CORNER_KICK, attacking, x, y, out)
         else:
             self._goal_kick(t, defending, out, by)
 
     def _goal_kick(self, t: float, defending: str, out: RefereeOutput, by: float = 0.0) -> None:
-        geo = self.geo
-        own_goal_x = -self.attacking_sign(defending) * geo.half_length
-        x = own_goal_x + self.attacking_sign(defending) * geo.goal_area_depth
-        y = math.copysign(geo.goal_area_half_width, by) if by else 0.0
+        f = self.field
+        own_goal_x = -self.attacking_sign(defending) * f.half_length
+        x = own_goal_x + self.attacking_sign(defending) * f.goal_area_depth
+        y = math.copysign(f.goal_area_width / 2, by) if by else 0.0
         self._restart(t, SetPlay.GOAL_KICK, defending, x, y, out)
 
     def _restart(self, t: float, kind: SetPlay, team: str | None, x: float, y: float,
@@ -358,16 +347,16 @@ class Referee:
             self.set_play = SetPlay.NONE
 
     def _robot_rules(self, t: float, robots: list[RobotTruth], ball_xyz, out: RefereeOutput) -> None:
-        geo = self.geo
+        f = self.field
         for r in robots:
             rec = self._robots[r.name]
             if rec.penalized_until is not None:
                 if t >= rec.penalized_until:
                     rec.penalized_until = None
                     rec.fallen_since = None
-                    x = -self.attacking_sign(r.team) * (geo.half_length - geo.penalty_mark_distance)
+                    x = -self.attacking_sign(r.team) * (f.half_length - f.penalty_mark_distance)
                     side = -1.0 if ball_xyz[1] > 0 else 1.0  # the touch line farther from the ball
-                    out.placements.append(ReturnRobot(r.name, x, side * geo.half_width, -side * math.pi / 2))
+                    out.placements.append(ReturnRobot(r.name, x, side * f.half_width, -side * math.pi / 2))
                 continue
             if r.fallen:
                 if rec.fallen_since is None:
@@ -387,4 +376,4 @@ class Referee:
         rec.fallen_since = None
         side = 1.0 if y >= 0 else -1.0
         out.events.append(Penalty(t, robot, reason, self.config.removal_seconds))
-        out.placements.append(RemoveRobot(robot, x, side * (self.geo.half_width + 0.7), -side * math.pi / 2))
+        out.placements.append(RemoveRobot(robot, x, side * (self.field.half_width + 0.7), -side * math.pi / 2))

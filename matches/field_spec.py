@@ -1,0 +1,75 @@
+"""Field and ball dimensions as plain data: no MuJoCo, so the referee and the arena builder share them."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """Field geometry in metres. Lines are measured to their outer edges."""
+
+    length: float = 9.0
+    width: float = 6.0
+    border: float = 1.0
+    line_width: float = 0.05
+    center_circle_diameter: float = 1.5
+    penalty_mark_distance: float = 1.5
+    goal_area_depth: float = 1.0
+    goal_area_width: float = 3.0
+    penalty_area_depth: float = 2.0
+    penalty_area_width: float = 5.0
+    goal_width: float = 2.6  # between the inner faces of the posts
+    goal_height: float = 1.2  # ground to the underside of the crossbar
+    goal_depth: float = 0.6  # goal line to the back of the net
+    post_diameter: float = 0.10
+
+    def __post_init__(self) -> None:
+        for name, value in vars(self).items():
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"FieldSpec.{name} must be a positive number of metres, got {value!r}")
+        if self.goal_width >= self.width:
+            raise ValueError("FieldSpec.goal_width must be smaller than the field width")
+
+    @property
+    def half_length(self) -> float:
+        return self.length / 2
+
+    @property
+    def half_width(self) -> float:
+        return self.width / 2
+
+    def goal_post_centers(self, side: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        """(x, y) of the two post centres of the goal at x = side * half_length (side = +1 or -1)."""
+        r = self.post_diameter / 2
+        x = side * (self.half_length + r)
+        y = self.goal_width / 2 + r
+        return (x, y), (x, -y)
+
+
+@dataclass(frozen=True)
+class BallSpec:
+    """A FIFA size-1 ball: a hollow 0.2 kg shell. Friction is (sliding, torsional, rolling)."""
+
+    diameter: float = 0.145
+    mass: float = 0.20
+    sliding_friction: float = 0.8
+    torsional_friction: float = 0.005
+    rolling_friction: float = 0.0068
+
+    def __post_init__(self) -> None:
+        if not 0.14 <= self.diameter <= 0.15:
+            raise ValueError(f"BallSpec.diameter must be 0.14-0.15 m (FIFA size 1), got {self.diameter}")
+        if not 0.15 <= self.mass <= 0.30:
+            raise ValueError(f"BallSpec.mass must be 0.15-0.30 kg, got {self.mass}")
+        for name in ("sliding_friction", "torsional_friction", "rolling_friction"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"BallSpec.{name} must not be negative")
+
+    @property
+    def radius(self) -> float:
+        return self.diameter / 2
+
+    def shell_inertia(self) -> float:
+        return 2.0 / 3.0 * self.mass * self.radius**2
