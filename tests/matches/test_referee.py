@@ -158,3 +158,11 @@ def test_bad_config_is_refused():
         RefereeConfig(ready_seconds=-1)
     with pytest.raises(ValueError, match="two differently named teams"):
         Referee(("home", "home"))
+
+
+def test_the_referee_imports_no_simulator():
+    import subprocess
+    import sys
+
+    code = "import sys, matches.referee; assert 'mujoco' not in sys.modules"
+    subprocess.run([sys.executable, "-c", code], check=True)
