@@ -137,12 +137,14 @@ class GoalDetector:
         self._tophat = np.ones((1, config.tophat_width), np.uint8)
 
     def detect(self, image_rgb: np.ndarray, pose: CameraPose, intrinsics: CameraIntrinsics,
-               hsv: np.ndarray | None = None, exclude: np.ndarray | None = None) -> GoalDetection:
-        """`exclude`: an optional mask of pixels known to be something else (e.g. the ball)."""
+               hsv: np.ndarray | None = None, exclude: np.ndarray | None = None,
+               white: np.ndarray | None = None) -> GoalDetection:
+        """`exclude`: an optional mask of pixels known to be something else (e.g. the ball).
+        `white`: this frame's `white_mask` if already computed (it is not modified)."""
         cfg = self.config
         if hsv is None:
             hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
-        mask = white_mask(hsv, cfg, self._tophat)
+        mask = white_mask(hsv, cfg, self._tophat) if white is None else white.copy()
         if exclude is not None:
             mask[exclude > 0] = 0
         mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, self._kernel)

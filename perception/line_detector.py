@@ -30,8 +30,8 @@ from .projection import pixel_to_ground
 class LineDetectorConfig:
     value_min: int = 150
     saturation_max: int = 60
-    row_step: int = 6
-    col_step: int = 8
+    row_step: int = 8
+    col_step: int = 10
     line_width: float = 0.05  # m
     width_slack: float = 2.5  # a run may be this many times the expected width ...
     width_slack_px: float = 3.0  # ... plus this many pixels (blur, oblique crossings)
@@ -60,12 +60,12 @@ class LinePoints:
 
 def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(line index, start, end) of the True runs along axis 1 of a 2-D boolean array."""
-    padded = np.zeros((mask.shape[0], mask.shape[1] + 2), np.int8)
+    n, m = mask.shape
+    padded = np.zeros((n, m + 2), np.int8)
     padded[:, 1:-1] = mask
-    d = np.diff(padded, axis=1)
-    rs, cs = np.nonzero(d == 1)
-    re, ce = np.nonzero(d == -1)
-    return rs, cs, ce  # np.nonzero is row-major, so starts and ends pair up
+    edges = np.flatnonzero(np.diff(padded, axis=1).ravel())  # starts and ends alternate per line
+    line, col = np.divmod(edges, m + 1)
+    return line[0::2], col[0::2], col[1::2]
 
 
 class LineDetector:
@@ -73,14 +73,17 @@ class LineDetector:
         self.config = config
 
     def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics,
-               exclude: np.ndarray | None = None) -> LinePoints:
+               exclude: np.ndarray | None = None, white: np.ndarray | None = None) -> LinePoints:
+        """`white`: a white mask already computed for this frame (the goal detector's), else one is
+        made from `hsv` with this config's thresholds."""
         cfg = self.config
         h, w = hsv.shape[:2]
-        low, high = (0, 0, cfg.value_min), (180, cfg.saturation_max, 255)
+        if white is None:
+            white = cv2.inRange(hsv, (0, 0, cfg.value_min), (180, cfg.saturation_max, 255))
         r0 = cfg.row_step // 2
         c0 = cfg.col_step // 2
-        rows = cv2.inRange(np.ascontiguousarray(hsv[r0::cfg.row_step]), low, high) > 0
-        cols = cv2.inRange(np.ascontiguousarray(hsv[:, c0::cfg.col_step]), low, high).T > 0
+        rows = white[r0::cfg.row_step] > 0
+        cols = white[:, c0::cfg.col_step].T > 0
         if exclude is not None:
             rows &= exclude[r0::cfg.row_step] == 0
             cols &= exclude[:, c0::cfg.col_step].T == 0

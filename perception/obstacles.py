@@ -78,8 +78,13 @@ class ObstacleDetector:
         out: list[ObstacleDetection] = []
         h_img = hsv.shape[0]
         k = max(1, int(cfg.downsample))
-        if k > 1:
+        if k > 1 and (hsv.shape[0] % k or hsv.shape[1] % k):
             hsv = np.ascontiguousarray(hsv[::k, ::k])
+        elif k > 1:
+            # Nearest-neighbour resize by an integer factor picks pixels (k*i, k*j), as hsv[::k, ::k]
+            # would, at a fraction of numpy's strided copy.
+            hsv = cv2.resize(hsv, ((hsv.shape[1] + k - 1) // k, (hsv.shape[0] + k - 1) // k),
+                             interpolation=cv2.INTER_NEAREST)
         # One pass for all teams: saturated-and-lit pixels, then a hue lookup table.
         vivid = cv2.inRange(hsv, (0, cfg.saturation_min, cfg.value_min), (180, 255, 255))
         team_of = cv2.LUT(cv2.extractChannel(hsv, 0), self._lut)

@@ -13,7 +13,7 @@ import numpy as np
 
 from .ball_detector import BallDetection, BallDetector, BallDetectorConfig
 from .camera import CameraIntrinsics
-from .goal_detector import GoalDetection, GoalDetector, GoalDetectorConfig
+from .goal_detector import GoalDetection, GoalDetector, GoalDetectorConfig, white_mask
 from .kinematics import CameraPose
 from .line_detector import LineDetector, LineDetectorConfig, LinePoints
 from .obstacles import ObstacleDetection, ObstacleDetector, ObstacleDetectorConfig
@@ -64,9 +64,12 @@ class FramePerception:
             exclude = np.zeros((h, w), np.uint8)
             for b in balls:
                 cv2.circle(exclude, (int(b.u), int(b.v)), int(b.radius_px + 2), 255, -1)
-        goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, exclude=exclude)
+        white = white_mask(hsv, self.goal_detector.config, self.goal_detector._tophat)
+        if exclude is not None:
+            white[exclude > 0] = 0
+        goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, white=white)
         obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics) if self.obstacle_detector else []
-        lines = self.line_detector.detect(hsv, pose, self.intrinsics, exclude) if self.line_detector \
+        lines = self.line_detector.detect(hsv, pose, self.intrinsics, white=white) if self.line_detector \
             else LinePoints.empty()
         return FrameObservation(time=time, balls=tuple(balls), goal=goal, obstacles=tuple(obstacles),
                                 camera_pose=pose, lines=lines)
