@@ -37,3 +37,18 @@ def test_snapshot_renders_broadcast_and_head_view(tmp_path):
 def test_unknown_robot_gets_a_clear_error(tmp_path, capsys):
     assert main(["snapshot", "--out", str(tmp_path / "x.png"), "--robot", "home_9"]) == 2
     assert "unknown robot 'home_9'" in capsys.readouterr().err
+
+
+def test_match_bad_input_gets_a_clear_error(tmp_path, capsys):
+    assert main(["match", "--seconds", "-3", "--out", str(tmp_path)]) == 2
+    assert "--seconds must be positive" in capsys.readouterr().err
+    assert main(["match", "--seconds", "3", "--out", str(tmp_path), "--home", str(tmp_path / "nope.toml")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[lineup]\nrobots = 7\n")
+    assert main(["match", "--seconds", "3", "--out", str(tmp_path), "--home", str(bad)]) == 2
+    assert "robots must be 1 to 4" in capsys.readouterr().err
+    bad.write_text("[attacker]\nclose_entr = 0.5\n")
+    assert main(["match", "--seconds", "3", "--out", str(tmp_path), "--home", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "unknown key 'close_entr' in [attacker]" in err and "close_enter" in err
