@@ -19,17 +19,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--home", help="home team TOML file (default: the default team, 3 robots)")
     p.add_argument("--away", help="away team TOML file")
     p.add_argument("--halves", type=int, default=1, choices=[1, 2])
+    p.add_argument("--message-rate", type=float, default=4.0, help="team messages per robot per second")
+    p.add_argument("--message-latency", type=float, default=0.1, help="team message latency, seconds")
+    p.add_argument("--message-loss", type=float, default=0.05, help="probability a team message is lost")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from matches.match import MatchSetup, run_match
+    from matches.messages import MessageConfig
     from matches.team_file import load_team_file
 
     setup = MatchSetup(
         seconds=args.seconds, seed=args.seed, out_dir=args.out, perception=args.perception, video=args.video,
         rerun=not args.no_rerun, home=load_team_file(args.home), away=load_team_file(args.away),
         halves=args.halves, progress=sys.stderr.isatty(),
+        messages=MessageConfig(rate_hz=args.message_rate, latency_s=args.message_latency, loss=args.message_loss),
     )
     result = run_match(setup)
     score = result["score"]
