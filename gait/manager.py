@@ -30,6 +30,8 @@ from .stabilizer import Stabilizer, StabilizerConfig
 from .walk import WalkConfig, WalkEngine
 
 _HEAD = (JOINTS.index("head_yaw"), JOINTS.index("head_pitch"))
+#: No walk moves the trunk 5 cm in one 10 ms tick (5 m/s); a planned step that does is an artefact.
+MAX_ODOMETRY_STEP_M = 0.05
 
 
 class MotionMode(enum.Enum):
@@ -56,6 +58,7 @@ class MotionState:
     gait_command: tuple[float, float, float] = (0.0, 0.0, 0.0)  # after clipping
     gait_clipped: bool = False
     odometry: tuple[float, float, float] = (0.0, 0.0, 0.0)  # accumulated since last read_odometry
+    odometry_discarded: int = 0  # implausible steps dropped (see MAX_ODOMETRY_STEP_M)
     time: float = 0.0
 
     def as_dict(self) -> dict:
@@ -64,7 +67,7 @@ class MotionState:
             "refusal": self.refusal, "stable": self.stable, "fall_side": self.fall_side,
             "falls": self.falls, "getups": self.getups, "gait_requested": list(self.gait_requested),
             "gait_command": list(self.gait_command), "gait_clipped": self.gait_clipped,
-            "odometry": list(self.odometry), "time": self.time,
+            "odometry": list(self.odometry), "odometry_discarded": self.odometry_discarded, "time": self.time,
         }
 
 
@@ -243,6 +246,11 @@ class MotionManager:
         st.gait_command = clip.command
         st.gait_clipped = clip.clipped
         dx, dy, da = self.walk.read_odometry()
+        if math.hypot(dx, dy) > MAX_ODOMETRY_STEP_M:
+            # The kinematic model re-settles on the first solve after a reset (a fall, a get-up):
+            # that is not motion of the robot, so it is not reported.
+            dx = dy = da = 0.0
+            st.odometry_discarded += 1
         ox, oy, oa = st.odometry
         c, s = math.cos(oa), math.sin(oa)
         st.odometry = (ox + c * dx - s * dy, oy + s * dx + c * dy, oa + da)
