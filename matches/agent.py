@@ -19,6 +19,7 @@ import mujoco
 import numpy as np
 
 from gait import MotionManager, MotionMode
+from matches.profiler import NO_TIMER
 from matches.robot_io import RobotIO
 
 
@@ -74,6 +75,26 @@ class RobotAgent:
         self.perceiver = perceiver
         self.side_sign = side_sign  # +1: attacks +x in the world frame
         self._was_kicking = False
+        self.timer: Any = NO_TIMER
+
+    def use_timer(self, timer: Any) -> None:
+        """Stage timing (matches.profiler) for this agent and its perception; NO_TIMER turns it off."""
+        self.timer = timer
+        perception = getattr(self.perceiver, "perception", None)
+        if perception is not None and hasattr(perception, "timer"):
+            perception.timer = timer if timer.enabled else None
+
+    def prefetch_camera(self, data: mujoco.MjData, t: float) -> None:
+        """If this robot's head camera fires at `t`, starts rendering its frame (see CameraRig)."""
+        perception = getattr(self.perceiver, "perception", None)
+        if perception is not None and hasattr(perception, "prefetch"):
+            perception.prefetch(data, t)
+
+    def discard_camera_prefetch(self) -> None:
+        """The world moved after the prefetch (a robot was reset mid-tick): render afresh."""
+        camera = getattr(getattr(self.perceiver, "perception", None), "camera", None)
+        if camera is not None and hasattr(camera, "discard_prefetch"):
+            camera.discard_prefetch()
 
     def reset_after_placement(self) -> None:
         """The referee moved the robot (penalty, re-entry, reset): start motion afresh."""
@@ -83,12 +104,17 @@ class RobotAgent:
             self.perceiver.reset()
 
     def control_tick(self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: Any = None) -> AgentTick:
-        proprio = self.io.read(data)
-        odometry = self.motion.read_odometry()
-        view = self.perceiver.update(t, proprio, odometry, data, truth, inbox)
-        sensors = self.perceiver.sensors(view, self, game, inbox, t)
-        commands = self.brain.tick(sensors, t)
-        targets = self.motion.tick(proprio, gait=commands.gait, kick=commands.kick, head=tuple(commands.head))
+        timer = self.timer
+        with timer.stage("gait"):
+            proprio = self.io.read(data)
+            odometry = self.motion.read_odometry()
+        with timer.stage("perception.world_model"):  # render and detect are timed inside, apart
+            view = self.perceiver.update(t, proprio, odometry, data, truth, inbox)
+        with timer.stage("behaviors"):
+            sensors = self.perceiver.sensors(view, self, game, inbox, t)
+            commands = self.brain.tick(sensors, t)
+        with timer.stage("gait"):
+            targets = self.motion.tick(proprio, gait=commands.gait, kick=commands.kick, head=tuple(commands.head))
         kicking = self.motion.state.mode is MotionMode.KICKING
         kick_started = kicking and not self._was_kicking
         self._was_kicking = kicking

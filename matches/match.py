@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 from dataclasses import dataclass, field, replace
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
@@ -21,6 +22,7 @@ from matches.agent import RobotAgent
 from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation
 from matches.messages import MessageConfig
 from matches.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain
+from matches.profiler import NO_TIMER
 from matches.referee import RefereeConfig
 from matches.robot_io import RobotIO
 from matches.runner import MatchRunner, RunnerConfig
@@ -49,6 +51,8 @@ class MatchSetup:
     ball_xy: tuple[float, float] = (0.0, 0.0)
     fixed_roles: dict[str, str] | None = None  # robot -> role (drills)
     referee: RefereeConfig | None = None
+    #: Head cameras render on a background thread (the second core), one GL context for all.
+    render_thread: bool = True
 
     def __post_init__(self) -> None:
         if self.perception not in PERCEPTION_MODES:
@@ -86,7 +90,9 @@ def _world(setup: MatchSetup) -> World:
     return build_world(WorldConfig(teams=tuple(teams), ball_xy=setup.ball_xy))
 
 
-def make_agents(world: World, setup: MatchSetup) -> dict[str, RobotAgent]:
+def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, RobotAgent]:
+    """One agent per robot. `rig` (perception.camera_rig.CameraRig) renders every head camera
+    through one GL context; None: each camera makes its own renderer when it first fires."""
     from perception.field_model import FieldLandmarks
     from perception.robot_perception import RobotPerception
     from perception.world_model import WorldModelConfig
@@ -112,6 +118,7 @@ def make_agents(world: World, setup: MatchSetup) -> dict[str, RobotAgent]:
                 perception = RobotPerception(
                     world.model, name, landmarks, initial_pose=(r.x, r.y, r.yaw),
                     world=WorldModelConfig(mode=setup.perception), description=team.description, rng=rng,
+                    rig=rig,
                 )
                 perceiver = SoccerPerceiver(perception, side)
             agents[name] = RobotAgent(name, team.name, r.number, io, motion, brain, perceiver, side)
@@ -119,10 +126,18 @@ def make_agents(world: World, setup: MatchSetup) -> dict[str, RobotAgent]:
 
 
 def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None = None,
-              stop_when: Callable[[MatchRunner], bool] | None = None) -> dict:
-    """Runs the match; writes result.json (and match.mp4, match.rrd) into setup.out_dir if given."""
+              stop_when: Callable[[MatchRunner], bool] | None = None, timer: Any = None) -> dict:
+    """Runs the match; writes result.json (and match.mp4, match.rrd) into setup.out_dir if given.
+
+    `timer` (a matches.profiler.StageTimer) collects where the wall time goes; None: not timed.
+    """
     world = _world(setup)
-    agents = make_agents(world, setup)
+    rig = None
+    if setup.perception == "camera" and any(t.brain != "stand" for t in (setup.home, setup.away)):
+        from perception.camera_rig import CameraRig
+
+        rig = CameraRig(world.model, threaded=setup.render_thread)
+    agents = make_agents(world, setup, rig)
     robots = [f"{t.name}_{r.number}" for t in world.config.teams for r in t.robots]
     recorder = video = None
     out = setup.out_dir
@@ -136,24 +151,32 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
     config = RunnerConfig(seconds=setup.seconds, seed=setup.seed, referee=setup.referee_config(),
                           messages=setup.messages, progress=setup.progress)
     if out and setup.video:
-        from matches.broadcast import BroadcastView
+        from matches.broadcast import BackgroundVideo, BroadcastView
         from matches.recording.video import VideoWriter
 
         width, height = config.video_size
-        view = BroadcastView(world.model, width, height)
-        video = VideoWriter(os.path.join(out, "match.mp4"), width, height, fps=int(config.video_fps))
+        # Rendered, labelled and encoded on worker threads (the second core); frames stay in order.
+        video = BackgroundVideo(BroadcastView(world.model, width, height, threaded=True),
+                                VideoWriter(os.path.join(out, "match.mp4"), width, height, fps=int(config.video_fps)))
 
         def on_frame(t, data, labels, header):
-            video.write(view.frame(data, header, labels))
+            video.submit(data, header, labels)
 
     runner = MatchRunner(world, agents, config, extra_result={"config": setup.describe()},
                          on_frame=on_frame, recorder=recorder,
-                         truth_for_oracle=setup.perception != "camera", stop_when=stop_when)
+                         truth_for_oracle=setup.perception != "camera", stop_when=stop_when,
+                         timer=timer if timer is not None else NO_TIMER)
     if on_runner is not None:
         on_runner(runner)
+    switch = sys.getswitchinterval()
+    if rig is not None and rig.threaded:
+        # The render thread needs the GIL for a moment between mjr_render and mjr_readPixels; the
+        # default 5 ms switch interval would make it wait behind the match thread that long.
+        sys.setswitchinterval(min(switch, 0.0005))
     try:
         return runner.run(os.path.join(out, "result.json") if out else None)
     finally:
+        sys.setswitchinterval(switch)
         if video is not None:
             video.close()
         if recorder is not None:
@@ -162,6 +185,8 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
             close = getattr(getattr(agent.perceiver, "perception", None), "close", None)
             if close:
                 close()
+        if rig is not None:
+            rig.close()
 
 
 def with_seed(setup: MatchSetup, seed: int, out_dir: str | None = None) -> MatchSetup:

@@ -33,6 +33,7 @@ from matches.agent import AgentTick, RobotAgent
 from matches.arena import World
 from matches.messages import MessageBus, MessageConfig
 from matches.physics_guard import StateCheckpoint, is_blown_up, place_standing, robot_slices
+from matches.profiler import NO_TIMER
 from matches.referee import (
     FallCounted,
     GamePhase,
@@ -101,8 +102,12 @@ class MatchRunner:
                  extra_result: dict | None = None,
                  on_frame: Callable[[float, mujoco.MjData, dict[str, str], str], None] | None = None,
                  recorder: Any = None, truth_for_oracle: bool = False,
-                 stop_when: Callable[["MatchRunner"], bool] | None = None):
+                 stop_when: Callable[["MatchRunner"], bool] | None = None, timer: Any = NO_TIMER):
         self.world = world
+        #: Stage timing (matches.profiler.StageTimer) for `hsm-soccer bench`; NO_TIMER costs nothing.
+        self.timer = timer
+        for agent in agents.values():
+            agent.use_timer(timer)
         self.model = world.model
         self.data = world.make_data()
         self.config = config
@@ -205,10 +210,16 @@ class MatchRunner:
         slot.agent.io.write(self.data, np.array([pose[j] for j in JOINTS]))
 
     def _control_tick(self, t: float, dt: float) -> None:
-        truth = self._truth()
-        view = self.referee.view(t)
-        for bus in self.buses.values():
-            bus.deliver(t)
+        timer = self.timer
+        with timer.stage("perception.render"):  # head cameras due now start rendering (a thread)
+            for slot in self.slots.values():
+                if slot.active and slot.agent is not None:
+                    slot.agent.prefetch_camera(self.data, t)
+        with timer.stage("referee/stats"):
+            truth = self._truth()
+            view = self.referee.view(t)
+            for bus in self.buses.values():
+                bus.deliver(t)
         for name, slot in self.slots.items():
             if not slot.active or slot.agent is None:
                 continue
@@ -221,7 +232,8 @@ class MatchRunner:
                     self.data, t, view, self.buses[slot.team].latest(name),
                     truth if self.truth_for_oracle else None,
                 )
-                slot.agent.io.write(self.data, tick.targets)
+                with timer.stage("gait"):
+                    slot.agent.io.write(self.data, tick.targets)
             except Exception as exc:  # one robot's fault must not lose the match
                 self._fault(slot, t, "exception in the robot's pipeline: robot removed", exc)
                 self._remove_for_fault(slot, t)
@@ -232,8 +244,9 @@ class MatchRunner:
             bus = self.buses[slot.team]
             if tick.message is not None and bus.due(name, t):
                 bus.send(name, t, tick.message)
-        self._referee_tick(t, truth)
-        self._stats_tick(t, dt, truth)
+        with timer.stage("referee/stats"):
+            self._referee_tick(t, truth)
+            self._stats_tick(t, dt, truth)
 
     def _reset_robot(self, slot: RobotSlot) -> None:
         x = -self.referee.attacking_sign(slot.team) * 3.0
@@ -243,6 +256,9 @@ class MatchRunner:
         if slot.agent is not None:
             slot.agent.reset_after_placement()
         mujoco.mj_forward(self.model, self.data)
+        for other in self.slots.values():  # frames requested this tick show the world before the reset
+            if other.agent is not None:
+                other.agent.discard_camera_prefetch()
 
     def _referee_tick(self, t: float, truth: dict) -> None:
         for name, slot in self.slots.items():
@@ -364,8 +380,10 @@ class MatchRunner:
             signal.signal(signal.SIGTERM, lambda *_: self.request_stop("terminated (SIGTERM)"))
         except ValueError:  # not the main thread: no signal handling
             pass
+        timer = self.timer
         if self.recorder is not None:
-            self.recorder.log_field(self.model, self.data)
+            with timer.stage("logging"):
+                self.recorder.log_field(self.model, self.data)
         try:
             for tick_index in range(total_ticks):
                 if self._stop or self.referee.phase == GamePhase.FINISHED:
@@ -375,19 +393,23 @@ class MatchRunner:
                 t = self.data.time
                 self._control_tick(t, control_dt)
                 self.checkpoint.save(self.data)
-                for _ in range(steps_per_control):
-                    mujoco.mj_step(self.model, self.data)
+                with timer.stage("physics"):
+                    for _ in range(steps_per_control):
+                        mujoco.mj_step(self.model, self.data)
                 if self.data.time < self.checkpoint.time:  # MuJoCo reset the whole model
                     self._recover_from_reset(t)
                 t = self.data.time
                 if self.on_frame is not None and t >= next_frame:
-                    self.on_frame(t, self.data, self.labels(), self.header(t))
+                    with timer.stage("video"):
+                        self.on_frame(t, self.data, self.labels(), self.header(t))
                     next_frame += 1.0 / cfg.video_fps
                 if self.recorder is not None and t >= next_record:
-                    self._record(t)
+                    with timer.stage("logging"):
+                        self._record(t)
                     next_record += 1.0 / cfg.record_hz
                 if t >= next_checkpoint and result_path:
-                    write_json_atomic(result_path, self.result(partial=True))
+                    with timer.stage("results"):
+                        write_json_atomic(result_path, self.result(partial=True))
                     next_checkpoint += cfg.checkpoint_every_s
                 if cfg.progress and tick_index % 20 == 0:
                     _progress(t, cfg.seconds, self.header(t))

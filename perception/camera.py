@@ -10,11 +10,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 
 from robot_models import HEAD_CAMERA
+
+if TYPE_CHECKING:
+    from .camera_rig import CameraRig
 
 from .rendering import make_renderer, render_camera
 
@@ -83,7 +87,7 @@ class HeadCamera:
     """One robot's head camera: fires at `rate_hz` of simulated time and renders RGB images."""
 
     def __init__(self, model: mujoco.MjModel, robot: str, config: CameraConfig = CameraConfig(),
-                 renderer: mujoco.Renderer | None = None):
+                 renderer: mujoco.Renderer | None = None, rig: "CameraRig | None" = None):
         self.model = model
         self.config = config
         self.cam_id = resolve_camera(model, robot)
@@ -98,6 +102,13 @@ class HeadCamera:
                                                      config.height)
         self.period = 1.0 / config.rate_hz
         self._renderer = renderer
+        #: A shared perception.camera_rig.CameraRig (one GL context for every head camera of a
+        #: match, culled, rendered on a background thread); None: this camera's own renderer.
+        self.rig = rig
+        if rig is not None and (rig.config.width, rig.config.height) != (config.width, config.height):
+            raise ValueError(f"camera rig renders {rig.config.width}x{rig.config.height}, this camera is "
+                             f"{config.width}x{config.height}")
+        self._ticket = None
         self._next_time: float | None = None
 
     @property
@@ -118,11 +129,30 @@ class HeadCamera:
             self._next_time += self.period
         return True
 
+    def would_fire(self, sim_time: float) -> bool:
+        """Whether `due(sim_time)` will say True, without advancing the schedule."""
+        return self._next_time is None or sim_time + 1e-9 >= self._next_time
+
+    def prefetch(self, data: mujoco.MjData) -> None:
+        """Starts rendering `data` now on the rig's thread; the next `render` at this time uses it."""
+        if self.rig is not None:
+            self._ticket = self.rig.request(data, self.cam_id)
+
+    def discard_prefetch(self) -> None:
+        """Forgets a prefetched frame (the world was moved after it was requested)."""
+        self._ticket = None
+
     def render(self, data: mujoco.MjData) -> np.ndarray:
         """An RGB uint8 image (H, W, 3) of what the camera sees in `data` now."""
+        ticket, self._ticket = self._ticket, None
+        if ticket is not None and ticket.sim_time == float(data.time):
+            return ticket.result()
+        if self.rig is not None:
+            return self.rig.render(data, self.cam_id)
         return render_camera(self.renderer, data, self.cam_id)
 
     def close(self) -> None:
+        self._ticket = None  # a shared rig is closed by whoever made it
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None

@@ -26,6 +26,7 @@ widened so that the gate opens and the pairs pull it back.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Sequence
@@ -130,6 +131,21 @@ def wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
 
 
+def _moves_particles(method):
+    """Marks a ParticleFilter method that changes the particles or weights: the cached
+    estimate is dropped before and after it runs."""
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        self._estimate = None
+        try:
+            return method(self, *args, **kwargs)
+        finally:
+            self._estimate = None
+
+    return wrapper
+
+
 class ParticleFilter:
     def __init__(self, landmarks: FieldLandmarks, initial: tuple[float, float, float],
                  rng: np.random.Generator, config: LocalizationConfig = LocalizationConfig(),
@@ -137,6 +153,7 @@ class ParticleFilter:
         self.config = config
         self.landmarks = landmarks
         self.rng = rng
+        self._estimate: PoseEstimate | None = None
         n = config.particles
         self.p = np.empty((n, 3))
         self.scale = np.ones((n, 3))
@@ -152,6 +169,7 @@ class ParticleFilter:
         self._pairs = [(i, j) for i, (s, lab, _) in enumerate(posts) for j, (s2, lab2, _) in enumerate(posts)
                        if s == s2 and lab == "left" and lab2 == "right"]
 
+    @_moves_particles
     def reset(self, pose: tuple[float, float, float], std: tuple[float, float, float]) -> None:
         n, cfg = self.config.particles, self.config
         self.p[:] = np.asarray(pose, dtype=float) + self.rng.normal(size=(n, 3)) * np.asarray(std)
@@ -163,6 +181,7 @@ class ParticleFilter:
 
     # ---- prediction ----------------------------------------------------------------------------
 
+    @_moves_particles
     def predict(self, dx: float, dy: float, dtheta: float, dt: float | None = None) -> None:
         """Move every particle by the odometry increment through its own scale, plus noise.
 
@@ -244,6 +263,7 @@ class ParticleFilter:
                 best, best_d = k, d2
         return (best if best_d <= self.config.gate_chi2 else None), best_d
 
+    @_moves_particles
     def update_posts(self, posts: Sequence[PostObservation]) -> GateResult:
         """Gate, then fuse, one frame's posts. Returns what the gate did."""
         cfg = self.config
@@ -299,6 +319,7 @@ class ParticleFilter:
         self.last_gate = GateResult(accepted, rejected, moved, limited)
         return self.last_gate
 
+    @_moves_particles
     def update_lines(self, points: np.ndarray, ranges: np.ndarray) -> GateResult:
         """Fuse field-line points (robot frame, (N, 2)) through the line distance map.
 
@@ -330,6 +351,7 @@ class ParticleFilter:
         self.last_gate = GateResult(n_pts, 0, moved, limited)
         return self.last_gate
 
+    @_moves_particles
     def _reweight(self, like: np.ndarray, prior_mean: np.ndarray) -> tuple[float, bool]:
         """Apply the likelihood, but move the mean at most max_step per frame."""
         cfg = self.config
@@ -353,6 +375,7 @@ class ParticleFilter:
         self.step_budget = max(0.0, self.step_budget - moved)
         return moved, alpha < 1.0
 
+    @_moves_particles
     def after_fall(self, yaw_change: float) -> None:
         """The robot fell and stood up again: turn the cloud by the yaw change the IMU measured
         across the fall (a gyro-integrated relative yaw) and widen it, so that the gate opens."""
@@ -361,12 +384,14 @@ class ParticleFilter:
         self.p[:, 2] = wrap(self.p[:, 2] + yaw_change + self.rng.normal(0.0, cfg.fall_spread_theta, n))
         self.lost_frames = 0
 
+    @_moves_particles
     def _widen(self) -> None:
         cfg, n = self.config, self.config.particles
         self.p[:, :2] += self.rng.normal(0.0, cfg.lost_spread_xy, (n, 2))
         self.p[:, 2] = wrap(self.p[:, 2] + self.rng.normal(0.0, cfg.lost_spread_theta, n))
         self.lost_frames = 0
 
+    @_moves_particles
     def _resample(self) -> None:
         """Low-variance (systematic) resampling."""
         n = len(self.w)
@@ -377,8 +402,13 @@ class ParticleFilter:
         self.w = np.full(n, 1.0 / n)
 
     def estimate(self) -> PoseEstimate:
+        """The weighted mean pose and covariance; cached until the particles or weights change
+        (the match asks for it several times per tick)."""
+        if self._estimate is not None:
+            return self._estimate
         cfg = self.config
         mean, cov = self._moments()
         cov = cov + np.diag([cfg.min_std_xy ** 2 / 2, cfg.min_std_xy ** 2 / 2, cfg.min_std_theta ** 2])
-        return PoseEstimate(x=float(mean[0]), y=float(mean[1]), theta=float(mean[2]),
-                            covariance=tuple(tuple(float(v) for v in row) for row in cov))
+        self._estimate = PoseEstimate(x=float(mean[0]), y=float(mean[1]), theta=float(mean[2]),
+                                      covariance=tuple(tuple(float(v) for v in row) for row in cov))
+        return self._estimate

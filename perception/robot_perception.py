@@ -10,6 +10,7 @@ The camera fires at its own rate; between frames the world model only predicts. 
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import mujoco
@@ -18,6 +19,7 @@ import numpy as np
 from robot_models import DARWIN_OP, RobotDescription
 
 from .camera import CameraConfig, HeadCamera
+from .camera_rig import CameraRig
 from .field_model import FieldLandmarks
 from .kinematics import HeadKinematics
 from .pipeline import FrameConfig, FrameObservation, FramePerception
@@ -25,14 +27,17 @@ from .sensors import SensorReader
 from .world_model import Odometry, OracleTruth, WorldModel, WorldModelConfig, WorldSnapshot
 
 
+_NULL = contextlib.nullcontext()
+
+
 class RobotPerception:
     def __init__(self, model: mujoco.MjModel, robot: str, landmarks: FieldLandmarks,
                  initial_pose: tuple[float, float, float], *, camera: CameraConfig = CameraConfig(),
                  frame: FrameConfig = FrameConfig(), world: WorldModelConfig = WorldModelConfig(),
                  description: RobotDescription = DARWIN_OP, rng: np.random.Generator | None = None,
-                 renderer: mujoco.Renderer | None = None):
+                 renderer: mujoco.Renderer | None = None, rig: CameraRig | None = None):
         self.robot = robot.rstrip("/")
-        self.camera = HeadCamera(model, self.robot, camera, renderer=renderer)
+        self.camera = HeadCamera(model, self.robot, camera, renderer=renderer, rig=rig)
         self.sensors = SensorReader(model, self.robot)
         self.kinematics = HeadKinematics(description)
         self.frames = FramePerception(self.camera.intrinsics, frame)
@@ -44,10 +49,23 @@ class RobotPerception:
         #: misses pushes, contacts and falls (a 3v3 match: 30 deg unseen in a centre-circle shove).
         self.gyro_heading = True
         self._imu_yaw: float | None = None
+        #: Optional stage timer (anything with `stage(name)` -> context manager, e.g.
+        #: matches.profiler.StageTimer): times 'perception.render' and 'perception.detect'.
+        self.timer = None
+
+    def _stage(self, name: str):
+        return self.timer.stage(name) if self.timer is not None else _NULL
 
     @property
     def mode(self) -> str:
         return self.world.mode
+
+    def prefetch(self, data: mujoco.MjData, sim_time: float) -> None:
+        """If the camera fires at `sim_time`, starts rendering its frame now (with a CameraRig, on
+        the rig's thread), so that `step` at the same time finds it ready. No effect otherwise;
+        the result of `step` is the same either way."""
+        if self.mode == "camera" and self.camera.rig is not None and self.camera.would_fire(sim_time):
+            self.camera.prefetch(data)
 
     def step(self, data: mujoco.MjData, sim_time: float, odometry: Odometry | None = None,
              oracle: OracleTruth | None = None) -> WorldSnapshot:
@@ -64,8 +82,10 @@ class RobotPerception:
                     # Falling or down: the camera pose is too uncertain to project anything.
                     return self.world.snapshot()
                 pose = self.kinematics.camera_pose(proprio)
-                self.last_image = self.camera.render(data)
-                self.last_frame = self.frames.process(self.last_image, pose, sim_time)
+                with self._stage("perception.render"):
+                    self.last_image = self.camera.render(data)
+                with self._stage("perception.detect"):
+                    self.last_frame = self.frames.process(self.last_image, pose, sim_time)
                 self.world.observe(self.last_frame, self.camera.period)
             else:
                 if oracle is None:

@@ -1,0 +1,44 @@
+"""`hsm-soccer tournament`: N seeded matches between two team files, in parallel; DIR/summary.json."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("tournament", help="N seeded matches in parallel (process pool or Ray); DIR/summary.json")
+    p.add_argument("--home", help="home team TOML file (default: the default team)")
+    p.add_argument("--away", help="away team TOML file (default: the default team)")
+    p.add_argument("--matches", type=int, default=10, help="number of matches (seeds SEED .. SEED+N-1)")
+    p.add_argument("--workers", type=int, default=2, help="matches played at once")
+    p.add_argument("--backend", default="local", choices=["local", "ray"],
+                   help="local: a process pool on this machine; ray: Ray tasks (pip install 'hsm-soccer[ray]')")
+    p.add_argument("--ray-address", default=None, help="a running Ray cluster ('auto' or host:port); "
+                                                       "default: a local Ray instance with --workers CPUs")
+    p.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per match (default 60)")
+    p.add_argument("--perception", default="camera", choices=["camera", "oracle", "noisy-oracle"])
+    p.add_argument("--seed", type=int, default=0, help="seed of the first match")
+    p.add_argument("--rerun", action="store_true", help="write each match's rerun recording")
+    p.add_argument("--video", action="store_true", help="write each match's broadcast video")
+    p.add_argument("--out", required=True, help="output folder: summary.json, matches/seed_<k>/result.json")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from matches.tournament import TournamentConfig, run_tournament
+
+    config = TournamentConfig(home=args.home, away=args.away, matches=args.matches, workers=args.workers,
+                              backend=args.backend, seconds=args.seconds, perception=args.perception,
+                              seed=args.seed, out_dir=args.out, rerun=args.rerun, video=args.video,
+                              ray_address=args.ray_address)
+    s = run_tournament(config, log=lambda line: print(line, file=sys.stderr))
+    gd = s["goal_difference"]
+    print(f"{s['matches_finished']}/{s['matches_requested']} matches in {s['wall_seconds']:.1f} s: "
+          f"home {s['wins']} W {s['draws']} D {s['losses']} L (win rate {s['win_rate']}, 95 % CI "
+          f"{s['win_rate_ci95']}); goals {s['goals']['home']}:{s['goals']['away']}, goal difference "
+          f"{gd['mean']} per match (95 % CI {gd['ci95']}); mean {s['real_time_factor_mean']}x real time")
+    if s["failed"]:
+        print(f"failed after a retry: seeds {[f['seed'] for f in s['failed']]} (see matches/seed_<k>/error.json)")
+    print(f"  {args.out}/summary.json")
+    return 1 if s["failed"] else 0

@@ -1,0 +1,190 @@
+"""Tournaments (process pool and Ray), their statistics, the bench command and the stage timer."""
+
+import json
+import os
+
+import pytest
+
+from matches.profiler import NO_TIMER, StageTimer
+from matches.results import write_json_atomic
+from matches.tournament import (
+    MatchJob,
+    TournamentConfig,
+    mean_interval,
+    run_tournament,
+    t_quantile_975,
+    wilson_interval,
+)
+
+SUMMARY_KEYS = {"wins", "draws", "losses", "win_rate", "win_rate_ci95", "goals", "goal_difference", "falls",
+                "real_time_factor_mean", "matches_finished", "matches_failed", "failed", "per_match",
+                "skipped_finished", "wall_seconds", "config"}
+
+
+# ---- fake matches for the failure paths (module level: they are sent to worker processes) ---------
+
+
+def _fake_result(job: MatchJob) -> dict:
+    record = {"seed": job.seed, "home_goals": job.seed % 3, "away_goals": 1, "home_falls": 0, "away_falls": 1,
+              "real_time_factor": 2.0, "sim_seconds": job.seconds, "wall_seconds": job.seconds / 2}
+    write_json_atomic(os.path.join(job.out_dir, "result.json"), {
+        "seed": job.seed, "partial": False, "score": {"home": record["home_goals"], "away": 1},
+        "robots": {"home_1": {"falls": 0}, "away_1": {"falls": 1}}, "real_time_factor": 2.0,
+        "config": {"seconds": job.seconds, "perception": job.perception, "home": {"source": "default"},
+                   "away": {"source": "default"}}})
+    return record
+
+
+def _first_attempt_marker(job: MatchJob) -> bool:
+    """True on a seed's first attempt (each attempt is a fresh process: the mark is on disk)."""
+    os.makedirs(job.out_dir, exist_ok=True)
+    mark = os.path.join(job.out_dir, "attempted")
+    first = not os.path.exists(mark)
+    open(mark, "a").close()
+    return first
+
+
+def flaky_match(job: MatchJob) -> dict:
+    if job.seed == 1 and _first_attempt_marker(job):
+        raise RuntimeError("injected failure")
+    return _fake_result(job)
+
+
+def broken_match(job: MatchJob) -> dict:
+    if job.seed == 1:
+        raise RuntimeError("this match always fails")
+    return _fake_result(job)
+
+
+def crashing_match(job: MatchJob) -> dict:
+    if job.seed == 1 and _first_attempt_marker(job):
+        os._exit(3)  # the worker process dies: the pool breaks
+    return _fake_result(job)
+
+
+# ---- real matches ---------------------------------------------------------------------------------
+
+
+def test_tournament_plays_matches_in_parallel_writes_summary_and_resumes(tmp_path):
+    config = TournamentConfig(matches=2, workers=2, seconds=3.0, perception="oracle", out_dir=str(tmp_path))
+    summary = run_tournament(config)
+    assert SUMMARY_KEYS <= set(summary)
+    assert summary["matches_finished"] == 2 and summary["failed"] == []
+    assert summary["wins"] + summary["draws"] + summary["losses"] == 2
+    for seed in (0, 1):
+        result = json.loads((tmp_path / "matches" / f"seed_{seed}" / "result.json").read_text())
+        assert result["seed"] == seed and result["partial"] is False
+    on_disk = json.loads((tmp_path / "summary.json").read_text())
+    assert on_disk["matches_finished"] == 2
+    assert on_disk["goal_difference"]["n"] == 2
+
+    again = run_tournament(config)  # resumed: nothing left to play
+    assert again["skipped_finished"] == [0, 1]
+    assert again["per_match"] == summary["per_match"]
+
+
+def test_ray_backend_runs_on_a_local_ray_instance(tmp_path):
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        config = TournamentConfig(matches=2, workers=2, seconds=3.0, perception="oracle", backend="ray",
+                                  out_dir=str(tmp_path))
+        summary = run_tournament(config)
+    finally:
+        ray.shutdown()
+    assert summary["matches_finished"] == 2 and summary["failed"] == []
+    assert {r["seed"] for r in summary["per_match"]} == {0, 1}
+    assert (tmp_path / "matches" / "seed_1" / "result.json").exists()
+
+
+# ---- failures -------------------------------------------------------------------------------------
+
+
+def test_a_failed_match_is_retried_once_and_the_others_finish(tmp_path):
+    config = TournamentConfig(matches=3, workers=2, seconds=1.0, perception="oracle", out_dir=str(tmp_path))
+    summary = run_tournament(config, match_fn=flaky_match)
+    assert summary["matches_finished"] == 3 and summary["failed"] == []
+    assert summary["retried_and_finished"] == [1]
+    error = json.loads((tmp_path / "matches" / "seed_1" / "error.json").read_text())
+    assert "injected failure" in error["error"] and error["attempt"] == 1
+
+
+def test_a_match_that_keeps_failing_is_recorded_after_one_retry(tmp_path):
+    config = TournamentConfig(matches=3, workers=2, seconds=1.0, perception="oracle", out_dir=str(tmp_path))
+    summary = run_tournament(config, match_fn=broken_match)
+    assert summary["matches_finished"] == 2 and summary["matches_failed"] == 1
+    assert summary["failed"] == [{"seed": 1, "attempts": 2, "errors": ["RuntimeError: this match always fails"] * 2}]
+    assert {r["seed"] for r in summary["per_match"]} == {0, 2}
+    # Resuming plays only the failed one again.
+    again = run_tournament(config, match_fn=flaky_match)
+    assert again["skipped_finished"] == [0, 2] and again["matches_finished"] == 3
+
+
+def test_a_worker_process_that_dies_loses_no_other_match(tmp_path):
+    config = TournamentConfig(matches=3, workers=2, seconds=1.0, perception="oracle", out_dir=str(tmp_path))
+    summary = run_tournament(config, match_fn=crashing_match)
+    assert summary["matches_finished"] == 3 and summary["failed"] == []
+    assert 1 in summary["retried_and_finished"]
+
+
+def test_bad_tournament_settings_are_refused(tmp_path):
+    with pytest.raises(ValueError, match="--matches"):
+        TournamentConfig(matches=0, out_dir=str(tmp_path))
+    with pytest.raises(ValueError, match="backend"):
+        TournamentConfig(backend="slurm", out_dir=str(tmp_path))
+    with pytest.raises(ValueError, match="does not exist"):
+        TournamentConfig(home=str(tmp_path / "missing.toml"), out_dir=str(tmp_path))
+
+
+# ---- statistics -----------------------------------------------------------------------------------
+
+
+def test_wilson_interval_and_t_interval():
+    lo, hi = wilson_interval(5, 10)
+    assert lo == pytest.approx(0.2366, abs=1e-3) and hi == pytest.approx(0.7634, abs=1e-3)
+    lo, hi = wilson_interval(0, 10)
+    assert lo == 0.0 and hi == pytest.approx(0.2775, abs=1e-3)
+    assert wilson_interval(0, 0) is None
+    assert t_quantile_975(1) == pytest.approx(12.706) and t_quantile_975(1000) == pytest.approx(1.962, abs=0.003)
+    m = mean_interval([1.0, 2.0, 3.0])
+    assert m["mean"] == 2.0 and m["ci95"] == pytest.approx([2 - 4.303 / 3 ** 0.5, 2 + 4.303 / 3 ** 0.5], abs=1e-3)
+    assert mean_interval([1.0])["ci95"] is None
+
+
+# ---- stage timer ----------------------------------------------------------------------------------
+
+
+def test_stage_timer_charges_each_stage_its_own_time():
+    timer = StageTimer()
+    with timer.stage("perception.world_model"):
+        with timer.stage("perception.render"):
+            sum(range(20000))
+        with timer.stage("perception.render"):
+            pass
+    report = timer.report()
+    assert list(report) == ["perception.render", "perception.world_model"]
+    assert report["perception.render"]["calls"] == 2
+    assert timer.total() == pytest.approx(sum(timer.seconds.values()))
+    assert all(v >= 0 for v in timer.seconds.values())
+    with NO_TIMER.stage("physics"):
+        pass
+    assert NO_TIMER.report() == {}
+
+
+# ---- bench ----------------------------------------------------------------------------------------
+
+
+def test_bench_prints_every_configuration(tmp_path, capsys):
+    from matches.cli import main
+
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--seconds", "0.3", "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    for name in ("physics", "oracle", "camera", "camera+outputs", "where the wall time goes"):
+        assert name in text
+    report = json.loads(out.read_text())
+    assert set(report["configs"]) == {"physics", "oracle", "camera", "camera+outputs"}
+    camera = report["configs"]["camera"]
+    assert camera["peak_rss_mb"] > 0 and camera["real_time_factor"] > 0
+    assert "perception.render" in camera["stages"] and "perception.detect" in camera["stages"]
+    assert "video" in report["configs"]["camera+outputs"]["stages"]
