@@ -9,6 +9,12 @@ from __future__ import annotations
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+# llvmpipe rasterises in the calling thread instead of its own pool of one thread per core: a
+# match already renders on a thread of its own beside the match thread (perception/camera_rig.py),
+# and a tournament runs one match per core, so the pool only adds contention (a camera match:
+# 0.84x -> 0.96x real time on 2 cores). Images are bit-identical either way. Read when the GL
+# driver loads, so it must be set before the first context is made.
+os.environ.setdefault("LP_NUM_THREADS", "0")
 
 import mujoco  # noqa: E402  (MUJOCO_GL must be set first)
 
