@@ -186,9 +186,12 @@ def _score_against_stand_still(seed: int) -> dict:
 
 def test_our_team_scores_against_a_team_that_stands_still():
     """>= 4 of 5 seeds score within 3 simulated minutes, camera perception (two processes)."""
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    with ProcessPoolExecutor(max_workers=2) as pool:
+    # spawn, not fork: this process already holds EGL contexts and rerun threads, which a forked
+    # child inherits in a broken state (it hangs).
+    with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as pool:
         outcomes = list(pool.map(_score_against_stand_still, range(1, 6)))
     scored = [o for o in outcomes if o["home"] > 0]
     assert len(scored) >= 4, outcomes
