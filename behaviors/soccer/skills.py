@@ -20,7 +20,7 @@ from .commands import HeadTarget
 from .geometry import Vec2, bearing, clamp, field_to_robot, norm, wrap
 from .sensors import KickRegion, SoccerSensors
 from .team_config import pick
-from .world import ball_robot, goal_centre_robot, open_aim_robot, own_ball_ok
+from .world import ball_robot, escape_aim_robot, goal_centre_robot, open_aim_robot, own_ball_ok
 
 HEAD_TRACK_PRIORITY = 2.0
 HEAD_LOOK_PRIORITY = 1.0
@@ -165,8 +165,11 @@ def choose_kick(s: SoccerSensors, ball: Vec2, aim_dir: float) -> Optional[KickRe
 
 
 def shot_direction(s: SoccerSensors, p: Mapping[str, float], ball: Vec2) -> float:
-    """Desired ball travel direction (robot frame): a free aim point, else the goal centre, else ahead."""
-    aim = open_aim_robot(s, ball, p["shot_corridor"], p["shot_check_range"]) or goal_centre_robot(s)
+    """Desired ball travel direction (robot frame): a free aim point in the goal, else the free
+    direction nearest the goal's (past the robot that blocks the shot), else the goal centre, else ahead."""
+    corridor, reach = p["shot_corridor"], p["shot_check_range"]
+    aim = (open_aim_robot(s, ball, corridor, reach) or escape_aim_robot(s, ball, corridor, reach)
+           or goal_centre_robot(s))
     if aim is None:
         return 0.0
     return bearing((aim[0] - ball[0], aim[1] - ball[1]))

@@ -105,6 +105,37 @@ def open_aim_robot(s: SoccerSensors, ball: Vec2, corridor: float, check_range: f
     return None
 
 
+#: Directions tried, relative to the goal, when every shot at the goal is blocked (rad, nearest first).
+ESCAPE_ANGLES = tuple(sign * math.radians(a) for a in (25, 50, 75, 100) for sign in (1.0, -1.0))
+
+
+def escape_aim_robot(s: SoccerSensors, ball: Vec2, corridor: float, check_range: float,
+                     margin: float = 0.3) -> Optional[Vec2]:
+    """With the goal blocked: the free direction nearest the goal's, as an aim point 1.5 m out.
+
+    Kicking into the robot that blocks the shot only jams the ball against its feet; a ball passed
+    past it can be shot from there. Directions that leave the field (by the robot's own pose) are
+    not taken.
+    """
+    c = goal_centre_robot(s)
+    if c is None:
+        return None
+    base = math.atan2(c[1] - ball[1], c[0] - ball[0])
+    for delta in ESCAPE_ANGLES:
+        a = base + delta
+        aim = (ball[0] + 1.5 * math.cos(a), ball[1] + 1.5 * math.sin(a))
+        if shot_blocked(s, ball, aim, corridor, min(check_range, 1.5)):
+            continue
+        if s.pose.confidence > 0.2:
+            x, y, yaw = s.pose.pose_field
+            fx = x + math.cos(yaw) * aim[0] - math.sin(yaw) * aim[1]
+            fy = y + math.sin(yaw) * aim[0] + math.cos(yaw) * aim[1]
+            if abs(fx) > s.field.half_length - margin or abs(fy) > s.field.half_width - margin:
+                continue
+        return aim
+    return None
+
+
 def time_to_ball(s: SoccerSensors, p: Mapping[str, float]) -> Optional[float]:
     """This robot's time to reach the ball (s): walk + turn + a no-view cost; None if no ball."""
     b = ball_robot(s, p)

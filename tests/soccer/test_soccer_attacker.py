@@ -112,7 +112,9 @@ def test_no_kick_request_while_ball_outside_every_region():
 def test_open_shot_blocked_by_robot_in_the_way_delays_the_kick():
     robot = build_soccer_robot()
     t = 0.0
-    wall = tuple(Obstacle((1.0, y)) for y in (-0.6, -0.3, 0.0, 0.3, 0.6))
+    # Robots all round: no shot at the goal and no free direction to pass the ball into either.
+    wall = tuple(Obstacle((0.15 + 0.9 * math.cos(a), 0.05 + 0.9 * math.sin(a)))
+                 for a in [math.radians(d) for d in range(-180, 180, 15)])
     for _ in range(30):
         cmd = robot.tick(snap(t, ball_at(0.15, 0.05), obstacles=wall), t)
         t += 0.05
@@ -137,3 +139,17 @@ def test_lineup_tolerates_range_and_bearing_noise():
             flips += 1
         last, t = st, t + 0.05
     assert flips <= 2   # search->approach at most once more: no ApproachBall/LineUp chatter
+
+
+def test_a_blocked_shot_is_aimed_past_the_blocker_not_into_it():
+    from behaviors.soccer.skills import shot_direction
+    from behaviors.soccer.team_config import TeamConfig
+    from behaviors.soccer.robot import flat_params
+
+    blocker = (Obstacle((0.6, 0.05)),)
+    s = snap(0.0, ball_at(0.15, 0.05), obstacles=blocker)
+    p = flat_params(TeamConfig())
+    free = shot_direction(s, p, (0.15, 0.05))
+    assert abs(free) >= math.radians(20)          # not straight into the robot ahead
+    assert abs(free) <= math.radians(80)          # but as near the goal's direction as is free
+    assert abs(shot_direction(snap(0.0, ball_at(0.15, 0.05)), p, (0.15, 0.05))) < math.radians(5)
