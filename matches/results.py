@@ -22,14 +22,15 @@ def _clean(value: Any) -> Any:
     return value
 
 
-def write_json_atomic(path: str, payload: dict) -> None:
+def write_json_atomic(path: str, payload: dict, sort_keys: bool = False) -> None:
     """Writes to a temporary file in the same folder, then renames it over `path`."""
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".json")
     try:
+        os.chmod(tmp, 0o644)  # mkstemp makes it private; results are for everyone to read
         with os.fdopen(fd, "w") as fh:
-            json.dump(_clean(payload), fh, indent=2, sort_keys=False)
+            json.dump(_clean(payload), fh, indent=2, sort_keys=sort_keys)
             fh.write("\n")
             fh.flush()
             os.fsync(fh.fileno())

@@ -322,6 +322,7 @@ def _atomic_write(path: str, text: str) -> None:
 
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=os.path.basename(path))
+    os.chmod(tmp, 0o644)
     with os.fdopen(fd, "w") as fh:
         fh.write(text)
     os.replace(tmp, path)

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import tempfile
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,23 +16,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def write_json_atomic(path: str, obj: object) -> None:
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".json")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            json.dump(obj, fh, indent=2, sort_keys=True)
-            fh.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def run(args: argparse.Namespace) -> int:
     from matches.drills import parse_params, registry, run_drill
+    from matches.results import write_json_atomic
 
     specs = registry()
     if args.name == "list":
@@ -49,5 +33,5 @@ def run(args: argparse.Namespace) -> int:
     text = json.dumps(result, indent=2, sort_keys=True)
     print(text)
     if args.json:
-        write_json_atomic(args.json, result)
+        write_json_atomic(args.json, result, sort_keys=True)
     return 0
