@@ -84,24 +84,18 @@ class Conditions:
         both = self.goal_in_front & ~robot_in_way
         self.open_shot = Condition("Open Shot", both, both.latches)  # goal in front, nobody in the way
 
-        def ball_near_me(enter: float, leave: float, name: str, zone: str) -> Hysteresis:
-            """Ball within `enter` (left beyond `leave`), and in the robot's zone: the goalie's box,
-            or the defender's side of its `max_x` line (the Attacker plays the ball beyond it; two
-            of our robots at one ball only collide)."""
+        def ball_near_me(enter: float, leave: float, name: str, own_half_only: bool) -> Hysteresis:
             def dist(s: SoccerSensors, ctx: Any) -> Optional[float]:
                 if not own_ball_ok(s, p["lost_confidence"]):
                     return None
                 bf = ball_field(s, p)
-                if bf is not None:
-                    if zone == "box" and not _in_own_penalty_area(s, bf, 0.3):
-                        return math.inf
-                    if zone == "defence" and bf[0] > p["max_x"]:
-                        return math.inf
+                if own_half_only and bf is not None and not _in_own_penalty_area(s, bf, 0.3):
+                    return math.inf
                 return s.ball.distance
             return Threshold(name, dist, enter_below=enter, leave_above=leave)
 
-        self.goalie_clear = ball_near_me(p["clear_enter"], p["clear_leave"], "Ball In Box", "box")
-        self.defender_clear = ball_near_me(p["clear_enter"], p["clear_leave"], "Ball Near Defender", "defence")
+        self.goalie_clear = ball_near_me(p["clear_enter"], p["clear_leave"], "Ball In Box", True)
+        self.defender_clear = ball_near_me(p["clear_enter"], p["clear_leave"], "Ball Near Defender", False)
 
         @condition(name="Shot On Goal")
         def shot_on_goal(s: SoccerSensors, ctx: Any) -> bool:
