@@ -100,8 +100,7 @@ class RobotAgent:
         """The referee moved the robot (penalty, re-entry, reset): start motion afresh."""
         self.motion = MotionManager(self.motion.desc, self.motion.config)
         self._was_kicking = False
-        if hasattr(self.perceiver, "reset"):
-            self.perceiver.reset()
+        self.perceiver.reset()
 
     def control_tick(self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: Any = None) -> AgentTick:
         timer = self.timer

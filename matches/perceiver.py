@@ -212,6 +212,9 @@ class BlindPerceiver:
 
     mode = "none"
 
+    def reset(self) -> None:
+        """Nothing to forget."""
+
     def update(self, t, proprio, odometry, data, truth, inbox) -> PerceptionView:
         return PerceptionView(snapshot=None, ball_field=None, ball_confidence=0.0, pose_field=None)
 
