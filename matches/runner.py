@@ -50,6 +50,7 @@ from matches.referee import (
 )
 from matches.results import write_json_atomic
 from matches.stats import RobotStats, TeamRoleMonitor
+from matches.timeline import MatchTimeline, RobotSample
 
 log = logging.getLogger("hsm_soccer.match")
 
@@ -152,6 +153,7 @@ class MatchRunner:
         self.role_monitors = {t.name: TeamRoleMonitor(t.name) for t in world.config.teams}
         self.events: list[dict] = []
         self.goals: list[dict] = []
+        self.timeline = MatchTimeline()  # role/state/possession over time, for the HTML report
         self.checkpoint = StateCheckpoint(self.model)
         self._stop = False
         self._interrupted: str | None = None
@@ -343,6 +345,21 @@ class MatchRunner:
         if self.referee.phase == GamePhase.PLAYING:
             for team, monitor in self.role_monitors.items():
                 monitor.on_tick(t, roles[team])
+        if self.timeline.due(t):
+            self._timeline_sample(t, truth)
+
+    def _timeline_sample(self, t: float, truth: dict) -> None:
+        view = self.referee.view(t)
+        game = view.phase.value + (f" {view.set_play.value}" if view.set_play.value != "NONE" else "")
+        robots = {}
+        for name, slot in self.slots.items():
+            tick = slot.last_tick
+            status = ("removed" if not slot.active else "penalized" if slot.penalized
+                      else "fallen" if slot.fallen else "playing")
+            state = tick.label.partition("\n")[2] if tick else ""
+            robots[name] = RobotSample(slot.team, (tick.role if tick else None) or "-", state or "-", status,
+                                       truth["robots"][name][:2], slot.stats.distance_walked_m)
+        self.timeline.sample(t, game, truth["ball"][:2], robots)
 
     # ---- the loop ---------------------------------------------------------------------------------
 
@@ -464,6 +481,7 @@ class MatchRunner:
             "teams": {team: {"longest_double_attacker_s": round(m.longest_double_attacker_s, 3)}
                       for team, m in self.role_monitors.items()},
             "events": list(self.events),
+            "timeline": self.timeline.as_dict(),
             "final_phase": self.referee.phase.value,
             "sim_seconds": round(sim, 3),
             "wall_seconds": round(wall, 3),
