@@ -20,7 +20,7 @@ import numpy as np
 
 from .camera import CameraIntrinsics
 from .kinematics import CameraPose
-from .projection import project_points
+from .projection import ground_point, project_points
 
 
 @dataclass(frozen=True)
@@ -103,19 +103,10 @@ def blob_mask(mask: np.ndarray, contour: np.ndarray, x: int, y: int, w: int, h: 
     return (roi > 0) & (mask[y:y + h, x:x + w] > 0)
 
 
-def _ground_point(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float) -> np.ndarray | None:
-    """Robot-frame (x, y) where the pixel's ray meets the ground, None above the horizon."""
-    ray = pose.rotation @ np.array([1.0, -(u - intr.cx) / intr.fx, -(v - intr.cy) / intr.fy])
-    if ray[2] >= -1e-9:
-        return None
-    s = -pose.translation[2] / ray[2]
-    return pose.translation[:2] + s * ray[:2]
-
-
 def _column_runs(tall: np.ndarray) -> list[tuple[int, int]]:
     """[start, end) of runs of True, bridging single-column gaps."""
     runs, start, gap = [], None, 0
-    for i, t in enumerate(tall):
+    for i, t in enumerate(tall.tolist()):  # Python bools: iterating numpy scalars is ~5x slower
         if t:
             if start is None:
                 start = i
@@ -182,38 +173,41 @@ class GoalDetector:
         height = len(rows_any)
         if height < cfg.min_height_px:
             return None, "short"
-        bottom = y0 + rows_any[-1] + 1.0  # lower edge of the lowest pixel row
-        top = y0 + rows_any[0]
+        bottom = y0 + float(rows_any[-1]) + 1.0  # lower edge of the lowest pixel row
+        top = y0 + float(rows_any[0])
         if bottom >= h_img - 1:
             return None, "base out of view"  # no range
         if x0 < cfg.border_px or x0 + cols.shape[1] > intr.width - cfg.border_px:
             return None, "cut by the border"  # its centre, so its bearing and width, are unknown
         widths = row_counts[rows_any]
         q = max(1, height // 4)
+        width = float(np.sort(widths)[height // 2])
+        low_rows = cols[rows_any[-q:]]
+        u = float((low_rows.sum(axis=0) * (np.arange(cols.shape[1]) + x0 + 0.5)).sum() / max(low_rows.sum(), 1))
+        # The range checks reject most candidates, so they come before the taper's sorts; 'wide'
+        # (which lets _ridge retry) is still returned only for a candidate that does not taper.
+        base = ground_point(pose, intr, u, bottom)
+        if base is None:
+            return None, "above horizon"
+        tx, ty, tz = pose.translation.tolist()
+        rx, ry = base[0] - tx, base[1] - ty
+        rn = math.hypot(rx, ry)
+        if rn < 1e-6:
+            return None, "degenerate"
+        center = (base[0] + 0.5 * cfg.post_diameter * rx / rn, base[1] + 0.5 * cfg.post_diameter * ry / rn)
+        cam_range = math.sqrt(rn * rn + tz * tz)
+        ratio = width / (intr.fx * cfg.post_diameter / cam_range)
+        distance = math.hypot(center[0], center[1])
+        if distance > cfg.max_range_m:
+            return None, "far"
+        if ratio < cfg.width_ratio_min:
+            return None, "narrow"
         w_bottom = float(np.sort(widths[-q:])[q // 2])
         w_top = float(np.sort(widths[:q])[q // 2])
         if w_top < cfg.min_taper * w_bottom:
             return None, "taper"
-        width = float(np.sort(widths)[height // 2])
-        low_rows = cols[rows_any[-q:]]
-        u = float((low_rows.sum(axis=0) * (np.arange(cols.shape[1]) + x0 + 0.5)).sum() / max(low_rows.sum(), 1))
-        base = _ground_point(pose, intr, u, bottom)
-        if base is None:
-            return None, "above horizon"
-        radial = base - pose.translation[:2]
-        rn = float(math.hypot(radial[0], radial[1]))
-        if rn < 1e-6:
-            return None, "degenerate"
-        center = base + 0.5 * cfg.post_diameter * radial / rn
-        cam_range = math.sqrt(rn * rn + float(pose.translation[2]) ** 2)
-        ratio = width / (intr.fx * cfg.post_diameter / cam_range)
-        distance = float(math.hypot(center[0], center[1]))
-        if distance > cfg.max_range_m:
-            return None, "far"
         if ratio > cfg.width_ratio_max:
             return None, "wide"
-        if ratio < cfg.width_ratio_min:
-            return None, "narrow"
         if self._drifts(cols, rows_any, q, x0, u, bottom, center, width, pose, intr):
             return None, "not vertical"
         top_exp = project_points(pose, intr, np.array([[center[0], center[1], cfg.post_height]]))[0, 1]
@@ -222,12 +216,12 @@ class GoalDetector:
         if expected_h <= 0 or (bottom - top) < cfg.min_height_fraction * expected_h:
             return None, "low"
         confidence = min(1.0, (bottom - top) / expected_h) * max(0.0, 1.0 - abs(math.log(max(ratio, 1e-3) / 0.8)))
-        return PostDetection(u=u, v=bottom, width_px=width, position=(float(center[0]), float(center[1])),
+        return PostDetection(u=u, v=bottom, width_px=width, position=center,
                              distance=distance, bearing=float(math.atan2(center[1], center[0])),
                              label="unknown", confidence=float(max(0.05, confidence))), "post"
 
     def _drifts(self, cols: np.ndarray, rows_any: np.ndarray, q: int, x0: int, u: float, bottom: float,
-                center: np.ndarray, width: float, pose: CameraPose, intr: CameraIntrinsics) -> bool:
+                center: tuple[float, float], width: float, pose: CameraPose, intr: CameraIntrinsics) -> bool:
         """True when the candidate's top leans off the image of the vertical through its base."""
         cfg = self.config
         axis = project_points(pose, intr, np.array([[center[0], center[1], 0.0], [center[0], center[1], 0.3]]))
@@ -254,10 +248,10 @@ class GoalDetector:
         rows_any = np.flatnonzero(cols.any(axis=1))
         if len(rows_any) < self.config.min_height_px:
             return None
-        base = _ground_point(pose, intr, x0 + cols.shape[1] / 2, y0 + rows_any[-1] + 1.0)
+        base = ground_point(pose, intr, x0 + cols.shape[1] / 2, y0 + float(rows_any[-1]) + 1.0)
         if base is None:
             return None
-        w_exp = intr.fx * self.config.post_diameter / float(np.linalg.norm(np.append(base, 0.0) - pose.translation))
+        w_exp = intr.fx * self.config.post_diameter / math.dist(base, pose.translation.tolist())
         win = int(max(2, round(0.7 * w_exp)))
         if win >= cols.shape[1]:
             return None

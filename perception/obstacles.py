@@ -18,7 +18,7 @@ import numpy as np
 from .camera import CameraIntrinsics
 from .goal_detector import blob_mask
 from .kinematics import CameraPose
-from .projection import pixel_to_ground
+from .projection import ground_point
 
 DEFAULT_TEAM_COLORS = {"home": (0.10, 0.30, 0.95), "away": (0.80, 0.10, 0.75)}
 
@@ -97,6 +97,8 @@ class ObstacleDetector:
             contours, _ = cv2.findContours(merged, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
             for contour in contours:
                 x, y, w, h = cv2.boundingRect(contour)
+                if w * h * k * k < cfg.min_area_px:
+                    continue  # the box already holds too few pixels
                 own = blob_mask(mask, contour, x, y, w, h)
                 if own.sum() * k * k < cfg.min_area_px:
                     continue
@@ -105,13 +107,13 @@ class ObstacleDetector:
                 cols = np.flatnonzero(own[bottom_row - min(3, bottom_row):bottom_row + 1].any(axis=0))
                 u = (x + float(cols.mean()) + 0.5) * k
                 v = (y + bottom_row + 1.0) * k
-                p = pixel_to_ground(pose, intr, u, v, cfg.shin_height)[0]
-                if not np.all(np.isfinite(p)):
+                p = ground_point(pose, intr, u, v, cfg.shin_height)
+                if p is None:
                     continue
                 dist = float(math.hypot(p[0], p[1]))
                 if dist < cfg.min_distance:
                     continue
-                out.append(ObstacleDetection(team=team, position=(float(p[0]), float(p[1])), distance=dist,
+                out.append(ObstacleDetection(team=team, position=(p[0], p[1]), distance=dist,
                                              bearing=float(math.atan2(p[1], p[0])),
                                              truncated=bool(v >= h_img - k), u=u, v=v))
         out.sort(key=lambda o: o.distance)

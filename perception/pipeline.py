@@ -59,14 +59,9 @@ class FramePerception:
                              f"{self.intrinsics.width}x{self.intrinsics.height}")
         hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
         balls = self.ball_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv)
-        exclude = None
-        if balls:
-            exclude = np.zeros((h, w), np.uint8)
-            for b in balls:
-                cv2.circle(exclude, (int(b.u), int(b.v)), int(b.radius_px + 2), 255, -1)
         white = white_mask(hsv, self.goal_detector.config, self.goal_detector._tophat)
-        if exclude is not None:
-            white[exclude > 0] = 0
+        for b in balls:  # drawn straight into the mask: no full-frame exclusion mask
+            cv2.circle(white, (int(b.u), int(b.v)), int(b.radius_px + 2), 0, -1)
         goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, white=white)
         obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics) if self.obstacle_detector else []
         lines = self.line_detector.detect(hsv, pose, self.intrinsics, white=white) if self.line_detector \

@@ -41,6 +41,23 @@ def pixel_to_ground(pose: CameraPose, intr: CameraIntrinsics, u, v, plane_z: flo
     return intersect_plane(pose, rays, plane_z)
 
 
+def ground_point(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float,
+                 plane_z: float = 0.0) -> tuple[float, float, float] | None:
+    """`pixel_to_ground` for one pixel in plain floats (a detector calls it per blob, where numpy's
+    per-call overhead is most of the cost); None at or above the horizon of the plane."""
+    r = pose.rotation.tolist()
+    t = pose.translation.tolist()
+    a, b = -(u - intr.cx) / intr.fx, -(v - intr.cy) / intr.fy
+    dz = r[2][0] + r[2][1] * a + r[2][2] * b
+    if dz == 0.0:
+        return None
+    s = (plane_z - t[2]) / dz
+    if not s > 0:
+        return None
+    return (t[0] + s * (r[0][0] + r[0][1] * a + r[0][2] * b),
+            t[1] + s * (r[1][0] + r[1][1] * a + r[1][2] * b), plane_z)
+
+
 def project_points(pose: CameraPose, intr: CameraIntrinsics, points_robot: np.ndarray) -> np.ndarray:
     """Pixel coordinates (N, 2) of robot-frame points; NaN for points behind the camera."""
     p = np.atleast_2d(np.asarray(points_robot, dtype=float))

@@ -9,7 +9,7 @@ import pytest
 from matches.perception_eval import OBSERVER, Stage
 from perception.camera import CameraConfig, CameraIntrinsics, HeadCamera
 from perception.kinematics import HeadKinematics, Proprioception
-from perception.projection import pixel_to_ground, project_points, sphere_from_circle
+from perception.projection import ground_point, pixel_to_ground, project_points, sphere_from_circle
 from perception.sensors import SensorReader
 
 
@@ -56,6 +56,29 @@ def test_pixel_ground_round_trip_and_sphere():
     r_px = intr.fy * math.tan(math.asin(0.0725 / np.linalg.norm(centre - pose.translation)))
     on_plane, _, _ = sphere_from_circle(pose, intr, uv0[0], uv0[1], r_px, 0.0725)
     assert np.linalg.norm(on_plane - centre) < 0.01
+
+
+def test_scalar_ground_point_matches_the_vectorised_one():
+    from perception.kinematics import CameraPose
+
+    intr = CameraIntrinsics.from_fovy(45.0, 320, 240)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        yaw, pitch, roll = rng.uniform(-1, 1), rng.uniform(0.1, 0.9), rng.uniform(-0.2, 0.2)
+        cy, sy, cp, sp, cr, sr = (math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch),
+                                  math.cos(roll), math.sin(roll))
+        rot = (np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]]) @ np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+               @ np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]]))
+        pose = CameraPose(rotation=rot, translation=np.array([0.1, -0.2, 0.45]))
+        u, v = rng.uniform(0, 320), rng.uniform(0, 240)
+        for z in (0.0, 0.035):
+            ref = pixel_to_ground(pose, intr, u, v, z)[0]
+            got = ground_point(pose, intr, u, v, z)
+            if np.isnan(ref).any():
+                assert got is None
+            else:
+                assert np.allclose(got, ref, atol=1e-9)
+    assert ground_point(pose, intr, 160, -400) is None  # above the horizon
 
 
 def test_intrinsics_come_from_the_model(stage):
