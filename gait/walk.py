@@ -46,7 +46,11 @@ class WalkConfig:
     refresh_period: float = 0.6
     #: A command change smaller than this (m/s, rad/s per component) does not trigger a replan.
     replan_tolerance: float = 0.005
-    plan_steps: int = 6
+    #: Footsteps per plan. The CoM QP spans every planned support and its cost grows ~cubically
+    #: with them; a constraint 1.2 s ahead moves today's CoM by ~exp(-omega * 1.2 s) ~ 2e-4 of
+    #: it (omega = sqrt(g / com_height)), so 4 steps (1.2 s) plan the same motion as 6 (joint
+    #: targets within 2e-4 rad) at ~40 % of the walk's cost; replans keep it 2 steps ahead.
+    plan_steps: int = 4
     stop_steps: int = 2
     #: Largest change of the commanded vector per second (m/s^2, rad/s^2): smooth starts and stops.
     accel_v: float = 0.5
