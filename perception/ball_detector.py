@@ -76,11 +76,22 @@ def _circles_3pts(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarr
 
 
 def _fit_circle_lsq(pts: np.ndarray) -> tuple[float, float, float]:
-    """Algebraic (Kasa) least-squares circle."""
-    a = np.column_stack([2 * pts[:, 0], 2 * pts[:, 1], np.ones(len(pts))])
-    b = (pts ** 2).sum(axis=1)
-    (cx, cy, c), *_ = np.linalg.lstsq(a, b, rcond=None)
-    return float(cx), float(cy), float(math.sqrt(max(c + cx * cx + cy * cy, 1e-9)))
+    """Algebraic (Kasa) least-squares circle, solved in centred coordinates: the 2x2 normal
+    equations in closed form (the same circle as a general least-squares solver, ~10x cheaper)."""
+    mean = pts.mean(axis=0)
+    d = pts - mean
+    x, y = d[:, 0], d[:, 1]
+    sxx, syy, sxy = float(x @ x), float(y @ y), float(x @ y)
+    zz = x * x + y * y
+    bx, by = 0.5 * float(x @ zz), 0.5 * float(y @ zz)
+    det = sxx * syy - sxy * sxy
+    if abs(det) <= 1e-12 * sxx * syy:  # (nearly) collinear: the general solver's minimum-norm answer
+        a = np.column_stack([2 * pts[:, 0], 2 * pts[:, 1], np.ones(len(pts))])
+        (cx, cy, c), *_ = np.linalg.lstsq(a, (pts ** 2).sum(axis=1), rcond=None)
+        return float(cx), float(cy), float(math.sqrt(max(c + cx * cx + cy * cy, 1e-9)))
+    ax, ay = (bx * syy - by * sxy) / det, (by * sxx - bx * sxy) / det
+    r2 = ax * ax + ay * ay + float(zz.mean())
+    return float(mean[0] + ax), float(mean[1] + ay), float(math.sqrt(max(r2, 1e-9)))
 
 
 def fit_arc(points: np.ndarray, r_max: float, tol: float = 1.0, rel_tol: float = 0.05) -> tuple[float, float, float, float] | None:
@@ -108,8 +119,8 @@ def fit_arc(points: np.ndarray, r_max: float, tol: float = 1.0, rel_tol: float =
         return None
     cx, cy, r = _fit_circle_lsq(points[best_in])
     ang = np.arctan2(points[best_in, 1] - cy, points[best_in, 0] - cx)
-    bins = np.unique(((ang + math.pi) / (2 * math.pi) * 24).astype(int) % 24)
-    return cx, cy, r, len(bins) / 24.0
+    bins = ((ang + math.pi) / (2 * math.pi) * 24).astype(int) % 24
+    return cx, cy, r, np.count_nonzero(np.bincount(bins, minlength=24)) / 24.0
 
 
 class BallDetector:

@@ -20,7 +20,7 @@ import numpy as np
 
 from .camera import CameraIntrinsics
 from .kinematics import CameraPose
-from .projection import ground_point, project_points
+from .projection import ground_point, project_point
 
 
 @dataclass(frozen=True)
@@ -97,10 +97,12 @@ def white_mask(hsv: np.ndarray, cfg: GoalDetectorConfig, kernel: np.ndarray | No
 
 
 def blob_mask(mask: np.ndarray, contour: np.ndarray, x: int, y: int, w: int, h: int) -> np.ndarray:
-    """Boolean pixels of `mask` inside one outer contour, cropped to its bounding box."""
+    """Boolean pixels of `mask` (an OpenCV 0/255 mask) inside one outer contour, cropped to its
+    bounding box."""
     roi = np.zeros((h, w), np.uint8)
     cv2.drawContours(roi, [contour], -1, 1, thickness=-1, offset=(-x, -y))
-    return (roi > 0) & (mask[y:y + h, x:x + w] > 0)
+    # 1 & 255 = 1: a 0/1 byte array, which is a valid boolean array (one OpenCV call, no temporaries).
+    return cv2.bitwise_and(roi, mask[y:y + h, x:x + w]).view(bool)
 
 
 def _column_runs(tall: np.ndarray) -> list[tuple[int, int]]:
@@ -210,8 +212,8 @@ class GoalDetector:
             return None, "wide"
         if self._drifts(cols, rows_any, q, x0, u, bottom, center, width, pose, intr):
             return None, "not vertical"
-        top_exp = project_points(pose, intr, np.array([[center[0], center[1], cfg.post_height]]))[0, 1]
-        top_exp = max(0.0, float(top_exp)) if np.isfinite(top_exp) else 0.0
+        tip = project_point(pose, intr, center[0], center[1], cfg.post_height)
+        top_exp = max(0.0, tip[1]) if tip is not None else 0.0
         expected_h = bottom - top_exp
         if expected_h <= 0 or (bottom - top) < cfg.min_height_fraction * expected_h:
             return None, "low"
@@ -224,10 +226,11 @@ class GoalDetector:
                 center: tuple[float, float], width: float, pose: CameraPose, intr: CameraIntrinsics) -> bool:
         """True when the candidate's top leans off the image of the vertical through its base."""
         cfg = self.config
-        axis = project_points(pose, intr, np.array([[center[0], center[1], 0.0], [center[0], center[1], 0.3]]))
-        if not np.all(np.isfinite(axis)) or abs(axis[1, 1] - axis[0, 1]) < 1e-6:
+        foot = project_point(pose, intr, center[0], center[1], 0.0)
+        head = project_point(pose, intr, center[0], center[1], 0.3)
+        if foot is None or head is None or abs(head[1] - foot[1]) < 1e-6:
             return False
-        slope = (axis[1, 0] - axis[0, 0]) / (axis[1, 1] - axis[0, 1])  # du per dv along the vertical
+        slope = (head[0] - foot[0]) / (head[1] - foot[1])  # du per dv along the vertical
         xs = np.arange(cols.shape[1]) + x0 + 0.5
         top_rows = cols[rows_any[:q]]
         n_top = top_rows.sum()

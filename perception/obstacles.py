@@ -88,7 +88,7 @@ class ObstacleDetector:
         # One pass for all teams: saturated-and-lit pixels, then a hue lookup table.
         vivid = cv2.inRange(hsv, (0, cfg.saturation_min, cfg.value_min), (180, 255, 255))
         team_of = cv2.LUT(cv2.extractChannel(hsv, 0), self._lut)
-        team_of[vivid == 0] = 0
+        cv2.bitwise_and(team_of, vivid, dst=team_of)  # vivid is 0/255: keeps the team index or zeroes it
         for i, team in enumerate(self._hues):
             mask = cv2.compare(team_of, i + 1, cv2.CMP_EQ)
             if cv2.countNonZero(mask) * k * k < cfg.min_area_px:

@@ -70,6 +70,19 @@ def project_points(pose: CameraPose, intr: CameraIntrinsics, points_robot: np.nd
     return out
 
 
+def project_point(pose: CameraPose, intr: CameraIntrinsics, x: float, y: float,
+                  z: float) -> tuple[float, float] | None:
+    """`project_points` for one point in plain floats; None behind the camera."""
+    r = pose.rotation.tolist()
+    t = pose.translation.tolist()
+    dx, dy, dz = x - t[0], y - t[1], z - t[2]
+    depth = dx * r[0][0] + dy * r[1][0] + dz * r[2][0]
+    if depth <= 1e-6:
+        return None
+    return (intr.cx - intr.fx * (dx * r[0][1] + dy * r[1][1] + dz * r[2][1]) / depth,
+            intr.cy - intr.fy * (dx * r[0][2] + dy * r[1][2] + dz * r[2][2]) / depth)
+
+
 def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float, r_px: float,
                        radius: float, samples: int = 16) -> tuple[np.ndarray, np.ndarray, float]:
     """The ball centre from its image circle.

@@ -9,7 +9,7 @@ import pytest
 from matches.perception_eval import OBSERVER, Stage
 from perception.camera import CameraConfig, CameraIntrinsics, HeadCamera
 from perception.kinematics import HeadKinematics, Proprioception
-from perception.projection import ground_point, pixel_to_ground, project_points, sphere_from_circle
+from perception.projection import ground_point, pixel_to_ground, project_point, project_points, sphere_from_circle
 from perception.sensors import SensorReader
 
 
@@ -58,7 +58,7 @@ def test_pixel_ground_round_trip_and_sphere():
     assert np.linalg.norm(on_plane - centre) < 0.01
 
 
-def test_scalar_ground_point_matches_the_vectorised_one():
+def test_scalar_projections_match_the_vectorised_ones():
     from perception.kinematics import CameraPose
 
     intr = CameraIntrinsics.from_fovy(45.0, 320, 240)
@@ -78,7 +78,12 @@ def test_scalar_ground_point_matches_the_vectorised_one():
                 assert got is None
             else:
                 assert np.allclose(got, ref, atol=1e-9)
+        p = rng.uniform([-1, -2, 0], [4, 2, 1.3])
+        ref_uv = project_points(pose, intr, p[None])[0]
+        got_uv = project_point(pose, intr, *p)
+        assert got_uv is None if np.isnan(ref_uv).any() else np.allclose(got_uv, ref_uv, atol=1e-9)
     assert ground_point(pose, intr, 160, -400) is None  # above the horizon
+    assert project_point(pose, intr, *(pose.translation - pose.rotation[:, 0])) is None  # behind the camera
 
 
 def test_intrinsics_come_from_the_model(stage):
