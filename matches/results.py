@@ -24,14 +24,18 @@ def _clean(value: Any) -> Any:
 
 def write_json_atomic(path: str, payload: dict, sort_keys: bool = False) -> None:
     """Writes to a temporary file in the same folder, then renames it over `path`."""
+    write_text_atomic(path, json.dumps(_clean(payload), indent=2, sort_keys=sort_keys) + "\n")
+
+
+def write_text_atomic(path: str, text: str) -> None:
+    """Writes `text` (UTF-8) to a temporary file in the same folder, then renames it over `path`."""
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".json")
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=os.path.splitext(path)[1])
     try:
         os.chmod(tmp, 0o644)  # mkstemp makes it private; results are for everyone to read
-        with os.fdopen(fd, "w") as fh:
-            json.dump(_clean(payload), fh, indent=2, sort_keys=sort_keys)
-            fh.write("\n")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)

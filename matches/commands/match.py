@@ -16,6 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="camera: robots act on their head cameras; oracle modes read simulator truth")
     p.add_argument("--video", action="store_true", help="write an H.264 broadcast video (match.mp4)")
     p.add_argument("--no-rerun", action="store_true", help="do not write the rerun recording (match.rrd)")
+    p.add_argument("--no-report", action="store_true", help="do not write the HTML report (report.html)")
     p.add_argument("--home", help="home team TOML file (default: the default team, 3 robots)")
     p.add_argument("--away", help="away team TOML file")
     p.add_argument("--halves", type=int, default=1, choices=[1, 2])
@@ -37,11 +38,15 @@ def run(args: argparse.Namespace) -> int:
         messages=MessageConfig(rate_hz=args.message_rate, latency_s=args.message_latency, loss=args.message_loss),
     )
     result = run_match(setup)
+    if not args.no_report:  # also after Ctrl-C: the partial result gets its report
+        from matches.report import write_report
+
+        write_report(args.out)
     score = result["score"]
     print(f"home {score.get('home', 0)} : {score.get('away', 0)} away   "
           f"{result['sim_seconds']:.1f} s simulated in {result['wall_seconds']:.1f} s "
           f"({result['real_time_factor']}x real time){'  [interrupted]' if result['partial'] else ''}")
-    for name in ("result.json", "match.mp4", "match.rrd"):
+    for name in ("result.json", "report.html", "match.mp4", "match.rrd"):
         path = os.path.join(args.out, name)
         if os.path.exists(path):
             print(f"  {path}")

@@ -21,6 +21,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the first match")
     p.add_argument("--rerun", action="store_true", help="write each match's rerun recording")
     p.add_argument("--video", action="store_true", help="write each match's broadcast video")
+    p.add_argument("--no-report", action="store_true", help="do not write the HTML reports (report.html)")
     p.add_argument("--out", required=True, help="output folder: summary.json, matches/seed_<k>/result.json")
     p.set_defaults(func=run)
 
@@ -41,4 +42,8 @@ def run(args: argparse.Namespace) -> int:
     if s["failed"]:
         print(f"failed after a retry: seeds {[f['seed'] for f in s['failed']]} (see matches/seed_<k>/error.json)")
     print(f"  {args.out}/summary.json")
+    if not args.no_report:
+        from matches.report import write_report
+
+        print(f"  {write_report(args.out)}")
     return 1 if s["failed"] else 0
