@@ -121,8 +121,8 @@ def _measures(variants: list[dict]) -> list[str]:
 def check_ablation(ablation: dict, path: str) -> list[dict]:
     variants = ablation.get("variants")
     if not isinstance(variants, list) or not variants or not all(isinstance(v, dict) and "name" in v for v in variants):
-        raise ValueError(f"{path}: 'variants' must be a non-empty list of objects with a 'name' "
-                         "(the schema is in docs/matches.md, section Reports)")
+        raise ValueError(f"{path}: 'variants' must be a non-empty list of objects with a 'name', as "
+                         "`hsm-soccer ablation` writes it; run that command again")
     return variants
 
 
