@@ -14,6 +14,7 @@ import os
 from matches.report.match_report import build_match_report
 from matches.report.stats_report import build_ablation_report, build_tournament_report
 from matches.results import write_text_atomic
+from matches.tournament import match_dir
 
 REPORT_NAME = "report.html"
 #: File that marks each kind of output folder, most specific first.
@@ -41,10 +42,17 @@ def _load(path: str) -> dict:
     return data
 
 
-def write_match_report(match_dir: str) -> str:
-    path = os.path.join(match_dir, REPORT_NAME)
-    write_text_atomic(path, build_match_report(_load(os.path.join(match_dir, "result.json")), match_dir))
+def write_match_report(folder: str) -> str:
+    path = os.path.join(folder, REPORT_NAME)
+    write_text_atomic(path, build_match_report(_load(os.path.join(folder, "result.json")), folder))
     return path
+
+
+def _write_match_reports(match_dirs: list[str]) -> None:
+    """Each finished (or partial) match of a batch gets its own report, linked from the batch's."""
+    for folder in match_dirs:
+        if os.path.isfile(os.path.join(folder, "result.json")):
+            write_match_report(folder)
 
 
 def write_report(out_dir: str) -> str:
@@ -55,14 +63,15 @@ def write_report(out_dir: str) -> str:
         return write_match_report(out_dir)
     if kind == "tournament":
         summary = _load(os.path.join(out_dir, "summary.json"))
-        for record in summary.get("per_match") or []:
-            match_dir = os.path.join(out_dir, "matches", f"seed_{record.get('seed')}")
-            if os.path.isfile(os.path.join(match_dir, "result.json")):
-                write_match_report(match_dir)
+        _write_match_reports([match_dir(out_dir, r.get("seed")) for r in summary.get("per_match") or []])
         html = build_tournament_report(summary, out_dir)
     else:
         source = os.path.join(out_dir, "ablation.json")
-        html = build_ablation_report(_load(source), source)
+        ablation = _load(source)
+        _write_match_reports([match_dir(os.path.join(out_dir, str(v.get("name"))), seed)
+                              for v in ablation.get("variants") or [] if isinstance(v, dict)
+                              for seed in ablation.get("seeds") or []])
+        html = build_ablation_report(ablation, source, out_dir)
     write_text_atomic(path, html)
     return path
 

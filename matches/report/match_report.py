@@ -180,9 +180,9 @@ def build_match_report(result: dict, out_dir: str) -> str:
     return page(f"Match: {title}", subtitle, sections)
 
 
-def match_links(match_dir: str, rel: str) -> Raw:
+def match_links(folder: str, rel: str) -> Raw:
     """Links to one match's report and result.json from a page `rel` folders above it."""
     links = [f'<a href="{esc(rel + "/" + name)}">{label}</a>'
              for name, label in (("report.html", "report"), ("result.json", "result.json"), ("match.mp4", "video"))
-             if os.path.isfile(os.path.join(match_dir, name))]
+             if os.path.isfile(os.path.join(folder, name))]
     return Raw(" ".join(links))

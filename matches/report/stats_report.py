@@ -11,6 +11,7 @@ import os
 from matches.report.match_report import match_links
 from matches.report.page import charts, interval, page, section, table
 from matches.report.svg import PALETTE, TEAM_COLORS, Bar, bar_chart, esc, fmt
+from matches.tournament import match_dir
 
 #: Ablation measures in report order: key -> (label, unit). Keys the schema adds later are shown too.
 ABLATION_MEASURES = {
@@ -92,10 +93,10 @@ def _per_match_section(summary: dict, out_dir: str) -> str:
     rows = []
     for r in records:
         seed = r.get("seed")
-        rel = f"matches/seed_{seed}"
+        rel = match_dir("", seed).replace(os.sep, "/")  # relative to the tournament folder
         rows.append([seed, f"{r.get('home_goals')} : {r.get('away_goals')}",
                      r.get("home_goals", 0) - r.get("away_goals", 0), r.get("home_falls"), r.get("away_falls"),
-                     fmt(r.get("real_time_factor")), match_links(os.path.join(out_dir, rel), rel)])
+                     fmt(r.get("real_time_factor")), match_links(match_dir(out_dir, seed), rel)])
     bars = [Bar(str(r.get("seed")), float(r.get("home_goals", 0) - r.get("away_goals", 0)), None, PALETTE[2])
             for r in records]
     parts = [table(["seed", "score", "goal difference", "home falls", "away falls", "x real time", "files"], rows)]
@@ -126,7 +127,8 @@ def check_ablation(ablation: dict, path: str) -> list[dict]:
     return variants
 
 
-def build_ablation_report(ablation: dict, path: str = "ablation.json") -> str:
+def build_ablation_report(ablation: dict, path: str = "ablation.json", out_dir: str | None = None) -> str:
+    """`out_dir`: the ablation's folder, for links to each match's report (None: no links)."""
     variants = check_ablation(ablation, path)
     colors = {v["name"]: PALETTE[k % len(PALETTE)] for k, v in enumerate(variants)}
     seeds = ablation.get("seeds") or []
@@ -154,5 +156,11 @@ def build_ablation_report(ablation: dict, path: str = "ablation.json") -> str:
                               "behaviours in the hierarchy per robot", "behaviours"))
     failed = [v["name"] for v in variants if v.get("failed")]
     warn = f'<p class="warn">variants with failed matches: {esc(", ".join(failed))}</p>' if failed else ""
-    return page(title, subtitle, [warn, section("Variants", about), section("Results", results),
-                                  section("Charts (whiskers: 95 % CI)", charts(*svgs))])
+    sections = [warn, section("Variants", about), section("Results", results),
+                section("Charts (whiskers: 95 % CI)", charts(*svgs))]
+    if out_dir is not None and seeds:
+        rows = [[seed] + [match_links(match_dir(os.path.join(out_dir, v["name"]), seed),
+                                      match_dir(v["name"], seed).replace(os.sep, "/"))
+                          for v in variants] for seed in seeds]
+        sections.append(section("Matches", table(["seed"] + [v["name"] for v in variants], rows)))
+    return page(title, subtitle, sections)

@@ -96,6 +96,8 @@ def _ablation_dir(root) -> str:
             "behavior_cpu_ms_per_tick": mean_interval(cpu), "active_behaviors_per_tick": mean_interval([9.0] * 4),
             "total_behaviors": 31,
         })
+    for name, seed in (("hsm_fusion", 0), ("flat_fusion", 2)):  # two of the matches' folders
+        write_json_atomic(os.path.join(out, name, "matches", f"seed_{seed}", "result.json"), _match_result(seed))
     write_json_atomic(os.path.join(out, "ablation.json"), {
         "kind": "ablation", "opponent": "default", "perception": "camera", "match_seconds": 30.0,
         "seeds": [0, 1, 2, 3], "workers": 2, "wall_seconds": 1234.5, "variants": variants})
@@ -181,6 +183,10 @@ def test_ablation_report_has_every_variant_and_measure_with_its_interval(tmp_pat
     _assert_self_contained(html)
     data = json.load(open(os.path.join(out, "ablation.json")))
     svgs = _svgs(html)
+    for name, seed in (("hsm_fusion", 0), ("flat_fusion", 2)):  # each match's report, linked
+        assert os.path.isfile(os.path.join(out, name, "matches", f"seed_{seed}", "report.html"))
+        assert f'href="{name}/matches/seed_{seed}/report.html"' in html
+    assert html.count('/report.html"') == 2
     for key, (label, _) in ABLATION_MEASURES.items():  # one bar and one whisker per variant
         assert svgs[label].count('<rect class="mark"') == 3, key
         assert svgs[label].count('class="mark whisker"') == 3, key
