@@ -18,7 +18,7 @@ h3 { font-size: 1em; margin: 1em 0 .3em; }
 .none { color: #777; font-style: italic; }
 table { border-collapse: collapse; margin: .5em 0; font-size: .9em; }
 th, td { border: 1px solid #ddd; padding: 3px 8px; text-align: right; }
-th { background: #f3f3f3; } td:first-child, th:first-child { text-align: left; }
+th { background: #f3f3f3; } td:first-child, th:first-child, td.t { text-align: left; }
 .legend { display: flex; flex-wrap: wrap; gap: 4px 14px; font-size: .85em; margin: .3em 0 .6em; }
 .legend span.sw { display: inline-block; width: 12px; height: 12px; margin-right: 4px; vertical-align: -1px; }
 .charts { display: flex; flex-wrap: wrap; gap: 10px; }
@@ -58,13 +58,19 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]], row_attrs: S
     body = []
     for k, row in enumerate(rows):
         attrs = f" {row_attrs[k]}" if row_attrs and row_attrs[k] else ""
-        body.append(f"<tr{attrs}>" + "".join(f"<td>{cell if isinstance(cell, Raw) else esc(cell)}</td>"
-                                             for cell in row) + "</tr>")
+        body.append(f"<tr{attrs}>" + "".join(_cell(cell) for cell in row) + "</tr>")
     return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
 
 
 class Raw(str):
     """Markup that a table puts in as it is."""
+
+
+def _cell(cell: object) -> str:
+    """Numbers (and figures with their intervals) align right, words left."""
+    text = cell if isinstance(cell, Raw) else esc(cell)
+    numeric = isinstance(cell, (int, float)) or str(cell)[:1].isdigit() or str(cell)[:1] in "-[" or cell == "n/a"
+    return f"<td>{text}</td>" if numeric and not isinstance(cell, Raw) else f'<td class="t">{text}</td>'
 
 
 def legend(colors: dict[str, str], title: str = "") -> str:
