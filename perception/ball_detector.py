@@ -11,6 +11,7 @@ rejected, which keeps field lines, posts, robots and the far side out.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -94,18 +95,26 @@ def _fit_circle_lsq(pts: np.ndarray) -> tuple[float, float, float]:
     return float(mean[0] + ax), float(mean[1] + ay), float(math.sqrt(max(r2, 1e-9)))
 
 
+@functools.lru_cache(maxsize=1024)
+def _triples(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Deterministic hypotheses for an n-point contour: index triples spaced a third, a quarter
+    and a sixth of the contour apart (cached: they depend on n only)."""
+    idx = []
+    for step in {n // 3, n // 4, n // 6} - {0}:
+        for start in range(0, n, max(1, n // 8)):
+            idx.append((start, (start + step) % n, (start + 2 * step) % n))
+    cols = np.array(idx).T.copy()
+    cols.flags.writeable = False
+    return cols[0], cols[1], cols[2]
+
+
 def fit_arc(points: np.ndarray, r_max: float, tol: float = 1.0, rel_tol: float = 0.05) -> tuple[float, float, float, float] | None:
     """Circle through the arc part of a contour: (cx, cy, r, arc fraction supported by inliers)."""
     n = len(points)
     if n < 6:
         return None
-    # Deterministic hypotheses: triples spaced a third, a quarter and a sixth of the contour apart.
-    idx = []
-    for step in {n // 3, n // 4, n // 6} - {0}:
-        for start in range(0, n, max(1, n // 8)):
-            idx.append((start, (start + step) % n, (start + 2 * step) % n))
-    idx = np.array(idx)
-    ux, uy, r = _circles_3pts(points[idx[:, 0]], points[idx[:, 1]], points[idx[:, 2]])
+    i0, i1, i2 = _triples(n)
+    ux, uy, r = _circles_3pts(points[i0], points[i1], points[i2])
     ok = np.isfinite(r) & (r <= r_max) & (r >= 1.0)
     if not ok.any():
         return None

@@ -137,8 +137,9 @@ class GoalDetector:
         cfg = self.config
         if hsv is None:
             hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
-        mask = white_mask(hsv, cfg, self._tophat) if white is None else white.copy()
+        mask = white_mask(hsv, cfg, self._tophat) if white is None else white
         if exclude is not None:
+            mask = mask.copy()  # `white` is the caller's
             mask[exclude > 0] = 0
         mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, self._kernel)
         # findContours is ~20x cheaper than connectedComponents here (OpenCV 5, 320x240).

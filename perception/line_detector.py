@@ -16,6 +16,7 @@ square of the range).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import cv2
@@ -68,6 +69,19 @@ def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return line[0::2], col[0::2], col[1::2]
 
 
+def _ground_top_row(pose: CameraPose, intr: CameraIntrinsics, height: int) -> int:
+    """A row at or above the first one with a pixel below the horizon (0: none is cut off).
+
+    The horizon is a straight image line; over the image's width its highest point is at one
+    of the two sides, and every pixel row above it sees only sky (or the far walls)."""
+    r = pose.rotation
+    if r[2, 2] <= 1e-6:  # looking straight down or rolled past 90 deg: no simple cut
+        return 0
+    v_min = min(intr.cy + intr.fy * (r[2, 0] - r[2, 1] * (u - intr.cx) / intr.fx) / r[2, 2]
+                for u in (0.0, float(intr.width)))
+    return int(min(max(0.0, math.floor(v_min) - 1), height))
+
+
 class LineDetector:
     def __init__(self, config: LineDetectorConfig = LineDetectorConfig()):
         self.config = config
@@ -80,20 +94,29 @@ class LineDetector:
         h, w = hsv.shape[:2]
         if white is None:
             white = cv2.inRange(hsv, (0, 0, cfg.value_min), (180, cfg.saturation_max, 255))
+        # Only rows below the horizon can hold ground points: sampled rows start there, and columns
+        # one row above it (a column run reaching that row crosses the horizon: it is dropped as
+        # cut, as it would be for its width).
+        top = _ground_top_row(pose, intr, h)
+        if top >= h:
+            return LinePoints.empty()
+        c_top = max(0, top - 1)
         r0 = cfg.row_step // 2
+        r0 += max(0, -(-(top - r0) // cfg.row_step)) * cfg.row_step
         c0 = cfg.col_step // 2
         rows = white[r0::cfg.row_step] > 0
-        cols = white[:, c0::cfg.col_step].T > 0
+        cols = white[c_top:, c0::cfg.col_step].T > 0
         if exclude is not None:
             rows &= exclude[r0::cfg.row_step] == 0
-            cols &= exclude[:, c0::cfg.col_step].T == 0
+            cols &= exclude[c_top:, c0::cfg.col_step].T == 0
         ri, rs, re = _runs(rows)
         ci, cs, ce = _runs(cols)
         u = np.concatenate([(rs + re) / 2.0, ci * cfg.col_step + c0 + 0.5])
-        v = np.concatenate([ri * cfg.row_step + r0 + 0.5, (cs + ce) / 2.0])
+        v = np.concatenate([ri * cfg.row_step + r0 + 0.5, (cs + ce) / 2.0 + c_top])
         length = np.concatenate([re - rs, ce - cs]).astype(float)
-        # Runs touching the image border may be cut: their centre is not the line's.
-        inside = np.concatenate([(rs > 0) & (re < w), (cs > 0) & (ce < h)])
+        # Runs touching the image border (or the cut above the horizon) may be cut: their centre is
+        # not the line's.
+        inside = np.concatenate([(rs > 0) & (re < w), (cs > 0) & (ce < h - c_top)])
         if not inside.any():
             return LinePoints.empty()
         u, v, length = u[inside], v[inside], length[inside]
