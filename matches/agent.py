@@ -12,6 +12,7 @@ Drills are matches with fewer robots, so they use this same class.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -41,10 +42,15 @@ class AgentTick:
     belief_ball_confidence: float = 0.0
     belief_pose_world: tuple[float, float, float] | None = None
     camera_frame: Any = None  # (image, ball circle or None, post pixels) when a frame was taken
+    behavior_cpu_s: float = 0.0  # this thread's CPU time in brain.tick (HSM + fusion)
+    active_behaviors: int = 0  # behaviors on the activation path this tick
 
 
 class Brain(Protocol):
-    """Turns a virtual-sensor snapshot into fused commands (behaviors.soccer's robot is one)."""
+    """Turns a virtual-sensor snapshot into fused commands (behaviors.soccer's robot is one).
+
+    A brain with a hierarchy also has ``total_behaviors`` (result.json reports it; others: 0).
+    """
 
     def tick(self, sensors: Any, now: float) -> Any: ...
 
@@ -76,6 +82,7 @@ class RobotAgent:
         self.side_sign = side_sign  # +1: attacks +x in the world frame
         self._was_kicking = False
         self.timer: Any = NO_TIMER
+        self.total_behaviors = int(getattr(brain, "total_behaviors", 0))
 
     def use_timer(self, timer: Any) -> None:
         """Stage timing (matches.profiler) for this agent and its perception; NO_TIMER turns it off."""
@@ -111,15 +118,18 @@ class RobotAgent:
             view = self.perceiver.update(t, proprio, odometry, data, truth, inbox)
         with timer.stage("behaviors"):
             sensors = self.perceiver.sensors(view, self, game, inbox, t)
+            cpu_start = time.thread_time()  # this thread only: not the camera render thread
             commands = self.brain.tick(sensors, t)
+            cpu = time.thread_time() - cpu_start
         with timer.stage("gait"):
             targets = self.motion.tick(proprio, gait=commands.gait, kick=commands.kick, head=tuple(commands.head))
         kicking = self.motion.state.mode is MotionMode.KICKING
         kick_started = kicking and not self._was_kicking
         self._was_kicking = kicking
-        return self._report(targets, commands, view, kick_started)
+        return self._report(targets, commands, view, kick_started, cpu)
 
-    def _report(self, targets: np.ndarray, commands: Any, view: Any, kick_started: bool) -> AgentTick:
+    def _report(self, targets: np.ndarray, commands: Any, view: Any, kick_started: bool,
+                cpu: float = 0.0) -> AgentTick:
         result = getattr(commands, "result", None)
         states: dict[str, str] = {}
         transitions: tuple[str, ...] = ()
@@ -142,5 +152,6 @@ class RobotAgent:
             message=commands.message, role=commands.role, states=states, label=label,
             hsm_result=result, transitions=transitions, belief_ball_world=ball_world,
             belief_ball_confidence=view.ball_confidence, belief_pose_world=pose_world,
-            camera_frame=view.camera_frame,
+            camera_frame=view.camera_frame, behavior_cpu_s=cpu,
+            active_behaviors=len(result.path) if result is not None else 0,
         )

@@ -49,7 +49,7 @@ from matches.referee import (
     RobotTruth,
 )
 from matches.results import write_json_atomic
-from matches.stats import RobotStats, TeamRoleMonitor
+from matches.stats import RobotStats, TeamContacts, TeamRoleMonitor, team_summary
 from matches.timeline import MatchTimeline, RobotSample
 
 log = logging.getLogger("hsm_soccer.match")
@@ -151,6 +151,7 @@ class MatchRunner:
             for k, t in enumerate(world.config.teams)
         }
         self.role_monitors = {t.name: TeamRoleMonitor(t.name) for t in world.config.teams}
+        self.team_contacts = {t.name: TeamContacts() for t in world.config.teams}
         self.events: list[dict] = []
         self.goals: list[dict] = []
         self.timeline = MatchTimeline()  # role/state/possession over time, for the HTML report
@@ -241,6 +242,8 @@ class MatchRunner:
                 self._remove_for_fault(slot, t)
                 continue
             slot.last_tick = tick
+            slot.stats.on_behavior_tick(t, tick.behavior_cpu_s, tick.active_behaviors, slot.agent.total_behaviors,
+                                        tick.hsm_result.transitions if tick.hsm_result is not None else ())
             if self.recorder is not None and tick.transitions:
                 slot.unrecorded_transitions.extend(f"t={t:.2f} {line}" for line in tick.transitions)
             bus = self.buses[slot.team]
@@ -333,6 +336,12 @@ class MatchRunner:
         for a, b in pairs - self._robot_pairs_touching:
             for k in (a, b):
                 self.slots[self._names[k]].stats.robot_contacts += 1
+            ta, tb = self.slots[self._names[a]].team, self.slots[self._names[b]].team
+            if ta == tb:
+                self.team_contacts[ta].teammates += 1
+            else:
+                for team in (ta, tb):
+                    self.team_contacts[team].opponents += 1
         self._robot_pairs_touching = pairs
         roles: dict[str, list[str]] = {team: [] for team in self.role_monitors}
         for name, slot in self.slots.items():
@@ -478,7 +487,9 @@ class MatchRunner:
             "score": dict(self.referee.score),
             "goals": list(self.goals),
             "robots": {name: slot.stats.as_dict(minutes) for name, slot in self.slots.items()},
-            "teams": {team: {"longest_double_attacker_s": round(m.longest_double_attacker_s, 3)}
+            "teams": {team: {"longest_double_attacker_s": round(m.longest_double_attacker_s, 3),
+                             **team_summary([s.stats for s in self.slots.values() if s.team == team],
+                                            self.team_contacts[team], minutes)}
                       for team, m in self.role_monitors.items()},
             "events": list(self.events),
             "timeline": self.timeline.as_dict(),

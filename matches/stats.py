@@ -9,17 +9,17 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from dataclasses import dataclass, field
+from typing import Any
 
 #: A -> B -> A within this many seconds counts as a flip-flop.
 FLIP_FLOP_WINDOW_S = 1.0
 
 
 @dataclass
-class _BehaviorTrack:
-    state: str | None = None
-    previous: str | None = None
-    entered_at: float = 0.0
-    left_previous_at: float = -math.inf
+class _LastTransition:
+    source: str
+    target: str
+    t: float
 
 
 @dataclass
@@ -40,8 +40,31 @@ class RobotStats:
     flip_flops: dict[str, int] = field(default_factory=lambda: defaultdict(int))
     _last_xy: tuple[float, float] | None = None
     _role: str | None = None
-    _tracks: dict[str, _BehaviorTrack] = field(default_factory=dict)
+    _last_fired: dict[str, _LastTransition] = field(default_factory=dict)
     _touching: bool = False
+    behavior_ticks: int = 0
+    behavior_cpu_s: float = 0.0
+    active_behaviors_sum: int = 0
+    total_behaviors: int = 0
+
+    def on_behavior_tick(self, t: float, cpu_s: float, active: int, total: int, fired: Any = ()) -> None:
+        """One brain tick: its CPU time, the behaviors it ran, the hierarchy's size, and the
+        transitions its behaviors fired (records with behavior, source, target).
+
+        Only fired transitions count as state changes: a behavior (re)started in its initial
+        state by its parent, or by the flat engine, did not switch state itself.
+        """
+        self.behavior_ticks += 1
+        self.behavior_cpu_s += cpu_s
+        self.active_behaviors_sum += active
+        self.total_behaviors = total
+        for tr in fired:
+            self.transitions[tr.behavior] += 1
+            last = self._last_fired.get(tr.behavior)
+            if (last is not None and last.source == tr.target and last.target == tr.source
+                    and t - last.t <= FLIP_FLOP_WINDOW_S):
+                self.flip_flops[tr.behavior] += 1
+            self._last_fired[tr.behavior] = _LastTransition(tr.source, tr.target, t)
 
     def on_tick(self, t: float, dt: float, xy: tuple[float, float], role: str | None,
                 states: dict[str, str], touching_ball: bool, kick_started: bool) -> None:
@@ -58,13 +81,6 @@ class RobotStats:
             self.time_per_role[role] += dt
         for behavior, state in states.items():
             self.time_per_state[f"{behavior}.{state}"] += dt
-            track = self._tracks.setdefault(behavior, _BehaviorTrack(state=state, entered_at=t))
-            if track.state != state:
-                self.transitions[behavior] += 1
-                if state == track.previous and t - track.left_previous_at <= FLIP_FLOP_WINDOW_S:
-                    self.flip_flops[behavior] += 1
-                track.previous, track.left_previous_at = track.state, t
-                track.state, track.entered_at = state, t
         if touching_ball and not self._touching:
             self.ball_touches += 1
         self._touching = touching_ball
@@ -86,6 +102,13 @@ class RobotStats:
             "time_per_state_s": {k: round(v, 2) for k, v in sorted(self.time_per_state.items())},
             "state_transitions": dict(sorted(self.transitions.items())),
             "flip_flops": dict(sorted(self.flip_flops.items())),
+            "flip_flops_per_minute": per_min(sum(self.flip_flops.values())),
+            "behavior_ticks": self.behavior_ticks,
+            "behavior_cpu_ms_per_tick": round(1000.0 * self.behavior_cpu_s / self.behavior_ticks, 4)
+            if self.behavior_ticks else None,
+            "active_behaviors_per_tick": round(self.active_behaviors_sum / self.behavior_ticks, 3)
+            if self.behavior_ticks else None,
+            "total_behaviors": self.total_behaviors,
             "faults": list(self.faults),
             "removed": self.removed,
         }
@@ -106,3 +129,31 @@ class TeamRoleMonitor:
             self.longest_double_attacker_s = max(self.longest_double_attacker_s, t - self._since)
         else:
             self._since = None
+
+
+@dataclass
+class TeamContacts:
+    """Contact onsets between robots that involve one team (a pair of teammates counts once)."""
+
+    teammates: int = 0
+    opponents: int = 0
+
+
+def team_summary(robots: list[RobotStats], contacts: TeamContacts, minutes: float) -> dict:
+    """One team's totals and per-robot means for result.json (what the ablation compares)."""
+    per_min = (lambda n: round(n / minutes, 3)) if minutes > 0 else (lambda n: 0.0)
+    ticks = sum(r.behavior_ticks for r in robots)
+    return {
+        "falls": sum(r.falls for r in robots),
+        "robot_contacts": contacts.teammates + contacts.opponents,
+        "robot_contacts_teammates": contacts.teammates,
+        "robot_contacts_opponents": contacts.opponents,
+        "flip_flops_per_minute": per_min(sum(sum(r.flip_flops.values()) for r in robots)),
+        "role_changes_per_minute": per_min(sum(r.role_changes for r in robots)),
+        # means over every tick of every robot of the team: per robot per tick
+        "behavior_cpu_ms_per_tick": round(1000.0 * sum(r.behavior_cpu_s for r in robots) / ticks, 4)
+        if ticks else None,
+        "active_behaviors_per_tick": round(sum(r.active_behaviors_sum for r in robots) / ticks, 3)
+        if ticks else None,
+        "total_behaviors": max((r.total_behaviors for r in robots), default=0),
+    }

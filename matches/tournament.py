@@ -127,7 +127,7 @@ def record_of(result: dict) -> dict:
     return {"seed": result.get("seed"), "home_goals": int(score.get("home", 0)),
             "away_goals": int(score.get("away", 0)), "home_falls": falls["home"], "away_falls": falls["away"],
             "real_time_factor": result.get("real_time_factor"), "sim_seconds": result.get("sim_seconds"),
-            "wall_seconds": result.get("wall_seconds")}
+            "wall_seconds": result.get("wall_seconds"), "teams": result.get("teams", {})}
 
 
 def finished_record(job: MatchJob) -> dict | None:
@@ -292,33 +292,60 @@ def run_tournament(config: TournamentConfig, match_fn: Callable[[MatchJob], dict
                          home=config.home, away=config.away, seconds=config.seconds,
                          perception=config.perception, rerun=config.rerun, video=config.video)
                 for k in range(config.matches)]
-    records: dict[int, dict] = {}
-    skipped = []
+    played = play_jobs(jobs_all, config, match_fn, log)
+    records = list(played.records.values())
+    skipped = [job.seed for job in played.skipped]
+    failed = [{"seed": job.seed, "attempts": len(errors), "errors": errors} for job, errors in played.failed]
+    summary = summarize(records, failed, config, time.perf_counter() - t0, skipped)
+    summary["retried_and_finished"] = sorted(job.seed for job in played.retried)
+    write_json_atomic(os.path.join(config.out_dir, "summary.json"), summary)
+    return summary
+
+
+@dataclass
+class PlayedJobs:
+    """What `play_jobs` did: records by job, finished matches it skipped, failures, retries."""
+
+    records: dict[MatchJob, dict]
+    skipped: list[MatchJob]
+    failed: list[tuple[MatchJob, list[str]]]  # (job, the error of each attempt)
+    retried: list[MatchJob]  # failed once, then finished
+
+
+def play_jobs(jobs: list[MatchJob], config: TournamentConfig, match_fn: Callable[[MatchJob], dict] = play_match,
+              log: Callable[[str], None] = lambda line: None) -> PlayedJobs:
+    """Plays the jobs on `config`'s backend and workers: a job whose out_dir already holds a
+    finished result.json for the same settings is skipped; a failed one is retried
+    `config.retries` times (its error.json records each attempt)."""
+    records: dict[MatchJob, dict] = {}
+    skipped: list[MatchJob] = []
     todo = []
-    for job in jobs_all:
+    for job in jobs:
         record = finished_record(job)
         if record is not None:
-            records[job.seed] = record
-            skipped.append(job.seed)
+            records[job] = record
+            skipped.append(job)
         else:
             todo.append(job)
     if skipped:
         log(f"resuming: {len(skipped)} finished match(es) skipped")
-    attempts: dict[int, list[str]] = {}
-    failed: list[dict] = []
+    attempts: dict[MatchJob, list[str]] = {}
+
+    def label(job: MatchJob) -> str:
+        return f"seed {job.seed}" if len({j.seed for j in jobs}) == len(jobs) else job.out_dir
 
     def on_done(job: MatchJob, record: dict) -> None:
         if record.get("ok"):
             record = {k: v for k, v in record.items() if k != "ok"}
-            records[job.seed] = record
-            log(f"seed {job.seed}: home {record['home_goals']} : {record['away_goals']} away "
+            records[job] = record
+            log(f"{label(job)}: home {record['home_goals']} : {record['away_goals']} away "
                 f"({record['real_time_factor']}x real time)")
             return
-        attempts.setdefault(job.seed, []).append(record["error"])
+        attempts.setdefault(job, []).append(record["error"])
         write_json_atomic(os.path.join(job.out_dir, "error.json"),
-                          {"seed": job.seed, "attempt": len(attempts[job.seed]), "error": record["error"],
+                          {"seed": job.seed, "attempt": len(attempts[job]), "error": record["error"],
                            "traceback": record.get("traceback", "")})
-        log(f"seed {job.seed}: FAILED (attempt {len(attempts[job.seed])}): {record['error']}")
+        log(f"{label(job)}: FAILED (attempt {len(attempts[job])}): {record['error']}")
 
     round_jobs = todo
     for round_no in range(1 + config.retries):
@@ -328,14 +355,9 @@ def run_tournament(config: TournamentConfig, match_fn: Callable[[MatchJob], dict
             _run_ray(round_jobs, config.workers, match_fn, on_done, config.ray_address)
         else:
             _run_local(round_jobs, config.workers, match_fn, on_done)
-        round_jobs = [job for job in round_jobs if job.seed not in records]
+        round_jobs = [job for job in round_jobs if job not in records]
         if round_jobs and round_no < config.retries:
             log(f"retrying {len(round_jobs)} failed match(es)")
-    for job in round_jobs:
-        failed.append({"seed": job.seed, "attempts": len(attempts.get(job.seed, [])),
-                       "errors": attempts.get(job.seed, [])})
-    retried = sorted(seed for seed in attempts if seed in records)
-    summary = summarize(list(records.values()), failed, config, time.perf_counter() - t0, skipped)
-    summary["retried_and_finished"] = retried
-    write_json_atomic(os.path.join(config.out_dir, "summary.json"), summary)
-    return summary
+    return PlayedJobs(records=records, skipped=skipped,
+                      failed=[(job, attempts.get(job, [])) for job in round_jobs],
+                      retried=[job for job in attempts if job in records])

@@ -287,7 +287,13 @@ class Priority(FusionMechanism):
 
     Ties: the higher weight, then the behavior name in alphabetical order (independent of the
     traversal order, so reordering ``activates`` never changes who wins).
+
+    ``ballots=True`` lets it stand in for ``Voting`` on a discrete VA: a request may be a
+    ``{option: score}`` ballot, and the command is the winner's best-scored option (ties: the
+    first in ``str`` order), never the ballot itself.
     """
+
+    ballots: bool = False
 
     def fuse(self, va: str, requests: Sequence[Request], default: Any) -> FusionResult:
         live = [r for r in requests if r.value is not None]
@@ -296,7 +302,12 @@ class Priority(FusionMechanism):
             return FusionResult(va, default, tuple(trace))
         best = min(live, key=lambda r: (-r.priority, -r.weight, r.behavior))
         trace.extend(_contrib(r, 1.0 if r is best else 0.0, USED if r is best else LOST) for r in live)
-        return FusionResult(va, best.value, tuple(trace))
+        command = best.value
+        if self.ballots and isinstance(command, _AbcMapping):
+            if not command:
+                return FusionResult(va, default, tuple(trace))
+            command = min(command, key=lambda o: (-command[o], str(o)))
+        return FusionResult(va, command, tuple(trace))
 
 
 WinnerTakeAll = Priority

@@ -15,6 +15,17 @@ Tick semantics (see docs/behaviors.md):
 
 The caller owns the clock: ``tick(sensors, now)`` with simulated seconds, never decreasing.  No wall
 clock, no randomness: the same inputs give the same outputs.
+
+Two ablation switches (docs/ablation.md) take the paper's design apart:
+
+* ``hierarchy="flat"``: no arbitration.  Every behavior reachable from the root is active and
+  ticked every tick, in a fixed pre-order: its latches step and its own FSA takes its transitions
+  (so its state is defined), but no parent selects children.  A behavior idling in a final state
+  restarts on its next tick (no parent is left to restart it).  Flattening keeps every request:
+  there are no subtrees, so no parent default is overridden.  All requests go to fusion.
+* ``hysteresis=False``: every latch collapses to one threshold and no dwell (see
+  ``Hysteresis.step_plain``).  Transition ``hold``/``min_dwell`` stay: the engine cannot tell a
+  debounce from a timer.
 """
 from __future__ import annotations
 
@@ -34,6 +45,9 @@ from .introspection import ActivationRecord, TickResult, TransitionRecord
 from .sensors import read_only
 
 _new = tuple.__new__  # builds a NamedTuple record without its Python-level __new__ (hot path)
+
+#: ``HSM(hierarchy=...)``: "hsm" arbitrates top-down (the paper); "flat" runs every behavior.
+HIERARCHY_MODES = ("hsm", "flat")
 
 
 class _CTransition:
@@ -121,7 +135,12 @@ class HSM:
     """
 
     def __init__(self, root: Union[str, Behavior], actuators: Any, behaviors: Iterable[Behavior] = (),
-                 *, log_size: int = 1024) -> None:
+                 *, log_size: int = 1024, hierarchy: str = "hsm", hysteresis: bool = True) -> None:
+        if hierarchy not in HIERARCHY_MODES:
+            raise HierarchyError(f"hierarchy must be one of {', '.join(map(repr, HIERARCHY_MODES))}, "
+                                 f"got {hierarchy!r}")
+        self.hierarchy = hierarchy
+        self.hysteresis = bool(hysteresis)
         if isinstance(actuators, ActuatorSet):
             self.actuators = actuators
         elif isinstance(actuators, Mapping):
@@ -166,6 +185,26 @@ class HSM:
                     for i, t in enumerate(st.transitions))
         self._nodes = nodes
         self._writes = {n: frozenset(b.writes) for n, b in defs.items()}
+        self._flat_order = self._reachable(nodes[self.root], compiled)
+
+    @staticmethod
+    def _reachable(root: BehaviorContext, compiled: Mapping[str, Mapping[str, _CState]]) -> Tuple[BehaviorContext, ...]:
+        """Every behavior any state can activate, from ``root``: pre-order, each once."""
+        seen: Dict[str, BehaviorContext] = {}
+        stack = [root]
+        while stack:
+            node = stack.pop()
+            if node.behavior in seen:
+                continue
+            seen[node.behavior] = node
+            for cs in reversed(list(compiled[node.behavior].values())):
+                stack.extend(c for c in cs.children_rev if c.behavior not in seen)
+        return tuple(seen.values())
+
+    @property
+    def total_behaviors(self) -> int:
+        """Behaviors in the hierarchy (reachable from the root): what ``hierarchy="flat"`` runs."""
+        return len(self._flat_order)
 
     # --- state --------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -214,6 +253,10 @@ class HSM:
 
         # 1. arbitration: top-down, depth-first pre-order, one transition per behavior at most
         stack: List[Tuple[BehaviorContext, int, Optional[str]]] = [(self._nodes[self.root], 0, None)]
+        flat = self.hierarchy == "flat"
+        if flat:
+            stack = []
+            self._tick_flat(sensors, now, stamp, fired, activated, visits)
         try:
             while stack:
                 node, depth, parent = stack.pop()
@@ -263,7 +306,7 @@ class HSM:
                 else:
                     req = _new(Request, (node.behavior, cs.name, va, value, weight, prio))
                 reqs[va].append(req)
-                if overridable and cs.children and req.value is not None:
+                if overridable and cs.children and req.value is not None and not flat:
                     defaults.append((node, req))
             if cs.joint is not None:
                 self._run_joint(node, sensors, reqs)
@@ -290,12 +333,37 @@ class HSM:
             obs(result)
         return result
 
+    def _tick_flat(self, sensors: Any, now: float, stamp: int, fired: List[TransitionRecord],
+                   activated: List[str], visits: List[Tuple[BehaviorContext, int, Optional[str]]]) -> None:
+        """``hierarchy="flat"``: every behavior runs its own FSA; none selects another."""
+        try:
+            for node in self._flat_order:
+                node.stamp = stamp
+                node.now = now
+                if not node.active:
+                    node.active = True
+                    activated.append(node.behavior)
+                    node.restart(now)
+                elif node.cstate.final:  # done with its task and nobody to restart it: again
+                    node.restart(now)
+                visits.append((node, 0, None))
+                if node.latch_steps or node.cstate.transitions:
+                    self._arbitrate(node, sensors, now, fired)
+        except BaseException:
+            self._order = list(dict.fromkeys(self._order + [v[0] for v in visits]))
+            self._log.extend(fired)
+            raise
+
     def _arbitrate(self, node: BehaviorContext, sensors: Any, now: float,
                    fired: List[TransitionRecord]) -> None:
         """Step the latches, then fire the first enabled transition of the current state."""
+        plain = not self.hysteresis
         for latch, cell in node.latch_steps:
             try:
-                latch.step(cell, sensors, node, now)
+                if plain:
+                    latch.step_plain(cell, sensors, node, now)
+                else:
+                    latch.step(cell, sensors, node, now)
             except Exception as exc:
                 raise self._error(node, f"latch {latch.name!r}", exc) from exc
         cs = node.cstate

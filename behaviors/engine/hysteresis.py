@@ -65,6 +65,15 @@ class Hysteresis(Condition):
             cell[0] = True
             cell[1] = now
 
+    def step_plain(self, cell: List[Any], sensors: Any, ctx: "BehaviorContext", now: float) -> None:
+        """The latch without hysteresis (``HSM(hysteresis=False)``): on exactly while ``enter``
+        holds, no dwell.  (The engine cannot split two opaque predicates; ``Threshold`` uses the
+        midpoint of its pair instead.)"""
+        value = bool(self.enter(sensors, ctx))
+        if value != cell[0]:
+            cell[0] = value
+            cell[1] = now
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r}, min_dwell={self.min_dwell:g})"
 
@@ -77,7 +86,7 @@ class Threshold(Hysteresis):
     signal of ``None`` (e.g. ball not seen) leaves the latch unchanged.
     """
 
-    __slots__ = ("signal", "thresholds")
+    __slots__ = ("signal", "thresholds", "_mid", "_high")
 
     def __init__(self, name: str, signal: Callable[[Any, "BehaviorContext"], Optional[float]], *,
                  enter_above: Optional[float] = None, leave_below: Optional[float] = None,
@@ -105,9 +114,20 @@ class Threshold(Hysteresis):
             leave = lambda s, c: _gt(signal(s, c), off)  # noqa: E731
         super().__init__(name, enter, leave, min_dwell=min_dwell, initial=initial)
         self.signal = signal
+        self._mid, self._high = 0.5 * (on + off), high
         self.thresholds = MappingProxyType({k: v for k, v in (("enter_above", enter_above), ("leave_below", leave_below),
                                                               ("enter_below", enter_below), ("leave_above", leave_above))
                                             if v is not None})
+
+    def step_plain(self, cell: List[Any], sensors: Any, ctx: "BehaviorContext", now: float) -> None:
+        """Without hysteresis: one threshold at the midpoint of the pair, no dwell; ``None`` keeps it."""
+        x = self.signal(sensors, ctx)
+        if x is None:
+            return
+        value = x > self._mid if self._high else x < self._mid
+        if value != cell[0]:
+            cell[0] = value
+            cell[1] = now
 
 
 def _gt(x: Optional[float], t: float) -> bool:
@@ -116,3 +136,4 @@ def _gt(x: Optional[float], t: float) -> bool:
 
 def _lt(x: Optional[float], t: float) -> bool:
     return x is not None and x < t
+

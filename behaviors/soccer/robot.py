@@ -36,7 +36,7 @@ def flat_params(config: TeamConfig) -> Dict[str, Any]:
     out: Dict[str, Any] = {}
     for f in dataclasses.fields(config):
         value = getattr(config, f.name)
-        if not dataclasses.is_dataclass(value) or f.name == "team":
+        if not dataclasses.is_dataclass(value) or f.name in ("team", "engine"):
             continue
         for k, v in dataclasses.asdict(value).items():
             if k in out:
@@ -62,7 +62,14 @@ def load_plugin(config: TeamConfig) -> Any:
 
 
 def build_hierarchy(config: TeamConfig = TeamConfig()) -> Behavior:
-    """The root behavior (Game) of one team's hierarchy, plugin customisations applied."""
+    """The root behavior (Game) of one team's hierarchy, plugin customisations applied.
+
+    ``[engine] hysteresis = "off"`` builds it from ``config.without_hysteresis()`` and without the
+    Team's role-change hold (the engine then collapses every latch too).
+    """
+    plain = config.engine.hysteresis == "off"
+    if plain:
+        config = config.without_hysteresis()
     p = flat_params(config)
     roles = make_roles(p)
     plugin = load_plugin(config)
@@ -72,7 +79,7 @@ def build_hierarchy(config: TeamConfig = TeamConfig()) -> Behavior:
             raise ValueError(f"[team] plugin {config.team.plugin!r} defines no customize(roles, params, config)")
         changed = customize(dict(roles), p, config)
         roles = dict(changed) if changed is not None else roles
-    team = make_team(p, roles)
+    team = make_team(p, roles, hold=0.0) if plain else make_team(p, roles)
     track = _find(roles["Attacker"], "TrackBall")
     return make_game(p, team, track)
 
@@ -114,6 +121,11 @@ class SoccerRobot:
         return SoccerCommands(gait=gait, head=head, kick=kick, message=c["message"], role=c["role"],
                               result=result)
 
+    @property
+    def total_behaviors(self) -> int:
+        """Behaviors in this robot's hierarchy (result.json reports it per team)."""
+        return self.hsm.total_behaviors
+
     def reset(self) -> None:
         self.hsm.reset()
 
@@ -132,4 +144,6 @@ def build_soccer_robot(config: Union[TeamConfig, str, None] = None, *, role: Opt
     if role is not None:
         config = config.replace("roles", fixed_role=role)
     root = build_hierarchy(config)
-    return SoccerRobot(HSM(root, actuator_set(config, actuators)), config)
+    hsm = HSM(root, actuator_set(config, actuators), hierarchy=config.engine.hierarchy,
+              hysteresis=config.engine.hysteresis == "on")
+    return SoccerRobot(hsm, config)

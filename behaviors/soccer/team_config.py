@@ -13,6 +13,10 @@ fall back to a default).  Example (see docs/examples/)::
 
     [actuators.gait]
     fusion = { type = "priority" }        # replaces the default superposition for "gait"
+
+    [engine]                              # ablation switches (docs/ablation.md)
+    hierarchy = "flat"                    # "hsm" (default) or "flat": every behavior every tick
+    hysteresis = "off"                    # "on" (default) or "off": threshold pairs at their midpoint
 """
 from __future__ import annotations
 
@@ -136,11 +140,32 @@ class FormationSection:
     tolerance: float = 0.15        # m: close enough to stop
 
 
+@dataclass(frozen=True)
+class EngineSection:
+    """How the engine runs the hierarchy: the paper's design by default, or an ablation."""
+    hierarchy: str = field(default="hsm", metadata={"choices": ("hsm", "flat")})
+    hysteresis: str = field(default="on", metadata={"choices": ("on", "off")})
+
+
+#: [engine] hysteresis = "off": these (enter, leave) pairs meet at their midpoint ...
+HYSTERESIS_PAIRS: Tuple[Tuple[str, str, str], ...] = (
+    ("ball", "found_confidence", "lost_confidence"),
+    ("attacker", "close_enter", "close_leave"),
+    ("attacker", "align_enter_deg", "align_leave_deg"),
+    ("attacker", "kick_margin", "kick_stay_margin"),
+    ("goalie", "clear_enter", "clear_leave"),
+)
+#: ... and these dwell times and switching costs become 0.
+HYSTERESIS_DWELLS: Tuple[Tuple[str, str], ...] = (
+    ("ball", "lost_hold"), ("roles", "attacker_bonus_s"), ("roles", "defender_bonus_m"),
+)
+
+
 _SECTIONS: Dict[str, type] = {
     "team": TeamSection, "gait": GaitSection, "head": HeadSection, "ball": BallSection,
     "attacker": AttackerSection, "avoid": AvoidSection, "supporter": SupporterSection,
     "defender": DefenderSection, "goalie": GoalieSection, "roles": RolesSection,
-    "formation": FormationSection,
+    "formation": FormationSection, "engine": EngineSection,
 }
 
 
@@ -164,6 +189,7 @@ class TeamConfig:
     goalie: GoalieSection = field(default_factory=GoalieSection)
     roles: RolesSection = field(default_factory=RolesSection)
     formation: FormationSection = field(default_factory=FormationSection)
+    engine: EngineSection = field(default_factory=EngineSection)
     #: per-VA overrides, merged over the default ActuatorSet: {"gait": {"fusion": {...}}}
     actuators: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     #: the free-form [plugin] table, handed to the plugin's customize() as config.plugin
@@ -207,6 +233,18 @@ class TeamConfig:
         return dataclasses.replace(self, **{section: _section(type(current), section, values, "replace",
                                                               base=current)})
 
+    def without_hysteresis(self) -> "TeamConfig":
+        """The behavior parameters of ``[engine] hysteresis = "off"``: every pair in
+        HYSTERESIS_PAIRS set to its midpoint, every HYSTERESIS_DWELLS entry to 0."""
+        out = self
+        for section, enter, leave in HYSTERESIS_PAIRS:
+            cur = getattr(out, section)
+            mid = 0.5 * (getattr(cur, enter) + getattr(cur, leave))
+            out = out.replace(section, **{enter: mid, leave: mid})
+        for section, key in HYSTERESIS_DWELLS:
+            out = out.replace(section, **{key: 0.0})
+        return out
+
 
 def _section(kind: type, name: str, values: Mapping[str, Any], source: str, base: Any = None) -> Any:
     fields = {f.name: f for f in dataclasses.fields(kind)}
@@ -216,6 +254,10 @@ def _section(kind: type, name: str, values: Mapping[str, Any], source: str, base
             raise ValueError(f"{source}: unknown key {key!r} in [{name}]; known keys: {', '.join(fields)}")
         default = getattr(base if base is not None else kind(), key)
         out[key] = _coerce(value, default, f"{source}: [{name}] {key}")
+        choices = fields[key].metadata.get("choices")
+        if choices and out[key] not in choices:
+            raise ValueError(f"{source}: [{name}] {key} must be one of {', '.join(map(repr, choices))}, "
+                             f"got {out[key]!r}")
     return dataclasses.replace(base, **out) if base is not None else kind(**out)
 
 

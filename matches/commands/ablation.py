@@ -1,0 +1,43 @@
+"""`hsm-soccer ablation`: each ablation variant against the default team; DIR/ablation.json and .md."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from matches.ablation import DEFAULT_SECONDS
+
+    p = sub.add_parser("ablation", help="the paper's design vs. its ablations (docs/ablation.md); "
+                                        "DIR/ablation.json, DIR/ablation.md")
+    p.add_argument("--matches", type=int, default=20, help="matches per variant (seeds SEED .. SEED+N-1)")
+    p.add_argument("--workers", type=int, default=2, help="matches played at once")
+    p.add_argument("--seconds", type=float, default=DEFAULT_SECONDS,
+                   help=f"simulated seconds per match (default {DEFAULT_SECONDS:g}: 4 x 20 matches in "
+                        "about 45 min on 2 workers)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first match")
+    p.add_argument("--perception", default="camera", choices=["camera", "oracle", "noisy-oracle"])
+    p.add_argument("--backend", default="local", choices=["local", "ray"],
+                   help="local: a process pool on this machine; ray: Ray tasks (pip install 'hsm-soccer[ray]')")
+    p.add_argument("--ray-address", default=None, help="a running Ray cluster ('auto' or host:port)")
+    p.add_argument("--out", required=True, help="output folder: ablation.json, ablation.md, "
+                                                "<variant>/matches/seed_<k>/result.json")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from matches.ablation import AblationConfig, run_ablation
+
+    config = AblationConfig(matches=args.matches, workers=args.workers, seconds=args.seconds, seed=args.seed,
+                            perception=args.perception, backend=args.backend, out_dir=args.out,
+                            ray_address=args.ray_address)
+    doc = run_ablation(config, log=lambda line: print(line, file=sys.stderr))
+    for v in doc["variants"]:
+        print(f"{v['name']:17s} {v['wins']} W {v['draws']} D {v['losses']} L  goals "
+              f"{v['goals_for']['mean']} : {v['goals_against']['mean']} per match  "
+              f"active {v['active_behaviors_per_tick']['mean']} of {v['total_behaviors']}  "
+              f"CPU {v['behavior_cpu_ms_per_tick']['mean']} ms/tick"
+              + (f"  ({v['failed']} failed)" if v["failed"] else ""))
+    print(f"{doc['wall_seconds']:.0f} s\n  {args.out}/ablation.json\n  {args.out}/ablation.md")
+    return 1 if any(v["failed"] for v in doc["variants"]) else 0
