@@ -117,6 +117,9 @@ class SoccerRobot:
         h = self.config.head
         yaw, pitch = c["head"] if c["head"] is not None else (0.0, 0.3)
         head = HeadTarget(clamp(float(yaw), -h.max_yaw, h.max_yaw), clamp(float(pitch), h.min_pitch, h.max_pitch))
+        if isinstance(c["kick"], Mapping):
+            raise ValueError("the kick VA's fusion returned a ballot (a {kick: score} vote), not a kick: "
+                             "use fusion = {type = \"voting\"} or {type = \"priority\", ballots = true}")
         kick = c["kick"] if c["kick"] in {k.name for k in sensors.kicks} else None
         return SoccerCommands(gait=gait, head=head, kick=kick, message=c["message"], role=c["role"],
                               result=result)

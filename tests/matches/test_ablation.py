@@ -98,6 +98,16 @@ def test_winner_take_all_kick_takes_the_winners_best_scored_kick():
     assert Priority(ballots=True).fuse("kick", [], None).command is None
 
 
+def test_a_kick_ballot_under_plain_priority_is_a_clear_error():
+    from behaviors.soccer.robot import SoccerRobot
+
+    config = TeamConfig.from_dict({"actuators": {"kick": {"fusion": {"type": "priority"}}}})
+    kick = Behavior.leaf("KickBall", {"kick": lambda s, c: {"left_forward": 1.0}})
+    robot = SoccerRobot(HSM(Behavior("Kick", [ControlState("K", activates=[kick])]), actuator_set(config)), config)
+    with pytest.raises(ValueError, match="ballots = true"):
+        robot.tick({}, 0.0)
+
+
 # ---- flat_fusion: every behaviour every tick ------------------------------------------------------
 
 
