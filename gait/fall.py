@@ -11,8 +11,6 @@ import enum
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from .proprioception import Proprioception
 
 
@@ -63,7 +61,8 @@ class FallDetector:
     def update(self, p: Proprioception) -> FallStatus:
         c = self.config
         tilt = p.tilt()
-        spin = float(np.linalg.norm(p.imu_gyro))
+        gx, gy, gz = (float(v) for v in p.imu_gyro)
+        spin = math.sqrt(gx * gx + gy * gy + gz * gz)
         if self.status is FallStatus.UPRIGHT:
             if tilt > c.falling_tilt:
                 self.status = FallStatus.FALLING

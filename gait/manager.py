@@ -260,7 +260,7 @@ class MotionManager:
     def _update_stable(self, p: Proprioception) -> None:
         c = self.config
         quiet = (self.state.mode is MotionMode.STANDING and self._motion is None
-                 and float(np.linalg.norm(p.imu_gyro)) < c.stable_gyro and p.tilt() < c.stable_tilt)
+                 and math.hypot(*p.imu_gyro) < c.stable_gyro and p.tilt() < c.stable_tilt)
         if not quiet:
             self._stable_since = None
             self.state.stable = False

@@ -39,19 +39,26 @@ class Proprioception:
 
     def roll_pitch(self) -> tuple[float, float]:
         """Trunk roll and pitch (rad), yaw-free: roll about the trunk's x, pitch about its y."""
-        r = self.rotation()
-        up = r[2, :]  # earth z expressed in the trunk frame
-        roll = math.atan2(up[1], up[2])
-        pitch = math.atan2(-up[0], math.hypot(up[1], up[2]))
+        ux, uy, uz = earth_up(self.imu_quat)
+        roll = math.atan2(uy, uz)
+        pitch = math.atan2(-ux, math.hypot(uy, uz))
         return roll, pitch
 
     def tilt(self) -> float:
         """Angle (rad) between the trunk's z axis and the vertical."""
-        r = self.rotation()
-        return math.acos(max(-1.0, min(1.0, r[2, 2])))
+        return math.acos(max(-1.0, min(1.0, earth_up(self.imu_quat)[2])))
 
     def joints(self) -> dict[str, float]:
         return {n: float(v) for n, v in zip(JOINTS, self.joint_pos)}
+
+
+def earth_up(q) -> tuple[float, float, float]:
+    """Earth z in the trunk frame: the last row of `quat_to_matrix(q)`, computed alike but
+    without building the matrix (the motion layer asks for it several times a tick)."""
+    w, x, y, z = (float(v) for v in q)
+    n = math.sqrt(w * w + x * x + y * y + z * z) or 1.0
+    w, x, y, z = w / n, x / n, y / n, z / n
+    return 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
 
 
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:

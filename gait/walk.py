@@ -92,6 +92,9 @@ class WalkEngine:
         self.config = config
         self.dt = dt
         self.robot = load_placo_robot(desc)
+        # Where each of JOINTS sits in placo's configuration vector: one fancy index per tick
+        # instead of 20 get_joint calls.
+        self._q_index = np.array([self.robot.get_joint_offset(j) for j in JOINTS])
         self.params = self._parameters()
         self.solver = placo.KinematicsSolver(self.robot)
         self.solver.enable_velocity_limits(True)
@@ -162,14 +165,15 @@ class WalkEngine:
         return self.targets()
 
     def targets(self) -> np.ndarray:
-        return np.array([self.robot.get_joint(j) for j in JOINTS])
+        return self.robot.state.q[self._q_index]
 
     def set_head(self, yaw: float, pitch: float) -> None:
-        self._upper["head_yaw"] = yaw
-        self._upper["head_pitch"] = pitch
         self.robot.set_joint("head_yaw", yaw)
         self.robot.set_joint("head_pitch", pitch)
-        self.joints_task.set_joints(self._upper)
+        if self._upper["head_yaw"] != yaw or self._upper["head_pitch"] != pitch:
+            self._upper["head_yaw"] = yaw  # the joints task's target changes only with the gaze
+            self._upper["head_pitch"] = pitch
+            self.joints_task.set_joints(self._upper)
 
     # ---- ticking --------------------------------------------------------------------------------
 

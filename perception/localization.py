@@ -131,6 +131,12 @@ def wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
 
 
+def _clip_inplace(a: np.ndarray, lo: float, hi: float) -> None:
+    """np.clip(a, lo, hi, out=a) without np.clip's Python-level dispatch (same values)."""
+    np.maximum(a, lo, out=a)
+    np.minimum(a, hi, out=a)
+
+
 def _moves_particles(method):
     """Marks a ParticleFilter method that changes the particles or weights: the cached
     estimate is dropped before and after it runs."""
@@ -202,21 +208,28 @@ class ParticleFilter:
         if moving and dt > 0:
             drift = cfg.odom_scale_drift * math.sqrt(dt)
             self.scale += self.rng.normal(0.0, drift, (n, 3)) + 0.02 * dt * (1.0 - self.scale)
-            np.clip(self.scale, 0.5, 1.6, out=self.scale)
+            _clip_inplace(self.scale, 0.5, 1.6)
         root = math.sqrt(dt)
         sx = cfg.odom_trans_noise * trans + cfg.odom_floor_xy * root
         st = cfg.odom_rot_noise * abs(dtheta) + cfg.odom_floor_theta * root + cfg.odom_walk_theta * trans
-        ddx = dx * self.scale[:, 0] + self.rng.normal(0, sx, n)
-        ddy = dy * self.scale[:, 1] + self.rng.normal(0, sx, n)
-        ddt = dtheta * self.scale[:, 2] + self.rng.normal(0, st, n)
-        c, s = np.cos(self.p[:, 2]), np.sin(self.p[:, 2])
+        # This runs every control tick for every robot, so it is written with few array operations.
+        # One draw of 3 x n standard normals is, number for number, the three rng.normal(0, sigma, n)
+        # calls it replaces (normal is sigma times a standard normal), so results are unchanged.
+        noise = self.rng.standard_normal((3, n))
+        noise *= ((sx,), (sx,), (st,))
+        ddx, ddy, ddt = self.scale.T * ((dx,), (dy,), (dtheta,)) + noise
+        th = self.p[:, 2]
+        c, s = np.cos(th), np.sin(th)
         self.p[:, 0] += c * ddx - s * ddy
         self.p[:, 1] += s * ddx + c * ddy
-        self.p[:, 2] = wrap(self.p[:, 2] + ddt)
+        th += ddt  # wrap(), in place
+        th += np.pi
+        th %= 2 * np.pi
+        th -= np.pi
         lim_x = self.landmarks.half_length + 1.0
         lim_y = self.landmarks.half_width + 1.0
-        np.clip(self.p[:, 0], -lim_x, lim_x, out=self.p[:, 0])
-        np.clip(self.p[:, 1], -lim_y, lim_y, out=self.p[:, 1])
+        _clip_inplace(self.p[:, 0], -lim_x, lim_x)
+        _clip_inplace(self.p[:, 1], -lim_y, lim_y)
 
     # ---- correction ----------------------------------------------------------------------------
 
@@ -248,10 +261,15 @@ class ParticleFilter:
         return float(nu @ np.linalg.solve(s, nu))
 
     def _moments(self) -> tuple[np.ndarray, np.ndarray]:
-        w = self.w
-        x, y = float(w @ self.p[:, 0]), float(w @ self.p[:, 1])
-        theta = float(math.atan2(w @ np.sin(self.p[:, 2]), w @ np.cos(self.p[:, 2])))
-        d = np.column_stack([self.p[:, 0] - x, self.p[:, 1] - y, wrap(self.p[:, 2] - theta)])
+        w, p = self.w, self.p
+        x, y = float(w @ p[:, 0]), float(w @ p[:, 1])
+        th = p[:, 2]
+        theta = float(math.atan2(w @ np.sin(th), w @ np.cos(th)))
+        d = p - (x, y, theta)
+        dth = d[:, 2]  # wrap(), in place
+        dth += np.pi
+        dth %= 2 * np.pi
+        dth -= np.pi
         cov = (d * w[:, None]).T @ d
         return np.array([x, y, theta]), cov
 
