@@ -91,11 +91,13 @@ class RobotAgent:
         if perception is not None and hasattr(perception, "timer"):
             perception.timer = timer if timer.enabled else None
 
-    def prefetch_camera(self, data: mujoco.MjData, t: float) -> None:
-        """If this robot's head camera fires at `t`, starts rendering its frame (see CameraRig)."""
+    def prefetch_camera(self, data: mujoco.MjData, t: float) -> bool:
+        """If this robot's head camera fires at `t`, starts rendering its frame (see CameraRig);
+        returns whether a frame is now being drawn."""
         perception = getattr(self.perceiver, "perception", None)
         if perception is not None and hasattr(perception, "prefetch"):
-            perception.prefetch(data, t)
+            return bool(perception.prefetch(data, t))
+        return False
 
     def discard_camera_prefetch(self) -> None:
         """The world moved after the prefetch (a robot was reset mid-tick): render afresh."""

@@ -214,16 +214,23 @@ class MatchRunner:
 
     def _control_tick(self, t: float, dt: float) -> None:
         timer = self.timer
-        with timer.stage("perception.render"):  # head cameras due now start rendering (a thread)
-            for slot in self.slots.values():
-                if slot.active and slot.agent is not None:
-                    slot.agent.prefetch_camera(self.data, t)
+        # Head cameras due now start rendering (on the rig's thread). Robots whose frame is being
+        # drawn run last, so that the frame is drawn while the others run: robots of one tick do
+        # not depend on each other (they read the tick's start state and messages delivered before).
+        waiting: list[tuple[str, RobotSlot]] = []
+        order: list[tuple[str, RobotSlot]] = []
+        with timer.stage("perception.render"):
+            for item in self.slots.items():
+                slot = item[1]
+                drawing = slot.active and slot.agent is not None and slot.agent.prefetch_camera(self.data, t)
+                (waiting if drawing else order).append(item)
+        order += waiting
         with timer.stage("referee/stats"):
             truth = self._truth()
             view = self.referee.view(t)
             for bus in self.buses.values():
                 bus.deliver(t)
-        for name, slot in self.slots.items():
+        for name, slot in order:
             if not slot.active or slot.agent is None:
                 continue
             if is_blown_up(self.data, slot.slices):

@@ -33,6 +33,10 @@ class CameraConfig:
     msaa_samples: int = 0  # multisampling costs ~2x on llvmpipe; a real camera has no MSAA either
     slices: int = 16  # tessellation of round geoms (model default 28 x 16): fewer vertices, cheaper
     stacks: int = 10
+    #: Delay (s) of the first frame after the camera's first `due` check. A match staggers its
+    #: cameras by this so that about one frame is due per control tick instead of all at once:
+    #: the render thread then draws each frame while the match thread runs the other robots.
+    phase_s: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("width", "height"):
@@ -43,6 +47,9 @@ class CameraConfig:
             raise ValueError(f"camera rate must be a positive number of Hz, got {self.rate_hz!r}")
         if self.msaa_samples < 0:
             raise ValueError(f"msaa_samples must not be negative, got {self.msaa_samples}")
+        if not (math.isfinite(self.phase_s) and 0.0 <= self.phase_s < 1.0 / self.rate_hz):
+            raise ValueError(f"camera phase_s must be in [0, 1/rate_hz) = [0, {1.0 / self.rate_hz:g}) s, "
+                             f"got {self.phase_s!r}")
         if self.slices < 8 or self.stacks < 6:
             raise ValueError(f"tessellation below 8 slices / 6 stacks makes the ball a polygon, got "
                              f"{self.slices}/{self.stacks}")
@@ -122,7 +129,7 @@ class HeadCamera:
     def due(self, sim_time: float) -> bool:
         """True when a frame is due at `sim_time`; frames then follow every `period` seconds."""
         if self._next_time is None:
-            self._next_time = sim_time
+            self._next_time = sim_time + self.config.phase_s
         if sim_time + 1e-9 < self._next_time:
             return False
         while self._next_time <= sim_time + 1e-9:
@@ -131,7 +138,9 @@ class HeadCamera:
 
     def would_fire(self, sim_time: float) -> bool:
         """Whether `due(sim_time)` will say True, without advancing the schedule."""
-        return self._next_time is None or sim_time + 1e-9 >= self._next_time
+        if self._next_time is None:
+            return self.config.phase_s <= 1e-9
+        return sim_time + 1e-9 >= self._next_time
 
     def prefetch(self, data: mujoco.MjData) -> None:
         """Starts rendering `data` now on the rig's thread; the next `render` at this time uses it."""

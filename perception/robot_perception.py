@@ -60,12 +60,14 @@ class RobotPerception:
     def mode(self) -> str:
         return self.world.mode
 
-    def prefetch(self, data: mujoco.MjData, sim_time: float) -> None:
+    def prefetch(self, data: mujoco.MjData, sim_time: float) -> bool:
         """If the camera fires at `sim_time`, starts rendering its frame now (with a CameraRig, on
-        the rig's thread), so that `step` at the same time finds it ready. No effect otherwise;
-        the result of `step` is the same either way."""
+        the rig's thread), so that `step` at the same time finds it ready; returns whether it did.
+        The result of `step` is the same either way."""
         if self.mode == "camera" and self.camera.rig is not None and self.camera.would_fire(sim_time):
             self.camera.prefetch(data)
+            return True
+        return False
 
     def step(self, data: mujoco.MjData, sim_time: float, odometry: Odometry | None = None,
              oracle: OracleTruth | None = None) -> WorldSnapshot:

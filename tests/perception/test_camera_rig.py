@@ -2,6 +2,7 @@
 
 import mujoco
 import numpy as np
+import pytest
 
 from perception.camera import CameraConfig, HeadCamera, resolve_camera
 from perception.camera_rig import CameraRig
@@ -31,3 +32,19 @@ def test_rig_images_are_pixel_identical_to_a_plain_renderer(world_3v3):
     finally:
         rig.close()
         plain.close()
+
+
+def test_a_phased_camera_fires_first_after_its_phase_then_at_its_rate(world_3v3):
+    period = 1.0 / 15.0
+    camera = HeadCamera(world_3v3.model, "home_2", CameraConfig(rate_hz=15.0, phase_s=period / 2))
+    ticks = [k * 0.01 for k in range(100)]  # 1 s of 100 Hz control ticks
+    fired = []
+    for t in ticks:
+        will = camera.would_fire(t)
+        if camera.due(t):
+            fired.append(t)
+        assert will == (bool(fired) and fired[-1] == t)  # would_fire foretells due, without advancing it
+    assert fired[0] == 0.04  # the first tick at or after half a period (33 ms)
+    assert len(fired) == 15
+    with pytest.raises(ValueError, match="phase_s"):
+        CameraConfig(rate_hz=15.0, phase_s=period)
