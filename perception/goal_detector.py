@@ -86,8 +86,10 @@ class GoalDetection:
 
 def white_mask(hsv: np.ndarray, cfg: GoalDetectorConfig, kernel: np.ndarray | None = None) -> np.ndarray:
     """Achromatic pixels that are bright, or brighter than their horizontal neighbourhood."""
-    grey = cv2.inRange(hsv, (0, 0, cfg.tophat_value_min), (180, cfg.saturation_max, 255))
     value = cv2.extractChannel(hsv, 2)  # contiguous: morphology on a strided view would copy
+    # Single-channel thresholds on S and V: a third of the cost of a three-channel inRange.
+    grey = cv2.threshold(cv2.extractChannel(hsv, 1), cfg.saturation_max, 255, cv2.THRESH_BINARY_INV)[1]
+    cv2.bitwise_and(grey, cv2.threshold(value, cfg.tophat_value_min - 1, 255, cv2.THRESH_BINARY)[1], dst=grey)
     if kernel is None:
         kernel = np.ones((1, cfg.tophat_width), np.uint8)
     ridge = cv2.morphologyEx(value, cv2.MORPH_TOPHAT, kernel)

@@ -100,7 +100,7 @@ class ObstacleDetector:
                 if w * h * k * k < cfg.min_area_px:
                     continue  # the box already holds too few pixels
                 own = blob_mask(mask, contour, x, y, w, h)
-                if own.sum() * k * k < cfg.min_area_px:
+                if cv2.countNonZero(own.view(np.uint8)) * k * k < cfg.min_area_px:
                     continue
                 rows = np.flatnonzero(own.any(axis=1))
                 bottom_row = rows[-1]

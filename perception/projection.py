@@ -6,6 +6,8 @@ along the optical axis, y left, z up; image u to the right, v down, pixel i cent
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from .camera import CameraIntrinsics
@@ -83,6 +85,15 @@ def project_point(pose: CameraPose, intr: CameraIntrinsics, x: float, y: float,
             intr.cy - intr.fy * (dx * r[0][2] + dy * r[1][2] + dz * r[2][2]) / depth)
 
 
+@functools.lru_cache(maxsize=8)
+def _rim(samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Cosines and sines of `samples` angles around a circle (fixed per call site: cached)."""
+    a = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
+    cos_a, sin_a = np.cos(a), np.sin(a)
+    cos_a.flags.writeable = sin_a.flags.writeable = False
+    return cos_a, sin_a
+
+
 def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float, r_px: float,
                        radius: float, samples: int = 16) -> tuple[np.ndarray, np.ndarray, float]:
     """The ball centre from its image circle.
@@ -92,8 +103,8 @@ def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: fl
     their half-angle gives the distance R / sin(alpha). Returns (centre on the plane z = radius along
     the axis, centre from the apparent size, camera-to-centre distance from the size).
     """
-    a = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
-    rays = pixel_rays(intr, u + r_px * np.cos(a), v + r_px * np.sin(a))
+    cos_a, sin_a = _rim(samples)
+    rays = pixel_rays(intr, u + r_px * cos_a, v + r_px * sin_a)
     rays /= np.linalg.norm(rays, axis=1, keepdims=True)
     axis = rays.mean(axis=0)
     axis /= np.linalg.norm(axis)
