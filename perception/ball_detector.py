@@ -59,8 +59,17 @@ class BallDetection:
     distance: float | None = None  # ground distance from the robot origin (m)
 
 
-def orange_mask(hsv: np.ndarray, cfg: BallDetectorConfig) -> np.ndarray:
-    return cv2.inRange(hsv, (cfg.hue_low, cfg.saturation_min, cfg.value_min), (cfg.hue_high, 255, 255))
+def orange_mask(hsv: np.ndarray, cfg: BallDetectorConfig,
+                planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    """Ball-coloured pixels. `planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller
+    already has them; single-channel tests on them cost half of a three-channel inRange."""
+    if planes is None:
+        return cv2.inRange(hsv, (cfg.hue_low, cfg.saturation_min, cfg.value_min), (cfg.hue_high, 255, 255))
+    hue, sat, value = planes
+    mask = cv2.inRange(hue, cfg.hue_low, cfg.hue_high)
+    cv2.bitwise_and(mask, cv2.threshold(sat, cfg.saturation_min - 1, 255, cv2.THRESH_BINARY)[1], dst=mask)
+    cv2.bitwise_and(mask, cv2.threshold(value, cfg.value_min - 1, 255, cv2.THRESH_BINARY)[1], dst=mask)
+    return mask
 
 
 def _circles_3pts(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -139,11 +148,14 @@ class BallDetector:
         self.config = config
 
     def detect(self, image_rgb: np.ndarray, pose: CameraPose | None = None,
-               intrinsics: CameraIntrinsics | None = None, hsv: np.ndarray | None = None) -> list[BallDetection]:
+               intrinsics: CameraIntrinsics | None = None, hsv: np.ndarray | None = None,
+               mask: np.ndarray | None = None) -> list[BallDetection]:
+        """`mask`: this frame's `orange_mask` if a caller already made it."""
         cfg = self.config
-        if hsv is None:
-            hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
-        mask = orange_mask(hsv, cfg)
+        if mask is None:
+            if hsv is None:
+                hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
+            mask = orange_mask(hsv, cfg)
         h, w = mask.shape
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
         out: list[BallDetection] = []

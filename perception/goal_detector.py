@@ -84,11 +84,16 @@ class GoalDetection:
         return self.left is not None and self.right is not None
 
 
-def white_mask(hsv: np.ndarray, cfg: GoalDetectorConfig, kernel: np.ndarray | None = None) -> np.ndarray:
-    """Achromatic pixels that are bright, or brighter than their horizontal neighbourhood."""
-    value = cv2.extractChannel(hsv, 2)  # contiguous: morphology on a strided view would copy
+def white_mask(hsv: np.ndarray, cfg: GoalDetectorConfig, kernel: np.ndarray | None = None,
+               planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    """Achromatic pixels that are bright, or brighter than their horizontal neighbourhood.
+    `planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller already has them."""
+    if planes is None:  # contiguous channels: morphology on a strided view would copy
+        sat, value = cv2.extractChannel(hsv, 1), cv2.extractChannel(hsv, 2)
+    else:
+        sat, value = planes[1], planes[2]
     # Single-channel thresholds on S and V: a third of the cost of a three-channel inRange.
-    grey = cv2.threshold(cv2.extractChannel(hsv, 1), cfg.saturation_max, 255, cv2.THRESH_BINARY_INV)[1]
+    grey = cv2.threshold(sat, cfg.saturation_max, 255, cv2.THRESH_BINARY_INV)[1]
     cv2.bitwise_and(grey, cv2.threshold(value, cfg.tophat_value_min - 1, 255, cv2.THRESH_BINARY)[1], dst=grey)
     if kernel is None:
         kernel = np.ones((1, cfg.tophat_width), np.uint8)

@@ -1,7 +1,8 @@
 """One camera frame in, every detection out: the per-frame part of perception.
 
-The HSV conversion is shared by the detectors (ball, goal posts, obstacles, field-line points); the ball's pixels are masked out of the goal
-detector's white mask (the ball's specular highlight is white).
+The HSV conversion (and its split into channels) is shared by the detectors (ball, goal posts,
+obstacles, field-line points); the ball's pixels are masked out of the goal detector's white mask
+(the ball's specular highlight is white).
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from .ball_detector import BallDetection, BallDetector, BallDetectorConfig
+from .ball_detector import BallDetection, BallDetector, BallDetectorConfig, orange_mask
 from .camera import CameraIntrinsics
 from .goal_detector import GoalDetection, GoalDetector, GoalDetectorConfig, white_mask
 from .kinematics import CameraPose
@@ -58,8 +59,10 @@ class FramePerception:
             raise ValueError(f"image is {w}x{h} but the intrinsics are for "
                              f"{self.intrinsics.width}x{self.intrinsics.height}")
         hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
-        balls = self.ball_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv)
-        white = white_mask(hsv, self.goal_detector.config, self.goal_detector._tophat)
+        planes = cv2.split(hsv)  # once for the ball's and the white mask's single-channel tests
+        orange = orange_mask(hsv, self.ball_detector.config, planes)
+        balls = self.ball_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, mask=orange)
+        white = white_mask(hsv, self.goal_detector.config, self.goal_detector._tophat, planes)
         for b in balls:  # drawn straight into the mask: no full-frame exclusion mask
             cv2.circle(white, (int(b.u), int(b.v)), int(b.radius_px + 2), 0, -1)
         goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, white=white)

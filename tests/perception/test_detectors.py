@@ -75,3 +75,23 @@ def test_rendered_scenes_short():
     assert r["ball_precision"] >= 0.95
     assert r["ball_range_error_median"] < 0.05
     assert r["post_eligible"] > 3 and r["post_recall"] >= 0.6
+
+
+def test_masks_from_split_channels_equal_the_three_channel_tests():
+    from perception.ball_detector import BallDetectorConfig, orange_mask
+    from perception.goal_detector import GoalDetectorConfig, white_mask
+
+    rng = np.random.default_rng(2)
+    hsv = np.stack([rng.integers(0, 180, (240, 320)), rng.integers(0, 256, (240, 320)),
+                    rng.integers(0, 256, (240, 320))], axis=-1).astype(np.uint8)
+    ball, goal = BallDetectorConfig(), GoalDetectorConfig()
+    hsv[0, :4] = [(ball.hue_low, ball.saturation_min, ball.value_min), (ball.hue_high, 255, 255),
+                  (ball.hue_low - 1, 200, 200), (0, goal.saturation_max, goal.tophat_value_min)]  # band edges
+    planes = cv2.split(hsv)
+    ref = cv2.inRange(hsv, (ball.hue_low, ball.saturation_min, ball.value_min), (ball.hue_high, 255, 255))
+    assert np.array_equal(orange_mask(hsv, ball, planes), ref)
+    assert ref[0, :3].tolist() == [255, 255, 0]
+    grey = cv2.inRange(hsv, (0, 0, goal.tophat_value_min), (180, goal.saturation_max, 255))
+    white = white_mask(hsv, goal, planes=planes)
+    assert np.array_equal(white, white_mask(hsv, goal))
+    assert not (white & ~grey).any() and white.any()  # white pixels are achromatic and lit
