@@ -20,7 +20,6 @@ from typing import Callable
 
 from matches.results import write_json_atomic, write_text_atomic
 from matches.tournament import (
-    BACKENDS,
     MatchJob,
     TournamentConfig,
     match_dir,
@@ -96,9 +95,7 @@ def jobs_of(config: AblationConfig, variant: Variant) -> list[MatchJob]:
 def run_ablation(config: AblationConfig, match_fn: Callable[[MatchJob], dict] = play_match,
                  log: Callable[[str], None] = lambda line: None) -> dict:
     """Plays (or resumes) every variant's matches; writes and returns ablation.json's content."""
-    if config.backend not in BACKENDS:
-        raise ValueError(f"unknown backend {config.backend!r}; choose one of {', '.join(BACKENDS)}")
-    play = config.tournament()
+    play = config.tournament()  # checks the settings
     t0 = time.perf_counter()
     os.makedirs(config.out_dir, exist_ok=True)
     jobs = {v.name: jobs_of(config, v) for v in VARIANTS}
