@@ -23,6 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--ray-address", default=None, help="a running Ray cluster ('auto' or host:port)")
     p.add_argument("--out", required=True, help="output folder: ablation.json, ablation.md, "
                                                 "<variant>/matches/seed_<k>/result.json")
+    p.add_argument("--no-report", action="store_true", help="do not write the HTML reports (report.html)")
     p.set_defaults(func=run)
 
 
@@ -40,4 +41,8 @@ def run(args: argparse.Namespace) -> int:
               f"CPU {v['behavior_cpu_ms_per_tick']['mean']} ms/tick"
               + (f"  ({v['failed']} failed)" if v["failed"] else ""))
     print(f"{doc['wall_seconds']:.0f} s\n  {args.out}/ablation.json\n  {args.out}/ablation.md")
+    if not args.no_report:
+        from matches.report import write_report
+
+        print(f"  {write_report(args.out)}")
     return 1 if any(v["failed"] for v in doc["variants"]) else 0

@@ -282,6 +282,9 @@ def test_ablation_command_end_to_end_with_real_matches(tmp_path):
     assert by_name["flat_fusion"]["active_behaviors_per_tick"]["mean"] == 22.0
     assert by_name["hsm_fusion"]["active_behaviors_per_tick"]["mean"] < 22.0
     assert (tmp_path / "ablation.md").exists()
+    html = (tmp_path / "report.html").read_text()
+    assert "flat_fusion" in html and "<svg" in html
+    assert (tmp_path / "flat_fusion" / "matches" / "seed_0" / "report.html").exists()
 
 
 def test_ablation_bad_input_is_a_clear_error(tmp_path):
