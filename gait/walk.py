@@ -46,6 +46,12 @@ class WalkConfig:
     refresh_period: float = 0.6
     #: A command change smaller than this (m/s, rad/s per component) does not trigger a replan.
     replan_tolerance: float = 0.005
+    #: A changed command is replanned only if it moves one of the next `footstep_lookahead`
+    #: supports' footsteps by more than this (m, rad): the footstep plan is cheap, the CoM QP
+    #: (replan) is not, and a few millimetres of footstep are below what the robot can place.
+    footstep_tolerance_xy: float = 0.005
+    footstep_tolerance_yaw: float = 0.02
+    footstep_lookahead: int = 4
     #: Footsteps per plan. The CoM QP spans every planned support and its cost grows ~cubically
     #: with them; a constraint 1.2 s ahead moves today's CoM by ~exp(-omega * 1.2 s) ~ 2e-4 of
     #: it (omega = sqrt(g / com_height)), so 4 steps (1.2 s) plan the same motion as 6 (joint
@@ -244,6 +250,8 @@ class WalkEngine:
             return
         if not self.pattern.can_replan_supports(self.trajectory, self.t):
             return
+        only_changed = not stop_now and since < self.config.refresh_period and self.phase is WalkPhase.WALKING
+        planned = self._planned_command
         if want_move:
             self._configure_planner(self.config.plan_steps)
             self.phase = WalkPhase.WALKING
@@ -252,9 +260,32 @@ class WalkEngine:
             self._configure_planner(self.config.stop_steps)
             self.phase = WalkPhase.STOPPING
         supports = self.pattern.replan_supports(self.planner, self.trajectory, self.t, self._last_replan)
+        if only_changed and want_move and self._same_footsteps(supports):
+            self._planned_command = planned  # still what the trajectory executes
+            return
         self.trajectory = self.pattern.replan(supports, self.trajectory, self.t)
         self._last_replan = self.t
         self.replans += 1
+
+    def _same_footsteps(self, supports) -> bool:
+        """Whether the next supports of a new footstep plan match the trajectory's, within the
+        footstep tolerances (then replanning the CoM would change nothing the robot can do)."""
+        c = self.config
+        if len(supports) <= c.footstep_lookahead:
+            return False
+        for n in range(1, c.footstep_lookahead + 1):
+            new, old = supports[n], self.trajectory.get_next_support(self.t, n)
+            if new.is_both() != old.is_both() or len(new.footsteps) != len(old.footsteps) or old.end:
+                return False
+            for fa, fb in zip(new.footsteps, old.footsteps):
+                a, b = fa.frame, fb.frame
+                if str(fa.side) != str(fb.side):
+                    return False
+                if math.hypot(a[0, 3] - b[0, 3], a[1, 3] - b[1, 3]) > c.footstep_tolerance_xy:
+                    return False
+                if abs(math.remainder(_yaw(a) - _yaw(b), 2 * math.pi)) > c.footstep_tolerance_yaw:
+                    return False
+        return True
 
     # ---- odometry -------------------------------------------------------------------------------
 

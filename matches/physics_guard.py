@@ -46,7 +46,13 @@ def robot_slices(model: mujoco.MjModel, prefix: str) -> RobotSlices:
 
 def is_blown_up(data: mujoco.MjData, s: RobotSlices) -> bool:
     q, v = data.qpos[s.qpos], data.qvel[s.qvel]
-    return not (np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.max(np.abs(v)) < MAX_SANE_QVEL)
+    return not (np.isfinite(q).all() and np.isfinite(v).all() and np.abs(v).max() < MAX_SANE_QVEL)
+
+
+def all_sane(data: mujoco.MjData) -> bool:
+    """True when the whole state is finite and slow: then no robot is blown up, and the per-robot
+    checks can be skipped (the usual tick; one check instead of one per robot)."""
+    return bool(np.isfinite(data.qpos).all() and np.abs(data.qvel).max() < MAX_SANE_QVEL)
 
 
 def place_standing(model: mujoco.MjModel, data: mujoco.MjData, s: RobotSlices, standing_qpos: np.ndarray,

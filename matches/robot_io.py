@@ -82,9 +82,9 @@ class RobotIO:
         t = np.asarray(targets, dtype=float)
         if t.shape != (len(JOINTS),):
             raise ValueError(f"expected {len(JOINTS)} joint targets, got shape {t.shape}")
-        if not np.all(np.isfinite(t)):
+        if not np.isfinite(t).all():
             raise ValueError("joint targets must be finite")
-        data.ctrl[self._s.actuator] = np.clip(t, self.ctrl_low, self.ctrl_high)
+        data.ctrl[self._s.actuator] = np.minimum(np.maximum(t, self.ctrl_low), self.ctrl_high)  # np.clip, cheaper
 
     def ctrl(self, data: mujoco.MjData) -> np.ndarray:
         return data.ctrl[self._s.actuator].copy()

@@ -32,7 +32,7 @@ from gait import JOINTS
 from matches.agent import AgentTick, RobotAgent
 from matches.arena import World
 from matches.messages import MessageBus, MessageConfig
-from matches.physics_guard import StateCheckpoint, is_blown_up, place_standing, robot_slices
+from matches.physics_guard import StateCheckpoint, all_sane, is_blown_up, place_standing, robot_slices
 from matches.profiler import NO_TIMER
 from matches.referee import (
     FallCounted,
@@ -230,10 +230,11 @@ class MatchRunner:
             view = self.referee.view(t)
             for bus in self.buses.values():
                 bus.deliver(t)
+        sane = all_sane(self.data)
         for name, slot in order:
             if not slot.active or slot.agent is None:
                 continue
-            if is_blown_up(self.data, slot.slices):
+            if not sane and is_blown_up(self.data, slot.slices):
                 self._fault(slot, t, "physics blow-up: robot reset on its feet")
                 self._reset_robot(slot)
                 continue

@@ -51,18 +51,15 @@ class BallFilter:
         self.initialised = False
         self.time_since_seen = math.inf
         self._pending: list[np.ndarray] = []
+        self._model_dt: float | None = None
+        self._model: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def predict(self, dt: float, dx: float = 0.0, dy: float = 0.0, dtheta: float = 0.0) -> None:
         cfg = self.config
         if dt > 0:
-            decay = math.exp(-dt / cfg.rolling_time_constant)
-            f = np.eye(4)
-            f[0, 2] = f[1, 3] = dt
-            f[2, 2] = f[3, 3] = decay
-            q = cfg.accel_noise ** 2
-            qm = np.diag([q * dt ** 3 / 3, q * dt ** 3 / 3, q * dt, q * dt])
+            f, ft, qm = self._transition(dt)
             self.x = f @ self.x
-            self.P = f @ self.P @ f.T + qm
+            self.P = f @ self.P @ ft + qm
             self.confidence *= math.exp(-dt / cfg.confidence_time_constant)
             self.time_since_seen += dt
         if dx or dy or dtheta:
@@ -76,6 +73,21 @@ class BallFilter:
         speed = float(np.hypot(*self.x[2:]))
         if speed > cfg.max_speed:
             self.x[2:] *= cfg.max_speed / speed
+
+    def _transition(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The motion model F, its transpose and the process noise Q for a step of `dt`; kept for
+        the last dt, as the match predicts every control tick with the same one."""
+        if self._model_dt != dt:
+            cfg = self.config
+            decay = math.exp(-dt / cfg.rolling_time_constant)
+            f = np.eye(4)
+            f[0, 2] = f[1, 3] = dt
+            f[2, 2] = f[3, 3] = decay
+            q = cfg.accel_noise ** 2
+            qm = np.diag([q * dt ** 3 / 3, q * dt ** 3 / 3, q * dt, q * dt])
+            self._model = (f, f.T, qm)
+            self._model_dt = dt
+        return self._model
 
     def missed(self, dt: float) -> None:
         """The ball should have been in view and was not found."""

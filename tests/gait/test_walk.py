@@ -96,3 +96,24 @@ def test_same_seed_same_metrics():
     assert a == b
     c = run_drill("omni", 8, {"duration": 4.0})
     assert c["commands"] != a["commands"]
+
+
+def test_a_command_change_too_small_to_move_a_footstep_is_not_replanned():
+    from gait.walk import WalkConfig, WalkEngine
+
+    def replans_after_change(new_vx: float) -> int:
+        engine = WalkEngine(config=WalkConfig(accel_v=10.0))  # no ramp: the command jumps
+        for _ in range(150):
+            engine.step((0.10, 0.0, 0.0))
+        count = engine.replans
+        while engine.replans == count:  # just after a replan: the next refresh is 0.6 s away
+            engine.step((0.10, 0.0, 0.0))
+        before = engine.replans
+        for _ in range(40):  # 0.4 s
+            engine.step((new_vx, 0.0, 0.0))
+        return engine.replans - before
+
+    assert replans_after_change(0.10) == 0
+    # 0.006 m/s is above the command tolerance but moves the next footsteps by < 2 mm.
+    assert replans_after_change(0.106) == 0
+    assert replans_after_change(0.14) >= 1  # 12 mm a step: replanned
