@@ -117,7 +117,7 @@ class SoccerPerceiver:
     def update(self, t: float, proprio: Any, odometry: tuple[float, float, float], data: Any,
                truth: dict | None, inbox: dict) -> PerceptionView:
         oracle = None
-        if self.mode != "camera":
+        if self.mode != "camera" and self.perception.camera.would_fire(t):  # read only when a frame is due
             oracle = self._oracle_truth(truth)
         if inbox:
             fused_teammate_ball(self.perception.world, inbox, self.side_sign, t)
