@@ -273,7 +273,7 @@ class WalkEngine:
         c = self.config
         if len(supports) <= c.footstep_lookahead:
             return False
-        for n in range(1, c.footstep_lookahead + 1):
+        for n in range(c.footstep_lookahead, 0, -1):  # the farthest footsteps move most: they decide first
             new, old = supports[n], self.trajectory.get_next_support(self.t, n)
             if new.is_both() != old.is_both() or len(new.footsteps) != len(old.footsteps) or old.end:
                 return False
