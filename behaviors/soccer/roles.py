@@ -24,15 +24,18 @@ from . import targets
 from .geometry import norm, wrap
 from .sensors import SoccerSensors
 from .team_config import pick
-from .world import ball_field, goal_centre_robot, open_aim_robot, own_ball_ok
+from .aim import ShotAim
+from .world import ball_field, own_ball_ok
 
 
 # --- conditions (named: the names label the transitions in logs and graphs) -----------------
 class Conditions:
     """The perceptual conditions of the roles, bound to one team's parameters."""
 
-    def __init__(self, p: Mapping[str, Any]) -> None:
+    def __init__(self, p: Mapping[str, Any], aim: Optional[ShotAim] = None) -> None:
         self.p = p
+        self.aim = aim if aim is not None else ShotAim(p)
+        ap = {**p, "aim": self.aim}
         team_ctx = _ParamsOnly(p)
 
         @condition(name="Ball Found")
@@ -67,7 +70,7 @@ class Conditions:
             if not own_ball_ok(s, p["lost_confidence"]):
                 return None
             ball = s.ball.position_robot
-            want = sk.shot_direction(s, p, ball)
+            want = sk.shot_direction(s, ap, ball)
             errs = [abs(wrap(want - k.direction_robot)) for k in s.kicks if k.contains(ball, p["kick_stay_margin"])]
             return math.degrees(min(errs)) if errs else None
 
@@ -76,9 +79,10 @@ class Conditions:
 
         @condition(name="Robot In Way")
         def robot_in_way(s: SoccerSensors, ctx: Any) -> bool:
-            if not own_ball_ok(s, p["lost_confidence"]) or goal_centre_robot(s) is None:
+            """No free direction: neither a shot at the goal nor a pass past the robot that blocks it."""
+            if not own_ball_ok(s, p["lost_confidence"]):
                 return False
-            return open_aim_robot(s, s.ball.position_robot, p["shot_corridor"], p["shot_check_range"]) is None
+            return not self.aim(s, s.ball.position_robot).free
 
         self.robot_in_way = robot_in_way
         both = self.goal_in_front & ~robot_in_way
@@ -129,13 +133,16 @@ class Skills:
     line_up: Behavior
     kick: Behavior
     stand: Behavior
+    aim: ShotAim      # the committed shot direction LineUp, KickBall and the transitions share
 
 
 def make_skills(p: Mapping[str, Any]) -> Skills:
     avoid = sk.make_avoid_obstacle(p)
+    aim = ShotAim(p)
     return Skills(search=sk.make_search_ball(p, avoid), walk_to_ball=sk.make_walk_to_ball(p),
                   track_ball=sk.make_track_ball(p), avoid=avoid,
-                  line_up=sk.make_line_up(p), kick=sk.make_kick_ball(p), stand=sk.make_stand())
+                  line_up=sk.make_line_up(p, aim), kick=sk.make_kick_ball(p, aim), stand=sk.make_stand(),
+                  aim=aim)
 
 
 def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
@@ -208,7 +215,7 @@ def make_goalie(p: Mapping[str, Any], k: Skills, c: Conditions, clear: Behavior)
 def make_roles(p: Mapping[str, Any]) -> Dict[str, Behavior]:
     """The default role behaviors for one team's parameters."""
     k = make_skills(p)
-    c = Conditions(p)
+    c = Conditions(p, k.aim)
     clear = make_clear_ball(p, k, c)
     return {"Attacker": make_attacker(p, k, c), "Supporter": make_supporter(p, k, c),
             "Defender": make_defender(p, k, c, clear), "Goalie": make_goalie(p, k, c, clear)}

@@ -17,10 +17,11 @@ from behaviors.engine.behavior import Behavior, Command, ControlState, Policy, T
 from behaviors.engine.conditions import after, condition
 
 from .commands import HeadTarget
+from .aim import Aim, ShotAim, aim_of, fresh_aim
 from .geometry import Vec2, bearing, clamp, field_to_robot, norm, wrap
 from .sensors import KickRegion, SoccerSensors
 from .team_config import pick
-from .world import ball_robot, escape_aim_robot, goal_centre_robot, open_aim_robot, own_ball_ok
+from .world import ball_robot, goal_target_robot, own_ball_ok
 
 HEAD_TRACK_PRIORITY = 2.0
 HEAD_LOOK_PRIORITY = 1.0
@@ -84,7 +85,7 @@ def approach_target(s: SoccerSensors, p: Mapping[str, float], ball: Vec2) -> Vec
     If the robot is between the ball and the goal the target swings to the side so it walks around
     the ball instead of pushing it toward its own goal.
     """
-    goal = goal_centre_robot(s)
+    goal = goal_target_robot(s)
     if goal is None or norm(ball) < p["close_enter"]:
         return ball
     ux, uy = goal[0] - ball[0], goal[1] - ball[1]
@@ -164,15 +165,19 @@ def choose_kick(s: SoccerSensors, ball: Vec2, aim_dir: float) -> Optional[KickRe
     return best
 
 
-def shot_direction(s: SoccerSensors, p: Mapping[str, float], ball: Vec2) -> float:
+def shot_aim(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> Aim:
+    """Where the ball should go: the behavior's committed ShotAim (``p['aim']``) if it has one,
+    else decided afresh from the robots seen now (``aim.fresh_aim``)."""
+    keeper = aim_of(p)
+    if keeper is not None:
+        return keeper(s, ball)
+    return fresh_aim(s, ball, p["shot_corridor"], p["shot_check_range"])
+
+
+def shot_direction(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> float:
     """Desired ball travel direction (robot frame): a free aim point in the goal, else the free
     direction nearest the goal's (past the robot that blocks the shot), else the goal centre, else ahead."""
-    corridor, reach = p["shot_corridor"], p["shot_check_range"]
-    aim = (open_aim_robot(s, ball, corridor, reach) or escape_aim_robot(s, ball, corridor, reach)
-           or goal_centre_robot(s))
-    if aim is None:
-        return 0.0
-    return bearing((aim[0] - ball[0], aim[1] - ball[1]))
+    return shot_aim(s, p, ball).direction
 
 
 def lined_up_kick(s: SoccerSensors, ctx: Any, ball: Vec2) -> Optional[KickRegion]:
@@ -284,12 +289,19 @@ def make_avoid_obstacle(params: Mapping[str, Any]) -> Behavior:
                          doc="Potential field away from and around seen robots")
 
 
-def make_line_up(params: Mapping[str, Any]) -> Behavior:
-    return Behavior.leaf("LineUpForKick", {"gait": line_up}, params=pick(params, "gait", "ball", "attacker"),
+def _with_aim(params: Dict[str, Any], aim: Optional[ShotAim]) -> Dict[str, Any]:
+    return {**params, "aim": aim} if aim is not None else params
+
+
+def make_line_up(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> Behavior:
+    """``aim``: the robot's committed shot direction, shared with the kick vote and the role's
+    transitions (None: each decides afresh every tick)."""
+    return Behavior.leaf("LineUpForKick", {"gait": line_up},
+                         params=_with_aim(pick(params, "gait", "ball", "attacker"), aim),
                          doc="Orbit the ball to aim a kick; put the ball in its region")
 
 
-def make_kick_ball(params: Mapping[str, Any]) -> Behavior:
+def make_kick_ball(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> Behavior:
     return Behavior("KickBall", [
         ControlState("Request", policies={"kick": kick_votes},
                      transitions=[Transition("Kicking", kick_started),
@@ -297,7 +309,8 @@ def make_kick_ball(params: Mapping[str, Any]) -> Behavior:
         ControlState("Kicking", transitions=[Transition("Done", kick_over, min_dwell=0.2),
                                              Transition("Done", after(params["kick_timeout"]), name="Kick Timeout")]),
         ControlState("Done", final=True),
-    ], writes=("kick",), params=pick(params, "ball", "attacker"), doc="Vote for the kicks whose region holds the ball")
+    ], writes=("kick",), params=_with_aim(pick(params, "ball", "attacker"), aim),
+        doc="Vote for the kicks whose region holds the ball")
 
 
 def make_stand(params: Mapping[str, Any] = None, name: str = "Stand") -> Behavior:

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import Mapping, Optional, Sequence, Tuple
 
-from .geometry import Vec2, bearing, field_to_robot, norm, robot_to_field, segment_distance
+from .geometry import Vec2, bearing, field_to_robot, norm, robot_to_field
 from .sensors import SoccerSensors
 
 
@@ -64,35 +64,66 @@ def goal_centre_robot(s: SoccerSensors) -> Optional[Vec2]:
     return None
 
 
-def goal_aim_points_robot(s: SoccerSensors, inset: float = 0.35) -> Tuple[Vec2, ...]:
-    """Points inside the opponent goal to aim at (robot frame): centre first, then near each post."""
-    c = goal_centre_robot(s)
-    if c is None:
-        return ()
+def _goal_line_robot(s: SoccerSensors, c: Vec2) -> Tuple[Vec2, float]:
+    """The goal line's direction (field +y) in the robot frame, and half the mouth's width (m)."""
     g = s.goal
     if g.left_post_robot is not None and g.right_post_robot is not None:
         (lx, ly), (rx, ry) = g.left_post_robot, g.right_post_robot
         w = math.hypot(lx - rx, ly - ry)
-        if w < 1e-6:
-            return (c,)
-        k = max(0.0, 0.5 - inset / w)
-        return (c, (c[0] + k * (lx - rx), c[1] + k * (ly - ry)), (c[0] - k * (lx - rx), c[1] - k * (ly - ry)))
-    # Goal line direction in the robot frame: field +y rotated by -yaw (or square to the goal ray).
+        if w > 1e-6:
+            return ((lx - rx) / w, (ly - ry) / w), 0.5 * w
+    # Field +y rotated by -yaw (or square to the goal ray).
     yaw = s.pose.yaw_field if s.pose.confidence > 0 else -bearing(c)
-    ux, uy = math.sin(yaw), math.cos(yaw)
-    h = max(0.0, s.field.goal_half_width - inset)
-    return (c, (c[0] + h * ux, c[1] + h * uy), (c[0] - h * ux, c[1] - h * uy))
+    return (math.sin(yaw), math.cos(yaw)), s.field.goal_half_width
+
+
+def goal_aim_points_robot(s: SoccerSensors, inset: float = 0.35) -> Tuple[Vec2, ...]:
+    """Points in the opponent goal to aim at (robot frame): centre first, then near each post.
+
+    They lie half the goal's depth behind the line, not on it: from a ball near the line, the
+    direction to the mouth's centre runs along the line, the direction to a point in the net into it.
+    """
+    c = goal_centre_robot(s)
+    if c is None:
+        return ()
+    (ux, uy), half = _goal_line_robot(s, c)
+    d = 0.5 * s.field.goal_depth
+    bx, by = c[0] + d * uy, c[1] - d * ux          # the line's normal, into the goal
+    h = max(0.0, half - inset)
+    return ((bx, by), (bx + h * ux, by + h * uy), (bx - h * ux, by - h * uy))
+
+
+def goal_target_robot(s: SoccerSensors) -> Optional[Vec2]:
+    """The first aim point: the middle of the goal, half its depth behind the line (robot frame)."""
+    points = goal_aim_points_robot(s)
+    return points[0] if points else None
+
+
+#: Clearance (m) a rolling ball needs past a robot's footprint just after the kick: the ball's
+#: radius and a little; it widens to the shot corridor one metre out (kick direction error grows).
+NEAR_CLEARANCE = 0.1
 
 
 def shot_blocked(s: SoccerSensors, ball: Vec2, aim: Vec2, corridor: float, check_range: float) -> bool:
-    """A seen robot stands within ``corridor`` of the ball->aim line, within ``check_range`` of the ball."""
+    """A seen robot stands in the ball's path to ``aim`` (robot frame), within ``check_range`` of the ball.
+
+    The path is a cone: ``NEAR_CLEARANCE`` wide beside the ball, ``corridor`` wide from 1 m on, each
+    side plus the robot's radius. A robot behind the ball's start (the ball rolls away from it) does
+    not block, so a ball lying at a robot's feet can be kicked out sideways.
+    """
     d = norm((aim[0] - ball[0], aim[1] - ball[1]))
     if d < 1e-6:
         return False
-    end = ball if d == 0 else (ball[0] + (aim[0] - ball[0]) * min(1.0, check_range / d),
-                               ball[1] + (aim[1] - ball[1]) * min(1.0, check_range / d))
+    ux, uy = (aim[0] - ball[0]) / d, (aim[1] - ball[1]) / d
+    length = min(d, check_range)
     for ob in s.obstacles:
-        if segment_distance(ob.position_robot, ball, end) < corridor + ob.radius:
+        rx, ry = ob.position_robot[0] - ball[0], ob.position_robot[1] - ball[1]
+        along = rx * ux + ry * uy
+        if along <= 0.0:
+            continue
+        width = NEAR_CLEARANCE + (corridor - NEAR_CLEARANCE) * min(1.0, along)
+        gap = abs(rx * uy - ry * ux) if along <= length else math.hypot(rx - length * ux, ry - length * uy)
+        if gap < width + ob.radius:
             return True
     return False
 
@@ -117,7 +148,7 @@ def escape_aim_robot(s: SoccerSensors, ball: Vec2, corridor: float, check_range:
     past it can be shot from there. Directions that leave the field (by the robot's own pose) are
     not taken.
     """
-    c = goal_centre_robot(s)
+    c = goal_target_robot(s)
     if c is None:
         return None
     base = math.atan2(c[1] - ball[1], c[0] - ball[0])

@@ -153,3 +153,84 @@ def test_a_blocked_shot_is_aimed_past_the_blocker_not_into_it():
     assert abs(free) >= math.radians(20)          # not straight into the robot ahead
     assert abs(free) <= math.radians(80)          # but as near the goal's direction as is free
     assert abs(shot_direction(snap(0.0, ball_at(0.15, 0.05)), p, (0.15, 0.05))) < math.radians(5)
+
+
+def _params():
+    from behaviors.soccer.robot import flat_params
+    from behaviors.soccer.team_config import TeamConfig
+    return flat_params(TeamConfig())
+
+
+def test_a_ball_at_a_robots_feet_is_kicked_out_sideways_with_a_side_kick():
+    from behaviors.soccer.skills import choose_kick, shot_direction
+
+    ball = (0.14, 0.05)
+    feet = (Obstacle((0.36, 0.05)),)          # a robot standing just beyond the ball, toward the goal
+    s = snap(0.0, ball_at(*ball), obstacles=feet)
+    want = shot_direction(s, _params(), ball)
+    assert math.radians(80) <= abs(want) <= math.radians(110)   # out past its feet, not into them
+    assert choose_kick(s, ball, want).name.startswith("side_")
+
+
+def test_a_robot_behind_the_ball_does_not_block_the_shot():
+    from behaviors.soccer.world import shot_blocked
+
+    s = snap(0.0, obstacles=(Obstacle((-0.1, 0.05)),))
+    assert not shot_blocked(s, (0.15, 0.05), (3.0, 0.05), 0.25, 2.5)
+    s = snap(0.0, obstacles=(Obstacle((1.0, 0.1)),))
+    assert shot_blocked(s, (0.15, 0.05), (3.0, 0.05), 0.25, 2.5)
+
+
+def test_the_pass_past_a_blocker_holds_while_the_blocker_is_out_of_view():
+    from behaviors.soccer.aim import AIM_MEMORY_S, ShotAim
+
+    aim = ShotAim(_params())
+    ball = (0.15, 0.05)
+    blocked = snap(0.0, ball_at(*ball), obstacles=(Obstacle((0.6, 0.05)),))
+    first = aim(blocked, ball)
+    assert first.kind == "pass" and abs(first.direction) >= math.radians(20)
+    t = 0.05
+    while t < AIM_MEMORY_S - 0.1:                       # the head looks away: nobody seen
+        later = aim(snap(t, ball_at(*ball)), ball)
+        assert later.kind == "pass" and abs(later.direction - first.direction) < 1e-9
+        t += 0.05
+    assert aim(snap(AIM_MEMORY_S + 0.1, ball_at(*ball)), ball).kind == "goal"   # then it lapses
+
+
+def test_the_pass_side_does_not_flip_with_noise_in_the_blockers_position():
+    import random
+    from behaviors.soccer.aim import ShotAim
+
+    rng = random.Random(5)
+    aim = ShotAim(_params())
+    ball = (0.15, 0.0)
+    sides = set()
+    for i in range(100):
+        blocker = Obstacle((0.9 + rng.gauss(0, 0.03), rng.gauss(0, 0.05)))
+        a = aim(snap(0.05 * i, ball_at(*ball), obstacles=(blocker,)), ball)
+        sides.add(math.copysign(1.0, a.direction))
+    assert len(sides) == 1
+
+
+def test_a_fresh_aim_flips_sides_with_that_noise():
+    """The reason for ShotAim: decided afresh, the same noise flips the pass from side to side."""
+    import random
+    from behaviors.soccer.skills import shot_direction
+
+    rng = random.Random(5)
+    p, ball, sides = _params(), (0.15, 0.0), set()
+    for i in range(100):
+        blocker = Obstacle((0.9 + rng.gauss(0, 0.03), rng.gauss(0, 0.05)))
+        sides.add(math.copysign(1.0, shot_direction(snap(0.05 * i, ball_at(*ball), obstacles=(blocker,)), p, ball)))
+    assert len(sides) == 2
+
+
+def test_a_ball_on_the_goal_line_is_aimed_into_the_net_not_along_the_line():
+    from behaviors.soccer.skills import shot_direction
+
+    ball = (0.15, -0.3)                    # the robot at (4.3, 0.8) facing +x: the ball at (4.45, 0.5)
+    s = SoccerSensors(now=0.0, me=ME, pose=PoseBelief(4.3, 0.8, 0.0, 0.9), ball=ball_at(*ball))
+    want = shot_direction(s, _params(), ball)
+    along_the_line = math.atan2(0.0 - 0.5, 4.5 - 4.45)          # toward the centre of the mouth
+    assert abs(along_the_line) > math.radians(80)
+    assert abs(want) < math.radians(60)
