@@ -7,6 +7,7 @@ along the optical axis, y left, z up; image u to the right, v down, pixel i cent
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 
@@ -86,12 +87,10 @@ def project_point(pose: CameraPose, intr: CameraIntrinsics, x: float, y: float,
 
 
 @functools.lru_cache(maxsize=8)
-def _rim(samples: int) -> tuple[np.ndarray, np.ndarray]:
-    """Cosines and sines of `samples` angles around a circle (fixed per call site: cached)."""
+def _rim(samples: int) -> tuple[tuple[float, float], ...]:
+    """(cos, sin) of `samples` angles around a circle (fixed per call site: cached)."""
     a = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
-    cos_a, sin_a = np.cos(a), np.sin(a)
-    cos_a.flags.writeable = sin_a.flags.writeable = False
-    return cos_a, sin_a
+    return tuple(zip(np.cos(a).tolist(), np.sin(a).tolist()))
 
 
 def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float, r_px: float,
@@ -102,15 +101,22 @@ def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: fl
     direction of the centre, which differs from the ray through the circle centre off-axis), and
     their half-angle gives the distance R / sin(alpha). Returns (centre on the plane z = radius along
     the axis, centre from the apparent size, camera-to-centre distance from the size).
+    Plain floats over the 16 rim rays: a detector calls it per ball candidate, where numpy's per-call
+    overhead was most of the cost.
     """
-    cos_a, sin_a = _rim(samples)
-    rays = pixel_rays(intr, u + r_px * cos_a, v + r_px * sin_a)
-    rays /= np.linalg.norm(rays, axis=1, keepdims=True)
-    axis = rays.mean(axis=0)
-    axis /= np.linalg.norm(axis)
-    alpha = float(np.mean(np.arccos(np.clip(rays @ axis, -1.0, 1.0))))
-    dist = radius / max(np.sin(alpha), 1e-6)
-    axis_robot = pose.rotation @ axis
+    rays = []
+    for c, s in _rim(samples):
+        y, z = -(u + r_px * c - intr.cx) / intr.fx, -(v + r_px * s - intr.cy) / intr.fy
+        n = math.sqrt(1.0 + y * y + z * z)
+        rays.append((1.0 / n, y / n, z / n))
+    ax, ay, az = (math.fsum(col) / samples for col in zip(*rays))
+    n = math.sqrt(ax * ax + ay * ay + az * az)
+    ax, ay, az = ax / n, ay / n, az / n
+    alpha = math.fsum(math.acos(min(1.0, max(-1.0, x * ax + y * ay + z * az))) for x, y, z in rays) / samples
+    dist = radius / max(math.sin(alpha), 1e-6)
+    r = pose.rotation.tolist()
+    axis_robot = np.array([r[0][0] * ax + r[0][1] * ay + r[0][2] * az, r[1][0] * ax + r[1][1] * ay + r[1][2] * az,
+                           r[2][0] * ax + r[2][1] * ay + r[2][2] * az])
     on_plane = intersect_plane(pose, axis_robot[None, :], radius)[0]
     by_size = pose.translation + dist * axis_robot
     return on_plane, by_size, dist
