@@ -65,17 +65,6 @@ class ObstacleDetector:
         self._kernel = np.ones((config.merge_rows, 3), np.uint8)
         self._lut = self._team_lut()
 
-    @staticmethod
-    def _downsample(image: np.ndarray, k: int) -> np.ndarray:
-        """Pixels (k*i, k*j) of an image, contiguous."""
-        if k == 1:
-            return image
-        if image.shape[0] % k or image.shape[1] % k:
-            return np.ascontiguousarray(image[::k, ::k])
-        # Nearest-neighbour resize by an integer factor picks pixels (k*i, k*j), as image[::k, ::k]
-        # would, at a fraction of numpy's strided copy.
-        return cv2.resize(image, (image.shape[1] // k, image.shape[0] // k), interpolation=cv2.INTER_NEAREST)
-
     def _team_lut(self) -> np.ndarray:
         """Hue (0-179) -> team index + 1 (0: no team); hue bands wrap around red."""
         lut = np.zeros(256, np.uint8)
@@ -84,35 +73,22 @@ class ObstacleDetector:
                 lut[h % 180] = i + 1
         return lut
 
-    def _team_map(self, hsv: np.ndarray, planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
-                  k: int) -> np.ndarray:
-        """Team index + 1 per pixel (0: none) at 1/k resolution: saturated-and-lit pixels, then a
-        hue lookup table, one pass for all teams. With this frame's H, S, V `planes` the map is made
-        at full resolution from single-channel tests and then downsampled (both pick pixels
-        (k*i, k*j), so the map is the same; a three-channel resize and inRange cost more)."""
-        cfg = self.config
-        if planes is None:
-            vivid = cv2.inRange(hsv, (0, cfg.saturation_min, cfg.value_min), (180, 255, 255))
-            team_of = cv2.LUT(cv2.extractChannel(hsv, 0), self._lut)
-        else:
-            hue, sat, value = planes
-            vivid = cv2.threshold(sat, cfg.saturation_min - 1, 255, cv2.THRESH_BINARY)[1]
-            cv2.bitwise_and(vivid, cv2.threshold(value, cfg.value_min - 1, 255, cv2.THRESH_BINARY)[1], dst=vivid)
-            team_of = cv2.LUT(hue, self._lut)
-        cv2.bitwise_and(team_of, vivid, dst=team_of)  # vivid is 0/255: keeps the team index or zeroes it
-        return team_of
-
-    def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics,
-               planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> list[ObstacleDetection]:
-        """`planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller already has them."""
+    def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics) -> list[ObstacleDetection]:
         cfg = self.config
         out: list[ObstacleDetection] = []
         h_img = hsv.shape[0]
         k = max(1, int(cfg.downsample))
-        if planes is not None:
-            team_of = self._downsample(self._team_map(hsv, planes, k), k)
-        else:
-            team_of = self._team_map(self._downsample(hsv, k), None, k)
+        if k > 1 and (hsv.shape[0] % k or hsv.shape[1] % k):
+            hsv = np.ascontiguousarray(hsv[::k, ::k])
+        elif k > 1:
+            # Nearest-neighbour resize by an integer factor picks pixels (k*i, k*j), as hsv[::k, ::k]
+            # would, at a fraction of numpy's strided copy.
+            hsv = cv2.resize(hsv, ((hsv.shape[1] + k - 1) // k, (hsv.shape[0] + k - 1) // k),
+                             interpolation=cv2.INTER_NEAREST)
+        # One pass for all teams: saturated-and-lit pixels, then a hue lookup table.
+        vivid = cv2.inRange(hsv, (0, cfg.saturation_min, cfg.value_min), (180, 255, 255))
+        team_of = cv2.LUT(cv2.extractChannel(hsv, 0), self._lut)
+        cv2.bitwise_and(team_of, vivid, dst=team_of)  # vivid is 0/255: keeps the team index or zeroes it
         for i, team in enumerate(self._hues):
             mask = cv2.compare(team_of, i + 1, cv2.CMP_EQ)
             if cv2.countNonZero(mask) * k * k < cfg.min_area_px:

@@ -95,18 +95,3 @@ def test_masks_from_split_channels_equal_the_three_channel_tests():
     white = white_mask(hsv, goal, planes=planes)
     assert np.array_equal(white, white_mask(hsv, goal))
     assert not (white & ~grey).any() and white.any()  # white pixels are achromatic and lit
-
-
-def test_obstacles_from_split_channels_equal_the_three_channel_path():
-    from perception.obstacles import DEFAULT_TEAM_COLORS, ObstacleDetector
-
-    img = np.full((240, 320, 3), GREEN, np.uint8)
-    for (x, y), team in (((60, 90), "home"), ((200, 110), "away")):
-        rgb = tuple(int(255 * c) for c in DEFAULT_TEAM_COLORS[team])
-        cv2.rectangle(img, (x, y), (x + 18, y + 30), rgb, -1)  # trunk
-        cv2.rectangle(img, (x + 2, y + 44), (x + 16, y + 52), rgb, -1)  # shins
-    hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)
-    det = ObstacleDetector()
-    plain, split = det.detect(hsv, POSE, INTR), det.detect(hsv, POSE, INTR, cv2.split(hsv))
-    assert sorted(o.team for o in plain) == ["away", "home"]
-    assert split == plain
