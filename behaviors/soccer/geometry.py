@@ -40,12 +40,3 @@ def bearing(p: Vec2) -> float:
 
 def norm(p: Vec2) -> float:
     return math.hypot(p[0], p[1])
-
-
-def segment_distance(p: Vec2, a: Vec2, b: Vec2) -> float:
-    """Distance from point p to segment ab (the shot corridor test)."""
-    ax, ay = a
-    vx, vy = b[0] - ax, b[1] - ay
-    L2 = vx * vx + vy * vy
-    t = 0.0 if L2 == 0.0 else clamp(((p[0] - ax) * vx + (p[1] - ay) * vy) / L2, 0.0, 1.0)
-    return math.hypot(p[0] - ax - t * vx, p[1] - ay - t * vy)
