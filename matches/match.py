@@ -93,7 +93,6 @@ def _world(setup: MatchSetup) -> World:
 def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, RobotAgent]:
     """One agent per robot. `rig` (perception.camera_rig.CameraRig) renders every head camera
     through one GL context; None: each camera makes its own renderer when it first fires."""
-    from perception.camera import CameraConfig
     from perception.field_model import FieldLandmarks
     from perception.robot_perception import RobotPerception
     from perception.world_model import WorldModelConfig
@@ -103,11 +102,6 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
     landmarks = FieldLandmarks(half_length=fs.half_length, half_width=fs.half_width,
                                goal_inner_width=fs.goal_width, goal_height=fs.goal_height,
                                post_diameter=fs.post_diameter, ball_radius=world.config.ball.radius)
-    # Head cameras are staggered over one frame period (robot i of n: i/n of it), so that about one
-    # frame is due per control tick and is drawn while the match thread runs the other robots.
-    n_robots = sum(len(team.robots) for team in world.config.teams)
-    camera_period = 1.0 / CameraConfig().rate_hz
-    index = 0
     for k, team in enumerate(world.config.teams):
         team_file = setup.home if team.name == "home" else setup.away
         side = 1.0 if team.name == "home" else -1.0
@@ -123,13 +117,11 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
                 rng = np.random.default_rng([setup.seed, k, r.number])
                 perception = RobotPerception(
                     world.model, name, landmarks, initial_pose=(r.x, r.y, r.yaw),
-                    camera=CameraConfig(phase_s=camera_period * index / n_robots),
                     world=WorldModelConfig(mode=setup.perception), description=team.description, rng=rng,
                     rig=rig,
                 )
                 perceiver = SoccerPerceiver(perception, side)
             agents[name] = RobotAgent(name, team.name, r.number, io, motion, brain, perceiver, side)
-            index += 1
     return agents
 
 
