@@ -184,12 +184,11 @@ def _score_against_stand_still(seed: int) -> dict:
     return {"seed": seed, "home": result["score"]["home"], "t": result["sim_seconds"]}
 
 
-@pytest.mark.xfail(strict=True, reason="measured 3 of 5 (seeds 2, 3, 4 score; 1 and 5 do not: the ball jams "
-                   "against a standing robot's feet and the attacker falls there); the target is 4 of 5")
 def test_our_team_scores_against_a_team_that_stands_still():
     """>= 4 of 5 seeds score within 3 simulated minutes, camera perception (two processes).
 
-    Deterministic (same seeds, same results), so the strict xfail flags the day it starts passing.
+    Deterministic (same seeds, same results). Measured 5 of 5 (docs/matches.md); a ball at a
+    standing robot's feet is kicked out sideways and a ball on the goal line is kicked into the net.
     """
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
