@@ -22,6 +22,20 @@ def _clean(value: Any) -> Any:
     return value
 
 
+#: Keys of result.json that measure the machine that ran the match, not the match: they differ between
+#: two runs of the same seed. Everything else in a result is a function of the seed and the config.
+MACHINE_KEYS = frozenset({"wall_seconds", "real_time_factor", "behavior_cpu_ms_per_tick"})
+
+
+def without_machine_figures(value: Any) -> Any:
+    """`value` with every MACHINE_KEYS entry removed at any depth: what two same-seed runs share."""
+    if isinstance(value, dict):
+        return {k: without_machine_figures(v) for k, v in value.items() if k not in MACHINE_KEYS}
+    if isinstance(value, list):
+        return [without_machine_figures(v) for v in value]
+    return value
+
+
 def write_json_atomic(path: str, payload: dict, sort_keys: bool = False) -> None:
     """Writes to a temporary file in the same folder, then renames it over `path`."""
     write_text_atomic(path, json.dumps(_clean(payload), indent=2, sort_keys=sort_keys) + "\n")

@@ -14,6 +14,7 @@ import pytest
 from matches.match import MatchSetup, run_match
 from matches.recording.video import probe_video
 from matches.referee import RefereeConfig
+from matches.results import without_machine_figures
 from matches.team_file import TeamFile
 
 STAND = TeamFile(brain="stand")
@@ -68,14 +69,11 @@ def test_ball_out_over_the_touch_line_is_placed_back_for_a_throw_in():
     assert placed[0][:2] == pytest.approx([1.0, 3.0], abs=0.05)  # on the touch line, inside the field
 
 
-def _strip_wall(result: dict) -> dict:
-    return {k: v for k, v in result.items() if k not in ("wall_seconds", "real_time_factor")}
-
-
 def test_same_seed_gives_the_same_result():
     setup = MatchSetup(seconds=8, seed=5, perception="noisy-oracle", rerun=False, **QUICK)
     first, second = run_match(setup), run_match(setup)
-    assert _strip_wall(first) == _strip_wall(second)
+    assert without_machine_figures(first) == without_machine_figures(second)
+    assert "behavior_cpu_ms_per_tick" in json.dumps(first)  # the strip hides a real field, not a typo
     assert any(r["distance_walked_m"] > 0.2 for r in first["robots"].values())  # they did play
 
 
