@@ -19,6 +19,9 @@ import numpy as np
 from .proprioception import JOINTS, Proprioception
 
 _I = {n: i for i, n in enumerate(JOINTS)}
+# (ankle pitch, hip pitch, ankle roll, hip roll) per leg, looked up once: apply() runs every tick
+_LEG_INDICES = tuple(tuple(_I[f"{side}_{j}"] for j in ("ankle_pitch", "hip_pitch", "ankle_roll", "hip_roll"))
+                     for side in ("left", "right"))
 
 
 @dataclass(frozen=True)
@@ -67,9 +70,9 @@ class Stabilizer:
         ankle_r = lim(c.ankle_roll_p * e_r + c.ankle_roll_d * gx)
         hip_r = lim(-(c.hip_roll_p * e_r + c.hip_roll_d * gx))
         out = targets.copy()
-        for side in ("left", "right"):
-            out[_I[f"{side}_ankle_pitch"]] += ankle_p
-            out[_I[f"{side}_hip_pitch"]] += hip_p
-            out[_I[f"{side}_ankle_roll"]] += ankle_r
-            out[_I[f"{side}_hip_roll"]] += hip_r
+        for ap, hp, ar, hr in _LEG_INDICES:
+            out[ap] += ankle_p
+            out[hp] += hip_p
+            out[ar] += ankle_r
+            out[hr] += hip_r
         return out

@@ -275,9 +275,13 @@ class WalkEngine:
             return False
         for n in range(c.footstep_lookahead, 0, -1):  # the farthest footsteps move most: they decide first
             new, old = supports[n], self.trajectory.get_next_support(self.t, n)
-            if new.is_both() != old.is_both() or len(new.footsteps) != len(old.footsteps) or old.end:
+            # placo's Footsteps are indexed, not iterated: its iterator costs ~5 us a support
+            new_steps, old_steps = new.footsteps, old.footsteps
+            count = len(new_steps)
+            if new.is_both() != old.is_both() or count != len(old_steps) or old.end:
                 return False
-            for fa, fb in zip(new.footsteps, old.footsteps):
+            for k in range(count):
+                fa, fb = new_steps[k], old_steps[k]
                 a, b = fa.frame, fb.frame
                 if str(fa.side) != str(fb.side):
                     return False

@@ -317,7 +317,7 @@ class MatchRunner:
         n = self.data.ncon
         if n == 0:
             return set()
-        owners = self._geom_owner[self.data.contact.geom[:n]]
+        owners = self._geom_owner[self.data.contact.geom[:n]].tolist()  # Python ints: cheaper to loop over
         pairs = set()
         for a, b in owners:
             if a >= 0 and b >= 0 and a != b:
@@ -329,13 +329,13 @@ class MatchRunner:
         n = self.data.ncon
         if n == 0:
             return []
-        g = c.geom[:n]
+        ball, owner = self.ball_geom, self._geom_owner
         hits = set()
-        for a, b in g:
-            if a == self.ball_geom and self._geom_owner[b] >= 0:
-                hits.add(self._names[self._geom_owner[b]])
-            elif b == self.ball_geom and self._geom_owner[a] >= 0:
-                hits.add(self._names[self._geom_owner[a]])
+        for a, b in c.geom[:n].tolist():  # Python ints: cheaper to loop over than numpy rows
+            if a == ball and owner[b] >= 0:
+                hits.add(self._names[owner[b]])
+            elif b == ball and owner[a] >= 0:
+                hits.add(self._names[owner[a]])
         return sorted(hits)
 
     def _stats_tick(self, t: float, dt: float, truth: dict) -> None:

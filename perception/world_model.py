@@ -259,13 +259,13 @@ class WorldModel:
         """
         if not 0.0 <= confidence <= 1.0 or age < 0 or sigma <= 0:
             raise ValueError("teammate ball needs confidence in [0, 1], a non-negative age and a positive sigma")
+        shared_conf = confidence * math.exp(-age / self.config.ball.confidence_time_constant)
+        if shared_conf <= self.ball.confidence:  # decided before any frame change: most calls end here
+            return False
         pose = self.pose()
         rel = _rot(-pose.theta) @ (np.array(position_field) - (pose.x, pose.y))
         d = float(np.hypot(*rel))
         s = sigma + pose.std_xy + pose.std_theta * d + 1.0 * age
-        shared_conf = confidence * math.exp(-age / self.config.ball.confidence_time_constant)
-        if shared_conf <= self.ball.confidence:
-            return False
         if self.ball.confidence < 0.1:
             self.ball.restart(rel, np.eye(2) * s * s, 0.5 * shared_conf)
             self.ball.time_since_seen = math.inf if self._ball_source == "none" else self.ball.time_since_seen

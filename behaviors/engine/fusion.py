@@ -300,7 +300,7 @@ class Priority(FusionMechanism):
         trace = _abstentions(requests)
         if not live:
             return FusionResult(va, default, tuple(trace))
-        best = min(live, key=lambda r: (-r.priority, -r.weight, r.behavior))
+        best = live[0] if len(live) == 1 else min(live, key=lambda r: (-r.priority, -r.weight, r.behavior))
         trace.extend(_contrib(r, 1.0 if r is best else 0.0, USED if r is best else LOST) for r in live)
         command = best.value
         if self.ballots and isinstance(command, _AbcMapping):
