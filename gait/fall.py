@@ -61,7 +61,7 @@ class FallDetector:
     def update(self, p: Proprioception) -> FallStatus:
         c = self.config
         tilt = p.tilt()
-        gx, gy, gz = (float(v) for v in p.imu_gyro)
+        gx, gy, gz = map(float, p.imu_gyro)
         spin = math.sqrt(gx * gx + gy * gy + gz * gz)
         if self.status is FallStatus.UPRIGHT:
             if tilt > c.falling_tilt:

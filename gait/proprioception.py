@@ -55,14 +55,14 @@ class Proprioception:
 def earth_up(q) -> tuple[float, float, float]:
     """Earth z in the trunk frame: the last row of `quat_to_matrix(q)`, computed alike but
     without building the matrix (the motion layer asks for it several times a tick)."""
-    w, x, y, z = (float(v) for v in q)
+    w, x, y, z = map(float, q)  # map: cheaper than a generator, the same floats
     n = math.sqrt(w * w + x * x + y * y + z * z) or 1.0
     w, x, y, z = w / n, x / n, y / n, z / n
     return 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
 
 
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = (float(v) for v in q)
+    w, x, y, z = map(float, q)  # map: cheaper than a generator, the same floats
     n = math.sqrt(w * w + x * x + y * y + z * z) or 1.0
     w, x, y, z = w / n, x / n, y / n, z / n
     return np.array([

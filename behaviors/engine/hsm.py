@@ -29,7 +29,6 @@ Two ablation switches (docs/ablation.md) take the paper's design apart:
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections import deque
 from types import MappingProxyType
@@ -318,7 +317,8 @@ class HSM:
         for va in self._vas:
             res = self._fuse(va, reqs[va.name])
             if va.name in overridden:
-                res = dataclasses.replace(res, trace=res.trace + tuple(overridden[va.name]))
+                # built directly: dataclasses.replace introspects the fields on every call
+                res = res.__class__(res.va, res.command, res.trace + tuple(overridden[va.name]), res.detail)
             results[va.name] = res
             commands[va.name] = res.command
 
