@@ -44,6 +44,7 @@ class AgentTick:
     camera_frame: Any = None  # (image, ball circle or None, post pixels) when a frame was taken
     behavior_cpu_s: float = 0.0  # this thread's CPU time in brain.tick (HSM + fusion)
     active_behaviors: int = 0  # behaviors on the activation path this tick
+    decided: bool = True  # the brain ran this tick (else the gait used its last commands)
 
 
 class Brain(Protocol):
@@ -73,8 +74,13 @@ class RobotAgent:
     """The robot-side pipeline for one robot."""
 
     def __init__(self, name: str, team: str, number: int, io: RobotIO, motion: MotionManager,
-                 brain: Brain, perceiver: Any, side_sign: float):
+                 brain: Brain, perceiver: Any, side_sign: float, behavior_period_s: float = 0.0):
         self.name, self.team, self.number = name, team, number
+        # The brain decides at its own rate (like a real robot's cognition loop); the gait runs every
+        # control tick on the latest fused commands. 0: every control tick.
+        self.behavior_period_s = behavior_period_s
+        self._next_decision_t = -math.inf
+        self._commands: Any = None
         self.io = io
         self.motion = motion
         self.brain = brain
@@ -109,6 +115,7 @@ class RobotAgent:
         """The referee moved the robot (penalty, re-entry, reset): start motion afresh."""
         self.motion = MotionManager(self.motion.desc, self.motion.config)
         self._was_kicking = False
+        self._next_decision_t = -math.inf
         self.perceiver.reset()
 
     def control_tick(self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: Any = None) -> AgentTick:
@@ -118,27 +125,33 @@ class RobotAgent:
             odometry = self.motion.read_odometry()
         with timer.stage("perception.world_model"):  # render and detect are timed inside, apart
             view = self.perceiver.update(t, proprio, odometry, data, truth, inbox)
-        with timer.stage("behaviors"):
-            sensors = self.perceiver.sensors(view, self, game, inbox, t)
-            cpu_start = time.thread_time()  # this thread only: not the camera render thread
-            commands = self.brain.tick(sensors, t)
-            cpu = time.thread_time() - cpu_start
+        cpu = 0.0
+        decided = t >= self._next_decision_t - 1e-9 or self._commands is None
+        if decided:
+            self._next_decision_t = t + self.behavior_period_s
+            with timer.stage("behaviors"):
+                sensors = self.perceiver.sensors(view, self, game, inbox, t)
+                cpu_start = time.thread_time()  # this thread only: not the camera render thread
+                self._commands = self.brain.tick(sensors, t)
+                cpu = time.thread_time() - cpu_start
+        commands = self._commands
         with timer.stage("gait"):
             targets = self.motion.tick(proprio, gait=commands.gait, kick=commands.kick, head=tuple(commands.head))
         kicking = self.motion.state.mode is MotionMode.KICKING
         kick_started = kicking and not self._was_kicking
         self._was_kicking = kicking
-        return self._report(targets, commands, view, kick_started, cpu)
+        return self._report(targets, commands, view, kick_started, cpu, decided)
 
     def _report(self, targets: np.ndarray, commands: Any, view: Any, kick_started: bool,
-                cpu: float = 0.0) -> AgentTick:
+                cpu: float = 0.0, decided: bool = True) -> AgentTick:
         result = getattr(commands, "result", None)
         states: dict[str, str] = {}
         transitions: tuple[str, ...] = ()
         if result is not None:
             states = {r.behavior: r.state for r in result.path}
-            transitions = tuple(f"{tr.behavior}: {tr.source} -> {tr.target} ({tr.condition})"
-                                for tr in result.transitions)
+            if decided:  # a held result's transitions were reported when it was made
+                transitions = tuple(f"{tr.behavior}: {tr.source} -> {tr.target} ({tr.condition})"
+                                    for tr in result.transitions)
         # The label names the role and the role behavior's control state (Fig. 3's states for the
         # Attacker); before roles exist, the deepest decision behavior's state.
         focus = None
@@ -155,5 +168,5 @@ class RobotAgent:
             hsm_result=result, transitions=transitions, belief_ball_world=ball_world,
             belief_ball_confidence=view.ball_confidence, belief_pose_world=pose_world,
             camera_frame=view.camera_frame, behavior_cpu_s=cpu,
-            active_behaviors=len(result.path) if result is not None else 0,
+            active_behaviors=len(result.path) if result is not None else 0, decided=decided,
         )

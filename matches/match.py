@@ -53,6 +53,10 @@ class MatchSetup:
     referee: RefereeConfig | None = None
     #: Head cameras render on a background thread (the second core), one GL context for all.
     render_thread: bool = True
+    #: How often each robot's brain (HSM + fusion) decides; the gait runs at the control rate (100 Hz)
+    #: on the latest commands. 50 Hz is faster than any sensor a decision uses changes meaningfully
+    #: (cameras 15 Hz, team messages a few Hz) and halves the behaviour layer's cost.
+    behavior_hz: float = 50.0
 
     def __post_init__(self) -> None:
         if self.perception not in PERCEPTION_MODES:
@@ -60,6 +64,9 @@ class MatchSetup:
                              f"{', '.join(PERCEPTION_MODES)}")
         if not (math.isfinite(self.seconds) and self.seconds > 0):
             raise ValueError(f"--seconds must be positive, got {self.seconds}")
+        control_hz = RunnerConfig().control_hz
+        if not (math.isfinite(self.behavior_hz) and 0 < self.behavior_hz <= control_hz):
+            raise ValueError(f"behavior_hz must be in (0, {control_hz:g}] (the control rate), got {self.behavior_hz}")
 
     def referee_config(self) -> RefereeConfig:
         if self.referee is not None:
@@ -73,7 +80,7 @@ class MatchSetup:
             "seconds": self.seconds, "seed": self.seed, "perception": self.perception, "video": self.video,
             "rerun": self.rerun, "halves": self.halves, "ready_seconds": self.ready_seconds,
             "home": self.home.describe(), "away": self.away.describe(),
-            "messages": vars(self.messages),
+            "messages": vars(self.messages), "behavior_hz": self.behavior_hz,
         }
 
 
@@ -121,7 +128,8 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
                     rig=rig,
                 )
                 perceiver = SoccerPerceiver(perception, side)
-            agents[name] = RobotAgent(name, team.name, r.number, io, motion, brain, perceiver, side)
+            agents[name] = RobotAgent(name, team.name, r.number, io, motion, brain, perceiver, side,
+                                      behavior_period_s=1.0 / setup.behavior_hz)
     return agents
 
 

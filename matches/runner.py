@@ -250,8 +250,10 @@ class MatchRunner:
                 self._remove_for_fault(slot, t)
                 continue
             slot.last_tick = tick
-            slot.stats.on_behavior_tick(t, tick.behavior_cpu_s, tick.active_behaviors, slot.agent.total_behaviors,
-                                        tick.hsm_result.transitions if tick.hsm_result is not None else ())
+            if tick.decided:
+                slot.stats.on_behavior_tick(t, tick.behavior_cpu_s, tick.active_behaviors,
+                                            slot.agent.total_behaviors,
+                                            tick.hsm_result.transitions if tick.hsm_result is not None else ())
             if self.recorder is not None and tick.transitions:
                 slot.unrecorded_transitions.extend(f"t={t:.2f} {line}" for line in tick.transitions)
             bus = self.buses[slot.team]

@@ -16,7 +16,9 @@ The file is streamed as the match runs, so an interrupted match leaves a readabl
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
+import cv2
 import mujoco
 import numpy as np
 import rerun as rr
@@ -50,6 +52,31 @@ def _blueprint(robots: list[str]) -> rrb.Blueprint:
     )
 
 
+def quats_xyzw(mats: np.ndarray) -> np.ndarray:
+    """Unit quaternions (x, y, z, w, rerun's order) of rotation matrices (n, 9), all at once:
+    the per-matrix mju_mat2Quat loop was most of a recording frame's cost."""
+    R = mats.reshape(-1, 3, 3)
+    d0, d1, d2 = R[:, 0, 0], R[:, 1, 1], R[:, 2, 2]
+    w = 0.5 * np.sqrt(np.maximum(0.0, 1.0 + d0 + d1 + d2))
+    x = np.copysign(0.5 * np.sqrt(np.maximum(0.0, 1.0 + d0 - d1 - d2)), R[:, 2, 1] - R[:, 1, 2])
+    y = np.copysign(0.5 * np.sqrt(np.maximum(0.0, 1.0 - d0 + d1 - d2)), R[:, 0, 2] - R[:, 2, 0])
+    z = np.copysign(0.5 * np.sqrt(np.maximum(0.0, 1.0 - d0 - d1 + d2)), R[:, 1, 0] - R[:, 0, 1])
+    q = np.stack([x, y, z, w], axis=1)
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+@dataclass(frozen=True)
+class _RobotGeoms:
+    """One robot's collision geoms, split by how rerun draws them (sizes fixed at load)."""
+
+    trunk_body: int
+    boxes: np.ndarray          # geom ids drawn as boxes (spheres as cubes)
+    box_half_sizes: np.ndarray
+    capsules: np.ndarray       # geom ids drawn as capsules
+    capsule_half_lengths: np.ndarray
+    capsule_radii: np.ndarray
+
+
 class MatchRecorder:
     """Writes one match to an .rrd file. All methods take simulated time `t` in seconds."""
 
@@ -58,7 +85,7 @@ class MatchRecorder:
         self.robots = robots
         self.rec = rr.RecordingStream("hsm-soccer", recording_id=recording_id)
         self.rec.save(path, default_blueprint=_blueprint(robots))
-        self._geoms: dict[str, list[int]] = {}
+        self._geoms: dict[str, _RobotGeoms] = {}
 
     def _at(self, t: float) -> None:
         self.rec.set_time("sim_time", duration=float(t))
@@ -90,10 +117,16 @@ class MatchRecorder:
                                               colors=[(40, 120, 45)]), static=True)
         for robot in self.robots:
             prefix = robot + "/"
-            self._geoms[robot] = [
-                g for g in range(model.ngeom)
-                if model.geom(g).name.startswith(prefix) and model.geom_contype[g] != 0
-            ]
+            ids = [g for g in range(model.ngeom)
+                   if model.geom(g).name.startswith(prefix) and model.geom_contype[g] != 0]
+            caps = np.array([g for g in ids if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE], dtype=int)
+            boxes = np.array([g for g in ids if model.geom_type[g] != mujoco.mjtGeom.mjGEOM_CAPSULE], dtype=int)
+            half = [model.geom_size[g].copy() if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
+                    else np.full(3, model.geom_size[g][0]) for g in boxes]
+            self._geoms[robot] = _RobotGeoms(
+                trunk_body=model.body(f"{robot}/trunk").id, boxes=boxes,
+                box_half_sizes=np.array(half).reshape(-1, 3), capsules=caps,
+                capsule_half_lengths=model.geom_size[caps, 1].copy(), capsule_radii=model.geom_size[caps, 0].copy())
 
     # ---- per frame -----------------------------------------------------------------------------
 
@@ -104,30 +137,16 @@ class MatchRecorder:
         self.rec.log("field/ball", rr.Points3D([data.xpos[ball]], radii=0.0725, colors=[(255, 115, 0)]))
         for robot, geoms in self._geoms.items():
             team = robot.split("_")[0]
-            boxes_c, boxes_h, boxes_q, caps_t, caps_q, caps_l, caps_r = [], [], [], [], [], [], []
-            for g in geoms:
-                pos, R = data.geom_xpos[g], data.geom_xmat[g]
-                quat = np.zeros(4)
-                mujoco.mju_mat2Quat(quat, R)
-                xyzw = [quat[1], quat[2], quat[3], quat[0]]
-                size = model.geom_size[g]
-                if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE:
-                    # rerun's capsule runs along +z from its origin; MuJoCo's is centred.
-                    axis = R.reshape(3, 3)[:, 2]
-                    caps_t.append(pos - axis * size[1])
-                    caps_q.append(xyzw)
-                    caps_l.append(2 * size[1])
-                    caps_r.append(size[0])
-                else:
-                    boxes_c.append(pos)
-                    boxes_h.append(size if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX else [size[0]] * 3)
-                    boxes_q.append(xyzw)
-            trunk = data.xpos[model.body(f"{robot}/trunk").id]
             self.rec.log(f"field/robots/{robot}/boxes", rr.Boxes3D(
-                centers=boxes_c, half_sizes=boxes_h, quaternions=boxes_q, colors=[_rgb(team)],
-                fill_mode="solid"))
+                centers=data.geom_xpos[geoms.boxes], half_sizes=geoms.box_half_sizes,
+                quaternions=quats_xyzw(data.geom_xmat[geoms.boxes]), colors=[_rgb(team)], fill_mode="solid"))
+            mats = data.geom_xmat[geoms.capsules]
+            # rerun's capsule runs along +z from its origin; MuJoCo's is centred on its position.
+            starts = data.geom_xpos[geoms.capsules] - mats[:, 2::3] * geoms.capsule_half_lengths[:, None]
             self.rec.log(f"field/robots/{robot}/limbs", rr.Capsules3D(
-                lengths=caps_l, radii=caps_r, translations=caps_t, quaternions=caps_q, colors=[(60, 60, 65)]))
+                lengths=2 * geoms.capsule_half_lengths, radii=geoms.capsule_radii, translations=starts,
+                quaternions=quats_xyzw(mats), colors=[(60, 60, 65)]))
+            trunk = data.xpos[geoms.trunk_body]
             self.rec.log(f"field/robots/{robot}/label", rr.Points3D(
                 [trunk + [0, 0, 0.3]], labels=[f"{robot}: {labels.get(robot, '')}"], radii=0.01,
                 colors=[_rgb(team)], show_labels=True))
@@ -153,7 +172,10 @@ class MatchRecorder:
                    ball_circle: tuple[float, float, float] | None = None,
                    posts: list[tuple[float, float]] | None = None) -> None:
         self._at(t)
-        self.rec.log(f"robots/{robot}/camera", rr.Image(image).compress(jpeg_quality=75))
+        # OpenCV's JPEG encoder is about twice as fast as rerun's compress() for the same quality.
+        ok, jpeg = cv2.imencode(".jpg", cv2.cvtColor(image, cv2.COLOR_RGB2BGR), (cv2.IMWRITE_JPEG_QUALITY, 75))
+        if ok:
+            self.rec.log(f"robots/{robot}/camera", rr.EncodedImage(contents=jpeg.tobytes(), media_type="image/jpeg"))
         if ball_circle is not None:
             u, v, r = ball_circle
             self.rec.log(f"robots/{robot}/camera/detections/ball", rr.Ellipses2D(

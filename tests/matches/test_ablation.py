@@ -147,15 +147,18 @@ def test_flat_mode_ticks_every_behaviour_every_tick_and_fuses_all_requests():
 def test_flat_fusion_team_runs_all_its_behaviours_in_a_match(tmp_path):
     from matches.match import MatchSetup, run_match
 
-    result = run_match(MatchSetup(seconds=2.0, seed=3, perception="oracle", rerun=False, out_dir=str(tmp_path),
-                                  home=load_team_file(FILES["flat_fusion"]), away=load_team_file(None)))
+    setup = MatchSetup(seconds=2.0, seed=3, perception="oracle", rerun=False, out_dir=str(tmp_path),
+                       home=load_team_file(FILES["flat_fusion"]), away=load_team_file(None))
+    result = run_match(setup)
     home, away = result["teams"]["home"], result["teams"]["away"]
     assert home["total_behaviors"] == away["total_behaviors"] == 22
     assert home["active_behaviors_per_tick"] == 22.0
     assert 0 < away["active_behaviors_per_tick"] < 22
     assert home["behavior_cpu_ms_per_tick"] > 0 and away["behavior_cpu_ms_per_tick"] > 0
     for name, robot in result["robots"].items():
-        assert robot["behavior_ticks"] == 200 and robot["total_behaviors"] == 22, name
+        # every brain tick of every robot: the brain decides at behavior_hz for the whole match
+        assert robot["behavior_ticks"] == round(setup.seconds * setup.behavior_hz), name
+        assert robot["total_behaviors"] == 22, name
 
 
 # ---- no_hysteresis ------------------------------------------------------------------------------

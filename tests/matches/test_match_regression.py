@@ -197,3 +197,9 @@ def test_our_team_scores_against_a_team_that_stands_still():
         outcomes = list(pool.map(_score_against_stand_still, range(1, 6)))
     scored = [o for o in outcomes if o["home"] > 0]
     assert len(scored) >= 4, outcomes
+
+
+@pytest.mark.parametrize("hz", [0.0, -5.0, 250.0, float("nan")])
+def test_a_brain_rate_outside_the_control_rate_is_a_clear_error(hz):
+    with pytest.raises(ValueError, match=r"behavior_hz must be in \(0, 100\] \(the control rate\)"):
+        MatchSetup(behavior_hz=hz)
