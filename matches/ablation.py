@@ -52,9 +52,9 @@ VARIANTS: tuple[Variant, ...] = (
     Variant("no_hysteresis", "the paper's design with enter = leave thresholds and no dwell times"),
 )
 
-#: Simulated seconds per match (5 s READY + 1 s SET + play). Calibrated so that 4 x 20 camera
-#: matches on 2 workers take about 45 min on a quiet 2-core machine (docs/ablation.md).
-DEFAULT_SECONDS = 35.0
+#: Simulated seconds per match (5 s READY + 1 s SET + play). Measured: 4 x 20 camera
+#: matches on 2 workers take under an hour on a quiet 2-core machine (docs/ablation.md).
+DEFAULT_SECONDS = 60.0
 
 #: Per-match figures of the variant (home) team: ablation.json key -> the key in result.json's teams.home.
 TEAM_FIGURES = {"robot_contacts": "robot_contacts", "flip_flops_per_min": "flip_flops_per_minute",

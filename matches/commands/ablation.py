@@ -15,7 +15,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--workers", type=int, default=2, help="matches played at once")
     p.add_argument("--seconds", type=float, default=DEFAULT_SECONDS,
                    help=f"simulated seconds per match (default {DEFAULT_SECONDS:g}: 4 x 20 matches in "
-                        "about 45 min on 2 workers)")
+                        "45 min on 2 workers, measured)")
     p.add_argument("--seed", type=int, default=0, help="seed of the first match")
     p.add_argument("--perception", default="camera", choices=["camera", "oracle", "noisy-oracle"])
     p.add_argument("--backend", default="local", choices=["local", "ray"],
