@@ -24,6 +24,7 @@ from matches.tournament import (
     TournamentConfig,
     match_dir,
     mean_interval,
+    outcomes,
     play_jobs,
     play_match,
     wilson_interval,
@@ -127,13 +128,12 @@ def _figure(values: list) -> dict:
 def variant_summary(variant: Variant, records: list[dict], failed: int) -> dict:
     """One variant's entry of ablation.json from its finished matches' records (record_of)."""
     n = len(records)
-    wins = sum(r["home_goals"] > r["away_goals"] for r in records)
-    draws = sum(r["home_goals"] == r["away_goals"] for r in records)
+    wins, draws, losses = outcomes(records)
     home = [(r.get("teams") or {}).get("home", {}) for r in records]
     out = {
         "name": variant.name, "description": variant.description, "team_file": variant.team_file,
-        "matches": n, "failed": failed, "wins": wins, "draws": draws, "losses": n - wins - draws,
-        "win_rate": _rate(wins, n), "draw_rate": _rate(draws, n), "loss_rate": _rate(n - wins - draws, n),
+        "matches": n, "failed": failed, "wins": wins, "draws": draws, "losses": losses,
+        "win_rate": _rate(wins, n), "draw_rate": _rate(draws, n), "loss_rate": _rate(losses, n),
         "goals_for": _figure([r["home_goals"] for r in records]),
         "goals_against": _figure([r["away_goals"] for r in records]),
         "falls": _figure([r["home_falls"] for r in records]),

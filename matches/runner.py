@@ -314,35 +314,31 @@ class MatchRunner:
         if out.placements:
             mujoco.mj_forward(self.model, self.data)
 
-    def _robot_contacts(self) -> set[tuple[int, int]]:
-        """Pairs of robots (indices into the slot order) whose geoms touch now."""
+    def _contacts(self) -> tuple[set[str], set[tuple[int, int]]]:
+        """One pass over MuJoCo's contacts: the robots touching the ball (names), and the pairs of
+        robots (indices into the slot order) whose geoms touch now."""
         n = self.data.ncon
         if n == 0:
-            return set()
-        owners = self._geom_owner[self.data.contact.geom[:n]].tolist()  # Python ints: cheaper to loop over
-        pairs = set()
-        for a, b in owners:
-            if a >= 0 and b >= 0 and a != b:
-                pairs.add((min(a, b), max(a, b)))
-        return pairs
+            return set(), set()
+        geoms = self.data.contact.geom[:n]
+        owner, ball = self._geom_owner, self.ball_geom
+        touching, pairs = set(), set()
+        # Python ints: cheaper to loop over than numpy rows
+        for (ga, gb), (a, b) in zip(geoms.tolist(), owner[geoms].tolist()):
+            if a >= 0 and b >= 0:
+                if a != b:
+                    pairs.add((min(a, b), max(a, b)))
+            elif ga == ball and b >= 0:
+                touching.add(self._names[b])
+            elif gb == ball and a >= 0:
+                touching.add(self._names[a])
+        return touching, pairs
 
     def _ball_touchers(self) -> list[str]:
-        c = self.data.contact
-        n = self.data.ncon
-        if n == 0:
-            return []
-        ball, owner = self.ball_geom, self._geom_owner
-        hits = set()
-        for a, b in c.geom[:n].tolist():  # Python ints: cheaper to loop over than numpy rows
-            if a == ball and owner[b] >= 0:
-                hits.add(self._names[owner[b]])
-            elif b == ball and owner[a] >= 0:
-                hits.add(self._names[owner[a]])
-        return sorted(hits)
+        return sorted(self._contacts()[0])
 
     def _stats_tick(self, t: float, dt: float, truth: dict) -> None:
-        touching = set(self._ball_touchers())
-        pairs = self._robot_contacts()
+        touching, pairs = self._contacts()
         for a, b in pairs - self._robot_pairs_touching:
             for k in (a, b):
                 self.slots[self._names[k]].stats.robot_contacts += 1

@@ -15,6 +15,11 @@ from typing import Any
 FLIP_FLOP_WINDOW_S = 1.0
 
 
+def per_minute(count: float, minutes: float) -> float:
+    """A count as a rate per simulated minute (0 for a match of no time)."""
+    return round(count / minutes, 3) if minutes > 0 else 0.0
+
+
 @dataclass
 class _LastTransition:
     source: str
@@ -88,7 +93,6 @@ class RobotStats:
             self.kicks += 1
 
     def as_dict(self, minutes: float) -> dict:
-        per_min = (lambda n: round(n / minutes, 3)) if minutes > 0 else (lambda n: 0.0)
         return {
             "team": self.team,
             "falls": self.falls,
@@ -97,12 +101,12 @@ class RobotStats:
             "ball_touches": self.ball_touches,
             "robot_contacts": self.robot_contacts,
             "role_changes": self.role_changes,
-            "role_changes_per_minute": per_min(self.role_changes),
+            "role_changes_per_minute": per_minute(self.role_changes, minutes),
             "time_per_role_s": {k: round(v, 2) for k, v in sorted(self.time_per_role.items())},
             "time_per_state_s": {k: round(v, 2) for k, v in sorted(self.time_per_state.items())},
             "state_transitions": dict(sorted(self.transitions.items())),
             "flip_flops": dict(sorted(self.flip_flops.items())),
-            "flip_flops_per_minute": per_min(sum(self.flip_flops.values())),
+            "flip_flops_per_minute": per_minute(sum(self.flip_flops.values()), minutes),
             "behavior_ticks": self.behavior_ticks,
             "behavior_cpu_ms_per_tick": round(1000.0 * self.behavior_cpu_s / self.behavior_ticks, 4)
             if self.behavior_ticks else None,
@@ -141,15 +145,14 @@ class TeamContacts:
 
 def team_summary(robots: list[RobotStats], contacts: TeamContacts, minutes: float) -> dict:
     """One team's totals and per-robot means for result.json (what the ablation compares)."""
-    per_min = (lambda n: round(n / minutes, 3)) if minutes > 0 else (lambda n: 0.0)
     ticks = sum(r.behavior_ticks for r in robots)
     return {
         "falls": sum(r.falls for r in robots),
         "robot_contacts": contacts.teammates + contacts.opponents,
         "robot_contacts_teammates": contacts.teammates,
         "robot_contacts_opponents": contacts.opponents,
-        "flip_flops_per_minute": per_min(sum(sum(r.flip_flops.values()) for r in robots)),
-        "role_changes_per_minute": per_min(sum(r.role_changes for r in robots)),
+        "flip_flops_per_minute": per_minute(sum(sum(r.flip_flops.values()) for r in robots), minutes),
+        "role_changes_per_minute": per_minute(sum(r.role_changes for r in robots), minutes),
         # means over every tick of every robot of the team: per robot per tick
         "behavior_cpu_ms_per_tick": round(1000.0 * sum(r.behavior_cpu_s for r in robots) / ticks, 4)
         if ticks else None,

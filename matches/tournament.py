@@ -188,12 +188,17 @@ def mean_interval(values: list[float]) -> dict:
     return {"mean": round(mean, 4), "ci95": [round(mean - half, 4), round(mean + half, 4)], "n": n}
 
 
+def outcomes(records: list[dict]) -> tuple[int, int, int]:
+    """Wins, draws and losses of the home team over match records (record_of)."""
+    wins = sum(r["home_goals"] > r["away_goals"] for r in records)
+    draws = sum(r["home_goals"] == r["away_goals"] for r in records)
+    return wins, draws, len(records) - wins - draws
+
+
 def summarize(records: list[dict], failed: list[dict], config: TournamentConfig, wall_seconds: float,
               skipped: list[int]) -> dict:
     n = len(records)
-    wins = sum(r["home_goals"] > r["away_goals"] for r in records)
-    draws = sum(r["home_goals"] == r["away_goals"] for r in records)
-    losses = n - wins - draws
+    wins, draws, losses = outcomes(records)
     rtf = [r["real_time_factor"] for r in records if r.get("real_time_factor")]
     return {
         "home": config.home or "default", "away": config.away or "default",
