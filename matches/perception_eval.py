@@ -38,6 +38,10 @@ OBSERVER = "home_1"
 DISTRACTORS = ("home_2", "home_3", "away_1", "away_2", "away_3")
 #: Heights (m) on a post that must all be visible for it to count as seen by the scoring.
 POST_VISIBLE_HEIGHTS = (0.05, 0.15, 0.30)
+#: The segmentation image's object-type code for geoms, as a plain int. Compared against the
+#: pybind11 enum itself, numpy falls back to one Python comparison per pixel (50 ms a frame), and
+#: that churn of 76,800 objects left the next frame's detection 40 % slower in the timings.
+_GEOM = int(mujoco.mjtObj.mjOBJ_GEOM)
 
 
 def landmarks_from_field(field: FieldSpec = FieldSpec(), ball: BallSpec = BallSpec()) -> FieldLandmarks:
@@ -233,7 +237,7 @@ class SceneGenerator:
         ball_robot = to_robot(ball_w[:2], origin, yaw)[0]
         cam_p, cam_r = self._camera_world()
         ball_geom = m.geom("ball").id
-        is_geom = seg[..., 1] == mujoco.mjtObj.mjOBJ_GEOM
+        is_geom = seg[..., 1] == _GEOM
         visible = int(np.count_nonzero(is_geom & (seg[..., 0] == ball_geom)))
         rel = cam_r.T @ (ball_w - cam_p)
         full, uv, r_px = 0.0, None, 0.0
@@ -274,7 +278,7 @@ class SceneGenerator:
                             seen = False
                             break
                         patch = seg[int(pv) - 1:int(pv) + 2, int(pu) - 1:int(pu) + 2]
-                        if not ((patch[..., 1] == mujoco.mjtObj.mjOBJ_GEOM) & (patch[..., 0] == g)).any():
+                        if not ((patch[..., 1] == _GEOM) & (patch[..., 0] == g)).any():
                             seen = False
                             break
                     posts.append(dict(robot=rob, distance=dist, seen=seen, u=u,

@@ -72,17 +72,19 @@ def orange_mask(hsv: np.ndarray, cfg: BallDetectorConfig,
     return mask
 
 
-def _circles_3pts(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Circles through point triples (arrays of shape (T, 2)); radius NaN where collinear."""
-    x1, y1, x2, y2, x3, y3 = a[:, 0], a[:, 1], b[:, 0], b[:, 1], c[:, 0], c[:, 1]
-    d = 2.0 * (x1 * (y2 - y3) + x2 * (y3 - y1) + x3 * (y1 - y2))
-    s1, s2, s3 = x1 * x1 + y1 * y1, x2 * x2 + y2 * y2, x3 * x3 + y3 * y3
+def _circles_3pts(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Circles through point triples given as complex numbers x + iy (arrays of shape (T,)):
+    (centres, radii), radius NaN where the three points are collinear. In complex arithmetic the
+    circumcentre relative to `a` is (|B|^2 C - |C|^2 B) / (conj(B) C - B conj(C)) with B = b - a,
+    C = c - a: a third of the array operations of the coordinate formula."""
+    ab, ac = b - a, c - a
+    cross = (ab.conjugate() * ac).imag  # twice the signed triangle area
     with np.errstate(divide="ignore", invalid="ignore"):
-        ux = (s1 * (y2 - y3) + s2 * (y3 - y1) + s3 * (y1 - y2)) / d
-        uy = (s1 * (x3 - x2) + s2 * (x1 - x3) + s3 * (x2 - x1)) / d
-    r = np.hypot(x1 - ux, y1 - uy)
-    r[np.abs(d) < 1e-9] = np.nan
-    return ux, uy, r
+        rel = (ab.real * ab.real + ab.imag * ab.imag) * ac - (ac.real * ac.real + ac.imag * ac.imag) * ab
+        rel /= 2j * cross
+    r = np.abs(rel)
+    r[np.abs(cross) < 5e-10] = np.nan
+    return a + rel, r
 
 
 def _fit_circle_lsq(pts: np.ndarray) -> tuple[float, float, float]:
@@ -123,18 +125,20 @@ def fit_arc(points: np.ndarray, r_max: float, tol: float = 1.0, rel_tol: float =
     if n < 6:
         return None
     i0, i1, i2 = _triples(n)
-    ux, uy, r = _circles_3pts(points[i0], points[i1], points[i2])
-    ok = np.isfinite(r) & (r <= r_max) & (r >= 1.0)
+    z = np.ascontiguousarray(points, dtype=float).view(complex).ravel()  # x + iy, no copy
+    centres, r = _circles_3pts(z[i0], z[i1], z[i2])
+    ok = (r <= r_max) & (r >= 1.0)  # NaN compares False
     if not ok.any():
         return None
-    ux, uy, r = ux[ok], uy[ok], r[ok]
-    dist = np.hypot(points[None, :, 0] - ux[:, None], points[None, :, 1] - uy[:, None])
+    centres, r = centres[ok], r[ok]
+    dist = np.abs(z[None, :] - centres[:, None])
     # Off-axis a sphere images as an ellipse: the tolerance grows with the radius.
     inliers = np.abs(dist - r[:, None]) < np.maximum(tol, rel_tol * r)[:, None]
-    best = int(np.argmax(inliers.sum(axis=1)))
-    best_in = inliers[best]
-    if best_in.sum() < 5:
+    counts = np.count_nonzero(inliers, axis=1)
+    best = int(np.argmax(counts))
+    if counts[best] < 5:
         return None
+    best_in = inliers[best]
     cx, cy, r = _fit_circle_lsq(points[best_in])
     ang = np.arctan2(points[best_in, 1] - cy, points[best_in, 0] - cx)
     bins = ((ang + math.pi) / (2 * math.pi) * 24).astype(int) % 24

@@ -155,7 +155,7 @@ class GoalDetector:
         h_img = mask.shape[0]
         for contour in contours:
             x, y, w, h = cv2.boundingRect(contour)
-            if h < cfg.min_height_px:
+            if h < cfg.min_height_px or self._box_cannot_hold_post(x, y, w, h, pose, intrinsics):
                 continue
             sub = blob_mask(mask, contour, x, y, w, h)
             counts = sub.sum(axis=0)
@@ -168,6 +168,40 @@ class GoalDetector:
                 if post is not None:
                     posts.append(post)
         return self._label(posts)
+
+    def _box_cannot_hold_post(self, x: int, y: int, w: int, h: int, pose: CameraPose,
+                              intr: CameraIntrinsics) -> bool:
+        """True when no post candidate inside this bounding box could pass `_check`'s range tests.
+
+        Most white blobs are line pieces or far-side clutter, and the per-blob work (mask, column
+        and row counts) is most of the detector's cost. A candidate's base lies in the box at least
+        `min_height_px` rows below its top; a pixel higher up a column sees the ground farther away.
+        So: both bottom corners above the horizon -> every base is; the bottom edge beyond range
+        (with a post's radius and the camera's offset as slack) -> every base is; the box narrower
+        than the narrowest post allowed at the farthest base it can hold -> every candidate is.
+        """
+        cfg = self.config
+        bottom = float(y + h)
+        left, right = ground_point(pose, intr, x, bottom), ground_point(pose, intr, x + w, bottom)
+        if left is None and right is None:
+            return True
+        tx, ty, tz = pose.translation.tolist()
+        if left is not None and right is not None:
+            # Nearest point of the bottom edge's ground segment to the camera's foot.
+            ex, ey = right[0] - left[0], right[1] - left[1]
+            ee = ex * ex + ey * ey
+            s = 0.0 if ee <= 0.0 else min(1.0, max(0.0, ((tx - left[0]) * ex + (ty - left[1]) * ey) / ee))
+            near = math.hypot(left[0] + s * ex - tx, left[1] + s * ey - ty)
+            if near - math.hypot(tx, ty) - cfg.post_diameter > cfg.max_range_m:
+                return True
+        top_base = float(y + cfg.min_height_px)
+        far_left, far_right = ground_point(pose, intr, x, top_base), ground_point(pose, intr, x + w, top_base)
+        if far_left is not None and far_right is not None:
+            cam_range = max(math.sqrt((p[0] - tx) ** 2 + (p[1] - ty) ** 2 + tz * tz) for p in (far_left, far_right))
+            # 10 % slack on the range: the widest box is still below the narrowest post.
+            if w / (intr.fx * cfg.post_diameter / (1.1 * cam_range)) < cfg.width_ratio_min:
+                return True
+        return False
 
     def _candidate(self, cols: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
                    intr: CameraIntrinsics) -> PostDetection | None:

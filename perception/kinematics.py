@@ -32,8 +32,13 @@ class Proprioception:
     imu_quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
-        q = np.asarray(self.imu_quat, dtype=float)
-        if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) < 1e-6:
+        # Plain floats: this runs once per camera frame per robot, where numpy's per-call cost shows.
+        q = self.imu_quat
+        try:
+            ok = len(q) == 4 and all(map(math.isfinite, q)) and math.fsum(float(c) * float(c) for c in q) >= 1e-12
+        except TypeError:
+            ok = False
+        if not ok:
             raise ValueError(f"imu_quat must be four finite numbers (w, x, y, z), got {self.imu_quat!r}")
 
 
@@ -59,11 +64,21 @@ def quat_to_matrix(q: tuple[float, float, float, float] | np.ndarray) -> np.ndar
 
 
 def tilt_from_imu(q: tuple[float, float, float, float] | np.ndarray) -> np.ndarray:
-    """The trunk's orientation with its heading removed: Rz(-yaw) @ R_imu."""
-    r = quat_to_matrix(q)
-    yaw = math.atan2(r[1, 0], r[0, 0])
+    """The trunk's orientation with its heading removed: Rz(-yaw) @ R_imu.
+
+    In plain floats (the same matrix as building both and multiplying them in numpy, to
+    rounding): it runs once per camera frame, where a dozen small numpy calls cost more than
+    the arithmetic."""
+    w, x, y, z = map(float, q)
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    rows = ((1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
+            (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
+            (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)))
+    yaw = math.atan2(rows[1][0], rows[0][0])
     c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]) @ r
+    r0, r1, r2 = rows
+    return np.array([[c * a + s * b for a, b in zip(r0, r1)], [c * b - s * a for a, b in zip(r0, r1)], r2])
 
 
 _MODEL_CACHE: dict[str, object] = {}
@@ -98,8 +113,17 @@ class HeadKinematics:
                 raise ValueError(f"robot model has no frame {name!r}")
             self._frame_ids[name] = fid
         self._q_index = {self.model.names[j]: self.model.joints[j].idx_q for j in range(1, self.model.njoints)}
+        # Every joint is one angle (revolute) at consecutive q slots: the vector is then a plain
+        # list in slot order; any other model takes the general path.
+        order = sorted(self._q_index, key=self._q_index.get)
+        self._q_order = order if [self._q_index[n] for n in order] == list(range(self.model.nq)) else None
 
     def joint_vector(self, joints: Mapping[str, float]) -> np.ndarray:
+        if self._q_order is not None:
+            try:
+                return np.array([joints[n] for n in self._q_order], dtype=float)
+            except KeyError:
+                pass  # the general path names every missing reading
         q = np.zeros(self.model.nq)
         missing = [n for n in self._q_index if n not in joints]
         if missing:
@@ -108,18 +132,22 @@ class HeadKinematics:
             q[idx] = float(joints[name])
         return q
 
+    def _placements(self, joints: Mapping[str, float]) -> list:
+        """Trunk-frame placements (pinocchio SE3) of `FRAMES`, in that order: the joints' forward
+        kinematics, then only these three frames (not all of the model's)."""
+        pin, model, data = self._pin, self.model, self.data
+        pin.forwardKinematics(model, data, self.joint_vector(joints))
+        return [pin.updateFramePlacement(model, data, self._frame_ids[n]) for n in self.FRAMES]
+
     def frames_in_trunk(self, joints: Mapping[str, float]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """(R, p) of the camera and the soles in the trunk frame."""
-        pin = self._pin
-        pin.framesForwardKinematics(self.model, self.data, self.joint_vector(joints))
-        return {n: (self.data.oMf[f].rotation.copy(), self.data.oMf[f].translation.copy())
-                for n, f in self._frame_ids.items()}
+        return {n: (m.rotation.copy(), m.translation.copy()) for n, m in zip(self.FRAMES, self._placements(joints))}
 
     def camera_pose(self, proprio: Proprioception) -> CameraPose:
-        frames = self.frames_in_trunk(proprio.joint_positions)
+        camera, left, right = self._placements(proprio.joint_positions)
         tilt = tilt_from_imu(proprio.imu_quat)
-        sole_z = min(float((tilt @ frames[s][1])[2]) for s in ("left_foot", "right_foot"))
-        r_cam, p_cam = frames["camera"]
-        t = tilt @ p_cam
+        up = tilt[2]
+        sole_z = min(float(up @ left.translation), float(up @ right.translation))
+        t = tilt @ camera.translation
         t[2] -= sole_z
-        return CameraPose(rotation=tilt @ r_cam, translation=t)
+        return CameraPose(rotation=tilt @ camera.rotation, translation=t)

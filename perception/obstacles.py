@@ -99,13 +99,15 @@ class ObstacleDetector:
                 x, y, w, h = cv2.boundingRect(contour)
                 if w * h * k * k < cfg.min_area_px:
                     continue  # the box already holds too few pixels
-                own = blob_mask(mask, contour, x, y, w, h)
-                if cv2.countNonZero(own.view(np.uint8)) * k * k < cfg.min_area_px:
+                own = blob_mask(mask, contour, x, y, w, h).view(np.uint8)
+                if cv2.countNonZero(own) * k * k < cfg.min_area_px:
                     continue
-                rows = np.flatnonzero(own.any(axis=1))
-                bottom_row = rows[-1]
-                cols = np.flatnonzero(own[bottom_row - min(3, bottom_row):bottom_row + 1].any(axis=0))
-                u = (x + float(cols.mean()) + 0.5) * k
+                # OpenCV calls on the small 0/1 crop: a bounding box of its pixels gives the lowest
+                # row; the columns that hold a pixel in the lowest four rows give the base's centre.
+                _, oy, _, oh = cv2.boundingRect(own)
+                bottom_row = oy + oh - 1
+                cols = np.flatnonzero(cv2.reduce(own[max(0, bottom_row - 3):bottom_row + 1], 0, cv2.REDUCE_MAX))
+                u = (x + float(cols.sum()) / len(cols) + 0.5) * k
                 v = (y + bottom_row + 1.0) * k
                 p = ground_point(pose, intr, u, v, cfg.shin_height)
                 if p is None:

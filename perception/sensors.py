@@ -25,6 +25,8 @@ class SensorReader:
         for name in joint_names():
             self._joints[name] = self._addr(model, f"{prefix}{name}_pos")
         self._imu = self._addr(model, f"{prefix}imu_quat")
+        self._names = tuple(self._joints)
+        self._addrs = np.array([self._joints[n] for n in self._names])
 
     @staticmethod
     def _addr(model: mujoco.MjModel, name: str) -> int:
@@ -35,9 +37,8 @@ class SensorReader:
 
     def read(self, data: mujoco.MjData) -> Proprioception:
         s = data.sensordata
-        joints = {n: float(s[a]) for n, a in self._joints.items()}
-        q = s[self._imu:self._imu + 4]
-        return Proprioception(joint_positions=joints, imu_quat=tuple(float(x) for x in np.asarray(q)))
+        joints = dict(zip(self._names, s[self._addrs].tolist()))  # one gather: Python floats
+        return Proprioception(joint_positions=joints, imu_quat=tuple(s[self._imu:self._imu + 4].tolist()))
 
     def read_imu(self, data: mujoco.MjData) -> tuple[float, float, float, float]:
         """Only the IMU quaternion (w, x, y, z): what the world model reads every control tick."""
