@@ -185,7 +185,7 @@ class GoalDetector:
         left, right = ground_point(pose, intr, x, bottom), ground_point(pose, intr, x + w, bottom)
         if left is None and right is None:
             return True
-        tx, ty, tz = pose.translation.tolist()
+        tx, ty, tz = pose.floats[1]
         if left is not None and right is not None:
             # Nearest point of the bottom edge's ground segment to the camera's foot.
             ex, ey = right[0] - left[0], right[1] - left[1]
@@ -233,7 +233,7 @@ class GoalDetector:
         base = ground_point(pose, intr, u, bottom)
         if base is None:
             return None, "above horizon"
-        tx, ty, tz = pose.translation.tolist()
+        tx, ty, tz = pose.floats[1]
         rx, ry = base[0] - tx, base[1] - ty
         rn = math.hypot(rx, ry)
         if rn < 1e-6:
@@ -296,7 +296,7 @@ class GoalDetector:
         base = ground_point(pose, intr, x0 + cols.shape[1] / 2, y0 + float(rows_any[-1]) + 1.0)
         if base is None:
             return None
-        w_exp = intr.fx * self.config.post_diameter / math.dist(base, pose.translation.tolist())
+        w_exp = intr.fx * self.config.post_diameter / math.dist(base, pose.floats[1])
         win = int(max(2, round(0.7 * w_exp)))
         if win >= cols.shape[1]:
             return None

@@ -10,6 +10,7 @@ its left, z up. "The ground" is the plane of the lower sole (the support foot).
 
 from __future__ import annotations
 
+import functools
 import math
 import tempfile
 from dataclasses import dataclass, field
@@ -52,6 +53,13 @@ class CameraPose:
     @property
     def height(self) -> float:
         return float(self.translation[2])
+
+    @functools.cached_property
+    def floats(self) -> tuple[tuple[tuple[float, float, float], ...], tuple[float, float, float]]:
+        """(R as rows, t) in plain Python floats, made once per pose: the per-blob projections
+        (projection.ground_point, project_point) run in floats, where numpy's per-call cost would
+        be most of theirs. A pose is not changed after it is made."""
+        return tuple(map(tuple, self.rotation.tolist())), tuple(self.translation.tolist())
 
 
 def quat_to_matrix(q: tuple[float, float, float, float] | np.ndarray) -> np.ndarray:

@@ -60,10 +60,11 @@ class LinePoints:
 
 
 def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(line index, start, end) of the True runs along axis 1 of a 2-D boolean array."""
+    """(line index, start, end) of the nonzero runs along axis 1 of a 2-D 0/255 (or boolean) array."""
     n, m = mask.shape
-    padded = np.zeros((n, m + 2), np.int8)
+    padded = np.zeros((n, m + 2), np.uint8)
     padded[:, 1:-1] = mask
+    # uint8 differences wrap (0 - 255 = 1) but stay nonzero exactly at run starts and ends.
     edges = np.flatnonzero(np.diff(padded, axis=1).ravel())  # starts and ends alternate per line
     line, col = np.divmod(edges, m + 1)
     return line[0::2], col[0::2], col[1::2]
@@ -104,11 +105,11 @@ class LineDetector:
         r0 = cfg.row_step // 2
         r0 += max(0, -(-(top - r0) // cfg.row_step)) * cfg.row_step
         c0 = cfg.col_step // 2
-        rows = white[r0::cfg.row_step] > 0
-        cols = white[c_top:, c0::cfg.col_step].T > 0
+        rows = white[r0::cfg.row_step]
+        cols = white[c_top:, c0::cfg.col_step].T
         if exclude is not None:
-            rows &= exclude[r0::cfg.row_step] == 0
-            cols &= exclude[c_top:, c0::cfg.col_step].T == 0
+            rows = (rows > 0) & (exclude[r0::cfg.row_step] == 0)
+            cols = (cols > 0) & (exclude[c_top:, c0::cfg.col_step].T == 0)
         ri, rs, re = _runs(rows)
         ci, cs, ce = _runs(cols)
         u = np.concatenate([(rs + re) / 2.0, ci * cfg.col_step + c0 + 0.5])

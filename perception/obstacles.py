@@ -65,6 +65,12 @@ class ObstacleDetector:
         self._kernel = np.ones((config.merge_rows, 3), np.uint8)
         self._lut = self._team_lut()
 
+    @staticmethod
+    def _downsample(plane: np.ndarray, k: int) -> np.ndarray:
+        """Every k-th pixel of every k-th row of one channel (a single-channel copy is cheaper than
+        OpenCV's resize of the three-channel image, and picks the same pixels)."""
+        return np.ascontiguousarray(plane[::k, ::k])
+
     def _team_lut(self) -> np.ndarray:
         """Hue (0-179) -> team index + 1 (0: no team); hue bands wrap around red."""
         lut = np.zeros(256, np.uint8)
@@ -73,22 +79,23 @@ class ObstacleDetector:
                 lut[h % 180] = i + 1
         return lut
 
-    def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics) -> list[ObstacleDetection]:
+    def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics,
+               planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> list[ObstacleDetection]:
+        """`planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller already has them."""
         cfg = self.config
         out: list[ObstacleDetection] = []
         h_img = hsv.shape[0]
         k = max(1, int(cfg.downsample))
-        if k > 1 and (hsv.shape[0] % k or hsv.shape[1] % k):
-            hsv = np.ascontiguousarray(hsv[::k, ::k])
-        elif k > 1:
-            # Nearest-neighbour resize by an integer factor picks pixels (k*i, k*j), as hsv[::k, ::k]
-            # would, at a fraction of numpy's strided copy.
-            hsv = cv2.resize(hsv, ((hsv.shape[1] + k - 1) // k, (hsv.shape[0] + k - 1) // k),
-                             interpolation=cv2.INTER_NEAREST)
-        # One pass for all teams: saturated-and-lit pixels, then a hue lookup table.
-        vivid = cv2.inRange(hsv, (0, cfg.saturation_min, cfg.value_min), (180, 255, 255))
-        team_of = cv2.LUT(cv2.extractChannel(hsv, 0), self._lut)
-        cv2.bitwise_and(team_of, vivid, dst=team_of)  # vivid is 0/255: keeps the team index or zeroes it
+        if planes is None:
+            planes = cv2.split(hsv)
+        if k > 1:
+            planes = tuple(self._downsample(p, k) for p in planes)
+        hue, sat, value = planes
+        # One pass for all teams: saturated-and-lit pixels (single-channel thresholds), then a hue
+        # lookup table.
+        team_of = cv2.LUT(hue, self._lut)
+        cv2.bitwise_and(team_of, cv2.threshold(sat, cfg.saturation_min - 1, 255, cv2.THRESH_BINARY)[1], dst=team_of)
+        cv2.bitwise_and(team_of, cv2.threshold(value, cfg.value_min - 1, 255, cv2.THRESH_BINARY)[1], dst=team_of)
         for i, team in enumerate(self._hues):
             mask = cv2.compare(team_of, i + 1, cv2.CMP_EQ)
             if cv2.countNonZero(mask) * k * k < cfg.min_area_px:
@@ -106,7 +113,7 @@ class ObstacleDetector:
                 # row; the columns that hold a pixel in the lowest four rows give the base's centre.
                 _, oy, _, oh = cv2.boundingRect(own)
                 bottom_row = oy + oh - 1
-                cols = np.flatnonzero(cv2.reduce(own[max(0, bottom_row - 3):bottom_row + 1], 0, cv2.REDUCE_MAX))
+                cols = np.flatnonzero(own[max(0, bottom_row - 3):bottom_row + 1].max(axis=0))
                 u = (x + float(cols.sum()) / len(cols) + 0.5) * k
                 v = (y + bottom_row + 1.0) * k
                 p = ground_point(pose, intr, u, v, cfg.shin_height)

@@ -66,7 +66,8 @@ class FramePerception:
         for b in balls:  # drawn straight into the mask: no full-frame exclusion mask
             cv2.circle(white, (int(b.u), int(b.v)), int(b.radius_px + 2), 0, -1)
         goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, white=white)
-        obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics) if self.obstacle_detector else []
+        obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics, planes) if self.obstacle_detector \
+            else []
         lines = self.line_detector.detect(hsv, pose, self.intrinsics, white=white) if self.line_detector \
             else LinePoints.empty()
         return FrameObservation(time=time, balls=tuple(balls), goal=goal, obstacles=tuple(obstacles),

@@ -39,17 +39,27 @@ def intersect_plane(pose: CameraPose, rays_robot: np.ndarray, plane_z: float = 0
 
 
 def pixel_to_ground(pose: CameraPose, intr: CameraIntrinsics, u, v, plane_z: float = 0.0) -> np.ndarray:
-    """Robot-frame points (N, 3) on the plane z = plane_z seen at pixels (u, v); NaN above the horizon."""
-    rays = rays_to_robot(pose, pixel_rays(intr, np.atleast_1d(u), np.atleast_1d(v)))
-    return intersect_plane(pose, rays, plane_z)
+    """Robot-frame points (N, 3) on the plane z = plane_z seen at pixels (u, v); NaN above the horizon.
+
+    The same arithmetic as `intersect_plane(pose, rays_to_robot(pose, pixel_rays(...)))` in half
+    the array operations: the ray of pixel (u, v) in the robot frame is R[:, 0] + a R[:, 1] + b R[:, 2]
+    with a, b its camera-frame slopes (the line detector calls this for every frame)."""
+    a = (intr.cx - np.atleast_1d(np.asarray(u, dtype=float))) / intr.fx
+    b = (intr.cy - np.atleast_1d(np.asarray(v, dtype=float))) / intr.fy
+    r, t = pose.rotation, pose.translation
+    rays = r[:, 0] + a[:, None] * r[:, 1] + b[:, None] * r[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = (plane_z - t[2]) / rays[:, 2]
+    pts = t + s[:, None] * rays
+    pts[~(s > 0)] = np.nan
+    return pts
 
 
 def ground_point(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float,
                  plane_z: float = 0.0) -> tuple[float, float, float] | None:
     """`pixel_to_ground` for one pixel in plain floats (a detector calls it per blob, where numpy's
     per-call overhead is most of the cost); None at or above the horizon of the plane."""
-    r = pose.rotation.tolist()
-    t = pose.translation.tolist()
+    r, t = pose.floats
     a, b = -(u - intr.cx) / intr.fx, -(v - intr.cy) / intr.fy
     dz = r[2][0] + r[2][1] * a + r[2][2] * b
     if dz == 0.0:
@@ -76,8 +86,7 @@ def project_points(pose: CameraPose, intr: CameraIntrinsics, points_robot: np.nd
 def project_point(pose: CameraPose, intr: CameraIntrinsics, x: float, y: float,
                   z: float) -> tuple[float, float] | None:
     """`project_points` for one point in plain floats; None behind the camera."""
-    r = pose.rotation.tolist()
-    t = pose.translation.tolist()
+    r, t = pose.floats
     dx, dy, dz = x - t[0], y - t[1], z - t[2]
     depth = dx * r[0][0] + dy * r[1][0] + dz * r[2][0]
     if depth <= 1e-6:
@@ -114,7 +123,7 @@ def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: fl
     ax, ay, az = ax / n, ay / n, az / n
     alpha = math.fsum(math.acos(min(1.0, max(-1.0, x * ax + y * ay + z * az))) for x, y, z in rays) / samples
     dist = radius / max(math.sin(alpha), 1e-6)
-    r = pose.rotation.tolist()
+    r = pose.floats[0]
     axis_robot = np.array([r[0][0] * ax + r[0][1] * ay + r[0][2] * az, r[1][0] * ax + r[1][1] * ay + r[1][2] * az,
                            r[2][0] * ax + r[2][1] * ay + r[2][2] * az])
     on_plane = intersect_plane(pose, axis_robot[None, :], radius)[0]
