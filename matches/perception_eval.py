@@ -27,6 +27,7 @@ import numpy as np
 from perception.camera import CameraConfig, HeadCamera
 from perception.field_model import FieldLandmarks
 from perception.kinematics import HeadKinematics
+from perception.pipeline import STAGES as DETECT_STAGES
 from perception.pipeline import FramePerception
 from perception.sensors import SensorReader
 from robot_models import joint_names
@@ -313,6 +314,8 @@ def evaluate(frames: int, seed: int, config: CameraConfig = CameraConfig(), blur
     reader = SensorReader(stage.model, OBSERVER)
     kin = HeadKinematics(stage.world.config.teams[0].description)
     perception = FramePerception(cam.intrinsics)
+    perception.profile = True
+    stage_s = {name: 0.0 for name in ("pose", *DETECT_STAGES)}
     gen = SceneGenerator(stage, rng)
     render_s, detect_s = [], []
     ball_tp = ball_fp = ball_fn = 0
@@ -334,6 +337,11 @@ def evaluate(frames: int, seed: int, config: CameraConfig = CameraConfig(), blur
         pose = kin.camera_pose(reader.read(stage.data))
         obs = perception.process(image, pose)
         t3 = time.perf_counter()
+        stage_s["pose"] += perception.last_marks[0] - t2
+        for name, sec in perception.stage_seconds().items():
+            stage_s[name] += sec
+        # The scoring below is kept out of the timed stretch (and must stay cheap in Python
+        # objects: see _GEOM).
         render_s.append(t1 - t0)
         detect_s.append(t3 - t2)
         seg_renderer.update_scene(stage.data, camera=cam.cam_id)
@@ -416,6 +424,8 @@ def evaluate(frames: int, seed: int, config: CameraConfig = CameraConfig(), blur
         "detect_ms_p95": 1e3 * float(np.percentile(detect_s, 95)),
         "render_ms_per_frame": 1e3 * float(np.mean(render_s)),
         "render_plus_detect_ms_per_frame": 1e3 * float(np.mean(np.array(render_s) + np.array(detect_s))),
+        # Where detect_ms goes: the camera pose from encoders + IMU, the HSV conversion, each detector.
+        "detect_stage_ms_per_frame": {name: 1e3 * sec / frames for name, sec in stage_s.items()},
     }
 
 

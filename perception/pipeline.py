@@ -8,6 +8,7 @@ obstacles, field-line points); the ball's pixels are masked out of the goal dete
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from time import perf_counter
 
 import cv2
 import numpy as np
@@ -18,6 +19,9 @@ from .goal_detector import GoalDetection, GoalDetector, GoalDetectorConfig, whit
 from .kinematics import CameraPose
 from .line_detector import LineDetector, LineDetectorConfig, LinePoints
 from .obstacles import ObstacleDetection, ObstacleDetector, ObstacleDetectorConfig
+
+#: The stages of `FramePerception.process`, in order ('goal' includes the white mask).
+STAGES = ("hsv", "ball", "goal", "obstacles", "lines")
 
 
 @dataclass(frozen=True)
@@ -52,23 +56,47 @@ class FramePerception:
         self.goal_detector = GoalDetector(config.goal)
         self.obstacle_detector = ObstacleDetector(config.obstacles) if config.obstacles else None
         self.line_detector = LineDetector(config.lines) if config.lines else None
+        #: With `profile` on, `process` keeps a perf_counter() reading at each boundary between
+        #: STAGES in `last_marks` (a list append each: the timings it serves stay undisturbed);
+        #: `stage_seconds()` reads them.
+        self.profile = False
+        self.last_marks: list[float] = []
+
+    def stage_seconds(self) -> dict[str, float]:
+        """Seconds each stage of the last `process` call with `profile` on took (empty before one)."""
+        m = self.last_marks
+        return {name: b - a for name, a, b in zip(STAGES, m, m[1:])}
 
     def process(self, image_rgb: np.ndarray, pose: CameraPose, time: float = 0.0) -> FrameObservation:
         h, w = image_rgb.shape[:2]
         if (w, h) != (self.intrinsics.width, self.intrinsics.height):
             raise ValueError(f"image is {w}x{h} but the intrinsics are for "
                              f"{self.intrinsics.width}x{self.intrinsics.height}")
+        marks = [] if self.profile else None
+        if marks is not None:
+            marks.append(perf_counter())
         hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
-        planes = cv2.split(hsv)  # once for the ball's and the white mask's single-channel tests
+        planes = cv2.split(hsv)  # once for the ball's, the white and the obstacle masks
+        if marks is not None:
+            marks.append(perf_counter())
         orange = orange_mask(hsv, self.ball_detector.config, planes)
         balls = self.ball_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, mask=orange)
+        if marks is not None:
+            marks.append(perf_counter())
         white = white_mask(hsv, self.goal_detector.config, self.goal_detector._tophat, planes)
         for b in balls:  # drawn straight into the mask: no full-frame exclusion mask
             cv2.circle(white, (int(b.u), int(b.v)), int(b.radius_px + 2), 0, -1)
         goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, white=white)
+        if marks is not None:
+            marks.append(perf_counter())
         obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics, planes) if self.obstacle_detector \
             else []
+        if marks is not None:
+            marks.append(perf_counter())
         lines = self.line_detector.detect(hsv, pose, self.intrinsics, white=white) if self.line_detector \
             else LinePoints.empty()
+        if marks is not None:
+            marks.append(perf_counter())
+            self.last_marks = marks
         return FrameObservation(time=time, balls=tuple(balls), goal=goal, obstacles=tuple(obstacles),
                                 camera_pose=pose, lines=lines)

@@ -22,7 +22,7 @@ from matches.tournament import MatchJob
 
 FILES = {v.name: v.path() for v in VARIANTS}
 
-#: /work/notes/ablation_schema.md, the contract with the HTML report
+#: ablation.json keys: the contract with the HTML report (matches/report/stats_report.py)
 TOP_KEYS = {"kind", "opponent", "perception", "match_seconds", "seeds", "workers", "wall_seconds", "variants"}
 FIGURES = {"goals_for", "goals_against", "falls", "robot_contacts", "flip_flops_per_min",
            "role_changes_per_min", "behavior_cpu_ms_per_tick", "active_behaviors_per_tick"}

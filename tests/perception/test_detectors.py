@@ -75,6 +75,11 @@ def test_rendered_scenes_short():
     assert r["ball_precision"] >= 0.95
     assert r["ball_range_error_median"] < 0.05
     assert r["post_eligible"] > 3 and r["post_recall"] >= 0.6
+    # The breakdown names where detect_ms goes and adds up to (nearly all of) it.
+    stages = r["detect_stage_ms_per_frame"]
+    assert set(stages) == {"pose", "hsv", "ball", "goal", "obstacles", "lines"}
+    assert all(v > 0 for v in stages.values())
+    assert 0.7 * r["detect_ms_per_frame"] <= sum(stages.values()) <= r["detect_ms_per_frame"]
 
 
 def test_masks_from_split_channels_equal_the_three_channel_tests():

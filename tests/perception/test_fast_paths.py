@@ -1,0 +1,116 @@
+"""The cheap paths that keep detection within its time budget answer exactly as the plain ones.
+
+Each shortcut (a goal-post pre-check on a blob's bounding box, the obstacle masks from shared
+channel planes, the camera pose from three frames' kinematics, the complex-number circle fit, the
+yaw-free IMU tilt in floats) is checked against the straightforward computation it replaces, on
+rendered scenes where images matter.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from matches.perception_eval import OBSERVER, SceneGenerator, Stage
+from perception.ball_detector import _circles_3pts, fit_arc
+from perception.camera import CameraConfig, HeadCamera
+from perception.goal_detector import GoalDetector
+from perception.kinematics import HeadKinematics, quat_to_matrix, tilt_from_imu
+from perception.obstacles import ObstacleDetector
+from perception.pipeline import FramePerception
+from perception.sensors import SensorReader
+
+
+@pytest.fixture(scope="module")
+def scenes():
+    """(image, pose, proprioception) of 30 random eval scenes (seed 11)."""
+    stage = Stage()
+    cam = HeadCamera(stage.model, OBSERVER, CameraConfig())
+    reader = SensorReader(stage.model, OBSERVER)
+    kin = HeadKinematics()
+    gen = SceneGenerator(stage, np.random.default_rng(11))
+    out = []
+    for _ in range(30):
+        gen.make()
+        proprio = reader.read(stage.data)
+        out.append((cam.render(stage.data), kin.camera_pose(proprio), proprio))
+    cam.close()
+    return cam.intrinsics, out
+
+
+def _posts(goal):
+    return [(p.u, p.v, p.width_px, p.distance, p.label) for p in goal.posts]
+
+
+def test_box_precheck_drops_no_post(scenes, monkeypatch):
+    intr, frames = scenes
+    fp = FramePerception(intr)
+    with_check = [_posts(fp.process(img, pose).goal) for img, pose, _ in frames]
+    monkeypatch.setattr(GoalDetector, "_box_cannot_hold_post", lambda self, *a: False)
+    without = [_posts(fp.process(img, pose).goal) for img, pose, _ in frames]
+    assert with_check == without
+    assert sum(map(len, with_check)) >= 5  # the scenes do show posts
+
+
+def test_obstacles_from_shared_planes_equal_those_from_hsv(scenes):
+    import cv2
+
+    intr, frames = scenes
+    det = ObstacleDetector()
+    seen = 0
+    for img, pose, _ in frames:
+        hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)
+        a, b = det.detect(hsv, pose, intr), det.detect(hsv, pose, intr, cv2.split(hsv))
+        assert a == b
+        seen += len(a)
+    assert seen >= 10
+
+
+def test_camera_pose_equals_full_frame_kinematics(scenes):
+    """Three frames' placements (the fast path) equal pinocchio's all-frames kinematics."""
+    import pinocchio as pin
+
+    _, frames = scenes
+    kin = HeadKinematics()
+    for _, pose, proprio in frames[:10]:
+        q = kin.joint_vector(proprio.joint_positions)
+        pin.framesForwardKinematics(kin.model, kin.data, q)
+        cam = kin.data.oMf[kin.model.getFrameId("camera")]
+        soles = [kin.data.oMf[kin.model.getFrameId(s)].translation for s in ("left_foot", "right_foot")]
+        r = quat_to_matrix(proprio.imu_quat)
+        yaw = math.atan2(r[1, 0], r[0, 0])
+        rz = np.array([[math.cos(yaw), math.sin(yaw), 0], [-math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
+        tilt = rz @ r
+        t = tilt @ cam.translation
+        t[2] -= min(float((tilt @ p)[2]) for p in soles)
+        assert np.allclose(pose.rotation, tilt @ cam.rotation, atol=1e-12)
+        assert np.allclose(pose.translation, t, atol=1e-12)
+
+
+def test_tilt_from_imu_removes_only_the_heading():
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        q = rng.normal(size=4)
+        r = quat_to_matrix(q)
+        yaw = math.atan2(r[1, 0], r[0, 0])
+        c, s = math.cos(yaw), math.sin(yaw)
+        expected = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]) @ r
+        tilt = tilt_from_imu(q)
+        assert np.allclose(tilt, expected, atol=1e-12)
+        assert abs(tilt[1, 0]) < 1e-12 and tilt[0, 0] > 0  # heading removed: x axis has no y part
+
+
+def test_complex_circle_through_three_points():
+    a, b, c = np.array([0 + 0j, 5 + 1j]), np.array([2 + 0j, 5 + 7j]), np.array([0 + 2j, 8 + 4j])
+    centres, r = _circles_3pts(a, b, c)
+    assert np.allclose(centres, [1 + 1j, 5 + 4j]) and np.allclose(r, [math.sqrt(2), 3.0])
+    _, r = _circles_3pts(np.array([0j]), np.array([1 + 1j]), np.array([3 + 3j]))
+    assert np.isnan(r[0])  # collinear: no circle
+
+
+def test_arc_fit_recovers_a_partly_hidden_circle():
+    angles = np.linspace(0.2, 0.2 + 1.4 * math.pi, 60)
+    pts = np.round(np.stack([40 + 12 * np.cos(angles), 30 + 12 * np.sin(angles)], axis=1))
+    cx, cy, r, arc = fit_arc(pts, r_max=40.0)
+    assert math.hypot(cx - 40, cy - 30) < 0.5 and abs(r - 12) < 0.5
+    assert 0.6 <= arc <= 0.8  # 70 % of the rim is there
