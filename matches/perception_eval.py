@@ -29,8 +29,8 @@ from perception.field_model import FieldLandmarks
 from perception.kinematics import HeadKinematics
 from perception.pipeline import STAGES as DETECT_STAGES
 from perception.pipeline import FramePerception
-from perception.sensors import SensorReader
 from robot_models import joint_names
+from robot_models.proprioception import SensorReader
 
 from .arena import BallSpec, FieldSpec, RobotPlacement, TeamSetup, WorldConfig, build_world
 from .arena.world import TEAM_COLORS

@@ -8,12 +8,11 @@ from .ball_detector import BallDetection, BallDetector, BallDetectorConfig
 from .camera import CameraConfig, CameraIntrinsics, HeadCamera
 from .field_model import FieldLandmarks
 from .goal_detector import GoalDetection, GoalDetector, GoalDetectorConfig, PostDetection
-from .kinematics import CameraPose, HeadKinematics, Proprioception
+from .kinematics import CameraPose, HeadKinematics
 from .localization import LocalizationConfig, ParticleFilter, PoseEstimate
 from .obstacles import ObstacleDetection, ObstacleDetector, ObstacleDetectorConfig
 from .pipeline import FrameConfig, FrameObservation, FramePerception
 from .robot_perception import RobotPerception
-from .sensors import SensorReader
 from .world_model import (
     MODES, BallEstimate, GoalObservation, NoisyOracleConfig, Obstacle, Odometry, OracleTruth, WorldModel,
     WorldModelConfig, WorldSnapshot,
@@ -22,8 +21,8 @@ from .world_model import (
 __all__ = [
     "BallDetection", "BallDetector", "BallDetectorConfig", "CameraConfig", "CameraIntrinsics", "HeadCamera",
     "FieldLandmarks", "GoalDetection", "GoalDetector", "GoalDetectorConfig", "PostDetection", "CameraPose",
-    "HeadKinematics", "Proprioception", "LocalizationConfig", "ParticleFilter", "PoseEstimate",
+    "HeadKinematics", "LocalizationConfig", "ParticleFilter", "PoseEstimate",
     "ObstacleDetection", "ObstacleDetector", "ObstacleDetectorConfig", "FrameConfig", "FrameObservation",
-    "FramePerception", "RobotPerception", "SensorReader", "MODES", "BallEstimate", "GoalObservation",
+    "FramePerception", "RobotPerception", "MODES", "BallEstimate", "GoalObservation",
     "NoisyOracleConfig", "Obstacle", "Odometry", "OracleTruth", "WorldModel", "WorldModelConfig", "WorldSnapshot",
 ]

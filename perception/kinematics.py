@@ -14,33 +14,11 @@ import functools
 import math
 import tempfile
 from dataclasses import dataclass, field
-from typing import Mapping
 
 import numpy as np
 
 from robot_models import DARWIN_OP, RobotDescription, write_robot_files
-
-
-@dataclass(frozen=True)
-class Proprioception:
-    """What the match runner reads from a robot's own sensors for perception.
-
-    joint_positions: encoder angles (rad) by joint name without team prefix ('head_yaw', ...).
-    imu_quat: trunk orientation (w, x, y, z) in a gravity-aligned frame; its yaw may be arbitrary.
-    """
-
-    joint_positions: Mapping[str, float]
-    imu_quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
-
-    def __post_init__(self) -> None:
-        # Plain floats: this runs once per camera frame per robot, where numpy's per-call cost shows.
-        q = self.imu_quat
-        try:
-            ok = len(q) == 4 and all(map(math.isfinite, q)) and math.fsum(float(c) * float(c) for c in q) >= 1e-12
-        except TypeError:
-            ok = False
-        if not ok:
-            raise ValueError(f"imu_quat must be four finite numbers (w, x, y, z), got {self.imu_quat!r}")
+from robot_models.proprioception import JOINTS, Proprioception
 
 
 @dataclass(frozen=True)
@@ -60,15 +38,6 @@ class CameraPose:
         (projection.ground_point, project_point) run in floats, where numpy's per-call cost would
         be most of theirs. A pose is not changed after it is made."""
         return tuple(map(tuple, self.rotation.tolist())), tuple(self.translation.tolist())
-
-
-def quat_to_matrix(q: tuple[float, float, float, float] | np.ndarray) -> np.ndarray:
-    w, x, y, z = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
 
 
 def tilt_from_imu(q: tuple[float, float, float, float] | np.ndarray) -> np.ndarray:
@@ -120,40 +89,39 @@ class HeadKinematics:
             if fid >= len(self.model.frames):
                 raise ValueError(f"robot model has no frame {name!r}")
             self._frame_ids[name] = fid
-        self._q_index = {self.model.names[j]: self.model.joints[j].idx_q for j in range(1, self.model.njoints)}
-        # Every joint is one angle (revolute) at consecutive q slots: the vector is then a plain
-        # list in slot order; any other model takes the general path.
-        order = sorted(self._q_index, key=self._q_index.get)
-        self._q_order = order if [self._q_index[n] for n in order] == list(range(self.model.nq)) else None
+        q_index = {self.model.names[j]: self.model.joints[j].idx_q for j in range(1, self.model.njoints)}
+        unknown = sorted(set(q_index) - set(JOINTS))
+        if unknown or self.model.nq != len(q_index):
+            raise ValueError(f"head kinematics needs a model of the revolute joints {', '.join(JOINTS)}; "
+                             f"this one has {', '.join(unknown) or 'joints of more than one angle'}")
+        #: q slot -> index into Proprioception.joint_pos (JOINTS order)
+        self._from_encoders = np.array([JOINTS.index(n) for n in sorted(q_index, key=q_index.get)])
 
-    def joint_vector(self, joints: Mapping[str, float]) -> np.ndarray:
-        if self._q_order is not None:
-            try:
-                return np.array([joints[n] for n in self._q_order], dtype=float)
-            except KeyError:
-                pass  # the general path names every missing reading
-        q = np.zeros(self.model.nq)
-        missing = [n for n in self._q_index if n not in joints]
-        if missing:
-            raise ValueError(f"proprioception lacks encoder readings for {', '.join(sorted(missing))}")
-        for name, idx in self._q_index.items():
-            q[idx] = float(joints[name])
-        return q
+    def joint_vector(self, joint_pos: np.ndarray) -> np.ndarray:
+        """pinocchio's configuration from encoder angles in `JOINTS` order."""
+        joint_pos = np.asarray(joint_pos, dtype=float)
+        if joint_pos.shape != (len(JOINTS),):
+            raise ValueError(f"expected {len(JOINTS)} encoder angles in JOINTS order, got shape {joint_pos.shape}")
+        return joint_pos[self._from_encoders]
 
-    def _placements(self, joints: Mapping[str, float]) -> list:
+    def _placements(self, joint_pos: np.ndarray) -> list:
         """Trunk-frame placements (pinocchio SE3) of `FRAMES`, in that order: the joints' forward
         kinematics, then only these three frames (not all of the model's)."""
         pin, model, data = self._pin, self.model, self.data
-        pin.forwardKinematics(model, data, self.joint_vector(joints))
+        pin.forwardKinematics(model, data, self.joint_vector(joint_pos))
         return [pin.updateFramePlacement(model, data, self._frame_ids[n]) for n in self.FRAMES]
 
-    def frames_in_trunk(self, joints: Mapping[str, float]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    def frames_in_trunk(self, joint_pos: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """(R, p) of the camera and the soles in the trunk frame."""
-        return {n: (m.rotation.copy(), m.translation.copy()) for n, m in zip(self.FRAMES, self._placements(joints))}
+        return {n: (m.rotation.copy(), m.translation.copy()) for n, m in zip(self.FRAMES, self._placements(joint_pos))}
 
     def camera_pose(self, proprio: Proprioception) -> CameraPose:
-        camera, left, right = self._placements(proprio.joint_positions)
-        tilt = tilt_from_imu(proprio.imu_quat)
+        q = proprio.imu_quat
+        # Plain floats: this runs once per camera frame per robot, where numpy's per-call cost shows.
+        if len(q) != 4 or not all(map(math.isfinite, q)) or math.fsum(float(c) * float(c) for c in q) < 1e-12:
+            raise ValueError(f"imu_quat must be four finite numbers (w, x, y, z), not all zero; got {q!r}")
+        camera, left, right = self._placements(proprio.joint_pos)
+        tilt = tilt_from_imu(q)
         up = tilt[2]
         sole_z = min(float(up @ left.translation), float(up @ right.translation))
         t = tilt @ camera.translation

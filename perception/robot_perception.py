@@ -17,13 +17,13 @@ import mujoco
 import numpy as np
 
 from robot_models import DARWIN_OP, RobotDescription
+from robot_models.proprioception import SensorReader
 
 from .camera import CameraConfig, HeadCamera
 from .camera_rig import CameraRig
 from .field_model import FieldLandmarks
 from .kinematics import HeadKinematics
 from .pipeline import FrameConfig, FrameObservation, FramePerception
-from .sensors import SensorReader
 from .world_model import Odometry, OracleTruth, WorldModel, WorldModelConfig, WorldSnapshot
 
 

@@ -15,9 +15,10 @@ from .mjcf import (
     standing_qpos,
     write_robot_files,
 )
+from .proprioception import JOINTS, Proprioception, SensorReader
 
 __all__ = [
     "DARWIN_OP", "ActuatorSpec", "CameraSpec", "LinkMass", "RobotDescription", "joint_names",
     "HEAD_CAMERA", "IMU_SITE", "REQUIRED_FRAMES", "RobotLook", "add_robot", "configure_options",
-    "robot_spec", "standing_qpos", "write_robot_files",
+    "robot_spec", "standing_qpos", "write_robot_files", "JOINTS", "Proprioception", "SensorReader",
 ]

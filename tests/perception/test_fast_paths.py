@@ -15,10 +15,10 @@ from matches.perception_eval import OBSERVER, SceneGenerator, Stage
 from perception.ball_detector import _circles_3pts, fit_arc
 from perception.camera import CameraConfig, HeadCamera
 from perception.goal_detector import GoalDetector
-from perception.kinematics import HeadKinematics, quat_to_matrix, tilt_from_imu
+from perception.kinematics import HeadKinematics, tilt_from_imu
+from robot_models.proprioception import SensorReader, quat_to_matrix
 from perception.obstacles import ObstacleDetector
 from perception.pipeline import FramePerception
-from perception.sensors import SensorReader
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +73,7 @@ def test_camera_pose_equals_full_frame_kinematics(scenes):
     _, frames = scenes
     kin = HeadKinematics()
     for _, pose, proprio in frames[:10]:
-        q = kin.joint_vector(proprio.joint_positions)
+        q = kin.joint_vector(proprio.joint_pos)
         pin.framesForwardKinematics(kin.model, kin.data, q)
         cam = kin.data.oMf[kin.model.getFrameId("camera")]
         soles = [kin.data.oMf[kin.model.getFrameId(s)].translation for s in ("left_foot", "right_foot")]

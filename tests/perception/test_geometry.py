@@ -8,9 +8,9 @@ import pytest
 
 from matches.perception_eval import OBSERVER, Stage
 from perception.camera import CameraConfig, CameraIntrinsics, HeadCamera
-from perception.kinematics import HeadKinematics, Proprioception
+from perception.kinematics import HeadKinematics
 from perception.projection import ground_point, pixel_to_ground, project_point, project_points, sphere_from_circle
-from perception.sensors import SensorReader
+from robot_models.proprioception import Proprioception, SensorReader
 
 
 @pytest.fixture(scope="module")
@@ -103,7 +103,13 @@ def test_bad_camera_input_is_refused(stage):
     with pytest.raises(ValueError, match="positive number of Hz"):
         CameraConfig(rate_hz=0)
     with pytest.raises(ValueError, match="imu_quat"):
-        Proprioception({}, imu_quat=(0, 0, 0, 0))
+        HeadKinematics().camera_pose(Proprioception(time=0.0, imu_quat=np.zeros(4)))
+    with pytest.raises(ValueError, match="imu_quat"):
+        HeadKinematics().camera_pose(Proprioception(time=0.0, imu_quat=np.array([1.0, np.nan, 0.0, 0.0])))
+    with pytest.raises(ValueError, match="20 encoder angles"):
+        HeadKinematics().camera_pose(Proprioception(time=0.0, joint_pos=np.zeros(19)))
+    with pytest.raises(ValueError, match="no sensor named 'home_9/.*prefix right"):
+        SensorReader(stage.model, "home_9")
 
 
 def test_camera_fires_at_its_rate(stage):
