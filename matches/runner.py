@@ -41,11 +41,10 @@ from matches.referee import (
     Penalty,
     PhaseChange,
     PlaceBall,
+    PlaceRobot,
     Referee,
     RefereeConfig,
-    RemoveRobot,
     Restart,
-    ReturnRobot,
     RobotTruth,
 )
 from matches.results import write_json_atomic
@@ -304,11 +303,11 @@ class MatchRunner:
                 self.data.qpos[self.ball_qpos:self.ball_qpos + 3] = [p.x, p.y, self.world.config.ball.radius]
                 self.data.qpos[self.ball_qpos + 3:self.ball_qpos + 7] = [1, 0, 0, 0]
                 self.data.qvel[self.ball_qvel:self.ball_qvel + 6] = 0
-            elif isinstance(p, (RemoveRobot, ReturnRobot)):
+            elif isinstance(p, PlaceRobot):
                 slot = self.slots[p.robot]
                 place_standing(self.model, self.data, slot.slices, self.standing_qpos, p.x, p.y, p.yaw,
                                self.sole_height[slot.team])
-                slot.penalized = isinstance(p, RemoveRobot)
+                slot.penalized = p.penalized
                 if slot.agent is not None:
                     slot.agent.reset_after_placement()
         if out.placements:

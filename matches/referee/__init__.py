@@ -10,14 +10,13 @@ from .referee import (
     Referee,
     RefereeConfig,
     RefereeOutput,
-    RemoveRobot,
+    PlaceRobot,
     Restart,
-    ReturnRobot,
     RobotTruth,
 )
 
 __all__ = [
     "GamePhase", "GameStateView", "SetPlay", "FallCounted", "Goal", "Penalty",
-    "PhaseChange", "PlaceBall", "Referee", "RefereeConfig", "RefereeOutput", "RemoveRobot", "Restart",
-    "ReturnRobot", "RobotTruth",
+    "PhaseChange", "PlaceBall", "PlaceRobot", "Referee", "RefereeConfig", "RefereeOutput", "Restart",
+    "RobotTruth",
 ]

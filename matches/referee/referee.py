@@ -111,19 +111,15 @@ class PlaceBall:
 
 
 @dataclass(frozen=True)
-class RemoveRobot:
+class PlaceRobot:
+    """The referee moves a robot: off the field for a removal penalty (`penalized`), or back on
+    when it is over. The runner stands it up at (x, y, yaw) either way."""
+
     robot: str
     x: float
     y: float
     yaw: float
-
-
-@dataclass(frozen=True)
-class ReturnRobot:
-    robot: str
-    x: float
-    y: float
-    yaw: float
+    penalized: bool
 
 
 @dataclass
@@ -356,7 +352,7 @@ class Referee:
                     rec.fallen_since = None
                     x = -self.attacking_sign(r.team) * (f.half_length - f.penalty_mark_distance)
                     side = -1.0 if ball_xyz[1] > 0 else 1.0  # the touch line farther from the ball
-                    out.placements.append(ReturnRobot(r.name, x, side * f.half_width, -side * math.pi / 2))
+                    out.placements.append(PlaceRobot(r.name, x, side * f.half_width, -side * math.pi / 2, penalized=False))
                 continue
             if r.fallen:
                 if rec.fallen_since is None:
@@ -376,4 +372,5 @@ class Referee:
         rec.fallen_since = None
         side = 1.0 if y >= 0 else -1.0
         out.events.append(Penalty(t, robot, reason, self.config.removal_seconds))
-        out.placements.append(RemoveRobot(robot, x, side * (self.field.half_width + 0.7), -side * math.pi / 2))
+        out.placements.append(PlaceRobot(robot, x, side * (self.field.half_width + 0.7), -side * math.pi / 2,
+                                          penalized=True))

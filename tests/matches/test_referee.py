@@ -8,11 +8,10 @@ from matches.referee import (
     Goal,
     Penalty,
     PlaceBall,
+    PlaceRobot,
     Referee,
     RefereeConfig,
-    RemoveRobot,
     Restart,
-    ReturnRobot,
     RobotTruth,
     SetPlay,
 )
@@ -133,8 +132,8 @@ def test_fall_counted_then_removal_after_twenty_seconds_and_return():
     penalties = [e for e in events if isinstance(e, Penalty)]
     assert len(falls) >= 1 and falls[0].robot == "home_1"
     assert penalties and penalties[0].t == pytest.approx(t + 20.0, abs=0.02)
-    assert any(isinstance(p, RemoveRobot) and p.robot == "home_1" for p in placements)
-    ret = [p for p in placements if isinstance(p, ReturnRobot)]
+    assert any(isinstance(p, PlaceRobot) and p.penalized and p.robot == "home_1" for p in placements)
+    ret = [p for p in placements if isinstance(p, PlaceRobot) and not p.penalized]
     assert ret and ret[0].x == pytest.approx(-3.0) and abs(ret[0].y) == pytest.approx(3.0)
 
 
