@@ -259,8 +259,8 @@ class MatchRunner:
             if tick.message is not None and bus.due(name, t):
                 bus.send(name, t, tick.message)
         with timer.stage("referee/stats"):
-            self._referee_tick(t, truth)
-            self._stats_tick(t, dt, truth)
+            contacts = self._referee_tick(t, truth)
+            self._stats_tick(t, dt, truth, contacts)
 
     def _reset_robot(self, slot: RobotSlot) -> None:
         x = -self.referee.attacking_sign(slot.team) * 3.0
@@ -274,7 +274,10 @@ class MatchRunner:
             if other.agent is not None:
                 other.agent.discard_camera_prefetch()
 
-    def _referee_tick(self, t: float, truth: dict) -> None:
+    def _referee_tick(self, t: float, truth: dict) -> tuple[set[str], set[tuple[int, int]]] | None:
+        """Runs the referee on this tick's truth and applies what it decides. Returns the contact
+        pass it made (for the stats tick), or None when it moved anything, so that the stats
+        see the contacts after the placement."""
         for name, slot in self.slots.items():
             up = truth["robots"][name][3]
             slot.fallen = up < 0.8 if slot.fallen else up < 0.5
@@ -282,8 +285,8 @@ class MatchRunner:
             RobotTruth(name, slot.team, truth["robots"][name][0], truth["robots"][name][1], fallen=slot.fallen)
             for name, slot in self.slots.items() if slot.active
         ]
-        touching = self._ball_touchers()
-        out = self.referee.update(t, truth["ball"], robots, touching)
+        contacts = self._contacts()
+        out = self.referee.update(t, truth["ball"], robots, sorted(contacts[0]))
         for ev in out.events:
             if isinstance(ev, Goal):
                 self.goals.append({"t": round(ev.t, 3), "team": ev.team, "scorer": ev.scorer})
@@ -312,6 +315,8 @@ class MatchRunner:
                     slot.agent.reset_after_placement()
         if out.placements:
             mujoco.mj_forward(self.model, self.data)
+            return None
+        return contacts
 
     def _contacts(self) -> tuple[set[str], set[tuple[int, int]]]:
         """One pass over MuJoCo's contacts: the robots touching the ball (names), and the pairs of
@@ -333,11 +338,9 @@ class MatchRunner:
                 touching.add(self._names[a])
         return touching, pairs
 
-    def _ball_touchers(self) -> list[str]:
-        return sorted(self._contacts()[0])
-
-    def _stats_tick(self, t: float, dt: float, truth: dict) -> None:
-        touching, pairs = self._contacts()
+    def _stats_tick(self, t: float, dt: float, truth: dict,
+                    contacts: tuple[set[str], set[tuple[int, int]]] | None = None) -> None:
+        touching, pairs = contacts if contacts is not None else self._contacts()
         for a, b in pairs - self._robot_pairs_touching:
             for k in (a, b):
                 self.slots[self._names[k]].stats.robot_contacts += 1
