@@ -112,6 +112,13 @@ def blob_mask(mask: np.ndarray, contour: np.ndarray, x: int, y: int, w: int, h: 
     return cv2.bitwise_and(roi, mask[y:y + h, x:x + w]).view(bool)
 
 
+def _column_centre(rows: np.ndarray, x0: int) -> float:
+    """Mean image column (pixel centres) of the True pixels of `rows`, whose column 0 is x0."""
+    counts = rows.sum(axis=0).tolist()
+    total = sum(counts)
+    return x0 + 0.5 + sum(j * c for j, c in enumerate(counts)) / max(total, 1)
+
+
 def _column_runs(tall: np.ndarray) -> list[tuple[int, int]]:
     """[start, end) of runs of True, bridging single-column gaps."""
     runs, start, gap = [], None, 0
@@ -212,22 +219,23 @@ class GoalDetector:
                intr: CameraIntrinsics) -> tuple[PostDetection | None, str]:
         """A post candidate from a run of columns, or None and why ('wide' lets _ridge retry)."""
         cfg = self.config
-        row_counts = cols.sum(axis=1)
-        rows_any = np.flatnonzero(row_counts)
+        # Row and column counts as Python lists: a candidate is small, and after the render each
+        # numpy call on it costs several microseconds, more than the arithmetic in Python.
+        row_counts = cols.sum(axis=1).tolist()
+        rows_any = [i for i, c in enumerate(row_counts) if c]
         height = len(rows_any)
         if height < cfg.min_height_px:
             return None, "short"
-        bottom = y0 + float(rows_any[-1]) + 1.0  # lower edge of the lowest pixel row
+        bottom = y0 + rows_any[-1] + 1.0  # lower edge of the lowest pixel row
         top = y0 + float(rows_any[0])
         if bottom >= h_img - 1:
             return None, "base out of view"  # no range
         if x0 < cfg.border_px or x0 + cols.shape[1] > intr.width - cfg.border_px:
             return None, "cut by the border"  # its centre, so its bearing and width, are unknown
-        widths = row_counts[rows_any]
+        widths = [row_counts[i] for i in rows_any]
         q = max(1, height // 4)
-        width = float(np.sort(widths)[height // 2])
-        low_rows = cols[rows_any[-q:]]
-        u = float((low_rows.sum(axis=0) * (np.arange(cols.shape[1]) + x0 + 0.5)).sum() / max(low_rows.sum(), 1))
+        width = float(sorted(widths)[height // 2])
+        u = _column_centre(cols[rows_any[-q:]], x0)
         # The range checks reject most candidates, so they come before the taper's sorts; 'wide'
         # (which lets _ridge retry) is still returned only for a candidate that does not taper.
         base = ground_point(pose, intr, u, bottom)
@@ -246,8 +254,8 @@ class GoalDetector:
             return None, "far"
         if ratio < cfg.width_ratio_min:
             return None, "narrow"
-        w_bottom = float(np.sort(widths[-q:])[q // 2])
-        w_top = float(np.sort(widths[:q])[q // 2])
+        w_bottom = float(sorted(widths[-q:])[q // 2])
+        w_top = float(sorted(widths[:q])[q // 2])
         if w_top < cfg.min_taper * w_bottom:
             return None, "taper"
         if ratio > cfg.width_ratio_max:
@@ -264,7 +272,7 @@ class GoalDetector:
                              distance=distance, bearing=float(math.atan2(center[1], center[0])),
                              label="unknown", confidence=float(max(0.05, confidence))), "post"
 
-    def _drifts(self, cols: np.ndarray, rows_any: np.ndarray, q: int, x0: int, u: float, bottom: float,
+    def _drifts(self, cols: np.ndarray, rows_any: list[int], q: int, x0: int, u: float, bottom: float,
                 center: tuple[float, float], width: float, pose: CameraPose, intr: CameraIntrinsics) -> bool:
         """True when the candidate's top leans off the image of the vertical through its base."""
         cfg = self.config
@@ -273,14 +281,12 @@ class GoalDetector:
         if foot is None or head is None or abs(head[1] - foot[1]) < 1e-6:
             return False
         slope = (head[0] - foot[0]) / (head[1] - foot[1])  # du per dv along the vertical
-        xs = np.arange(cols.shape[1]) + x0 + 0.5
         top_rows = cols[rows_any[:q]]
-        n_top = top_rows.sum()
-        if n_top == 0:
+        if not top_rows.any():
             return False
-        u_top = float((top_rows.sum(axis=0) * xs).sum() / n_top)
-        v_top = float(rows_any[: q].mean()) + 0.5
-        v_low = float(rows_any[-q:].mean()) + 0.5
+        u_top = _column_centre(top_rows, x0)
+        v_top = sum(rows_any[:q]) / q + 0.5
+        v_low = sum(rows_any[-q:]) / q + 0.5
         expected = u + slope * (v_top - v_low)
         return abs(u_top - expected) > cfg.max_drift_px + cfg.max_drift_fraction * width
 

@@ -40,22 +40,25 @@ class CameraPose:
         return tuple(map(tuple, self.rotation.tolist())), tuple(self.translation.tolist())
 
 
+def _tilt_rows(w: float, x: float, y: float, z: float) -> tuple[tuple[float, float, float], ...]:
+    """Rz(-yaw) @ R(q) as three rows of floats, for a quaternion (w, x, y, z) of any nonzero norm."""
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    r0 = (1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y))
+    r1 = (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x))
+    r2 = (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y))
+    yaw = math.atan2(r1[0], r0[0])
+    c, s = math.cos(yaw), math.sin(yaw)
+    return (tuple(c * a + s * b for a, b in zip(r0, r1)), tuple(c * b - s * a for a, b in zip(r0, r1)), r2)
+
+
 def tilt_from_imu(q: tuple[float, float, float, float] | np.ndarray) -> np.ndarray:
     """The trunk's orientation with its heading removed: Rz(-yaw) @ R_imu.
 
     In plain floats (the same matrix as building both and multiplying them in numpy, to
     rounding): it runs once per camera frame, where a dozen small numpy calls cost more than
     the arithmetic."""
-    w, x, y, z = map(float, q)
-    n = math.sqrt(w * w + x * x + y * y + z * z)
-    w, x, y, z = w / n, x / n, y / n, z / n
-    rows = ((1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
-            (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
-            (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)))
-    yaw = math.atan2(rows[1][0], rows[0][0])
-    c, s = math.cos(yaw), math.sin(yaw)
-    r0, r1, r2 = rows
-    return np.array([[c * a + s * b for a, b in zip(r0, r1)], [c * b - s * a for a, b in zip(r0, r1)], r2])
+    return np.array(_tilt_rows(*map(float, q)))
 
 
 _MODEL_CACHE: dict[str, object] = {}
@@ -116,14 +119,21 @@ class HeadKinematics:
         return {n: (m.rotation.copy(), m.translation.copy()) for n, m in zip(self.FRAMES, self._placements(joint_pos))}
 
     def camera_pose(self, proprio: Proprioception) -> CameraPose:
-        q = proprio.imu_quat
-        # Plain floats: this runs once per camera frame per robot, where numpy's per-call cost shows.
-        if len(q) != 4 or not all(map(math.isfinite, q)) or math.fsum(float(c) * float(c) for c in q) < 1e-12:
-            raise ValueError(f"imu_quat must be four finite numbers (w, x, y, z), not all zero; got {q!r}")
+        # Plain floats where they do: this runs once per camera frame per robot, just after the
+        # render, when each numpy call costs several times what it does in a loop.
+        try:
+            w, x, y, z = map(float, proprio.imu_quat)
+        except (TypeError, ValueError):
+            w = x = y = z = math.nan
+        norm2 = w * w + x * x + y * y + z * z
+        if not (math.isfinite(norm2) and norm2 >= 1e-12):
+            raise ValueError(f"imu_quat must be four finite numbers (w, x, y, z), not all zero; "
+                             f"got {proprio.imu_quat!r}")
         camera, left, right = self._placements(proprio.joint_pos)
-        tilt = tilt_from_imu(q)
-        up = tilt[2]
-        sole_z = min(float(up @ left.translation), float(up @ right.translation))
+        rows = _tilt_rows(w, x, y, z)
+        ux, uy, uz = rows[2]
+        sole_z = min(ux * p[0] + uy * p[1] + uz * p[2] for p in (left.translation.tolist(), right.translation.tolist()))
+        tilt = np.array(rows)
         t = tilt @ camera.translation
         t[2] -= sole_z
         return CameraPose(rotation=tilt @ camera.rotation, translation=t)
