@@ -184,10 +184,14 @@ class GoalDetector:
         and row counts) is most of the detector's cost. A candidate's base lies in the box at least
         `min_height_px` rows below its top; a pixel higher up a column sees the ground farther away.
         So: both bottom corners above the horizon -> every base is; the bottom edge beyond range
-        (with a post's radius and the camera's offset as slack) -> every base is; the box narrower
+        (with a post's diameter and the camera's offset as slack) -> every base is; the box narrower
         than the narrowest post allowed at the farthest base it can hold -> every candidate is.
+        "Higher up is farther" needs the image upright (the camera's up axis above the horizontal:
+        R[2][2] > 0); for any other pose nothing is rejected here.
         """
         cfg = self.config
+        if pose.floats[0][2][2] <= 1e-6:
+            return False
         bottom = float(y + h)
         left, right = ground_point(pose, intr, x, bottom), ground_point(pose, intr, x + w, bottom)
         if left is None and right is None:

@@ -28,6 +28,11 @@ class CameraPose:
     rotation: np.ndarray = field(repr=False)
     translation: np.ndarray
 
+    def __post_init__(self) -> None:
+        # Read-only: `floats` caches the pose, so an in-place change would leave it stale.
+        for a in (self.rotation, self.translation):
+            a.flags.writeable = False
+
     @property
     def height(self) -> float:
         return float(self.translation[2])
@@ -36,7 +41,7 @@ class CameraPose:
     def floats(self) -> tuple[tuple[tuple[float, float, float], ...], tuple[float, float, float]]:
         """(R as rows, t) in plain Python floats, made once per pose: the per-blob projections
         (projection.ground_point, project_point) run in floats, where numpy's per-call cost would
-        be most of theirs. A pose is not changed after it is made."""
+        be most of theirs. The arrays are read-only, so the copy cannot go stale."""
         return tuple(map(tuple, self.rotation.tolist())), tuple(self.translation.tolist())
 
 

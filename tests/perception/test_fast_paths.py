@@ -13,12 +13,15 @@ import pytest
 
 from matches.perception_eval import OBSERVER, SceneGenerator, Stage
 from perception.ball_detector import _circles_3pts, fit_arc
-from perception.camera import CameraConfig, HeadCamera
+from perception.camera import CameraConfig, CameraIntrinsics, HeadCamera
 from perception.goal_detector import GoalDetector
 from perception.kinematics import HeadKinematics, tilt_from_imu
-from robot_models.proprioception import SensorReader, quat_to_matrix
+from robot_models.proprioception import JOINTS, SensorReader, quat_to_matrix
 from perception.obstacles import ObstacleDetector
 from perception.pipeline import FramePerception
+
+
+INTR = CameraIntrinsics.from_fovy(45.0, 320, 240)
 
 
 @pytest.fixture(scope="module")
@@ -52,6 +55,65 @@ def test_box_precheck_drops_no_post(scenes, monkeypatch):
     assert sum(map(len, with_check)) >= 5  # the scenes do show posts
 
 
+def test_half_resolution_planes_equal_a_nearest_resize_and_vivid_equals_in_range():
+    """The obstacle detector's front end: every other pixel of each channel (what OpenCV's
+    nearest resize by 2 picks), and single-channel S/V thresholds (what a three-channel inRange
+    over all hues gives)."""
+    import cv2
+
+    rng = np.random.default_rng(5)
+    for h, w in ((240, 320), (121, 161)):
+        hsv = np.stack([rng.integers(0, 180, (h, w)), rng.integers(0, 256, (h, w)),
+                        rng.integers(0, 256, (h, w))], axis=-1).astype(np.uint8)
+        small = [ObstacleDetector._downsample(p, 2) for p in cv2.split(hsv)]
+        assert np.array_equal(cv2.merge(small), hsv[::2, ::2])
+        if h % 2 == 0 and w % 2 == 0:
+            assert np.array_equal(cv2.merge(small), cv2.resize(hsv, (w // 2, h // 2), interpolation=cv2.INTER_NEAREST))
+        cfg = ObstacleDetector().config
+        vivid = cv2.threshold(small[1], cfg.saturation_min - 1, 255, cv2.THRESH_BINARY)[1] & \
+            cv2.threshold(small[2], cfg.value_min - 1, 255, cv2.THRESH_BINARY)[1]
+        assert np.array_equal(vivid, cv2.inRange(cv2.merge(small), (0, cfg.saturation_min, cfg.value_min),
+                                                 (180, 255, 255)))
+
+
+def test_box_precheck_is_conservative_for_random_upright_poses():
+    """Whenever the pre-check drops a box, no base a candidate in it could have passes `_check`'s
+    horizon, range and width tests (sampled over the box, for random upright camera poses)."""
+    from perception.kinematics import CameraPose
+    from perception.projection import ground_point
+
+    rng = np.random.default_rng(7)
+    det = GoalDetector()
+    cfg = det.config
+    dropped = 0
+    for _ in range(3000):
+        yaw, pitch, roll = rng.uniform(-1.2, 1.2), rng.uniform(-0.3, 1.2), rng.uniform(-0.4, 0.4)
+        cy, sy, cp, sp, cr, sr = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch), math.cos(roll), math.sin(roll)
+        rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+        ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+        rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+        pose = CameraPose(rotation=rz @ ry @ rx, translation=np.array([rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05),
+                                                                       rng.uniform(0.3, 0.5)]))
+        x, y = int(rng.integers(0, 300)), int(rng.integers(0, 230))
+        w, h = int(rng.integers(1, min(60, 320 - x) + 1)), int(rng.integers(cfg.min_height_px, 240 - y + 1))
+        if not det._box_cannot_hold_post(x, y, w, h, pose, INTR):
+            continue
+        dropped += 1
+        tx, ty, tz = pose.translation
+        for u in np.linspace(x + 0.5, x + w - 0.5, 5):
+            for v in np.linspace(y + cfg.min_height_px, y + h, 5):
+                base = ground_point(pose, INTR, float(u), float(v))
+                if base is None:
+                    continue  # above the horizon: _check rejects it
+                rx_, ry_ = base[0] - tx, base[1] - ty
+                rn = math.hypot(rx_, ry_)
+                centre = (base[0] + 0.5 * cfg.post_diameter * rx_ / rn, base[1] + 0.5 * cfg.post_diameter * ry_ / rn)
+                far = math.hypot(*centre) > cfg.max_range_m
+                narrow = w / (INTR.fx * cfg.post_diameter / math.sqrt(rn * rn + tz * tz)) < cfg.width_ratio_min
+                assert far or narrow, (x, y, w, h, u, v)
+    assert dropped > 300  # the check was exercised
+
+
 def test_obstacles_from_shared_planes_equal_those_from_hsv(scenes):
     import cv2
 
@@ -74,6 +136,9 @@ def test_camera_pose_equals_full_frame_kinematics(scenes):
     kin = HeadKinematics()
     for _, pose, proprio in frames[:10]:
         q = kin.joint_vector(proprio.joint_pos)
+        for j in range(1, kin.model.njoints):  # each encoder lands in its own joint's slot
+            name = kin.model.names[j]
+            assert q[kin.model.joints[j].idx_q] == proprio.joint_pos[JOINTS.index(name)]
         pin.framesForwardKinematics(kin.model, kin.data, q)
         cam = kin.data.oMf[kin.model.getFrameId("camera")]
         soles = [kin.data.oMf[kin.model.getFrameId(s)].translation for s in ("left_foot", "right_foot")]
