@@ -57,6 +57,12 @@ class MatchSetup:
     #: on the latest commands. 50 Hz is faster than any sensor a decision uses changes meaningfully
     #: (cameras 15 Hz, team messages a few Hz) and halves the behaviour layer's cost.
     behavior_hz: float = 50.0
+    #: Each robot of the default formation starts up to this far (m, per axis) and this much
+    #: turned (deg) off its slot, drawn from the seed: the only thing that makes matches with
+    #: oracle perception (no sensor noise) differ from seed to seed. Explicit `placements` are
+    #: kept exact. 0 and 0: every seed starts from the same formation.
+    start_jitter_m: float = 0.05
+    start_jitter_deg: float = 5.0
 
     def __post_init__(self) -> None:
         if self.perception not in PERCEPTION_MODES:
@@ -67,6 +73,11 @@ class MatchSetup:
         control_hz = RunnerConfig().control_hz
         if not (math.isfinite(self.behavior_hz) and 0 < self.behavior_hz <= control_hz):
             raise ValueError(f"behavior_hz must be in (0, {control_hz:g}] (the control rate), got {self.behavior_hz}")
+        if not (math.isfinite(self.start_jitter_m) and 0 <= self.start_jitter_m <= 0.3):
+            raise ValueError(f"start_jitter_m must be in [0, 0.3] m (robots must stay in their slots), "
+                             f"got {self.start_jitter_m}")
+        if not (math.isfinite(self.start_jitter_deg) and 0 <= self.start_jitter_deg <= 45):
+            raise ValueError(f"start_jitter_deg must be in [0, 45], got {self.start_jitter_deg}")
 
     def referee_config(self) -> RefereeConfig:
         if self.referee is not None:
@@ -81,7 +92,19 @@ class MatchSetup:
             "rerun": self.rerun, "halves": self.halves, "ready_seconds": self.ready_seconds,
             "home": self.home.describe(), "away": self.away.describe(),
             "messages": vars(self.messages), "behavior_hz": self.behavior_hz,
+            "start_jitter_m": self.start_jitter_m, "start_jitter_deg": self.start_jitter_deg,
         }
+
+
+def _jittered(slots: tuple[RobotPlacement, ...], setup: MatchSetup, team: str) -> tuple[RobotPlacement, ...]:
+    """The formation moved by the seed's start jitter (uniform per axis; its own random stream,
+    so nothing else that draws from the seed shifts)."""
+    if setup.start_jitter_m == 0 and setup.start_jitter_deg == 0:
+        return slots
+    rng = np.random.default_rng([setup.seed, 0 if team == "home" else 1, 7919])
+    jm, jr = setup.start_jitter_m, math.radians(setup.start_jitter_deg)
+    return tuple(replace(p, x=p.x + float(rng.uniform(-jm, jm)), y=p.y + float(rng.uniform(-jm, jm)),
+                         yaw=p.yaw + float(rng.uniform(-jr, jr))) for p in slots)
 
 
 def _world(setup: MatchSetup) -> World:
@@ -92,7 +115,7 @@ def _world(setup: MatchSetup) -> World:
             if not robots:
                 continue
         else:
-            robots = kickoff_formation(name, team.robots)
+            robots = _jittered(kickoff_formation(name, team.robots), setup, name)
         teams.append(TeamSetup(name, tuple(robots)))
     return build_world(WorldConfig(teams=tuple(teams), ball_xy=setup.ball_xy))
 
