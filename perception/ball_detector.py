@@ -167,25 +167,34 @@ class BallDetector:
             area = cv2.contourArea(contour) + 0.5 * len(contour)  # pixel area, boundary included
             if area < cfg.min_area_px:
                 continue
-            det = self._candidate(contour.reshape(-1, 2).astype(float), area, w, h, pose, intrinsics)
+            x, y, bw, bh = cv2.boundingRect(contour)
+            touches_border = x <= 0 or y <= 0 or x + bw >= w or y + bh >= h
+            det = self._candidate(contour.reshape(-1, 2).astype(float), area, w, h, pose, intrinsics, touches_border)
             if det is not None and det.confidence >= cfg.min_confidence:
                 out.append(det)
         out.sort(key=lambda d: -d.confidence)
         return out
 
-    def _candidate(self, pts: np.ndarray, area: float, w: int, h: int, pose, intr) -> BallDetection | None:
+    def _candidate(self, pts: np.ndarray, area: float, w: int, h: int, pose, intr,
+                   touches_border: bool = True) -> BallDetection | None:
+        """`touches_border`: whether the blob's bounding box reaches the image border (False
+        spares the per-point border test)."""
         cfg = self.config
         (ex, ey), er = cv2.minEnclosingCircle(pts.astype(np.float32))
         er += 0.5
         fill_enc = area / (math.pi * er * er)
-        on_border = (pts[:, 0] <= 0) | (pts[:, 1] <= 0) | (pts[:, 0] >= w - 1) | (pts[:, 1] >= h - 1)
+        on_border = None
+        if touches_border:
+            on_border = (pts[:, 0] <= 0) | (pts[:, 1] <= 0) | (pts[:, 0] >= w - 1) | (pts[:, 1] >= h - 1)
+            if not on_border.any():
+                on_border = None
         arc = 1.0
-        if fill_enc >= 0.8 and not on_border.any():
+        if fill_enc >= 0.8 and on_border is None:
             m = cv2.moments(pts.astype(np.float32))
             cx, cy = m["m10"] / m["m00"], m["m01"] / m["m00"]
             r = math.sqrt(area / math.pi)
         else:
-            free = pts[~on_border]
+            free = pts if on_border is None else pts[~on_border]
             fit = fit_arc(free, r_max=max(3.0 * er, 4.0)) if len(free) >= 6 else None
             if fit is None:
                 if fill_enc < 0.6:
@@ -205,12 +214,13 @@ class BallDetector:
         position = distance = None
         if pose is not None and intr is not None:
             on_plane, _, cam_dist = sphere_from_circle(pose, intr, u, v, r, cfg.ball_radius)
-            if not np.all(np.isfinite(on_plane)):
+            px, py, pz = on_plane.tolist()
+            if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
                 return None  # above the horizon: not a ball on the ground
-            ray_dist = float(np.linalg.norm(on_plane - pose.translation))
+            ray_dist = math.dist((px, py, pz), pose.floats[1])
             expected_r = intr.fy * math.asin(min(1.0, cfg.ball_radius / max(ray_dist, cfg.ball_radius)))
             ratio = r / expected_r
-            distance = float(math.hypot(on_plane[0], on_plane[1]))
+            distance = math.hypot(px, py)
             if distance > cfg.max_range_m:
                 return None
             # A partly hidden ball's fitted radius is less certain: allow more slack below.
@@ -218,6 +228,6 @@ class BallDetector:
             if not lo <= ratio <= cfg.size_ratio_max:
                 return None
             confidence *= max(0.0, 1.0 - abs(math.log(ratio)) / math.log(cfg.size_ratio_max) * 0.5)
-            position = (float(on_plane[0]), float(on_plane[1]), float(on_plane[2]))
+            position = (px, py, pz)
         return BallDetection(u=u, v=v, radius_px=r, confidence=float(confidence), fill=float(fill),
                              position=position, distance=distance)

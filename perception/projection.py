@@ -123,9 +123,11 @@ def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: fl
     ax, ay, az = ax / n, ay / n, az / n
     alpha = math.fsum(math.acos(min(1.0, max(-1.0, x * ax + y * ay + z * az))) for x, y, z in rays) / samples
     dist = radius / max(math.sin(alpha), 1e-6)
-    r = pose.floats[0]
-    axis_robot = np.array([r[0][0] * ax + r[0][1] * ay + r[0][2] * az, r[1][0] * ax + r[1][1] * ay + r[1][2] * az,
-                           r[2][0] * ax + r[2][1] * ay + r[2][2] * az])
-    on_plane = intersect_plane(pose, axis_robot[None, :], radius)[0]
-    by_size = pose.translation + dist * axis_robot
-    return on_plane, by_size, dist
+    r, t = pose.floats
+    bx = r[0][0] * ax + r[0][1] * ay + r[0][2] * az
+    by = r[1][0] * ax + r[1][1] * ay + r[1][2] * az
+    bz = r[2][0] * ax + r[2][1] * ay + r[2][2] * az
+    # Where the axis meets z = radius (as intersect_plane, in floats); NaN at or above its horizon.
+    s = (radius - t[2]) / bz if bz != 0.0 else math.nan
+    on_plane = (t[0] + s * bx, t[1] + s * by, t[2] + s * bz) if s > 0 else (math.nan,) * 3
+    return np.array(on_plane), np.array((t[0] + dist * bx, t[1] + dist * by, t[2] + dist * bz)), dist
