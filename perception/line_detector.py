@@ -59,14 +59,20 @@ class LinePoints:
         return len(self.ranges)
 
 
-def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(line index, start, end) of the nonzero runs along axis 1 of a 2-D 0/255 (or boolean) array."""
-    n, m = mask.shape
-    padded = np.zeros((n, m + 2), np.uint8)
-    padded[:, 1:-1] = mask
+def _runs(*masks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(scan line, start, end) of the nonzero runs along axis 1 of 2-D 0/255 (or boolean) arrays,
+    stacked in one array (lines of the later masks are numbered after those of the earlier ones,
+    shorter lines padded with zeros): one pass of array operations for all of them."""
+    n = sum(m.shape[0] for m in masks)
+    length = max(m.shape[1] for m in masks)
+    padded = np.zeros((n, length + 2), np.uint8)
+    k = 0
+    for m in masks:
+        padded[k:k + m.shape[0], 1:m.shape[1] + 1] = m
+        k += m.shape[0]
     # uint8 differences wrap (0 - 255 = 1) but stay nonzero exactly at run starts and ends.
     edges = np.flatnonzero(np.diff(padded, axis=1).ravel())  # starts and ends alternate per line
-    line, col = np.divmod(edges, m + 1)
+    line, col = np.divmod(edges, length + 1)
     return line[0::2], col[0::2], col[1::2]
 
 
@@ -110,14 +116,19 @@ class LineDetector:
         if exclude is not None:
             rows = (rows > 0) & (exclude[r0::cfg.row_step] == 0)
             cols = (cols > 0) & (exclude[c_top:, c0::cfg.col_step].T == 0)
-        ri, rs, re = _runs(rows)
-        ci, cs, ce = _runs(cols)
-        u = np.concatenate([(rs + re) / 2.0, ci * cfg.col_step + c0 + 0.5])
-        v = np.concatenate([ri * cfg.row_step + r0 + 0.5, (cs + ce) / 2.0 + c_top])
-        length = np.concatenate([re - rs, ce - cs]).astype(float)
+        # Row and column scans in one run search: line i < n_rows is sampled row i, the others
+        # are sampled columns (transposed), each with its own centre, coordinate and length.
+        n_rows = rows.shape[0]
+        line, start, end = _runs(rows, cols)
+        is_row = line < n_rows
+        centre = (start + end) / 2.0
+        coord = np.where(is_row, line * cfg.row_step + r0, (line - n_rows) * cfg.col_step + c0) + 0.5
+        u = np.where(is_row, centre, coord)
+        v = np.where(is_row, coord, centre + c_top)
+        length = (end - start).astype(float)
         # Runs touching the image border (or the cut above the horizon) may be cut: their centre is
         # not the line's.
-        inside = np.concatenate([(rs > 0) & (re < w), (cs > 0) & (ce < h - c_top)])
+        inside = (start > 0) & (end < np.where(is_row, w, h - c_top))
         if not inside.any():
             return LinePoints.empty()
         u, v, length = u[inside], v[inside], length[inside]
