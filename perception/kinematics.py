@@ -119,10 +119,6 @@ class HeadKinematics:
         pin.forwardKinematics(model, data, self.joint_vector(joint_pos))
         return [pin.updateFramePlacement(model, data, self._frame_ids[n]) for n in self.FRAMES]
 
-    def frames_in_trunk(self, joint_pos: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-        """(R, p) of the camera and the soles in the trunk frame."""
-        return {n: (m.rotation.copy(), m.translation.copy()) for n, m in zip(self.FRAMES, self._placements(joint_pos))}
-
     def camera_pose(self, proprio: Proprioception) -> CameraPose:
         # Plain floats where they do: this runs once per camera frame per robot, just after the
         # render, when each numpy call costs several times what it does in a loop.

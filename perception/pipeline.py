@@ -24,6 +24,10 @@ from .obstacles import ObstacleDetection, ObstacleDetector, ObstacleDetectorConf
 STAGES = ("hsv", "ball", "goal", "obstacles", "lines")
 
 
+def _no_clock() -> float:
+    return 0.0
+
+
 @dataclass(frozen=True)
 class FrameConfig:
     ball: BallDetectorConfig = field(default_factory=BallDetectorConfig)
@@ -57,7 +61,8 @@ class FramePerception:
         self.obstacle_detector = ObstacleDetector(config.obstacles) if config.obstacles else None
         self.line_detector = LineDetector(config.lines) if config.lines else None
         #: With `profile` on, `process` keeps a perf_counter() reading at each boundary between
-        #: STAGES in `last_marks` (a list append each: the timings it serves stay undisturbed);
+        #: STAGES in `last_marks` (six list appends a frame, on or off: the timings it serves stay
+        #: undisturbed);
         #: `stage_seconds()` reads them.
         self.profile = False
         self.last_marks: list[float] = []
@@ -72,31 +77,26 @@ class FramePerception:
         if (w, h) != (self.intrinsics.width, self.intrinsics.height):
             raise ValueError(f"image is {w}x{h} but the intrinsics are for "
                              f"{self.intrinsics.width}x{self.intrinsics.height}")
-        marks = [] if self.profile else None
-        if marks is not None:
-            marks.append(perf_counter())
+        clock = perf_counter if self.profile else _no_clock
+        marks = [clock()]
         hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
         planes = cv2.split(hsv)  # once for the ball's, the white and the obstacle masks
-        if marks is not None:
-            marks.append(perf_counter())
+        marks.append(clock())
         orange = orange_mask(hsv, self.ball_detector.config, planes)
         balls = self.ball_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, mask=orange)
-        if marks is not None:
-            marks.append(perf_counter())
+        marks.append(clock())
         white = white_mask(hsv, self.goal_detector.config, self.goal_detector._tophat, planes)
         for b in balls:  # drawn straight into the mask: no full-frame exclusion mask
             cv2.circle(white, (int(b.u), int(b.v)), int(b.radius_px + 2), 0, -1)
         goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, white=white)
-        if marks is not None:
-            marks.append(perf_counter())
+        marks.append(clock())
         obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics, planes) if self.obstacle_detector \
             else []
-        if marks is not None:
-            marks.append(perf_counter())
+        marks.append(clock())
         lines = self.line_detector.detect(hsv, pose, self.intrinsics, white=white) if self.line_detector \
             else LinePoints.empty()
-        if marks is not None:
-            marks.append(perf_counter())
+        marks.append(clock())
+        if self.profile:
             self.last_marks = marks
         return FrameObservation(time=time, balls=tuple(balls), goal=goal, obstacles=tuple(obstacles),
                                 camera_pose=pose, lines=lines)

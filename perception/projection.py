@@ -15,17 +15,6 @@ from .camera import CameraIntrinsics
 from .kinematics import CameraPose
 
 
-def pixel_rays(intr: CameraIntrinsics, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Unnormalised ray directions (N, 3) in the camera frame for pixel coordinates u, v."""
-    u = np.asarray(u, dtype=float)
-    v = np.asarray(v, dtype=float)
-    return np.stack([np.ones_like(u), -(u - intr.cx) / intr.fx, -(v - intr.cy) / intr.fy], axis=-1)
-
-
-def rays_to_robot(pose: CameraPose, rays_cam: np.ndarray) -> np.ndarray:
-    return rays_cam @ pose.rotation.T
-
-
 def intersect_plane(pose: CameraPose, rays_robot: np.ndarray, plane_z: float = 0.0) -> np.ndarray:
     """Points (N, 3) where robot-frame rays from the camera meet z = plane_z; NaN where they do not
     (the ray points at or above the horizon of that plane)."""
@@ -41,34 +30,36 @@ def intersect_plane(pose: CameraPose, rays_robot: np.ndarray, plane_z: float = 0
 def pixel_to_ground(pose: CameraPose, intr: CameraIntrinsics, u, v, plane_z: float = 0.0) -> np.ndarray:
     """Robot-frame points (N, 3) on the plane z = plane_z seen at pixels (u, v); NaN above the horizon.
 
-    The same arithmetic as `intersect_plane(pose, rays_to_robot(pose, pixel_rays(...)))` in half
-    the array operations: the ray of pixel (u, v) in the robot frame is R[:, 0] + a R[:, 1] + b R[:, 2]
-    with a, b its camera-frame slopes (the line detector calls this for every frame)."""
+    The ray of pixel (u, v) in the robot frame is R[:, 0] + a R[:, 1] + b R[:, 2], with a, b its
+    camera-frame slopes: a few array operations (the line detector calls this for every frame)."""
     a = (intr.cx - np.atleast_1d(np.asarray(u, dtype=float))) / intr.fx
     b = (intr.cy - np.atleast_1d(np.asarray(v, dtype=float))) / intr.fy
-    r, t = pose.rotation, pose.translation
-    rays = r[:, 0] + a[:, None] * r[:, 1] + b[:, None] * r[:, 2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = (plane_z - t[2]) / rays[:, 2]
-    pts = t + s[:, None] * rays
-    pts[~(s > 0)] = np.nan
-    return pts
+    r = pose.rotation
+    return intersect_plane(pose, r[:, 0] + a[:, None] * r[:, 1] + b[:, None] * r[:, 2], plane_z)
+
+
+def _ray_to_plane(pose: CameraPose, x: float, y: float, z: float,
+                  plane_z: float) -> tuple[tuple[float, float, float], float | None]:
+    """A camera-frame direction (x, y, z) in the robot frame, in plain floats, and the scale s > 0
+    at which it reaches the plane z = plane_z from the camera (None: at or above that plane's
+    horizon). The one-ray form of `intersect_plane`."""
+    r, t = pose.floats
+    bx = r[0][0] * x + r[0][1] * y + r[0][2] * z
+    by = r[1][0] * x + r[1][1] * y + r[1][2] * z
+    bz = r[2][0] * x + r[2][1] * y + r[2][2] * z
+    s = (plane_z - t[2]) / bz if bz != 0.0 else math.nan
+    return (bx, by, bz), (s if s > 0 else None)
 
 
 def ground_point(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float,
                  plane_z: float = 0.0) -> tuple[float, float, float] | None:
     """`pixel_to_ground` for one pixel in plain floats (a detector calls it per blob, where numpy's
     per-call overhead is most of the cost); None at or above the horizon of the plane."""
-    r, t = pose.floats
-    a, b = -(u - intr.cx) / intr.fx, -(v - intr.cy) / intr.fy
-    dz = r[2][0] + r[2][1] * a + r[2][2] * b
-    if dz == 0.0:
+    (bx, by, _), s = _ray_to_plane(pose, 1.0, -(u - intr.cx) / intr.fx, -(v - intr.cy) / intr.fy, plane_z)
+    if s is None:
         return None
-    s = (plane_z - t[2]) / dz
-    if not s > 0:
-        return None
-    return (t[0] + s * (r[0][0] + r[0][1] * a + r[0][2] * b),
-            t[1] + s * (r[1][0] + r[1][1] * a + r[1][2] * b), plane_z)
+    t = pose.floats[1]
+    return (t[0] + s * bx, t[1] + s * by, plane_z)
 
 
 def project_points(pose: CameraPose, intr: CameraIntrinsics, points_robot: np.ndarray) -> np.ndarray:
@@ -123,11 +114,8 @@ def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: fl
     ax, ay, az = ax / n, ay / n, az / n
     alpha = math.fsum(math.acos(min(1.0, max(-1.0, x * ax + y * ay + z * az))) for x, y, z in rays) / samples
     dist = radius / max(math.sin(alpha), 1e-6)
-    r, t = pose.floats
-    bx = r[0][0] * ax + r[0][1] * ay + r[0][2] * az
-    by = r[1][0] * ax + r[1][1] * ay + r[1][2] * az
-    bz = r[2][0] * ax + r[2][1] * ay + r[2][2] * az
-    # Where the axis meets z = radius (as intersect_plane, in floats); NaN at or above its horizon.
-    s = (radius - t[2]) / bz if bz != 0.0 else math.nan
-    on_plane = (t[0] + s * bx, t[1] + s * by, t[2] + s * bz) if s > 0 else (math.nan,) * 3
+    (bx, by, bz), s = _ray_to_plane(pose, ax, ay, az, radius)
+    t = pose.floats[1]
+    # Where the axis meets z = radius; NaN at or above its horizon.
+    on_plane = (t[0] + s * bx, t[1] + s * by, t[2] + s * bz) if s is not None else (math.nan,) * 3
     return np.array(on_plane), np.array((t[0] + dist * bx, t[1] + dist * by, t[2] + dist * bz)), dist
