@@ -121,7 +121,7 @@ class SoccerPerceiver:
             oracle = self._oracle_truth(truth)
         if inbox:
             fused_teammate_ball(self.perception.world, inbox, self.side_sign, t)
-        snap = self.perception.step(data, t, Odometry(*odometry), oracle=oracle)
+        snap = self.perception.step(data, t, Odometry(*odometry), oracle=oracle, proprio=proprio)
         self.obstacles.move(*odometry)
         if snap.frame_processed:
             self.obstacles.observe(t, [(o.position[0], o.position[1], o.team, o.truncated) for o in snap.obstacles])

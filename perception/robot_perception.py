@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from robot_models import DARWIN_OP, RobotDescription
-from robot_models.proprioception import SensorReader
+from robot_models.proprioception import Proprioception, SensorReader
 
 from .camera import CameraConfig, HeadCamera
 from .camera_rig import CameraRig
@@ -70,13 +70,17 @@ class RobotPerception:
         return False
 
     def step(self, data: mujoco.MjData, sim_time: float, odometry: Odometry | None = None,
-             oracle: OracleTruth | None = None) -> WorldSnapshot:
+             oracle: OracleTruth | None = None, proprio: Proprioception | None = None) -> WorldSnapshot:
+        """`proprio`: this tick's sensor reading if the caller has already taken it from `data`
+        (the match agent reads it for the gait every tick); None: read here."""
         if self.mode == "camera" and self.gyro_heading:
-            odometry = self._with_imu_turn(data, odometry or Odometry())
+            imu = proprio.imu_quat if proprio is not None else self.sensors.read_imu(data)
+            odometry = self._with_imu_turn(imu, odometry or Odometry())
         self.world.predict(sim_time, odometry)
         if self.camera.due(sim_time):
             if self.mode == "camera":
-                proprio = self.sensors.read(data)
+                if proprio is None:
+                    proprio = self.sensors.read(data)
                 state = self.fall.update(proprio.imu_quat)
                 if state == "up again":  # the IMU already turned the cloud if gyro_heading
                     self.world.localization.after_fall(0.0 if self.gyro_heading else self.fall.yaw_change)
@@ -95,9 +99,9 @@ class RobotPerception:
                 self.world.observe_oracle(oracle)
         return self.world.snapshot()
 
-    def _with_imu_turn(self, data: mujoco.MjData, odometry: Odometry) -> Odometry:
+    def _with_imu_turn(self, imu_quat, odometry: Odometry) -> Odometry:
         """The odometry with its dtheta replaced by the IMU's yaw change since the last tick."""
-        _, yaw = FallGuard.tilt_and_yaw(self.sensors.read_imu(data))
+        _, yaw = FallGuard.tilt_and_yaw(imu_quat)
         previous, self._imu_yaw = self._imu_yaw, yaw
         if previous is None:
             return odometry
