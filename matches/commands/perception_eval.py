@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -28,6 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from matches.perception_eval import evaluate, localization_check
+    from matches.results import write_text_atomic
     from perception.camera import CameraConfig
 
     if args.frames <= 0:
@@ -41,10 +41,5 @@ def run(args: argparse.Namespace) -> int:
     text = json.dumps(results, indent=2, sort_keys=True)
     print(text)
     if args.json:
-        folder = os.path.dirname(os.path.abspath(args.json))
-        os.makedirs(folder, exist_ok=True)
-        tmp = os.path.join(folder, ".tmp-" + os.path.basename(args.json))
-        with open(tmp, "w") as fh:
-            fh.write(text + "\n")
-        os.replace(tmp, args.json)
+        write_text_atomic(args.json, text + "\n")
     return 0
