@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from importlib import resources
 from typing import Callable
 
+from matches.play_figures import SUMMARY_FIGURES
 from matches.results import write_json_atomic, write_text_atomic
 from matches.tournament import (
     MatchJob,
@@ -140,6 +141,9 @@ def variant_summary(variant: Variant, records: list[dict], failed: int) -> dict:
     }
     for key, result_key in TEAM_FIGURES.items():
         out[key] = _figure([t.get(result_key) for t in home])
+    for key in SUMMARY_FIGURES:  # the whole match's play, per 10 minutes of PLAYING
+        out[key] = _figure([(r.get("play") or {}).get(key) for r in records])
+    out["goalless_matches"] = sum(1 for r in records if r["home_goals"] == 0 and r["away_goals"] == 0)
     out["total_behaviors"] = max((int(t.get("total_behaviors") or 0) for t in home), default=0)
     return out
 
@@ -190,6 +194,12 @@ def render_markdown(doc: dict) -> str:
             f"| {_fmt(v['flip_flops_per_min'])} | {_fmt(v['role_changes_per_min'])} "
             f"| {_fmt(v['behavior_cpu_ms_per_tick'], 3)} | {_fmt(v['active_behaviors_per_tick'], 1)} "
             f"of {v['total_behaviors']} |")
+    lines += ["", "Play of the whole match (both teams), per 10 minutes of PLAYING:", "",
+              "| variant | 0:0 matches | " + " | ".join(SUMMARY_FIGURES.values()) + " |",
+              "|---|---|" + "---|" * len(SUMMARY_FIGURES)]
+    for v in doc["variants"]:
+        lines.append(f"| {v['name']} | {v.get('goalless_matches', '-')} of {v['matches']} | "
+                     + " | ".join(_fmt(v.get(key) or {}) for key in SUMMARY_FIGURES) + " |")
     lines += ["", "## What it found", "", findings(doc), ""]
     return "\n".join(lines)
 
@@ -221,6 +231,7 @@ def findings(doc: dict) -> str:
            f"{base['wins']}, drew {base['draws']} and lost {base['losses']} of {base['matches']} "
            f"(the same team on both sides, so any imbalance is the seeds and the side)."]
     labels = [("goals_for", "goals for"), ("goals_against", "goals against"), ("falls", "falls"),
+              ("shots_per_10min", "shots per 10 min"), ("idle_ball_share", "idle-ball share"),
               ("robot_contacts", "robot contacts"), ("flip_flops_per_min", "flip-flops per minute"),
               ("role_changes_per_min", "role changes per minute"),
               ("behavior_cpu_ms_per_tick", "behaviour CPU per tick"),

@@ -32,9 +32,11 @@ from gait import JOINTS
 from matches.agent import AgentTick, RobotAgent
 from matches.arena import World
 from matches.messages import MessageBus, MessageConfig
+from matches.play_figures import PlayTracker, play_figures
 from matches.physics_guard import StateCheckpoint, all_sane, is_blown_up, place_standing, robot_slices
 from matches.profiler import NO_TIMER
 from matches.referee import (
+    FALLEN_PENALTY_REASON,
     FallCounted,
     GamePhase,
     Goal,
@@ -153,6 +155,9 @@ class MatchRunner:
         self.team_contacts = {t.name: TeamContacts() for t in world.config.teams}
         self.events: list[dict] = []
         self.goals: list[dict] = []
+        self.play = PlayTracker(world.config.field, world.config.ball.radius)
+        self.fallen_penalties = {t.name: 0 for t in world.config.teams}
+        self._ball_placed = False  # the referee placed the ball this tick (for the play figures)
         self.timeline = MatchTimeline()  # role/state/possession over time, for the HTML report
         self.checkpoint = StateCheckpoint(self.model)
         self._stop = False
@@ -296,6 +301,9 @@ class MatchRunner:
                 self._event(t, "fall", robot=ev.robot)
             elif isinstance(ev, Penalty):
                 self.slots[ev.robot].penalized = True
+                if ev.reason == FALLEN_PENALTY_REASON:
+                    team = self.slots[ev.robot].team
+                    self.fallen_penalties[team] = self.fallen_penalties.get(team, 0) + 1
                 self._event(t, "penalty", robot=ev.robot, reason=ev.reason, seconds=ev.seconds)
             elif isinstance(ev, Restart):
                 self._event(t, "restart", set_play=ev.kind.value, team=ev.team, x=ev.x, y=ev.y)
@@ -303,6 +311,7 @@ class MatchRunner:
                 self._event(t, "phase", phase=ev.phase.value, half=ev.half)
         for p in out.placements:
             if isinstance(p, PlaceBall):
+                self._ball_placed = True
                 self.data.qpos[self.ball_qpos:self.ball_qpos + 3] = [p.x, p.y, self.world.config.ball.radius]
                 self.data.qpos[self.ball_qpos + 3:self.ball_qpos + 7] = [1, 0, 0, 0]
                 self.data.qvel[self.ball_qvel:self.ball_qvel + 6] = 0
@@ -359,9 +368,15 @@ class MatchRunner:
                                name in touching, bool(tick and tick.kick_started))
             if slot.active and not slot.penalized and tick and tick.role:
                 roles[slot.team].append(tick.role)
-        if self.referee.phase == GamePhase.PLAYING:
+        playing = self.referee.phase == GamePhase.PLAYING
+        if playing:
             for team, monitor in self.role_monitors.items():
                 monitor.on_tick(t, roles[team])
+        kicks = [(name, slot.team, self.referee.attacking_sign(slot.team)) for name, slot in self.slots.items()
+                 if slot.last_tick is not None and slot.last_tick.kick_started]
+        self.play.on_tick(t, dt, playing, truth["ball"][:2], truth["ball_vel"], touching, kicks,
+                          self._ball_placed)
+        self._ball_placed = False
         if self.timeline.due(t):
             self._timeline_sample(t, truth)
 
@@ -491,14 +506,18 @@ class MatchRunner:
         sim = float(self.data.time)
         wall = time.perf_counter() - self.wall_start
         minutes = sim / 60.0
+        robots = {name: slot.stats.as_dict(minutes) for name, slot in self.slots.items()}
+        teams = {team: {"longest_double_attacker_s": round(m.longest_double_attacker_s, 3),
+                        **team_summary([s.stats for s in self.slots.values() if s.team == team],
+                                       self.team_contacts[team], minutes)}
+                 for team, m in self.role_monitors.items()}
         return {
             "score": dict(self.referee.score),
             "goals": list(self.goals),
-            "robots": {name: slot.stats.as_dict(minutes) for name, slot in self.slots.items()},
-            "teams": {team: {"longest_double_attacker_s": round(m.longest_double_attacker_s, 3),
-                             **team_summary([s.stats for s in self.slots.values() if s.team == team],
-                                            self.team_contacts[team], minutes)}
-                      for team, m in self.role_monitors.items()},
+            "play": play_figures(self.play, dict(self.referee.score), list(robots.values()), teams,
+                                 self.fallen_penalties),
+            "robots": robots,
+            "teams": teams,
             "events": list(self.events),
             "timeline": self.timeline.as_dict(),
             "final_phase": self.referee.phase.value,

@@ -27,6 +27,7 @@ import traceback
 from dataclasses import asdict, dataclass
 from typing import Any, Callable
 
+from matches.play_figures import SUMMARY_FIGURES
 from matches.results import write_json_atomic
 
 BACKENDS = ("local", "ray")
@@ -127,7 +128,20 @@ def record_of(result: dict) -> dict:
     return {"seed": result.get("seed"), "home_goals": int(score.get("home", 0)),
             "away_goals": int(score.get("away", 0)), "home_falls": falls["home"], "away_falls": falls["away"],
             "real_time_factor": result.get("real_time_factor"), "sim_seconds": result.get("sim_seconds"),
-            "wall_seconds": result.get("wall_seconds"), "teams": result.get("teams", {})}
+            "wall_seconds": result.get("wall_seconds"), "teams": result.get("teams", {}),
+            "play": {key: (result.get("play") or {}).get(key) for key in SUMMARY_FIGURES}}
+
+
+def play_summary(records: list[dict]) -> dict:
+    """Each play figure (per 10 minutes of PLAYING, matches/play_figures.py) as a mean over the
+    matches with its 95 % Student-t interval."""
+    out = {}
+    for key in SUMMARY_FIGURES:
+        values = [(r.get("play") or {}).get(key) for r in records]
+        out[key] = mean_interval([float(v) for v in values if v is not None])
+    shutouts = sum(1 for r in records if r["home_goals"] == 0 and r["away_goals"] == 0)
+    out["goalless_matches"] = {"count": shutouts, "of": len(records)}
+    return out
 
 
 def finished_record(job: MatchJob) -> dict | None:
@@ -215,6 +229,7 @@ def summarize(records: list[dict], failed: list[dict], config: TournamentConfig,
         "falls": {"home": sum(r["home_falls"] for r in records), "away": sum(r["away_falls"] for r in records),
                   "home_per_match": mean_interval([float(r["home_falls"]) for r in records]),
                   "away_per_match": mean_interval([float(r["away_falls"]) for r in records])},
+        "play": play_summary(records),
         "real_time_factor_mean": round(sum(rtf) / len(rtf), 3) if rtf else None,
         "intervals": "95 %: Wilson score for the rates; Student t for the means (goal difference, goals, falls)",
         "wall_seconds": round(wall_seconds, 3),

@@ -26,6 +26,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def play_lines(play: dict) -> list[str]:
+    """The summary's play figures, one a line: mean [95 % CI] per 10 minutes of PLAYING."""
+    from matches.play_figures import SUMMARY_FIGURES
+
+    lines = [f"play, per 10 min of PLAYING (mean [95 % CI] over matches); "
+             f"{play['goalless_matches']['count']} of {play['goalless_matches']['of']} matches 0:0"]
+    for key, label in SUMMARY_FIGURES.items():
+        stat = play.get(key) or {}
+        ci = stat.get("ci95")
+        lines.append(f"  {label}: {stat.get('mean')}" + (f" [{ci[0]}, {ci[1]}]" if ci else ""))
+    return lines
+
+
 def run(args: argparse.Namespace) -> int:
     from matches.tournament import TournamentConfig, run_tournament
 
@@ -39,6 +52,8 @@ def run(args: argparse.Namespace) -> int:
           f"home {s['wins']} W {s['draws']} D {s['losses']} L (win rate {s['win_rate']}, 95 % CI "
           f"{s['win_rate_ci95']}); goals {s['goals']['home']}:{s['goals']['away']}, goal difference "
           f"{gd['mean']} per match (95 % CI {gd['ci95']}); mean {s['real_time_factor_mean']}x real time")
+    for line in play_lines(s["play"]):
+        print("  " + line)
     if s["failed"]:
         print(f"failed after a retry: seeds {[f['seed'] for f in s['failed']]} (see matches/seed_<k>/error.json)")
     print(f"  {args.out}/summary.json")

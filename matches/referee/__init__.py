@@ -2,6 +2,7 @@
 
 from .game_state import GamePhase, GameStateView, SetPlay
 from .referee import (
+    FALLEN_PENALTY_REASON,
     FallCounted,
     Goal,
     Penalty,
@@ -16,7 +17,7 @@ from .referee import (
 )
 
 __all__ = [
-    "GamePhase", "GameStateView", "SetPlay", "FallCounted", "Goal", "Penalty",
+    "FALLEN_PENALTY_REASON", "GamePhase", "GameStateView", "SetPlay", "FallCounted", "Goal", "Penalty",
     "PhaseChange", "PlaceBall", "PlaceRobot", "Referee", "RefereeConfig", "RefereeOutput", "Restart",
     "RobotTruth",
 ]

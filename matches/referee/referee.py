@@ -30,6 +30,10 @@ from matches.field_spec import FieldSpec
 from .game_state import GamePhase, GameStateView, SetPlay
 
 
+#: The reason a removal penalty for a robot that did not get up gives (the play figures count them).
+FALLEN_PENALTY_REASON = "fallen for 20 s"
+
+
 @dataclass(frozen=True)
 class RefereeConfig:
     half_seconds: float = 600.0
@@ -360,7 +364,7 @@ class Referee:
                     rec.falls += 1
                     out.events.append(FallCounted(t, r.name))
                 elif t - rec.fallen_since >= self.config.fallen_penalty_after_seconds:
-                    self.penalize(t, r.name, "fallen for 20 s", out, r.x, r.y)
+                    self.penalize(t, r.name, FALLEN_PENALTY_REASON, out, r.x, r.y)
             else:
                 rec.fallen_since = None
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 
+from matches.play_figures import PLAY_UNITS, SUMMARY_FIGURES
 from matches.report.match_report import match_links
 from matches.report.page import charts, interval, page, section, table
 from matches.report.svg import PALETTE, TEAM_COLORS, Bar, bar_chart, esc, fmt
@@ -26,6 +27,7 @@ ABLATION_MEASURES = {
     "role_changes_per_min": ("role changes per minute", "per min"),
     "behavior_cpu_ms_per_tick": ("behaviour CPU per robot per tick", "ms"),
     "active_behaviors_per_tick": ("active behaviours per robot per tick", "behaviours"),
+    **{key: (label, PLAY_UNITS.get(key, "per 10 min")) for key, label in SUMMARY_FIGURES.items()},
 }
 _RATES = ("win_rate", "draw_rate", "loss_rate")
 
@@ -61,8 +63,13 @@ def build_tournament_report(summary: dict, out_dir: str) -> str:
              ("away goals per match", summary.get("away_goals_per_match")),
              ("home falls per match", falls.get("home_per_match")),
              ("away falls per match", falls.get("away_per_match"))]
+    play = summary.get("play") or {}
+    means += [(ABLATION_MEASURES[key][0], play.get(key)) for key in SUMMARY_FIGURES]
     rows += [[label, "", fmt((s or {}).get("mean")), _fmt_ci((s or {}).get("ci95")), (s or {}).get("n", 0)]
              for label, s in means]
+    goalless = play.get("goalless_matches")
+    if goalless:
+        rows.append(["matches 0:0", f"{goalless['count']} of {goalless['of']}", "", "", goalless["of"]])
     parts.append(section("Results (home's view)", table(["measure", "count", "value", "95 % CI", "n"], rows),
                          f"<p>{esc(summary.get('intervals', ''))}</p>"))
     rate_bars = [Bar(label.split()[-1], count / n if n else None, _ci(ci), color)

@@ -17,6 +17,7 @@ from behaviors.soccer.robot import build_hierarchy
 from behaviors.soccer.team_config import TeamConfig
 from matches.ablation import VARIANTS, AblationConfig, run_ablation
 from matches.results import write_json_atomic
+from matches.play_figures import SUMMARY_FIGURES
 from matches.team_file import load_team_file
 from matches.tournament import MatchJob
 
@@ -25,9 +26,9 @@ FILES = {v.name: v.path() for v in VARIANTS}
 #: ablation.json keys: the contract with the HTML report (matches/report/stats_report.py)
 TOP_KEYS = {"kind", "opponent", "perception", "match_seconds", "seeds", "workers", "wall_seconds", "variants"}
 FIGURES = {"goals_for", "goals_against", "falls", "robot_contacts", "flip_flops_per_min",
-           "role_changes_per_min", "behavior_cpu_ms_per_tick", "active_behaviors_per_tick"}
+           "role_changes_per_min", "behavior_cpu_ms_per_tick", "active_behaviors_per_tick"} | set(SUMMARY_FIGURES)
 VARIANT_KEYS = {"name", "description", "team_file", "matches", "failed", "wins", "draws", "losses", "win_rate",
-                "draw_rate", "loss_rate", "total_behaviors"} | FIGURES
+                "draw_rate", "loss_rate", "total_behaviors", "goalless_matches"} | FIGURES
 
 
 def differences(config: TeamConfig) -> dict:
@@ -221,7 +222,8 @@ def fake_match(job: MatchJob) -> dict:
                     "role_changes_per_minute": 0.5, "behavior_cpu_ms_per_tick": 0.2 if flat and side == "home"
                     else 0.1, "active_behaviors_per_tick": 22.0 if flat and side == "home" else 7.0,
                     "total_behaviors": 22} for side in ("home", "away")}
-    result = {"seed": job.seed, "partial": False, "score": {"home": int(flat), "away": 0},
+    play = {key: float(job.seed) for key in SUMMARY_FIGURES}
+    result = {"seed": job.seed, "partial": False, "score": {"home": int(flat), "away": 0}, "play": play,
               "robots": {"home_1": {"falls": 1}, "away_1": {"falls": 0}}, "teams": teams,
               "real_time_factor": 1.0, "sim_seconds": job.seconds, "wall_seconds": 1.0,
               "config": {"seconds": job.seconds, "perception": job.perception, "home": {"source": job.home},
@@ -254,6 +256,7 @@ def test_ablation_writes_the_schema_and_a_table_and_resumes(tmp_path):
         for key in ("win_rate", "draw_rate", "loss_rate"):
             assert set(v[key]) == {"p", "ci95"} and 0 <= v[key]["ci95"][0] <= v[key]["p"] <= v[key]["ci95"][1] <= 1
         assert v["robot_contacts"]["mean"] == 1.0 and v["falls"]["mean"] == 1.0
+        assert v["goals_per_10min"]["mean"] == 1.0 and v["goalless_matches"] == (0 if v["name"] == "flat_fusion" else 3)
     flat = on_disk["variants"][2]
     assert (flat["wins"], flat["draws"], flat["losses"], flat["win_rate"]["p"]) == (3, 0, 0, 1.0)
     assert flat["active_behaviors_per_tick"]["mean"] == 22.0 and flat["total_behaviors"] == 22

@@ -9,6 +9,7 @@ import shutil
 import pytest
 
 from matches.cli import main
+from matches.play_figures import SUMMARY_FIGURES
 from matches.report import detect_kind, write_report
 from matches.report.stats_report import ABLATION_MEASURES
 from matches.report.svg import Bar, bar_chart, nice_ticks, run_spans
@@ -95,6 +96,7 @@ def _ablation_dir(root) -> str:
             "role_changes_per_min": mean_interval([2.0, 3.0, 2.5, 2.5]),
             "behavior_cpu_ms_per_tick": mean_interval(cpu), "active_behaviors_per_tick": mean_interval([9.0] * 4),
             "total_behaviors": 31,
+            **{key: mean_interval([0.5, 1.0, 1.5, 1.0]) for key in SUMMARY_FIGURES},
         })
     for name, seed in (("hsm_fusion", 0), ("flat_fusion", 2)):  # two of the matches' folders
         write_json_atomic(os.path.join(out, name, "matches", f"seed_{seed}", "result.json"), _match_result(seed))

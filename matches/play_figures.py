@@ -1,0 +1,171 @@
+"""Whether a match played soccer: goals, shots, kicks, falls, contacts and idle ball, per 10 minutes
+of PLAYING, so that a 2-minute regression match and a 20-minute game compare.
+
+`PlayTracker` is fed once per control tick by the runner from the truth (the ball, who touches it)
+and the robots' own outputs (who started a kick); `play_figures` turns it and the per-robot and
+per-team counts into result.json's `play` section. Tournament and ablation summaries average
+these per-match figures with 95 % intervals.
+
+A *shot* is a kick whose ball path crosses the attacked goal line between the posts: while the
+kicker is the last robot to have touched the ball, the ball's straight rolling path (its stopping
+distance from the rolling deceleration below) reaches the goal mouth, or the ball crosses it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from matches.field_spec import FieldSpec
+
+#: Seconds of PLAYING one rate is given per: a KidSize half.
+RATE_SECONDS = 600.0
+#: A ball nobody has touched for this long is idle.
+IDLE_AFTER_S = 30.0
+#: Rolling deceleration of the ball (m/s^2): the arena's ball, rolling friction 0.0068, stops from
+#: 2 m/s in about 4 m (docs/world.md). A shot's path is the distance it rolls before it stops,
+#: with a quarter added for the slip of a struck ball.
+BALL_DECELERATION = 0.5
+PATH_MARGIN = 1.25
+#: A kick's ball path is judged from its start until this long after it (the kick motion is up to
+#: 3.5 s, the ball rolls a few seconds more); another robot's touch or a restart ends it sooner.
+SHOT_WINDOW_S = 6.0
+#: Below this speed the ball is not rolling anywhere.
+ROLLING_SPEED = 0.1
+
+
+def per_ten_minutes(count: float, playing_s: float) -> float | None:
+    """A count as a rate per 10 minutes of PLAYING (None before any play)."""
+    return round(count * RATE_SECONDS / playing_s, 3) if playing_s > 0 else None
+
+
+@dataclass
+class _Kick:
+    robot: str
+    team: str
+    attack_sign: float  # +1: the team attacks the goal at +x
+    until: float
+
+
+def path_reaches_goal(x: float, y: float, vx: float, vy: float, attack_sign: float, spec: FieldSpec,
+                      ball_radius: float) -> bool:
+    """The ball at (x, y) rolling at (vx, vy) crosses the goal line at x = attack_sign * half_length
+    between the posts before it stops."""
+    line = attack_sign * spec.half_length
+    if abs(x) > spec.half_length and x * attack_sign > 0:  # already over the line
+        return abs(y) < spec.goal_width / 2 - ball_radius
+    v = math.hypot(vx, vy)
+    if v < ROLLING_SPEED or vx * attack_sign <= 0:
+        return False
+    s = (line - x) / vx  # time-like parameter: the line is reached at (x, y) + s * (vx, vy)
+    cross_y = y + s * vy
+    if abs(cross_y) >= spec.goal_width / 2:
+        return False
+    path = PATH_MARGIN * v * v / (2.0 * BALL_DECELERATION)
+    return s * v <= path
+
+
+@dataclass
+class PlayTracker:
+    """Shots, idle ball and PLAYING time, tick by tick."""
+
+    spec: FieldSpec
+    ball_radius: float
+    playing_s: float = 0.0
+    idle_s: float = 0.0
+    shots: dict[str, int] = field(default_factory=dict)
+    _kicks: list[_Kick] = field(default_factory=list)
+    _last_touch_t: float | None = None
+    _last_toucher: str | None = None
+
+    def on_tick(self, t: float, dt: float, playing: bool, ball: tuple[float, float], ball_vel: tuple[float, float],
+                touching: set[str], kicks_started: list[tuple[str, str, float]], restarted: bool) -> None:
+        """`kicks_started`: (robot, team, attack sign) of each kick that began this tick;
+        `restarted`: the referee placed the ball this tick (a goal, an out, a dropped ball)."""
+        if touching:
+            self._last_touch_t = t
+            self._last_toucher = sorted(touching)[-1] if self._last_toucher not in touching else self._last_toucher
+        for robot, team, sign in kicks_started:
+            self.shots.setdefault(team, 0)
+            self._kicks = [k for k in self._kicks if k.robot != robot]
+            self._kicks.append(_Kick(robot, team, sign, t + SHOT_WINDOW_S))
+        if restarted:
+            self._kicks.clear()
+        if playing:
+            if self._last_touch_t is None:
+                self._last_touch_t = t  # play starts: the clock for an idle ball starts with it
+            self.playing_s += dt
+            if t - self._last_touch_t > IDLE_AFTER_S:
+                self.idle_s += dt
+        kept = []
+        for k in self._kicks:
+            if t > k.until or (touching and k.robot not in touching):
+                continue  # its time is up, or another robot touched the ball
+            if self._last_toucher == k.robot and path_reaches_goal(
+                    ball[0], ball[1], ball_vel[0], ball_vel[1], k.attack_sign, self.spec, self.ball_radius):
+                self.shots[k.team] = self.shots.get(k.team, 0) + 1
+                continue
+            kept.append(k)
+        self._kicks = kept
+
+
+def play_figures(tracker: PlayTracker, goals: dict[str, int], robots: list[dict], teams: dict[str, dict],
+                 fallen_penalties: dict[str, int]) -> dict:
+    """result.json's `play`: counts and rates per 10 minutes of PLAYING.
+
+    `robots`: per-robot dicts with `team`, `falls`, `kicks`; `teams`: per-team dicts with
+    `robot_contacts_teammates` and `robot_contacts_opponents` (as in result.json).
+    """
+    p = tracker.playing_s
+    n_robots = max(1, len(robots))
+    falls = sum(r["falls"] for r in robots)
+    kicks = sum(r["kicks"] for r in robots)
+    goals_total = sum(goals.values())
+    shots_total = sum(tracker.shots.values())
+    teammate = sum(t["robot_contacts_teammates"] for t in teams.values())
+    # An opponent pair is counted in both teams' figures: once here.
+    opponent = sum(t["robot_contacts_opponents"] for t in teams.values()) / 2
+    per_team = {}
+    for team, t in teams.items():
+        members = [r for r in robots if r["team"] == team]
+        m = max(1, len(members))
+        per_team[team] = {
+            "goals": goals.get(team, 0), "shots": tracker.shots.get(team, 0),
+            "goals_per_10min": per_ten_minutes(goals.get(team, 0), p),
+            "shots_per_10min": per_ten_minutes(tracker.shots.get(team, 0), p),
+            "kicks_per_robot_per_10min": per_ten_minutes(sum(r["kicks"] for r in members) / m, p),
+            "falls_per_robot_per_10min": per_ten_minutes(sum(r["falls"] for r in members) / m, p),
+            "fallen_penalties": fallen_penalties.get(team, 0),
+            "teammate_contacts_per_10min": per_ten_minutes(t["robot_contacts_teammates"], p),
+            "opponent_contacts_per_10min": per_ten_minutes(t["robot_contacts_opponents"], p),
+        }
+    return {
+        "playing_seconds": round(p, 2),
+        "rates_per": f"{RATE_SECONDS:g} s of PLAYING",
+        "goals": goals_total,
+        "goals_per_10min": per_ten_minutes(goals_total, p),
+        "shots": shots_total,
+        "shots_per_10min": per_ten_minutes(shots_total, p),
+        "kicks_per_robot_per_10min": per_ten_minutes(kicks / n_robots, p),
+        "falls_per_robot_per_10min": per_ten_minutes(falls / n_robots, p),
+        "fallen_penalties": sum(fallen_penalties.values()),
+        "teammate_contacts_per_team_per_10min": per_ten_minutes(teammate / max(1, len(teams)), p),
+        "opponent_contacts_per_10min": per_ten_minutes(opponent, p),
+        "idle_ball_share": round(tracker.idle_s / p, 4) if p > 0 else None,
+        "teams": per_team,
+    }
+
+
+#: The per-match figures of `play` that tournament and ablation summaries average (key: label).
+SUMMARY_FIGURES = {
+    "goals_per_10min": "goals (both teams) per 10 min",
+    "shots_per_10min": "shots (both teams) per 10 min",
+    "kicks_per_robot_per_10min": "kicks per robot per 10 min",
+    "falls_per_robot_per_10min": "falls per robot per 10 min",
+    "fallen_penalties": "fallen-for-20-s penalties per match",
+    "teammate_contacts_per_team_per_10min": "teammate contacts per team per 10 min",
+    "opponent_contacts_per_10min": "opponent contacts per 10 min",
+    "idle_ball_share": "idle-ball share of PLAYING",
+}
+#: Units of the figures that are not a rate per 10 minutes of PLAYING.
+PLAY_UNITS = {"fallen_penalties": "penalties", "idle_ball_share": "share"}
