@@ -79,6 +79,12 @@ class ManagerConfig:
     stable_gyro: float = 0.25  # rad/s
     stable_tilt: float = math.radians(8.0)
     stable_time: float = 0.3  # s
+    #: After a get-up that did not stand the robot up, it lies still this long per failed try
+    #: (plus up to `getup_retry_jitter`, from the clock) before it tries again: a get-up fails
+    #: mostly against a robot lying or rising beside it, and two robots retrying in step fail
+    #: again together.
+    getup_retry_pause: float = 1.0  # s
+    getup_retry_jitter: float = 1.0  # s
     dt: float = 0.01
 
 
@@ -98,6 +104,8 @@ class MotionManager:
         self._motion: Motion | None = None
         self._stand = self.walk.stand_targets()
         self._stable_since: float | None = None
+        self._failed_getups = 0
+        self._retry_at = -math.inf
         self._last_targets: np.ndarray | None = None
         self._started = False
 
@@ -181,6 +189,8 @@ class MotionManager:
         st = self.state
         st.fall_side = self.fall.side
         st.falls = self.fall.falls
+        if status is FallStatus.FALLEN and p.time < self._retry_at:
+            return make_getup("brace", self.desc).brace_pose(p)  # lie still: let the way clear first
         if status is FallStatus.FALLEN:
             self._motion = make_getup(self.fall.side, self.desc, self._stand)
             self._motion.start(p)
@@ -197,9 +207,14 @@ class MotionManager:
         if self._motion.done:
             if p.tilt() < self.config.fall.upright_tilt:
                 self.state.getups += 1
+                self._failed_getups = 0
                 self.fall.reset()
                 self._to_standing(p)
-            else:  # did not make it: lie still and try again
+            else:  # did not make it: lie still a while, then try again
+                self._failed_getups += 1
+                c = self.config
+                self._retry_at = (p.time + c.getup_retry_pause * self._failed_getups
+                                  + c.getup_retry_jitter * ((p.time * 7.31) % 1.0))
                 self.fall.reset()
                 self.fall.status = FallStatus.FALLING
                 self.state.mode = MotionMode.FALLEN

@@ -99,7 +99,6 @@ class Conditions:
             return Threshold(name, dist, enter_below=enter, leave_above=leave)
 
         self.goalie_clear = ball_near_me(p["clear_enter"], p["clear_leave"], "Ball In Box", True)
-        self.defender_clear = ball_near_me(p["clear_enter"], p["clear_leave"], "Ball Near Defender", False)
 
         @condition(name="Shot On Goal")
         def shot_on_goal(s: SoccerSensors, ctx: Any) -> bool:
@@ -107,6 +106,35 @@ class Conditions:
             return pose is not None and -s.ball.velocity_field[0] > p["block_speed"]
 
         self.shot_on_goal = shot_on_goal
+
+        @condition(name="Ball Contested")
+        def contested(s: SoccerSensors, ctx: Any) -> bool:
+            """An opponent at the ball: whoever kicks first has it, so no time to line up."""
+            return own_ball_ok(s, p["lost_confidence"]) and sk.opponent_near_ball(
+                s, s.ball.position_robot, p["contest_radius"])
+
+        self.contested = contested
+
+        @condition(name="Their Set Play")
+        def their_set_play(s: SoccerSensors, ctx: Any) -> bool:
+            """A kick-off, throw-in, corner or goal kick of the other team: keep away from the ball."""
+            return s.game.set_play not in ("NONE", "DROPPED_BALL") and s.game.kicking_team_is_us is False
+
+        self.their_set_play = their_set_play
+
+        def dribble_lane(max_deg: float, max_m: float, clear: float):
+            def test(s: SoccerSensors, ctx: Any) -> bool:
+                if not own_ball_ok(s, p["lost_confidence"]) or s.ball.distance > max_m:
+                    return False
+                geo = sk.dribble_geometry(s, s.ball.position_robot)
+                if geo is None or max(abs(geo[0]), abs(geo[1])) > math.radians(max_deg):
+                    return False
+                return not sk.opponent_near_ball(s, s.ball.position_robot, clear)
+            return test
+
+        enter_lane = dribble_lane(p["dribble_enter_deg"], p["dribble_enter_m"], p["dribble_clear_enter"])
+        stay_lane = dribble_lane(p["dribble_leave_deg"], p["dribble_leave_m"], p["dribble_clear_leave"])
+        self.dribble_lane = Hysteresis("Dribble Lane", enter=enter_lane, leave=lambda s, c: not stay_lane(s, c))
 
 
 def _in_own_penalty_area(s: SoccerSensors, b, margin: float) -> bool:
@@ -132,6 +160,7 @@ class Skills:
     avoid: Behavior
     line_up: Behavior
     kick: Behavior
+    dribble: Behavior
     stand: Behavior
     aim: ShotAim      # the committed shot direction LineUp, KickBall and the transitions share
 
@@ -141,28 +170,43 @@ def make_skills(p: Mapping[str, Any]) -> Skills:
     aim = ShotAim(p)
     return Skills(search=sk.make_search_ball(p, avoid), walk_to_ball=sk.make_walk_to_ball(p),
                   track_ball=sk.make_track_ball(p), avoid=avoid,
-                  line_up=sk.make_line_up(p, aim), kick=sk.make_kick_ball(p, aim), stand=sk.make_stand(),
+                  line_up=sk.make_line_up(p, aim), kick=sk.make_kick_ball(p, aim),
+                  dribble=sk.make_dribble(p), stand=sk.make_stand(),
                   aim=aim)
 
 
 def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
-    """Fig. 3: SearchBall -> ApproachBall -> LineUp -> Kick, on perceived ball and goal."""
+    """Fig. 3: SearchBall -> ApproachBall -> LineUp -> Kick, on perceived ball and goal, plus
+    Dribble: from ApproachBall, a ball at the feet with the goal ahead and no opponent near is
+    walked toward the goal; an opponent closing in (or the ball lost from the feet) ends it."""
     kick_done = child_finished("KickBall")
+    give_way = Transition("GiveWay", c.their_set_play)
+    walk_off = sk.make_walk_to_pose(p, "WalkClearOfSetPlay", targets.give_way_pose, "spacing")
     return Behavior("Attacker", [
         ControlState("SearchBall", activates=[k.search],
                      transitions=[Transition("ApproachBall", c.ball_found)]),
         ControlState("ApproachBall", activates=[k.walk_to_ball, k.track_ball, k.avoid],
-                     transitions=[Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                                  Transition("Dribble", c.dribble_lane),
                                   Transition("LineUp", c.ball_close)]),
+        ControlState("Dribble", activates=[k.dribble, k.track_ball, k.avoid],
+                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                                  Transition("LineUp", ~c.dribble_lane & c.ball_close, name="Lane Closed"),
+                                  Transition("ApproachBall", ~c.dribble_lane, name="Lane Lost")]),
         ControlState("LineUp", activates=[k.line_up, k.track_ball],
-                     transitions=[Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
                                   Transition("ApproachBall", ~c.ball_close, name="Ball Far"),
                                   Transition("Kick", c.ball_in_region & c.open_shot, name="Open Shot"),
                                   Transition("Kick", c.ball_in_region & c.goal_in_front, name="Blocked Too Long",
-                                             hold=p["blocked_kick_after"])]),
+                                             hold=p["blocked_kick_after"]),
+                                  Transition("Kick", c.ball_in_region & c.contested, name="Contested",
+                                             hold=p["contest_kick_after"])]),
         ControlState("Kick", activates=[k.kick, k.track_ball],
                      transitions=[Transition("ApproachBall", kick_done & c.ball_found, name="Kick Done"),
                                   Transition("SearchBall", kick_done, name="Kick Done, Ball Lost")]),
+        ControlState("GiveWay", activates=[walk_off, k.track_ball, k.avoid],
+                     transitions=[Transition("ApproachBall", ~c.their_set_play, name="Set Play Over")],
+                     doc="The opponents' set play: stand clear of the ball until it is over"),
     ], initial="SearchBall", params=pick(p, "attacker"), doc="Field Player - Attacker (Hurdus & Hong 2009, Fig. 3)")
 
 
@@ -181,20 +225,19 @@ def make_clear_ball(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
 
 
 def make_supporter(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
-    walk = sk.make_walk_to_pose(p, "WalkToSupportPose", targets.support_pose, "supporter")
+    walk = sk.make_walk_to_pose(p, "WalkToSupportPose", targets.support_pose, "supporter", "spacing", "roles")
     return Behavior("Supporter", [
         ControlState("Support", activates=[walk, k.track_ball, k.avoid]),
     ], params=pick(p, "supporter"), doc="Stay behind and beside the ball for a rebound")
 
 
-def make_defender(p: Mapping[str, Any], k: Skills, c: Conditions, clear: Behavior) -> Behavior:
-    walk = sk.make_walk_to_pose(p, "WalkToDefendPose", targets.defend_pose, "defender")
+def make_defender(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
+    """Holds the line from the ball to our goal; never goes for the ball (that is the Attacker's,
+    and the role assignment makes the defender the Attacker when it is the nearest)."""
+    walk = sk.make_walk_to_pose(p, "WalkToDefendPose", targets.defend_pose, "defender", "spacing", "roles")
     return Behavior("Defender", [
-        ControlState("Guard", activates=[walk, k.track_ball, k.avoid],
-                     transitions=[Transition("Clear", c.defender_clear)]),
-        ControlState("Clear", activates=[clear],
-                     transitions=[Transition("Guard", ~c.defender_clear, name="Ball Gone")]),
-    ], params=pick(p, "defender"), doc="Block the line from the ball to our goal; clear a ball that comes close")
+        ControlState("Guard", activates=[walk, k.track_ball, k.avoid]),
+    ], params=pick(p, "defender"), doc="Block the line from the ball to our goal, clear of the Attacker")
 
 
 def make_goalie(p: Mapping[str, Any], k: Skills, c: Conditions, clear: Behavior) -> Behavior:
@@ -218,4 +261,4 @@ def make_roles(p: Mapping[str, Any]) -> Dict[str, Behavior]:
     c = Conditions(p, k.aim)
     clear = make_clear_ball(p, k, c)
     return {"Attacker": make_attacker(p, k, c), "Supporter": make_supporter(p, k, c),
-            "Defender": make_defender(p, k, c, clear), "Goalie": make_goalie(p, k, c, clear)}
+            "Defender": make_defender(p, k, c), "Goalie": make_goalie(p, k, c, clear)}

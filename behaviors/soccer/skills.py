@@ -21,7 +21,7 @@ from .aim import Aim, ShotAim, aim_of, fresh_aim
 from .geometry import Vec2, bearing, clamp, field_to_robot, norm, wrap
 from .sensors import KickRegion, SoccerSensors
 from .team_config import pick
-from .world import ball_robot, goal_target_robot, own_ball_ok
+from .world import ball_robot, goal_target_robot, own_ball_ok, robots_around
 
 HEAD_TRACK_PRIORITY = 2.0
 HEAD_LOOK_PRIORITY = 1.0
@@ -30,9 +30,17 @@ HEAD_SCAN_PRIORITY = 0.0
 
 # --- gait helpers ----------------------------------------------------------------------------
 def limit_gait(p: Mapping[str, float], vx: float, vy: float, wz: float) -> tuple:
-    """Clip to the walk limits (the fusion clips too; a priority fusion would not)."""
-    return (clamp(vx, -p["max_backward"], p["max_forward"]), clamp(vy, -p["max_side"], p["max_side"]),
-            clamp(wz, -p["max_turn"], p["max_turn"]))
+    """Clip to the walk limits (the fusion clips too; a priority fusion would not), and scale a
+    combined command so that its components, each as a share of its limit, add up (in norm) to at
+    most 1: a full side-step while turning at full rate tipped the robot over in the drills."""
+    vx = clamp(vx, -p["max_backward"], p["max_forward"])
+    vy = clamp(vy, -p["max_side"], p["max_side"])
+    wz = clamp(wz, -p["max_turn"], p["max_turn"])
+    n = math.sqrt((vx / (p["max_forward"] if vx >= 0 else p["max_backward"])) ** 2
+                  + (vy / p["max_side"]) ** 2 + (wz / p["max_turn"]) ** 2)
+    if n > 1.0:
+        vx, vy, wz = vx / n, vy / n, wz / n
+    return (vx, vy, wz)
 
 
 def walk_to_point(p: Mapping[str, float], target: Vec2, face: float, gain: float) -> tuple:
@@ -112,29 +120,75 @@ def walk_to_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
 
 
 def avoid_obstacle(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
-    """Potential field: push away from nearby robots plus a sideways push to go around them.
+    """Potential field: push away from nearby robots plus a sideways push to go around them, and a
+    brake for a robot right in the walking lane (stop rather than walk into it).
 
-    Robots behind the robot, or clearly beyond the ball, are ignored so a robot standing at the ball
-    does not stop the approach forever.
+    Teammates count wherever they are in front (seen, or known from their messages); robots behind,
+    and opponents clearly beyond the ball (the contest for it), are ignored so a robot standing at
+    the ball does not stop the approach forever.
     """
     p = ctx.params
     ball = ball_robot(s, p)
     ball_d = norm(ball) if ball is not None else math.inf
     vx = vy = 0.0
-    for ob in s.obstacles:
+    for ob in robots_around(s, p["stale_s"]):
         x, y = ob.position_robot
-        d = max(math.hypot(x, y) - ob.radius, 0.05)
-        if d > p["radius"] or x < -0.1 or math.hypot(x, y) > ball_d + p["behind_ball_margin"]:
+        centre = math.hypot(x, y)
+        d = max(centre - ob.radius, 0.05)
+        behind = x < -0.1
+        if d > p["radius"] or (behind and not (ob.team_is_mine and d < p["teammate_behind_m"])):
+            continue  # (a teammate right behind still pushes: it may be the Attacker at work)
+        in_lane = x > 0 and abs(y) < ob.radius + p["lane_half_width"]
+        if not ob.team_is_mine and centre > ball_d + p["behind_ball_margin"]:
+            # Contesting the ball: walk up to it, but do not push into the robot beyond it.
+            if in_lane and d < p["contest_brake_distance"]:
+                vx -= p["max_forward"] * (1.0 - d / p["contest_brake_distance"])
             continue
         k = p["gain"] * (1.0 / d - 1.0 / p["radius"]) * 0.4
-        ux, uy = x / math.hypot(x, y), y / math.hypot(x, y)
+        ux, uy = x / centre, y / centre
         side = -1.0 if y >= 0 else 1.0     # go around on the far side of the obstacle
         t = p["tangential"] * (1.0 - d / p["radius"])
         vx += -k * ux
         vy += -k * uy + side * t
+        if in_lane and d < p["brake_distance"]:
+            vx -= p["max_forward"] * (1.0 - d / p["brake_distance"])
     if vx == 0.0 and vy == 0.0:
         return None
     return (vx, vy, 0.0)
+
+
+def opponent_near_ball(s: SoccerSensors, ball: Vec2, radius: float) -> bool:
+    """A robot that is not known to be a teammate stands within ``radius`` of the ball (robot frame)."""
+    return any(ob.team_is_mine is not True and math.hypot(ob.position_robot[0] - ball[0],
+                                                          ob.position_robot[1] - ball[1]) < radius + ob.radius
+               for ob in s.obstacles)
+
+
+# --- dribble ---------------------------------------------------------------------------------
+def dribble_geometry(s: SoccerSensors, ball: Vec2) -> Optional[tuple]:
+    """(ball bearing, goal direction from the ball) in the robot frame, rad; None without a goal."""
+    goal = goal_target_robot(s)
+    if goal is None:
+        return None
+    return bearing(ball), bearing((goal[0] - ball[0], goal[1] - ball[1]))
+
+
+def dribble(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+    """Walk the ball toward the goal: through it, turning toward the goal, the ball kept centred
+    between the feet (KidSize teams move the ball this way far more than by kicks)."""
+    p = ctx.params
+    ball = ball_robot(s, p)
+    if ball is None:
+        return None
+    geo = dribble_geometry(s, ball)
+    if geo is None:
+        return None
+    _, goal_dir = geo
+    vy = clamp(p["dribble_lateral_gain"] * ball[1], -p["max_side"], p["max_side"])
+    vx = p["dribble_speed"] * max(0.0, math.cos(goal_dir)) ** 2
+    if abs(ball[1]) > 0.06:  # the ball is off the centre line: catch it up sideways before pushing on
+        vx *= 0.5
+    return limit_gait(p, vx, vy, p["turn_gain"] * wrap(goal_dir))
 
 
 # --- line-up and kick ------------------------------------------------------------------------
@@ -195,6 +249,14 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     ball = ball_robot(s, p)
     if ball is None:
         return None
+    if opponent_near_ball(s, ball, p["contest_radius"]):
+        # Contested: no time to turn the shot; put the ball in the nearest kick's region.
+        k = min(s.kicks, key=lambda r: math.hypot(ball[0] - r.centre_robot[0], ball[1] - r.centre_robot[1]),
+                default=None)
+        if k is None:
+            return None
+        cx, cy = k.centre_robot
+        return limit_gait(p, p["lineup_gain"] * (ball[0] - cx), p["lineup_gain"] * (ball[1] - cy), 0.0)
     k = lined_up_kick(s, ctx, ball)
     if k is None:
         return None
@@ -210,8 +272,10 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
 def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
     """Vote for every kick whose region holds the ball; kicks aimed at the goal get more.
 
-    Uses the lenient stay margin of the Kick state's hysteresis: the walk takes a step or two to stop,
-    and a ball that drifted a centimetre past a region's edge meanwhile is still kickable.
+    The Kick state is entered and kept with lenient margins (the walk takes a step or two to stop),
+    but a vote needs the ball inside the region by ``kick_vote_margin``: struck a centimetre or two
+    nearer the support foot than the region, a kick tips the robot over (in 13 kicks of an
+    attacking drill both falls had the ball that close, no other kick fell).
     """
     p = ctx.params
     if not own_ball_ok(s, p["lost_confidence"]) or s.motion.current_kick is not None:
@@ -220,7 +284,7 @@ def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
     want = shot_direction(s, p, ball)
     votes = {}
     for k in s.kicks:
-        if k.contains(ball, p["kick_stay_margin"]):
+        if k.contains(ball, p["kick_vote_margin"]):
             votes[k.name] = (1.0 + max(0.0, math.cos(wrap(want - k.direction_robot)))) * min(1.0, k.distance)
     return votes or None
 
@@ -283,9 +347,14 @@ def make_walk_to_ball(params: Mapping[str, Any], name: str = "WalkToBall") -> Be
                          doc="Walk to a point behind the ball, facing it")
 
 
+def make_dribble(params: Mapping[str, Any]) -> Behavior:
+    return Behavior.leaf("DribbleBall", {"gait": dribble}, params=pick(params, "gait", "ball", "attacker"),
+                         doc="Walk the ball toward the goal, turning it there")
+
+
 def make_avoid_obstacle(params: Mapping[str, Any]) -> Behavior:
     return Behavior.leaf("AvoidObstacle", {"gait": Policy(avoid_obstacle, priority=1.0)},
-                         params=pick(params, "avoid", "ball"),
+                         params=pick(params, "avoid", "ball", "roles", "gait"),
                          doc="Potential field away from and around seen robots")
 
 

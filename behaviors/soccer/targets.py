@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import Any, Optional, Tuple
 
-from .geometry import clamp
+from .geometry import Vec2, clamp
 from .sensors import SoccerSensors
 from .world import ball_field
 
@@ -35,19 +35,81 @@ def formation_pose(s: SoccerSensors, ctx: Any) -> Pose2:
     return (x, y, 0.0)
 
 
+def teammates_field(s: SoccerSensors, stale_s: float = 2.5) -> Tuple[Tuple[Vec2, Optional[str]], ...]:
+    """Where the teammates are (field frame) by their last fresh messages, with the role each claims."""
+    return tuple(((m.pose_field[0], m.pose_field[1]), m.role) for m in s.team
+                 if not m.penalized and m.age_s <= stale_s and m.number != s.me.number)
+
+
+def _away_from_segment(x: float, y: float, a: Vec2, b: Vec2, clearance: float, prefer: float) -> Vec2:
+    """(x, y) moved sideways until it is ``clearance`` from the segment a-b (unchanged if it is).
+
+    ``prefer``: +1 or -1, the side of a->b to move to when the point lies on the line itself.
+    """
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    L2 = dx * dx + dy * dy
+    if L2 < 1e-9:
+        return (x, y)
+    u = clamp(((x - a[0]) * dx + (y - a[1]) * dy) / L2, 0.0, 1.0)
+    cx, cy = a[0] + u * dx, a[1] + u * dy
+    ox, oy = x - cx, y - cy
+    d = math.hypot(ox, oy)
+    if d >= clearance:
+        return (x, y)
+    if d < 1e-6:
+        L = math.sqrt(L2)
+        ox, oy, d = prefer * -dy / L, prefer * dx / L, 1.0
+    return (cx + ox / d * clearance, cy + oy / d * clearance)
+
+
+def keep_clear(s: SoccerSensors, ctx: Any, x: float, y: float, ball: Optional[Vec2]) -> Vec2:
+    """A position for a robot that is not the Attacker: out of the lane from the Attacker to the
+    ball, ``ball_clearance`` from the ball and ``teammate_spacing`` from every teammate.
+
+    KidSize teams keep one robot at the ball and the others apart; two teammates converging on
+    one spot (or on the ball) is what piles them up.
+    """
+    p = ctx.params
+    mates = teammates_field(s, p["stale_s"])
+    side = 1.0 if s.pose.y_field >= y else -1.0
+    if ball is not None:
+        for (mx, my), role in mates:
+            if role == "Attacker":
+                x, y = _away_from_segment(x, y, (mx, my), ball, p["lane_clearance"], side)
+        dx, dy = x - ball[0], y - ball[1]
+        d = math.hypot(dx, dy)
+        if d < p["ball_clearance"]:
+            if d < 1e-6:
+                dx, dy, d = -1.0, 0.0, 1.0
+            x, y = ball[0] + dx / d * p["ball_clearance"], ball[1] + dy / d * p["ball_clearance"]
+    for (mx, my), _ in mates:
+        dx, dy = x - mx, y - my
+        d = math.hypot(dx, dy)
+        if d < p["teammate_spacing"]:
+            if d < 1e-6:
+                dx, dy, d = 0.0, side, 1.0
+            x, y = mx + dx / d * p["teammate_spacing"], my + dy / d * p["teammate_spacing"]
+    return _inside(s, x, y)
+
+
 def support_pose(s: SoccerSensors, ctx: Any) -> Pose2:
-    """Behind and beside the ball, toward the middle of the field, ready for a rebound."""
+    """Behind the ball and to the middle of the field, ready for a rebound, clear of the Attacker."""
     p = ctx.params
     b = ball_field(s, p)
     if b is None:
         return (-1.0, 0.0, 0.0)
-    side = -1.0 if b[1] > 0 else 1.0
-    x, y = _inside(s, b[0] - p["offset_back"], b[1] + side * p["offset_side"])
+    if abs(b[1]) > 0.5:
+        side = -1.0 if b[1] > 0 else 1.0      # toward the middle
+    else:
+        side = 1.0 if s.pose.y_field >= b[1] else -1.0  # stay on the side it is on: never cross the ball
+    x = min(b[0] - p["offset_back"], p["max_x_support"])
+    x, y = keep_clear(s, ctx, x, b[1] + side * p["offset_side"], b)
     return _facing(s, x, y, b)
 
 
 def defend_pose(s: SoccerSensors, ctx: Any) -> Pose2:
-    """On the own-goal->ball line, ``distance_from_goal`` out (half way if the ball is nearer)."""
+    """On the own-goal->ball line, ``distance_from_goal`` out (nearer the goal if the ball is), but
+    outside the goal area and clear of the Attacker, the ball and the other teammates."""
     p = ctx.params
     gx, gy = s.field.own_goal_field
     b = ball_field(s, p)
@@ -55,10 +117,29 @@ def defend_pose(s: SoccerSensors, ctx: Any) -> Pose2:
         return (gx + p["distance_from_goal"], 0.0, 0.0)
     dx, dy = b[0] - gx, b[1] - gy
     L = math.hypot(dx, dy)
-    r = min(p["distance_from_goal"], 0.5 * L) if L > 1e-6 else 0.0
-    x = gx + (dx / L * r if L > 1e-6 else r)
-    y = gy + (dy / L * r if L > 1e-6 else 0.0)
-    x, y = _inside(s, min(x, p["max_x"]), y)
+    r = clamp(min(p["distance_from_goal"], L - p["ball_clearance"]), p["min_distance_from_goal"],
+              p["distance_from_goal"])
+    ux, uy = (dx / L, dy / L) if L > 1e-6 else (1.0, 0.0)
+    x, y = gx + ux * r, gy + uy * r
+    x, y = keep_clear(s, ctx, min(x, p["max_x"]), y, b)
+    return _facing(s, x, y, b)
+
+
+def give_way_pose(s: SoccerSensors, ctx: Any) -> Pose2:
+    """The opponents' set play: ``set_play_distance`` from the ball (the rules ask 0.75 m), moving
+    straight out from it; a robot already that far stays where it is, facing the ball."""
+    p = ctx.params
+    b = ball_field(s, p)
+    x, y = s.pose.x_field, s.pose.y_field
+    if b is None:
+        return (x, y, s.pose.yaw_field)
+    dx, dy = x - b[0], y - b[1]
+    d = math.hypot(dx, dy)
+    r = p["set_play_distance"]
+    if d < r:
+        if d < 1e-6:
+            dx, dy, d = -1.0, 0.0, 1.0    # on the ball: back off toward the own goal
+        x, y = _inside(s, b[0] + dx / d * r, b[1] + dy / d * r)
     return _facing(s, x, y, b)
 
 

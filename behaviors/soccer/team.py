@@ -95,5 +95,5 @@ def make_team(p: Mapping[str, Any], roles: Mapping[str, Any], hold: float = ROLE
         states.append(ControlState(r, activates=[roles[r]], policies={
             "role": r, "message": _message_policy(r, 1.0)}, transitions=to_roles(r)))
     return Behavior("Team", states, initial="Assign", writes=("role", "message"),
-                    params=pick(p, "roles", "ball", "defender"),
+                    params=pick(p, "roles", "ball", "defender", "spacing"),
                     doc="Assign roles from shared information; broadcast the claim")

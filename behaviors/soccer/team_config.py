@@ -37,10 +37,10 @@ class TeamSection:
 @dataclass(frozen=True)
 class GaitSection:
     """Walk limits (robot frame); the gait VA clips to them."""
-    max_forward: float = 0.20      # m/s
+    max_forward: float = 0.16      # m/s (the walk does 0.20; 0.15 is what it holds dependably, docs/gait.md)
     max_backward: float = 0.08     # m/s
-    max_side: float = 0.08         # m/s
-    max_turn: float = 0.8          # rad/s
+    max_side: float = 0.07         # m/s
+    max_turn: float = 0.6          # rad/s
     walk_gain: float = 0.8         # m/s of speed per m of distance to a walk target
     turn_gain: float = 1.5         # rad/s per rad of heading error
 
@@ -78,9 +78,20 @@ class AttackerSection:
     align_leave_deg: float = 16.0  # ... until beyond this
     kick_margin: float = 0.01      # m inside a kick region's edges to enter Kick ...
     kick_stay_margin: float = -0.02  # ... and up to 2 cm outside them while the robot stops and kicks
+    kick_vote_margin: float = 0.0  # m inside a region's edges for a kick vote (nearer tips the robot)
     shot_corridor: float = 0.25    # m: robots closer than this to the shot line block it
     shot_check_range: float = 2.5  # m: only robots this close along the shot can block it
     blocked_kick_after: float = 4.0  # s lined up with a blocked shot: kick anyway
+    dribble_enter_deg: float = 25.0  # ball and goal this near straight ahead: Dribble ...
+    dribble_leave_deg: float = 50.0  # ... until either is beyond this
+    dribble_enter_m: float = 0.45  # m: the ball this close to start dribbling ...
+    dribble_leave_m: float = 0.8   # ... and lost from the feet beyond this
+    dribble_clear_enter: float = 1.0  # m: no opponent's footprint this near the ball to start ...
+    dribble_clear_leave: float = 0.6  # ... and one this near makes the Attacker line up a kick
+    dribble_speed: float = 0.15    # m/s
+    dribble_lateral_gain: float = 1.5  # m/s of side-step per m the ball is off the centre line
+    contest_radius: float = 0.45   # m: an opponent's footprint this close to the ball contests it ...
+    contest_kick_after: float = 0.3  # s: ... and the ball in a kick region is kicked at once, aimed or not
     kick_timeout: float = 4.0      # s
     search_look_s: float = 3.0     # stand and sweep the head first ...
     search_turn_s: float = 4.0     # ... then turn in place while sweeping
@@ -95,19 +106,34 @@ class AvoidSection:
     radius: float = 0.8            # m: obstacles beyond this are ignored
     gain: float = 0.15             # repulsion strength (m/s scale)
     tangential: float = 0.10       # m/s sideways push to go around
-    behind_ball_margin: float = 0.3  # obstacles farther than ball + this are ignored when approaching
+    behind_ball_margin: float = 0.3  # opponents farther than ball + this are ignored when approaching
+    brake_distance: float = 0.35   # m between footprints: a robot in the lane this close stops the walk ...
+    lane_half_width: float = 0.15  # ... the lane: the robot's own half width beside the other's footprint
+    contest_brake_distance: float = 0.12  # m: an opponent at the ball: walk up to it, stop before pushing
+    teammate_behind_m: float = 0.4  # m: a teammate this near pushes from behind too (others: only ahead)
 
 
 @dataclass(frozen=True)
 class SupporterSection:
-    offset_back: float = 1.2       # m behind the ball (toward own goal)
-    offset_side: float = 1.0       # m to the side with more room
+    offset_back: float = 1.5       # m behind the ball (toward own goal)
+    offset_side: float = 1.3       # m to the side, toward the middle of the field
+    max_x_support: float = 3.0     # never beyond this field x (the goalie's box is the Attacker's)
 
 
 @dataclass(frozen=True)
 class DefenderSection:
     distance_from_goal: float = 2.2  # m from own goal centre along the ball line
+    min_distance_from_goal: float = 1.4  # m: stays out of the goal area, clear of the goalie
     max_x: float = -0.5            # never beyond this field x
+
+
+@dataclass(frozen=True)
+class SpacingSection:
+    """Where the robots that are not the Attacker may stand: apart, and out of its way."""
+    teammate_spacing: float = 1.1  # m from every teammate
+    ball_clearance: float = 1.0    # m from the ball (the ball is the Attacker's)
+    set_play_distance: float = 1.0  # m from the ball at the opponents' set plays (the rules: 0.75)
+    lane_clearance: float = 0.7    # m from the line between the Attacker and the ball
 
 
 @dataclass(frozen=True)
@@ -164,7 +190,7 @@ HYSTERESIS_DWELLS: Tuple[Tuple[str, str], ...] = (
 _SECTIONS: Dict[str, type] = {
     "team": TeamSection, "gait": GaitSection, "head": HeadSection, "ball": BallSection,
     "attacker": AttackerSection, "avoid": AvoidSection, "supporter": SupporterSection,
-    "defender": DefenderSection, "goalie": GoalieSection, "roles": RolesSection,
+    "defender": DefenderSection, "spacing": SpacingSection, "goalie": GoalieSection, "roles": RolesSection,
     "formation": FormationSection, "engine": EngineSection,
 }
 
@@ -186,6 +212,7 @@ class TeamConfig:
     avoid: AvoidSection = field(default_factory=AvoidSection)
     supporter: SupporterSection = field(default_factory=SupporterSection)
     defender: DefenderSection = field(default_factory=DefenderSection)
+    spacing: SpacingSection = field(default_factory=SpacingSection)
     goalie: GoalieSection = field(default_factory=GoalieSection)
     roles: RolesSection = field(default_factory=RolesSection)
     formation: FormationSection = field(default_factory=FormationSection)

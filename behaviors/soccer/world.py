@@ -9,7 +9,7 @@ import math
 from typing import Mapping, Optional, Sequence, Tuple
 
 from .geometry import Vec2, bearing, field_to_robot, norm, robot_to_field
-from .sensors import SoccerSensors
+from .sensors import Obstacle, SoccerSensors
 
 
 def own_ball_ok(s: SoccerSensors, min_confidence: float) -> bool:
@@ -182,8 +182,25 @@ def time_to_ball(s: SoccerSensors, p: Mapping[str, float]) -> Optional[float]:
     return t
 
 
-def angle_between(a: float, b: float) -> float:
-    return abs(math.atan2(math.sin(a - b), math.cos(a - b)))
+#: m: a teammate's reported position this close to a seen robot is that robot.
+SAME_ROBOT_M = 0.35
+
+
+def robots_around(s: SoccerSensors, stale_s: float = 2.5) -> Tuple[Obstacle, ...]:
+    """Every robot this one knows of nearby (robot frame): the ones it sees, and the teammates
+    that report where they are (behind it, or hidden from the camera) but are not seen."""
+    out = list(s.obstacles)
+    if s.pose.confidence <= 0:
+        return tuple(out)
+    for m in s.team:
+        if m.penalized or m.age_s > stale_s or m.number == s.me.number:
+            continue
+        rel = field_to_robot(s.pose.pose_field, (m.pose_field[0], m.pose_field[1]))
+        if any(math.hypot(rel[0] - o.position_robot[0], rel[1] - o.position_robot[1]) < SAME_ROBOT_M
+               for o in s.obstacles):
+            continue
+        out.append(Obstacle(rel, team_is_mine=True))
+    return tuple(out)
 
 
 def nearest(points: Sequence[Vec2]) -> Optional[Vec2]:

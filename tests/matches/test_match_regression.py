@@ -203,3 +203,21 @@ def test_our_team_scores_against_a_team_that_stands_still():
 def test_a_brain_rate_outside_the_control_rate_is_a_clear_error(hz):
     with pytest.raises(ValueError, match=r"behavior_hz must be in \(0, 100\] \(the control rate\)"):
         MatchSetup(behavior_hz=hz)
+
+
+#: The pile-up guard's bounds (per 10 min of PLAYING), set from measurements with margin
+#: (docs/matches.md, "Play"): before the play fixes, default-vs-default matches had 130 teammate
+#: contacts per team and 11 falls per robot per 10 minutes.
+PILE_UP_SEED = 3
+MAX_TEAMMATE_CONTACTS_PER_TEAM = 30.0
+MAX_FALLS_PER_ROBOT = 6.0
+
+
+def test_two_default_teams_do_not_pile_up():
+    """A 120 s oracle default-vs-default match: teammates keep apart and robots stay on their feet."""
+    setup = MatchSetup(seconds=120, seed=PILE_UP_SEED, perception="oracle", rerun=False)
+    play = run_match(setup)["play"]
+    assert play["playing_seconds"] > 100
+    assert play["teammate_contacts_per_team_per_10min"] <= MAX_TEAMMATE_CONTACTS_PER_TEAM, play
+    assert play["falls_per_robot_per_10min"] <= MAX_FALLS_PER_ROBOT, play
+    assert play["fallen_penalties"] == 0, play

@@ -41,14 +41,36 @@ def test_attacker_path_search_approach_lineup_kick():
     rec = cmd.result.record("Attacker")
     assert set(rec.children) >= {"WalkToBall", "TrackBall", "AvoidObstacle"}
     assert cmd.gait[0] > 0.1 and cmd.head.yaw > 0.1           # walking and looking at the ball
-    tick(snap(t, ball_at(0.3, 0.04)))                     # Ball Close
+    # An opponent 0.9 m beyond the ball: too near to dribble past, too far to contest the ball
+    near = (Obstacle((1.0, 0.6), team_is_mine=False),)
+    tick(snap(t, ball_at(0.3, 0.04), obstacles=near))     # Ball Close
     assert states[-1] == "LineUp"
     for _ in range(3):
-        cmd = tick(snap(t, ball_at(0.15, 0.05)))          # in forward_left's region, goal straight ahead
+        cmd = tick(snap(t, ball_at(0.15, 0.05), obstacles=near))  # in forward_left's region, goal ahead
     assert states[-1] == "Kick"
-    cmd = tick(snap(t, ball_at(0.15, 0.05)))
+    cmd = tick(snap(t, ball_at(0.15, 0.05), obstacles=near))
     assert cmd.kick == "forward_left"
     assert cmd.result.fusion["kick"].detail["tally"]["forward_left"] > 0
+
+
+def test_a_ball_at_the_feet_with_the_goal_ahead_is_dribbled_until_an_opponent_closes_in():
+    robot = build_soccer_robot()
+    t, states, cmd = 0.0, [], None
+    for ball in (ball_at(1.0, 0.0), ball_at(1.0, 0.0), ball_at(0.3, 0.02), ball_at(0.25, 0.02)):
+        cmd = robot.tick(snap(t, ball), t)
+        states.append(cmd.result.state_of("Attacker"))
+        t += 0.05
+    assert states[-1] == "Dribble"
+    assert {"DribbleBall", "TrackBall", "AvoidObstacle"} <= set(cmd.result.record("Attacker").children)
+    assert cmd.gait[0] > 0.1 and abs(cmd.gait[2]) < 0.1           # walking the ball straight at the goal
+    # the ball off to the left: the dribble side-steps after it
+    assert robot.tick(snap(t, ball_at(0.25, 0.05)), t).gait[1] > 0.03
+    t += 0.05
+    closing = (Obstacle((0.6, 0.1), team_is_mine=False),)     # 0.35 m beyond the ball
+    for _ in range(3):
+        cmd = robot.tick(snap(t, ball_at(0.25, 0.02), obstacles=closing), t)
+        t += 0.05
+    assert cmd.result.state_of("Attacker") == "LineUp"
 
 
 def test_ball_lost_needs_hold_before_searching():

@@ -54,11 +54,14 @@ def test_guide_example_team_loads_ticks_and_shoots_early():
     robot = build_soccer_robot(os.path.join(EXAMPLES, "long_shot.toml"))
     assert "ShootFromDistance" in robot.hsm.behaviors
     assert robot.hsm.actuators["gait"].fusion.kind == "priority"
-    # ball in forward_left's region, goal 2 m ahead but 10 deg off: the default team keeps lining
-    # up (not within align_enter_deg), the example's ShootFromDistance already votes to kick.
+    # ball in forward_left's region, goal 2 m ahead but 10 deg off, an opponent near enough that
+    # nobody dribbles: the default team keeps lining up (not within align_enter_deg), the
+    # example's ShootFromDistance already votes to kick.
     import math
+    from behaviors.soccer import Obstacle
     s = lambda t: SoccerSensors(now=t, me=RobotId("home_2", "home", 2), ball=BallBelief(True, 1.0, (0.15, 0.05), seconds_since_seen=0.0),
-                                pose=PoseBelief(2.5, 0.0, math.radians(-10), 0.9))
+                                pose=PoseBelief(2.5, 0.0, math.radians(-10), 0.9),
+                                obstacles=(Obstacle((0.6, 0.9), team_is_mine=False),))
     default = build_soccer_robot()
     kicks_ex, kicks_def = [], []
     for i in range(6):
