@@ -129,7 +129,7 @@ class Conditions:
                 geo = sk.dribble_geometry(s, s.ball.position_robot)
                 if geo is None or max(abs(geo[0]), abs(geo[1])) > math.radians(max_deg):
                     return False
-                return not sk.opponent_near_ball(s, s.ball.position_robot, clear)
+                return not sk.opponent_near_ball(s, s.ball.position_robot, clear, ahead_only=True)
             return test
 
         enter_lane = dribble_lane(p["dribble_enter_deg"], p["dribble_enter_m"], p["dribble_clear_enter"])

@@ -157,11 +157,16 @@ def avoid_obstacle(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     return (vx, vy, 0.0)
 
 
-def opponent_near_ball(s: SoccerSensors, ball: Vec2, radius: float) -> bool:
-    """A robot that is not known to be a teammate stands within ``radius`` of the ball (robot frame)."""
-    return any(ob.team_is_mine is not True and math.hypot(ob.position_robot[0] - ball[0],
-                                                          ob.position_robot[1] - ball[1]) < radius + ob.radius
-               for ob in s.obstacles)
+def opponent_near_ball(s: SoccerSensors, ball: Vec2, radius: float, ahead_only: bool = False) -> bool:
+    """A robot that is not known to be a teammate stands within ``radius`` of the ball (robot frame);
+    ``ahead_only``: only one beside or beyond the ball (a robot chasing from behind does not count)."""
+    for ob in s.obstacles:
+        x, y = ob.position_robot
+        if ob.team_is_mine is True or (ahead_only and x < ball[0] - ob.radius):
+            continue
+        if math.hypot(x - ball[0], y - ball[1]) < radius + ob.radius:
+            return True
+    return False
 
 
 # --- dribble ---------------------------------------------------------------------------------
@@ -250,11 +255,13 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     if ball is None:
         return None
     if opponent_near_ball(s, ball, p["contest_radius"]):
-        # Contested: no time to turn the shot; put the ball in the nearest kick's region.
-        k = min(s.kicks, key=lambda r: math.hypot(ball[0] - r.centre_robot[0], ball[1] - r.centre_robot[1]),
+        # Contested: no time to turn the shot; put the ball in the nearest region of a kick that
+        # does not send it into the robot at the ball.
+        free = [r for r in s.kicks if not kick_jammed(s, ball, r)]
+        k = min(free, key=lambda r: math.hypot(ball[0] - r.centre_robot[0], ball[1] - r.centre_robot[1]),
                 default=None)
         if k is None:
-            return None
+            return (0.0, 0.0, 0.0)
         cx, cy = k.centre_robot
         return limit_gait(p, p["lineup_gain"] * (ball[0] - cx), p["lineup_gain"] * (ball[1] - cy), 0.0)
     k = lined_up_kick(s, ctx, ball)
@@ -267,6 +274,22 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     vx = wz * by + p["lineup_gain"] * (bx - cx)
     vy = -wz * bx + p["lineup_gain"] * (by - cy)
     return limit_gait(p, vx, vy, wz)
+
+
+#: m: a robot whose footprint is this near the ball, ...
+JAM_RADIUS = 0.35
+#: ... within this angle of a kick's direction, jams the ball: the foot meets a ball that cannot
+#: move and the kicker tips over (most kicks that fell in the drills against a goalie did).
+JAM_ANGLE = math.radians(50.0)
+
+
+def kick_jammed(s: SoccerSensors, ball: Vec2, kick: KickRegion) -> bool:
+    """The kick would drive the ball into a robot standing at it."""
+    for ob in s.obstacles:
+        dx, dy = ob.position_robot[0] - ball[0], ob.position_robot[1] - ball[1]
+        if math.hypot(dx, dy) < JAM_RADIUS + ob.radius and abs(wrap(math.atan2(dy, dx) - kick.direction_robot)) < JAM_ANGLE:
+            return True
+    return False
 
 
 def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
@@ -284,7 +307,7 @@ def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
     want = shot_direction(s, p, ball)
     votes = {}
     for k in s.kicks:
-        if k.contains(ball, p["kick_vote_margin"]):
+        if k.contains(ball, p["kick_vote_margin"]) and not kick_jammed(s, ball, k):
             votes[k.name] = (1.0 + max(0.0, math.cos(wrap(want - k.direction_robot)))) * min(1.0, k.distance)
     return votes or None
 

@@ -206,11 +206,12 @@ def test_a_brain_rate_outside_the_control_rate_is_a_clear_error(hz):
 
 
 #: The pile-up guard's bounds (per 10 min of PLAYING), set from measurements with margin
-#: (docs/matches.md, "Play"): before the play fixes, default-vs-default matches had 130 teammate
-#: contacts per team and 11 falls per robot per 10 minutes.
+#: (docs/matches.md, "Play"). This match measured 0 teammate contacts per team and 2.6 falls per
+#: robot; before the play fixes the same seed gave 29 and 8.8 (and default-vs-default matches
+#: 130 and 11 on average).
 PILE_UP_SEED = 3
-MAX_TEAMMATE_CONTACTS_PER_TEAM = 30.0
-MAX_FALLS_PER_ROBOT = 6.0
+MAX_TEAMMATE_CONTACTS_PER_TEAM = 12.0
+MAX_FALLS_PER_ROBOT = 5.5
 
 
 def test_two_default_teams_do_not_pile_up():
