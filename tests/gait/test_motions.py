@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from gait import FallDetector, FallStatus, MotionManager, MotionMode
+from gait import FallDetector, FallStatus, MotionManager, MotionMode, Proprioception
 from gait.kicks import KICK_TYPES
 from matches.drills import run_drill
 from matches.drills.runner import DrillRunner
@@ -157,3 +157,21 @@ def test_getup_is_started_for_the_side_lain_on(side):
         modes.append(r.manager.mode)
     assert MotionMode.GETTING_UP in modes
     assert r.manager.state.fall_side == side
+
+
+def test_a_getup_that_fails_lies_still_a_while_before_the_next_try():
+    """A robot held down (its IMU reads lying on the front throughout): after each failed get-up
+    it waits longer before trying again, so two robots entangled on the ground do not retry in step."""
+    manager = MotionManager()
+    front = np.array([math.cos(math.pi / 4), 0.0, math.sin(math.pi / 4), 0.0])  # pitched 90 deg forward
+    modes, t = [], 0.0
+    while t < 30.0:
+        manager.tick(Proprioception(time=t, imu_quat=front))
+        modes.append((t, manager.mode))
+        t = round(t + manager.dt, 6)
+    starts = [t for (t, m), (_, prev) in zip(modes[1:], modes) if m is MotionMode.GETTING_UP and prev is not m]
+    ends = [t for (t, m), (_, prev) in zip(modes[1:], modes) if prev is MotionMode.GETTING_UP and m is not prev]
+    assert len(starts) >= 3, starts
+    waits = [s - e for e, s in zip(ends, starts[1:])]
+    assert all(w >= 1.0 for w in waits), waits               # lies still at least a second ...
+    assert waits[1] > waits[0] + 0.5, waits                  # ... and longer after each failure
