@@ -88,17 +88,17 @@ class Conditions:
         both = self.goal_in_front & ~robot_in_way
         self.open_shot = Condition("Open Shot", both, both.latches)  # goal in front, nobody in the way
 
-        def ball_near_me(enter: float, leave: float, name: str, own_half_only: bool) -> Hysteresis:
-            def dist(s: SoccerSensors, ctx: Any) -> Optional[float]:
-                if not own_ball_ok(s, p["lost_confidence"]):
-                    return None
-                bf = ball_field(s, p)
-                if own_half_only and bf is not None and not _in_own_penalty_area(s, bf, 0.3):
-                    return math.inf
-                return s.ball.distance
-            return Threshold(name, dist, enter_below=enter, leave_above=leave)
+        def box_ball_distance(s: SoccerSensors, ctx: Any) -> Optional[float]:
+            """Distance to a ball in (or just outside) our penalty area; farther balls are infinitely far."""
+            if not own_ball_ok(s, p["lost_confidence"]):
+                return None
+            bf = ball_field(s, p)
+            if bf is not None and not _in_own_penalty_area(s, bf, 0.3):
+                return math.inf
+            return s.ball.distance
 
-        self.goalie_clear = ball_near_me(p["clear_enter"], p["clear_leave"], "Ball In Box", True)
+        self.goalie_clear = Threshold("Ball In Box", box_ball_distance, enter_below=p["clear_enter"],
+                                      leave_above=p["clear_leave"])
 
         @condition(name="Shot On Goal")
         def shot_on_goal(s: SoccerSensors, ctx: Any) -> bool:
@@ -126,7 +126,7 @@ class Conditions:
             def test(s: SoccerSensors, ctx: Any) -> bool:
                 if not own_ball_ok(s, p["lost_confidence"]) or s.ball.distance > max_m:
                     return False
-                geo = sk.dribble_geometry(s, s.ball.position_robot)
+                geo = sk.dribble_geometry(s, p, s.ball.position_robot)
                 if geo is None or max(abs(geo[0]), abs(geo[1])) > math.radians(max_deg):
                     return False
                 return not sk.opponent_near_ball(s, s.ball.position_robot, clear, ahead_only=True)

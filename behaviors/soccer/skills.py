@@ -21,7 +21,7 @@ from .aim import Aim, ShotAim, aim_of, fresh_aim
 from .geometry import Vec2, bearing, clamp, field_to_robot, norm, wrap
 from .sensors import KickRegion, SoccerSensors
 from .team_config import pick
-from .world import ball_robot, goal_target_robot, own_ball_ok, robots_around
+from .world import ball_robot, goal_target_robot, open_aim_robot, own_ball_ok, robots_around
 
 HEAD_TRACK_PRIORITY = 2.0
 HEAD_LOOK_PRIORITY = 1.0
@@ -123,9 +123,9 @@ def avoid_obstacle(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     """Potential field: push away from nearby robots plus a sideways push to go around them, and a
     brake for a robot right in the walking lane (stop rather than walk into it).
 
-    Teammates count wherever they are in front (seen, or known from their messages); robots behind,
-    and opponents clearly beyond the ball (the contest for it), are ignored so a robot standing at
-    the ball does not stop the approach forever.
+    Teammates count in front and right behind (seen, or known from their messages); other robots
+    behind, and opponents clearly beyond the ball (the contest for it), are ignored so a robot
+    standing at the ball does not stop the approach forever.
     """
     p = ctx.params
     ball = ball_robot(s, p)
@@ -170,9 +170,12 @@ def opponent_near_ball(s: SoccerSensors, ball: Vec2, radius: float, ahead_only: 
 
 
 # --- dribble ---------------------------------------------------------------------------------
-def dribble_geometry(s: SoccerSensors, ball: Vec2) -> Optional[tuple]:
-    """(ball bearing, goal direction from the ball) in the robot frame, rad; None without a goal."""
-    goal = goal_target_robot(s)
+def dribble_geometry(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> Optional[tuple]:
+    """(ball bearing, dribble direction from the ball) in the robot frame, rad; None without a goal.
+
+    The direction is toward the first goal aim point no seen robot blocks (the middle, else the
+    side the goalie leaves open), else the goal's middle."""
+    goal = open_aim_robot(s, ball, p["shot_corridor"], p["shot_check_range"]) or goal_target_robot(s)
     if goal is None:
         return None
     return bearing(ball), bearing((goal[0] - ball[0], goal[1] - ball[1]))
@@ -185,7 +188,7 @@ def dribble(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     ball = ball_robot(s, p)
     if ball is None:
         return None
-    geo = dribble_geometry(s, ball)
+    geo = dribble_geometry(s, p, ball)
     if geo is None:
         return None
     _, goal_dir = geo
