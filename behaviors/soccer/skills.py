@@ -105,9 +105,17 @@ def approach_target(s: SoccerSensors, p: Mapping[str, float], ball: Vec2) -> Vec
     tx, ty = ball[0] - off * ux, ball[1] - off * uy
     ahead = -(ball[0] * ux + ball[1] * uy)  # >0: robot is nearer the goal than the ball
     if ahead > -off:
+        # Beside or ahead of the ball: walk around it to a point beside and *further back* than
+        # the approach point, so the swing ends clearly behind the ball (a swing point on the
+        # boundary itself was a resting point: the robot stood beside the ball for minutes).
         side = 1.0 if (-uy * -ball[0] + ux * -ball[1]) >= 0 else -1.0  # the robot's side of the line
-        tx, ty = tx + side * 0.5 * -uy, ty + side * 0.5 * ux
+        back = SWING_BACK_M
+        tx, ty = tx - back * ux + side * 0.5 * -uy, ty - back * uy + side * 0.5 * ux
     return (tx, ty)
+
+
+#: m: how much further back than the approach point the swing around the ball aims.
+SWING_BACK_M = 0.25
 
 
 def walk_to_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
@@ -124,8 +132,8 @@ def avoid_obstacle(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     brake for a robot right in the walking lane (stop rather than walk into it).
 
     Teammates count in front and right behind (seen, or known from their messages); other robots
-    behind, and opponents clearly beyond the ball (the contest for it), are ignored so a robot
-    standing at the ball does not stop the approach forever.
+    behind, and opponents at the ball or clearly beyond it (the contest for it), only brake a walk
+    that would push into them, so a robot standing at the ball does not stop the approach forever.
     """
     p = ctx.params
     ball = ball_robot(s, p)
@@ -139,8 +147,9 @@ def avoid_obstacle(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
         if d > p["radius"] or (behind and not (ob.team_is_mine and d < p["teammate_behind_m"])):
             continue  # (a teammate right behind still pushes: it may be the Attacker at work)
         in_lane = x > 0 and abs(y) < ob.radius + p["lane_half_width"]
-        if not ob.team_is_mine and centre > ball_d + p["behind_ball_margin"]:
-            # Contesting the ball: walk up to it, but do not push into the robot beyond it.
+        at_ball = ball is not None and math.hypot(x - ball[0], y - ball[1]) < p["contest_radius"] + ob.radius
+        if not ob.team_is_mine and (at_ball or centre > ball_d + p["behind_ball_margin"]):
+            # Contesting the ball: walk up to it, but do not push into the robot at or beyond it.
             if in_lane and d < p["contest_brake_distance"]:
                 vx -= p["max_forward"] * (1.0 - d / p["contest_brake_distance"])
             continue
@@ -380,7 +389,8 @@ def make_dribble(params: Mapping[str, Any]) -> Behavior:
 
 def make_avoid_obstacle(params: Mapping[str, Any]) -> Behavior:
     return Behavior.leaf("AvoidObstacle", {"gait": Policy(avoid_obstacle, priority=1.0)},
-                         params=pick(params, "avoid", "ball", "roles", "gait"),
+                         params={**pick(params, "avoid", "ball", "roles", "gait"),
+                                 "contest_radius": params["contest_radius"]},
                          doc="Potential field away from and around seen robots")
 
 

@@ -37,10 +37,10 @@ class TeamSection:
 @dataclass(frozen=True)
 class GaitSection:
     """Walk limits (robot frame); the gait VA clips to them."""
-    max_forward: float = 0.16      # m/s (the walk does 0.20; 0.15 is what it holds dependably, docs/gait.md)
+    max_forward: float = 0.20      # m/s
     max_backward: float = 0.08     # m/s
-    max_side: float = 0.07         # m/s
-    max_turn: float = 0.6          # rad/s
+    max_side: float = 0.08         # m/s
+    max_turn: float = 0.8          # rad/s
     walk_gain: float = 0.8         # m/s of speed per m of distance to a walk target
     turn_gain: float = 1.5         # rad/s per rad of heading error
 

@@ -151,15 +151,16 @@ def test_flat_fusion_team_runs_all_its_behaviours_in_a_match(tmp_path):
     setup = MatchSetup(seconds=2.0, seed=3, perception="oracle", rerun=False, out_dir=str(tmp_path),
                        home=load_team_file(FILES["flat_fusion"]), away=load_team_file(None))
     result = run_match(setup)
+    n = build_soccer_robot().total_behaviors  # every behaviour reachable from the root
     home, away = result["teams"]["home"], result["teams"]["away"]
-    assert home["total_behaviors"] == away["total_behaviors"] == 22
-    assert home["active_behaviors_per_tick"] == 22.0
-    assert 0 < away["active_behaviors_per_tick"] < 22
+    assert home["total_behaviors"] == away["total_behaviors"] == n
+    assert home["active_behaviors_per_tick"] == float(n)
+    assert 0 < away["active_behaviors_per_tick"] < n
     assert home["behavior_cpu_ms_per_tick"] > 0 and away["behavior_cpu_ms_per_tick"] > 0
     for name, robot in result["robots"].items():
         # every brain tick of every robot: the brain decides at behavior_hz for the whole match
         assert robot["behavior_ticks"] == round(setup.seconds * setup.behavior_hz), name
-        assert robot["total_behaviors"] == 22, name
+        assert robot["total_behaviors"] == n, name
 
 
 # ---- no_hysteresis ------------------------------------------------------------------------------
@@ -285,8 +286,9 @@ def test_ablation_command_end_to_end_with_real_matches(tmp_path):
     assert set(doc) == TOP_KEYS and doc["match_seconds"] == 2.0
     by_name = {v["name"]: v for v in doc["variants"]}
     assert all(set(v) == VARIANT_KEYS and v["matches"] == 1 for v in by_name.values())
-    assert by_name["flat_fusion"]["active_behaviors_per_tick"]["mean"] == 22.0
-    assert by_name["hsm_fusion"]["active_behaviors_per_tick"]["mean"] < 22.0
+    n = build_soccer_robot().total_behaviors
+    assert by_name["flat_fusion"]["active_behaviors_per_tick"]["mean"] == float(n)
+    assert by_name["hsm_fusion"]["active_behaviors_per_tick"]["mean"] < n
     assert (tmp_path / "ablation.md").exists()
     html = (tmp_path / "report.html").read_text()
     assert "flat_fusion" in html and "<svg" in html

@@ -206,7 +206,7 @@ def test_a_brain_rate_outside_the_control_rate_is_a_clear_error(hz):
 
 
 #: The pile-up guard's bounds (per 10 min of PLAYING), set from measurements with margin
-#: (docs/matches.md, "Play"). This match measured 0 teammate contacts per team and 2.6 falls per
+#: (docs/matches.md, "Play"). This match measured 0 teammate contacts per team and 0.9 falls per
 #: robot; before the play fixes the same seed gave 29 and 8.8 (and default-vs-default matches
 #: 130 and 11 on average).
 PILE_UP_SEED = 3
