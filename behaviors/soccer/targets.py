@@ -10,7 +10,7 @@ from typing import Any, Optional, Tuple
 
 from .geometry import Vec2, clamp
 from .sensors import SoccerSensors
-from .world import ball_field
+from .world import ball_field, fresh_teammates
 
 Pose2 = Tuple[float, float, float]
 
@@ -35,10 +35,16 @@ def formation_pose(s: SoccerSensors, ctx: Any) -> Pose2:
     return (x, y, 0.0)
 
 
-def teammates_field(s: SoccerSensors, stale_s: float = 2.5) -> Tuple[Tuple[Vec2, Optional[str]], ...]:
-    """Where the teammates are (field frame) by their last fresh messages, with the role each claims."""
-    return tuple(((m.pose_field[0], m.pose_field[1]), m.role) for m in s.team
-                 if not m.penalized and m.age_s <= stale_s and m.number != s.me.number)
+def _at_least(x: float, y: float, c: Vec2, r: float, away: Vec2) -> Vec2:
+    """(x, y) pushed straight out from ``c`` to distance ``r`` (unchanged if it is that far);
+    ``away``: the direction to push in when (x, y) is ``c`` itself."""
+    dx, dy = x - c[0], y - c[1]
+    d = math.hypot(dx, dy)
+    if d >= r:
+        return (x, y)
+    if d < 1e-6:
+        (dx, dy), d = away, 1.0
+    return (c[0] + dx / d * r, c[1] + dy / d * r)
 
 
 def _away_from_segment(x: float, y: float, a: Vec2, b: Vec2, clearance: float, prefer: float) -> Vec2:
@@ -70,25 +76,15 @@ def keep_clear(s: SoccerSensors, ctx: Any, x: float, y: float, ball: Optional[Ve
     one spot (or on the ball) is what piles them up.
     """
     p = ctx.params
-    mates = teammates_field(s, p["stale_s"])
+    mates = fresh_teammates(s, p["stale_s"])
     side = 1.0 if s.pose.y_field >= y else -1.0
     if ball is not None:
-        for (mx, my), role in mates:
-            if role == "Attacker":
-                x, y = _away_from_segment(x, y, (mx, my), ball, p["lane_clearance"], side)
-        dx, dy = x - ball[0], y - ball[1]
-        d = math.hypot(dx, dy)
-        if d < p["ball_clearance"]:
-            if d < 1e-6:
-                dx, dy, d = -1.0, 0.0, 1.0
-            x, y = ball[0] + dx / d * p["ball_clearance"], ball[1] + dy / d * p["ball_clearance"]
-    for (mx, my), _ in mates:
-        dx, dy = x - mx, y - my
-        d = math.hypot(dx, dy)
-        if d < p["teammate_spacing"]:
-            if d < 1e-6:
-                dx, dy, d = 0.0, side, 1.0
-            x, y = mx + dx / d * p["teammate_spacing"], my + dy / d * p["teammate_spacing"]
+        for m in mates:
+            if m.role == "Attacker":
+                x, y = _away_from_segment(x, y, m.pose_field[:2], ball, p["lane_clearance"], side)
+        x, y = _at_least(x, y, ball, p["ball_clearance"], (-1.0, 0.0))
+    for m in mates:
+        x, y = _at_least(x, y, m.pose_field[:2], p["teammate_spacing"], (0.0, side))
     return _inside(s, x, y)
 
 
@@ -133,13 +129,8 @@ def give_way_pose(s: SoccerSensors, ctx: Any) -> Pose2:
     x, y = s.pose.x_field, s.pose.y_field
     if b is None:
         return (x, y, s.pose.yaw_field)
-    dx, dy = x - b[0], y - b[1]
-    d = math.hypot(dx, dy)
-    r = p["set_play_distance"]
-    if d < r:
-        if d < 1e-6:
-            dx, dy, d = -1.0, 0.0, 1.0    # on the ball: back off toward the own goal
-        x, y = _inside(s, b[0] + dx / d * r, b[1] + dy / d * r)
+    if math.hypot(x - b[0], y - b[1]) < p["set_play_distance"]:  # on the ball: back off toward the own goal
+        x, y = _inside(s, *_at_least(x, y, b, p["set_play_distance"], (-1.0, 0.0)))
     return _facing(s, x, y, b)
 
 

@@ -9,7 +9,7 @@ import math
 from typing import Mapping, Optional, Sequence, Tuple
 
 from .geometry import Vec2, bearing, field_to_robot, norm, robot_to_field
-from .sensors import Obstacle, SoccerSensors
+from .sensors import Obstacle, SoccerSensors, TeammateInfo
 
 
 def own_ball_ok(s: SoccerSensors, min_confidence: float) -> bool:
@@ -182,6 +182,11 @@ def time_to_ball(s: SoccerSensors, p: Mapping[str, float]) -> Optional[float]:
     return t
 
 
+def fresh_teammates(s: SoccerSensors, stale_s: float) -> Tuple[TeammateInfo, ...]:
+    """The teammates on the field whose last message is fresh: where they are and what they do."""
+    return tuple(m for m in s.team if not m.penalized and m.age_s <= stale_s and m.number != s.me.number)
+
+
 #: m: a teammate's reported position this close to a seen robot is that robot.
 SAME_ROBOT_M = 0.35
 
@@ -192,9 +197,7 @@ def robots_around(s: SoccerSensors, stale_s: float = 2.5) -> Tuple[Obstacle, ...
     out = list(s.obstacles)
     if s.pose.confidence <= 0:
         return tuple(out)
-    for m in s.team:
-        if m.penalized or m.age_s > stale_s or m.number == s.me.number:
-            continue
+    for m in fresh_teammates(s, stale_s):
         rel = field_to_robot(s.pose.pose_field, (m.pose_field[0], m.pose_field[1]))
         if any(math.hypot(rel[0] - o.position_robot[0], rel[1] - o.position_robot[1]) < SAME_ROBOT_M
                for o in s.obstacles):
