@@ -298,7 +298,7 @@ def test_reports_render_in_headless_chromium(tmp_path, browser):
     assert len(charts) == 5
     _render(browser, os.path.join(_tournament_dir(tmp_path), "matches", "seed_0", "report.html"))
     charts = _render(browser, write_report(_ablation_dir(tmp_path)))
-    assert len(charts) == 12  # eleven measures and the behaviour count
+    assert len(charts) == len(ABLATION_MEASURES) + 1  # every measure (play figures too) and the behaviour count
 
 
 def test_a_real_short_match_report_renders_with_its_video(tmp_path, browser):
