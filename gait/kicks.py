@@ -151,9 +151,30 @@ def _side_right() -> KickType:
     )
 
 
+#: rad: the inner forward kick's ball turns this much toward the support foot (measured -18..+3 deg).
+INNER_KICK_TURN = math.radians(-6.0)
+
+
+def _forward_inner_left(forward: KickType) -> KickType:
+    """The forward kick's script for a ball nearer the middle, in the gap between the feet.
+
+    A walk that stops at the ball, or a dribble, leaves it centred between the feet, where no
+    other region reaches (the side kicks start 2.2 cm out): the robot stood there until the kick
+    timed out. Struck with the inside of the kicking foot's toe the ball goes 0.87-1.04 m, turned
+    -18..+3 deg toward the support side (measured over the region's corners, no fall); at
+    x = 0.125 the kicker tipped over (docs/gait.md). The region is 3 cm deep so that it keeps
+    room inside the line-up's entry margin.
+    """
+    turn = INNER_KICK_TURN
+    return replace(forward, name="forward_inner_left", direction=(math.cos(turn), math.sin(turn)),
+                   region=KickRegion(0.133, 0.163, 0.0, 0.03))
+
+
 def _registry() -> dict[str, KickType]:
     fl, sr = _forward_left(), _side_right()
-    kinds = (fl, fl.mirrored("right", "forward_right"), sr, sr.mirrored("right", "side_left"))
+    inner = _forward_inner_left(fl)
+    kinds = (fl, fl.mirrored("right", "forward_right"), inner, inner.mirrored("right", "forward_inner_right"),
+             sr, sr.mirrored("right", "side_left"))
     return {k.name: k for k in kinds}
 
 

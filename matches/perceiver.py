@@ -44,7 +44,8 @@ SEEN_RECENTLY_S = 1.0
 
 
 #: Median ball travel of each kick (m), measured by tests/benchmarks/bench_gait.py (docs/gait.md).
-MEASURED_KICK_TRAVEL_M = {"forward_left": 1.0, "forward_right": 1.0, "side_left": 0.75, "side_right": 0.75}
+MEASURED_KICK_TRAVEL_M = {"forward_left": 1.0, "forward_right": 1.0, "forward_inner_left": 0.95,
+                          "forward_inner_right": 0.95, "side_left": 0.75, "side_right": 0.75}
 
 
 def kick_regions() -> tuple[KickRegion, ...]:

@@ -269,13 +269,8 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     if opponent_near_ball(s, ball, p["contest_radius"]):
         # Contested: no time to turn the shot; put the ball in the nearest region of a kick that
         # does not send it into the robot at the ball.
-        free = [r for r in s.kicks if not kick_jammed(s, ball, r)]
-        k = min(free, key=lambda r: math.hypot(ball[0] - r.centre_robot[0], ball[1] - r.centre_robot[1]),
-                default=None)
-        if k is None:
-            return (0.0, 0.0, 0.0)
-        cx, cy = k.centre_robot
-        return limit_gait(p, p["lineup_gain"] * (ball[0] - cx), p["lineup_gain"] * (ball[1] - cy), 0.0)
+        k = nearest_free_kick(s, ball)
+        return shuffle_into(p, ball, k) if k is not None else (0.0, 0.0, 0.0)
     k = lined_up_kick(s, ctx, ball)
     if k is None:
         return None
@@ -293,6 +288,19 @@ JAM_RADIUS = 0.35
 #: ... within this angle of a kick's direction, jams the ball: the foot meets a ball that cannot
 #: move and the kicker tips over (most kicks that fell in the drills against a goalie did).
 JAM_ANGLE = math.radians(50.0)
+
+
+def nearest_free_kick(s: SoccerSensors, ball: Vec2) -> Optional[KickRegion]:
+    """The kick whose region centre is nearest the ball, of those not jammed by a robot at it."""
+    free = [k for k in s.kicks if not kick_jammed(s, ball, k)]
+    return min(free, key=lambda k: math.hypot(ball[0] - k.centre_robot[0], ball[1] - k.centre_robot[1]),
+               default=None)
+
+
+def shuffle_into(p: Mapping[str, Any], ball: Vec2, kick: KickRegion) -> tuple:
+    """A gait that moves the robot (not turning) to bring the ball to the kick region's centre."""
+    cx, cy = kick.centre_robot
+    return limit_gait(p, p["lineup_gain"] * (ball[0] - cx), p["lineup_gain"] * (ball[1] - cy), 0.0)
 
 
 def kick_jammed(s: SoccerSensors, ball: Vec2, kick: KickRegion) -> bool:
@@ -322,6 +330,23 @@ def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
         if k.contains(ball, p["kick_vote_margin"]) and not kick_jammed(s, ball, k):
             votes[k.name] = (1.0 + max(0.0, math.cos(wrap(want - k.direction_robot)))) * min(1.0, k.distance)
     return votes or None
+
+
+def settle_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+    """Stopping at the ball takes a step or two, which can leave it a centimetre or two outside
+    every kick region: then the robot, standing, shuffles it into the nearest region of a free
+    kick; a ball inside one, or a robot still stopping, gets a zero gait (kicks start from a
+    stable stand). Without it the robot stood through the kick timeout, and lined up again to
+    the same spot."""
+    p = ctx.params
+    if not own_ball_ok(s, p["lost_confidence"]) or s.motion.current_kick is not None:
+        return None
+    ball = s.ball.position_robot
+    k = nearest_free_kick(s, ball)
+    votable = any(r.contains(ball, p["kick_vote_margin"]) and not kick_jammed(s, ball, r) for r in s.kicks)
+    if k is None or votable or s.motion.state != "standing":
+        return (0.0, 0.0, 0.0)
+    return shuffle_into(p, ball, k)
 
 
 @condition(name="Kick Started")
@@ -408,13 +433,13 @@ def make_line_up(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> Be
 
 def make_kick_ball(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> Behavior:
     return Behavior("KickBall", [
-        ControlState("Request", policies={"kick": kick_votes},
+        ControlState("Request", policies={"kick": kick_votes, "gait": settle_ball},
                      transitions=[Transition("Kicking", kick_started),
                                   Transition("Done", after(params["kick_timeout"]), name="Kick Timeout")]),
         ControlState("Kicking", transitions=[Transition("Done", kick_over, min_dwell=0.2),
                                              Transition("Done", after(params["kick_timeout"]), name="Kick Timeout")]),
         ControlState("Done", final=True),
-    ], writes=("kick",), params=_with_aim(pick(params, "ball", "attacker"), aim),
+    ], writes=("kick", "gait"), params=_with_aim(pick(params, "gait", "ball", "attacker"), aim),
         doc="Vote for the kicks whose region holds the ball")
 
 

@@ -20,7 +20,14 @@ def test_every_kick_declares_a_region_and_direction():
     assert KICK_TYPES["forward_left"].region.center()[1] > 0 > KICK_TYPES["forward_right"].region.center()[1]
 
 
-@pytest.mark.parametrize("name", ["forward_left", "forward_right"])
+def test_a_ball_centred_between_the_feet_lies_in_a_kick_region():
+    # The walk stops with the ball there, and the dribble keeps it there: a gap between the
+    # regions left the robot standing at the ball until its kick timed out.
+    for y in (-0.02, -0.01, 0.0, 0.01, 0.02):
+        assert any(k.region.contains(0.145, y) for k in KICK_TYPES.values()), y
+
+
+@pytest.mark.parametrize("name", ["forward_left", "forward_right", "forward_inner_left", "forward_inner_right"])
 def test_forward_kick_moves_ball_forward_without_falling(name):
     out = run_drill("kick", 0, {"kick": name})
     assert out["accepted"], out["refusal"]

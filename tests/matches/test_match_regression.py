@@ -185,18 +185,30 @@ def _score_against_stand_still(seed: int) -> dict:
 def test_our_team_scores_against_a_team_that_stands_still():
     """>= 4 of 5 seeds score within 3 simulated minutes, camera perception (two processes).
 
-    Deterministic (same seeds, same results). Measured 5 of 5 (docs/matches.md); a ball at a
-    standing robot's feet is kicked out sideways and a ball on the goal line is kicked into the net.
+    Deterministic (same seeds, same results); docs/matches.md has the measured times. A seed's
+    match is started only while the ones in play could not decide the verdict by themselves:
+    when the first four all score, the fifth is never played.
     """
     import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
+    seeds, needed = list(range(1, 6)), 4
+    allowed_misses = len(seeds) - needed
+    outcomes, playing = [], set()
     # spawn, not fork: this process already holds EGL contexts and rerun threads, which a forked
     # child inherits in a broken state (it hangs).
     with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as pool:
-        outcomes = list(pool.map(_score_against_stand_still, range(1, 6)))
+        while True:
+            scored = sum(o["home"] > 0 for o in outcomes)
+            undecided = scored < needed and len(outcomes) - scored <= allowed_misses
+            while undecided and seeds and len(playing) < 2 and scored + len(playing) < needed:
+                playing.add(pool.submit(_score_against_stand_still, seeds.pop(0)))
+            if not playing:
+                break
+            done, playing = wait(playing, return_when=FIRST_COMPLETED)
+            outcomes += [f.result() for f in done]
     scored = [o for o in outcomes if o["home"] > 0]
-    assert len(scored) >= 4, outcomes
+    assert len(scored) >= needed, sorted(outcomes, key=lambda o: o["seed"])
 
 
 @pytest.mark.parametrize("hz", [0.0, -5.0, 250.0, float("nan")])

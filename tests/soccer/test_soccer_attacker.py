@@ -131,6 +131,23 @@ def test_no_kick_request_while_ball_outside_every_region():
     assert kick_votes(snap(0.0, ball_at(0.5, 0.0)), Ctx) is None
 
 
+def test_a_ball_stopped_just_beyond_the_regions_is_shuffled_in_before_the_kick():
+    """The walk takes a step to stop: KickBall steps toward a ball left just outside every region,
+    holds still once a kick can take it, and never walks while the robot is still stopping."""
+    from behaviors.soccer.skills import settle_ball
+    robot = build_soccer_robot()
+
+    class Ctx:
+        params = robot.hsm.behaviors["KickBall"].params
+    far = max(r.x_max for r in DEFAULT_KICKS) + 0.02
+    standing, walking = MotionInfo(state="standing"), MotionInfo(state="walking")
+    vx, vy, wz = settle_ball(snap(0.0, ball_at(far, 0.0), motion=standing), Ctx)
+    assert vx > 0.0 and wz == 0.0
+    cx, cy = DEFAULT_KICKS[0].centre_robot
+    assert settle_ball(snap(0.0, ball_at(cx, cy), motion=standing), Ctx) == (0.0, 0.0, 0.0)
+    assert settle_ball(snap(0.0, ball_at(far, 0.0), motion=walking), Ctx) == (0.0, 0.0, 0.0)
+
+
 def test_open_shot_blocked_by_robot_in_the_way_delays_the_kick():
     robot = build_soccer_robot()
     t = 0.0
