@@ -269,7 +269,7 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     if opponent_near_ball(s, ball, p["contest_radius"]):
         # Contested: no time to turn the shot; put the ball in the nearest region of a kick that
         # does not send it into the robot at the ball.
-        k = nearest_free_kick(s, ball)
+        k = nearest_kick(ball, free_kicks(s, ball))
         return shuffle_into(p, ball, k) if k is not None else (0.0, 0.0, 0.0)
     k = lined_up_kick(s, ctx, ball)
     if k is None:
@@ -290,10 +290,14 @@ JAM_RADIUS = 0.35
 JAM_ANGLE = math.radians(50.0)
 
 
-def nearest_free_kick(s: SoccerSensors, ball: Vec2) -> Optional[KickRegion]:
-    """The kick whose region centre is nearest the ball, of those not jammed by a robot at it."""
-    free = [k for k in s.kicks if not kick_jammed(s, ball, k)]
-    return min(free, key=lambda k: math.hypot(ball[0] - k.centre_robot[0], ball[1] - k.centre_robot[1]),
+def free_kicks(s: SoccerSensors, ball: Vec2) -> list:
+    """The kicks that do not drive the ball into a robot standing at it."""
+    return [k for k in s.kicks if not kick_jammed(s, ball, k)]
+
+
+def nearest_kick(ball: Vec2, kicks) -> Optional[KickRegion]:
+    """The kick whose region centre is nearest the ball (None for no kicks)."""
+    return min(kicks, key=lambda k: math.hypot(ball[0] - k.centre_robot[0], ball[1] - k.centre_robot[1]),
                default=None)
 
 
@@ -326,8 +330,8 @@ def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
     ball = s.ball.position_robot
     want = shot_direction(s, p, ball)
     votes = {}
-    for k in s.kicks:
-        if k.contains(ball, p["kick_vote_margin"]) and not kick_jammed(s, ball, k):
+    for k in free_kicks(s, ball):
+        if k.contains(ball, p["kick_vote_margin"]):
             votes[k.name] = (1.0 + max(0.0, math.cos(wrap(want - k.direction_robot)))) * min(1.0, k.distance)
     return votes or None
 
@@ -342,9 +346,9 @@ def settle_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     if not own_ball_ok(s, p["lost_confidence"]) or s.motion.current_kick is not None:
         return None
     ball = s.ball.position_robot
-    k = nearest_free_kick(s, ball)
-    votable = any(r.contains(ball, p["kick_vote_margin"]) and not kick_jammed(s, ball, r) for r in s.kicks)
-    if k is None or votable or s.motion.state != "standing":
+    free = free_kicks(s, ball)
+    k = nearest_kick(ball, free)
+    if k is None or any(r.contains(ball, p["kick_vote_margin"]) for r in free) or s.motion.state != "standing":
         return (0.0, 0.0, 0.0)
     return shuffle_into(p, ball, k)
 
