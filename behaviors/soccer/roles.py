@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any, Dict, Mapping, Optional
 
 from behaviors.engine.behavior import Behavior, ControlState, Transition
-from behaviors.engine.conditions import Condition, child_finished, condition
+from behaviors.engine.conditions import Condition, after, child_finished, condition
 from behaviors.engine.hysteresis import Hysteresis, Threshold
 
 from . import skills as sk
@@ -25,7 +25,7 @@ from .geometry import norm, wrap
 from .sensors import SoccerSensors
 from .team_config import pick
 from .aim import ShotAim
-from .world import ball_field, own_ball_ok
+from .world import ball_field, fresh_teammates, own_ball_ok, time_to_ball
 
 
 # --- conditions (named: the names label the transitions in logs and graphs) -----------------
@@ -100,6 +100,22 @@ class Conditions:
         self.goalie_clear = Threshold("Ball In Box", box_ball_distance, enter_below=p["clear_enter"],
                                       leave_above=p["clear_leave"])
 
+        def goalie_lead(s: SoccerSensors, ctx: Any) -> Optional[float]:
+            """Seconds by which this robot reaches the ball before every field teammate (from their
+            messages; a fallen one reports itself slow). None without a ball."""
+            mine = time_to_ball(s, p)
+            if mine is None:
+                return None
+            theirs = [m.time_to_ball_s for m in fresh_teammates(s, p["stale_s"]) if m.time_to_ball_s is not None]
+            return (min(theirs) - mine) if theirs else math.inf
+
+        # A goalie and an Attacker running at the same ball in the box met there and fell over each
+        # other (the most teammate contacts in 600 s matches): the goalie clears only when it is
+        # clearly first, and leaves the ball to a teammate that gets there first.
+        self.goalie_first = Threshold("Goalie First", goalie_lead, enter_above=p["first_enter_s"],
+                                      leave_below=p["first_leave_s"])
+        self.goalie_may_clear = self.goalie_clear & self.goalie_first
+
         @condition(name="Shot On Goal")
         def shot_on_goal(s: SoccerSensors, ctx: Any) -> bool:
             pose = targets.block_pose(s, team_ctx)  # the team's parameters, not the role's
@@ -131,6 +147,25 @@ class Conditions:
                     return False
                 return not sk.opponent_near_ball(s, s.ball.position_robot, clear, ahead_only=True)
             return test
+
+        def opponent_on_ball(near_m: float, margin_m: float):
+            def test(s: SoccerSensors, ctx: Any) -> bool:
+                if not own_ball_ok(s, p["lost_confidence"]):
+                    return False
+                ball = s.ball.position_robot
+                mine = norm(ball)
+                for ob in s.obstacles:
+                    if ob.team_is_mine is True:
+                        continue
+                    d = math.hypot(ob.position_robot[0] - ball[0], ob.position_robot[1] - ball[1])
+                    if d < near_m and d < mine - margin_m:
+                        return True
+                return False
+            return test
+
+        enter_on, stay_on = (opponent_on_ball(p["mark_enter_m"], p["mark_margin_m"]),
+                             opponent_on_ball(p["mark_leave_m"], 0.0))
+        self.opponent_on_ball = Hysteresis("Opponent On Ball", enter=enter_on, leave=lambda s, c: not stay_on(s, c))
 
         enter_lane = dribble_lane(p["dribble_enter_deg"], p["dribble_enter_m"], p["dribble_clear_enter"])
         stay_lane = dribble_lane(p["dribble_leave_deg"], p["dribble_leave_m"], p["dribble_clear_leave"])
@@ -178,17 +213,27 @@ def make_skills(p: Mapping[str, Any]) -> Skills:
 def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
     """Fig. 3: SearchBall -> ApproachBall -> LineUp -> Kick, on perceived ball and goal, plus
     Dribble: from ApproachBall, a ball at the feet with the goal ahead and no opponent near is
-    walked toward the goal; an opponent closing in (or the ball lost from the feet) ends it."""
+    walked toward the goal; an opponent closing in (or the ball lost from the feet) ends it; and
+    MarkBall: an opponent already at the ball is not pushed into (two robots lining up at one
+    ball fell over each other more than anything else) but marked from the goal side until the
+    ball is free, or for at most ``mark_max_s``."""
     kick_done = child_finished("KickBall")
     give_way = Transition("GiveWay", c.their_set_play)
     walk_off = sk.make_walk_to_pose(p, "WalkClearOfSetPlay", targets.give_way_pose, "spacing")
+    mark = sk.make_walk_to_pose(p, "WalkToMarkPose", targets.mark_pose, "attacker")
     return Behavior("Attacker", [
         ControlState("SearchBall", activates=[k.search],
                      transitions=[Transition("ApproachBall", c.ball_found)]),
         ControlState("ApproachBall", activates=[k.walk_to_ball, k.track_ball, k.avoid],
                      transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                                  Transition("MarkBall", c.opponent_on_ball, min_dwell=p["mark_again_after"]),
                                   Transition("Dribble", c.dribble_lane),
                                   Transition("LineUp", c.ball_close)]),
+        ControlState("MarkBall", activates=[mark, k.track_ball, k.avoid],
+                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                                  Transition("ApproachBall", ~c.opponent_on_ball, name="Ball Free"),
+                                  Transition("ApproachBall", after(p["mark_max_s"]), name="Marked Long")],
+                     doc="An opponent is at the ball first: stand goal-side of it rather than push into it"),
         ControlState("Dribble", activates=[k.dribble, k.track_ball, k.avoid],
                      transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
                                   Transition("LineUp", ~c.dribble_lane & c.ball_close, name="Lane Closed"),
@@ -200,7 +245,8 @@ def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
                                   Transition("Kick", c.ball_in_region & c.goal_in_front, name="Blocked Too Long",
                                              hold=p["blocked_kick_after"]),
                                   Transition("Kick", c.ball_in_region & c.contested, name="Contested",
-                                             hold=p["contest_kick_after"])]),
+                                             hold=p["contest_kick_after"]),
+                                  Transition("MarkBall", c.opponent_on_ball, hold=p["mark_lineup_hold"])]),
         ControlState("Kick", activates=[k.kick, k.track_ball],
                      transitions=[Transition("ApproachBall", kick_done & c.ball_found, name="Kick Done"),
                                   Transition("SearchBall", kick_done, name="Kick Done, Ball Lost")]),
@@ -214,11 +260,13 @@ def make_clear_ball(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
     """Approach, line up toward the opponent goal and kick, open shot or not (a clearance)."""
     kick_done = child_finished("KickBall")
     return Behavior("ClearBall", [
-        ControlState("Approach", activates=[k.walk_to_ball, k.track_ball],
+        ControlState("Approach", activates=[k.walk_to_ball, k.track_ball, k.avoid],
                      transitions=[Transition("LineUp", c.ball_close)]),
         ControlState("LineUp", activates=[k.line_up, k.track_ball],
                      transitions=[Transition("Approach", ~c.ball_close, name="Ball Far"),
-                                  Transition("Kick", c.ball_in_region & c.goal_in_front, name="Lined Up")]),
+                                  Transition("Kick", c.ball_in_region & c.goal_in_front, name="Lined Up"),
+                                  Transition("Kick", c.ball_in_region & c.contested, name="Contested",
+                                             hold=p["contest_kick_after"])]),
         ControlState("Kick", activates=[k.kick, k.track_ball],
                      transitions=[Transition("Approach", kick_done, name="Kick Done")]),
     ], doc="Clear the ball upfield")
@@ -247,11 +295,12 @@ def make_goalie(p: Mapping[str, Any], k: Skills, c: Conditions, clear: Behavior)
     return Behavior("Goalie", [
         ControlState("Guard", activates=[guard, k.track_ball],
                      transitions=[Transition("Block", c.shot_on_goal),
-                                  Transition("Clear", c.goalie_clear)]),
+                                  Transition("Clear", c.goalie_may_clear)]),
         ControlState("Block", activates=[block, k.track_ball],
                      transitions=[Transition("Guard", ~c.shot_on_goal, name="Shot Over", hold=0.5)]),
         ControlState("Clear", activates=[clear],
-                     transitions=[Transition("Guard", ~c.goalie_clear, name="Ball Out Of Box")]),
+                     transitions=[Transition("Guard", ~c.goalie_clear, name="Ball Out Of Box"),
+                                  Transition("Guard", ~c.goalie_first, name="Teammate First")]),
     ], params=pick(p, "goalie"), doc="Stay between ball and goal; block shots; clear balls in the box")
 
 

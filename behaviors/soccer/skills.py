@@ -270,7 +270,7 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
         # Contested: no time to turn the shot; put the ball in the nearest region of a kick that
         # does not send it into the robot at the ball.
         k = nearest_kick(ball, free_kicks(s, ball))
-        return shuffle_into(p, ball, k) if k is not None else (0.0, 0.0, 0.0)
+        return yield_to_robots(s, shuffle_into(p, ball, k), p["touch_gap"]) if k is not None else (0.0, 0.0, 0.0)
     k = lined_up_kick(s, ctx, ball)
     if k is None:
         return None
@@ -280,7 +280,28 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     bx, by = ball
     vx = wz * by + p["lineup_gain"] * (bx - cx)
     vy = -wz * bx + p["lineup_gain"] * (by - cy)
-    return limit_gait(p, vx, vy, wz)
+    return yield_to_robots(s, limit_gait(p, vx, vy, wz), p["touch_gap"])
+
+
+#: m: this robot's own footprint radius (as `Obstacle.radius` is the others').
+OWN_RADIUS = 0.15
+
+
+def yield_to_robots(s: SoccerSensors, gait: tuple, gap: float) -> tuple:
+    """The gait without the part that walks into a robot whose footprint is within ``gap`` of
+    this one's: lining up at a ball an opponent also plays, both robots shuffled into each other
+    and one tipped over (a third of the falls in 600 s matches). Turning and moving away stay."""
+    vx, vy, wz = gait
+    for ob in s.obstacles:
+        x, y = ob.position_robot
+        centre = math.hypot(x, y)
+        if centre < 1e-6 or centre - ob.radius - OWN_RADIUS > gap:
+            continue
+        ux, uy = x / centre, y / centre
+        into = vx * ux + vy * uy
+        if into > 0.0:
+            vx, vy = vx - into * ux, vy - into * uy
+    return (vx, vy, wz)
 
 
 #: m: a robot whose footprint is this near the ball, ...
@@ -350,7 +371,7 @@ def settle_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     k = nearest_kick(ball, free)
     if k is None or any(r.contains(ball, p["kick_vote_margin"]) for r in free) or s.motion.state != "standing":
         return (0.0, 0.0, 0.0)
-    return shuffle_into(p, ball, k)
+    return yield_to_robots(s, shuffle_into(p, ball, k), p["touch_gap"])
 
 
 @condition(name="Kick Started")

@@ -134,6 +134,21 @@ def give_way_pose(s: SoccerSensors, ctx: Any) -> Pose2:
     return _facing(s, x, y, b)
 
 
+def mark_pose(s: SoccerSensors, ctx: Any) -> Optional[Pose2]:
+    """An opponent plays the ball: ``mark_distance`` from it on the line to the own goal, facing
+    it: in the way of its shot, clear of its feet, and first at the ball once it is kicked."""
+    p = ctx.params
+    b = ball_field(s, p)
+    if b is None:
+        return None
+    gx, gy = s.field.own_goal_field
+    dx, dy = gx - b[0], gy - b[1]
+    L = math.hypot(dx, dy)
+    ux, uy = (dx / L, dy / L) if L > 1e-6 else (-1.0, 0.0)
+    x, y = _inside(s, b[0] + ux * p["mark_distance"], b[1] + uy * p["mark_distance"])
+    return _facing(s, x, y, b)
+
+
 def guard_pose(s: SoccerSensors, ctx: Any) -> Pose2:
     """Goalie: in front of the goal line, shifted toward the ball's side (between ball and goal)."""
     p = ctx.params

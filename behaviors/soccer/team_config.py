@@ -93,6 +93,14 @@ class AttackerSection:
     contest_radius: float = 0.45   # m: an opponent's footprint this close to the ball contests it ...
     contest_kick_after: float = 0.3  # s: ... and the ball in a kick region is kicked at once, aimed or not
     kick_timeout: float = 4.0      # s
+    mark_enter_m: float = 0.3      # m: an opponent's centre this near the ball, and nearer it than this robot by ...
+    mark_margin_m: float = 0.15    # ... this much, has the ball: mark it (MarkBall) ...
+    mark_leave_m: float = 0.45     # ... until no opponent is this near it (or this robot is nearer)
+    mark_distance: float = 0.6     # m from the ball, on its line to the own goal
+    mark_max_s: float = 5.0        # s: marked this long, go for the ball anyway ...
+    mark_again_after: float = 2.0  # ... and approach at least this long before marking again
+    mark_lineup_hold: float = 1.0  # s: lining up, an opponent nearer the ball this long: mark it
+    touch_gap: float = 0.03        # m between footprints: lining up, never step toward a robot this near
     search_look_s: float = 3.0     # stand and sweep the head first ...
     search_turn_s: float = 4.0     # ... then turn in place while sweeping
     search_turn_speed: float = 0.5  # rad/s
@@ -141,6 +149,8 @@ class GoalieSection:
     guard_offset: float = 0.35     # m in front of the goal line
     clear_enter: float = 0.9       # m: ball this close and in the penalty area -> clear it
     clear_leave: float = 1.4
+    first_enter_s: float = 1.0     # s: clears only when this much sooner at the ball than every field teammate ...
+    first_leave_s: float = -0.5    # ... and leaves it to a teammate that gets there this much sooner
     block_speed: float = 0.3       # m/s toward the goal: block (side-step to the crossing)
 
 
@@ -180,6 +190,7 @@ HYSTERESIS_PAIRS: Tuple[Tuple[str, str, str], ...] = (
     ("attacker", "align_enter_deg", "align_leave_deg"),
     ("attacker", "kick_margin", "kick_stay_margin"),
     ("goalie", "clear_enter", "clear_leave"),
+    ("goalie", "first_enter_s", "first_leave_s"),
 )
 #: ... and these dwell times and switching costs become 0.
 HYSTERESIS_DWELLS: Tuple[Tuple[str, str], ...] = (

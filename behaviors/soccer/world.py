@@ -193,17 +193,29 @@ SAME_ROBOT_M = 0.35
 
 def robots_around(s: SoccerSensors, stale_s: float = 2.5) -> Tuple[Obstacle, ...]:
     """Every robot this one knows of nearby (robot frame): the ones it sees, and the teammates
-    that report where they are (behind it, or hidden from the camera) but are not seen."""
-    out = list(s.obstacles)
+    that report where they are (behind it, or hidden from the camera) but are not seen.
+
+    A teammate that reports itself fallen lies at full length, so its footprint is
+    ``FALLEN_RADIUS`` (seen or not): walking up to a lying robot's trunk kicked its legs and
+    tangled both (most teammate contacts in 600 s matches were robots on the ground)."""
     if s.pose.confidence <= 0:
-        return tuple(out)
+        return tuple(s.obstacles)
+    out = list(s.obstacles)
     for m in fresh_teammates(s, stale_s):
         rel = field_to_robot(s.pose.pose_field, (m.pose_field[0], m.pose_field[1]))
-        if any(math.hypot(rel[0] - o.position_robot[0], rel[1] - o.position_robot[1]) < SAME_ROBOT_M
-               for o in s.obstacles):
-            continue
-        out.append(Obstacle(rel, team_is_mine=True))
+        radius = FALLEN_RADIUS if m.fallen else Obstacle.radius
+        seen = [i for i, o in enumerate(out) if o.team_is_mine is not False and i < len(s.obstacles)
+                and math.hypot(rel[0] - o.position_robot[0], rel[1] - o.position_robot[1]) < SAME_ROBOT_M]
+        if not seen:
+            out.append(Obstacle(rel, team_is_mine=True, radius=radius))
+        elif m.fallen:
+            i = seen[0]
+            out[i] = Obstacle(out[i].position_robot, team_is_mine=True, radius=max(radius, out[i].radius))
     return tuple(out)
+
+
+#: m: the footprint of a robot lying on the ground (a 0.45 m tall robot, measured from its trunk).
+FALLEN_RADIUS = 0.3
 
 
 def nearest(points: Sequence[Vec2]) -> Optional[Vec2]:

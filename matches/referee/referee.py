@@ -46,6 +46,10 @@ class RefereeConfig:
     stuck_seconds: float = 120.0
     fallen_penalty_after_seconds: float = 20.0
     removal_seconds: float = 10.0
+    #: m: a ball put back into play is placed this far from every robot's trunk, slid along its
+    #: line from where it left (placed into a robot's feet, it went out again at once: five
+    #: throw-ins in one second).
+    placement_clearance_m: float = 0.35
     #: Drills start in PLAYING with the ball free (no READY/SET, no kick-off restrictions).
     start_playing: bool = False
 
@@ -163,6 +167,7 @@ class Referee:
         self._last_t: float | None = None
         self._ball_in_play = False
         self._kickoff_spot = (0.0, 0.0)
+        self._robot_xy: list[tuple[float, float]] = []
         self._touched_since_kickoff: set[str] = set()
         self._kicker: str | None = None
         self._last_touch: str | None = None
@@ -214,6 +219,7 @@ class Referee:
         self._last_t = t
         for r in robots:
             self._robots.setdefault(r.name, _RobotRecord(team=r.team))
+        self._robot_xy = [(r.x, r.y) for r in robots]
         if touches:
             self._last_touch = touches[-1]
             self._touched_since_kickoff.update(touches)
@@ -326,8 +332,22 @@ class Referee:
         y = math.copysign(f.goal_area_width / 2, by) if by else 0.0
         self._restart(t, SetPlay.GOAL_KICK, defending, x, y, out)
 
+    def _clear_spot(self, x: float, y: float, along: tuple[float, float]) -> tuple[float, float]:
+        """The point nearest (x, y) along the unit direction ``along`` that keeps
+        ``placement_clearance_m`` from every robot, within the field; (x, y) if none does."""
+        f, clear = self.field, self.config.placement_clearance_m
+        for k in range(41):
+            step = 0.1 * ((k + 1) // 2) * (1 if k % 2 else -1)
+            px = max(-f.half_length, min(f.half_length, x + step * along[0]))
+            py = max(-f.half_width, min(f.half_width, y + step * along[1]))
+            if all(math.hypot(px - rx, py - ry) >= clear for rx, ry in self._robot_xy):
+                return px, py
+        return x, y
+
     def _restart(self, t: float, kind: SetPlay, team: str | None, x: float, y: float,
                  out: RefereeOutput) -> None:
+        along = (0.0, 1.0) if kind == SetPlay.GOAL_KICK else (1.0, 0.0)  # along its line
+        x, y = self._clear_spot(x, y, along)
         self.set_play = kind
         self.kicking_team = team
         self._set_play_since = t

@@ -96,6 +96,19 @@ def test_throw_in_for_the_other_team_where_the_ball_left():
     assert ref.view(t).set_play == SetPlay.THROW_IN
 
 
+def test_the_ball_is_put_back_clear_of_a_robot_standing_at_the_spot():
+    """Placed into the feet of the robot that knocked it out, the ball went out again at once
+    (five throw-ins in one second): the spot slides along the touch line until it is clear."""
+    ref = Referee(("home", "away"), FAST)
+    t = to_playing(ref)
+    at_line = [RobotTruth("home_1", "home", 1.55, 2.9, False), RobotTruth("away_1", "away", 1, 0, False)]
+    out = ref.update(t, (1.5, 3.0 + R + 0.01, R), at_line, ["home_1"])
+    place = next(p for p in out.placements if isinstance(p, PlaceBall))
+    assert place.y == pytest.approx(3.0)
+    assert abs(place.x - 1.5) <= 0.5
+    assert ((place.x - 1.55) ** 2 + (place.y - 2.9) ** 2) ** 0.5 >= FAST.placement_clearance_m
+
+
 def test_goal_line_out_corner_when_defenders_touched_last_else_goal_kick():
     ref = Referee(("home", "away"), FAST)
     t = to_playing(ref)

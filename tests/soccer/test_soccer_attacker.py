@@ -273,3 +273,52 @@ def test_a_ball_on_the_goal_line_is_aimed_into_the_net_not_along_the_line():
     along_the_line = math.atan2(0.0 - 0.5, 4.5 - 4.45)          # toward the centre of the mouth
     assert abs(along_the_line) > math.radians(80)
     assert abs(want) < math.radians(60)
+
+
+def test_lining_up_never_steps_into_a_touching_robot():
+    """Both robots at one ball shuffled into each other and one tipped over: the line-up drops the
+    part of its gait that walks into a robot it touches, and keeps the rest."""
+    from behaviors.soccer.skills import OWN_RADIUS, yield_to_robots
+    touching = Obstacle((OWN_RADIUS + 0.15, 0.0), team_is_mine=False)
+    s = snap(0.0, ball_at(0.15, 0.0), obstacles=(touching,))
+    assert yield_to_robots(s, (0.1, 0.05, 0.3), 0.03) == (0.0, 0.05, 0.3)
+    assert yield_to_robots(s, (-0.1, 0.0, 0.0), 0.03) == (-0.1, 0.0, 0.0)      # backing off stays
+    apart = snap(0.0, ball_at(0.15, 0.0), obstacles=(Obstacle((0.6, 0.0), team_is_mine=False),))
+    assert yield_to_robots(apart, (0.1, 0.0, 0.0), 0.03) == (0.1, 0.0, 0.0)
+
+
+def test_goalie_leaves_a_ball_in_its_box_to_a_teammate_that_gets_there_first():
+    """A goalie and an Attacker running at one ball in the box met there and fell over each other:
+    the goalie clears only when it is clearly first at the ball."""
+    from behaviors.soccer import TeammateInfo
+    me = RobotId("home_1", "home", 1)
+    keeper = PoseBelief(-4.1, 0.0, 0.0, 0.9)
+
+    def goalie_state(team):
+        robot = build_soccer_robot()
+        for i in range(20):
+            s = SoccerSensors(now=0.05 * i, me=me, pose=keeper, ball=ball_at(0.5, 0.0), team=team)
+            cmd = robot.tick(s, 0.05 * i)
+        assert cmd.role == "Goalie"
+        return cmd.result.state_of("Goalie")
+
+    assert goalie_state(()) == "Clear"
+    attacker = TeammateInfo("home_2", 2, pose_field=(-3.8, 0.3, 0.0), pose_confidence=0.9,
+                            ball_field=(-3.6, 0.0), ball_confidence=1.0, time_to_ball_s=0.5, role="Attacker")
+    assert goalie_state((attacker,)) == "Guard"
+
+
+def test_an_opponent_first_at_the_ball_is_marked_from_the_goal_side_not_pushed_into():
+    robot = build_soccer_robot()
+    t, states, cmd = 0.0, [], None
+    on_ball = (Obstacle((1.15, 0.0), team_is_mine=False),)        # its feet at the ball, 1 m ahead
+    for _ in range(60):                                            # 3 s: approach first, then mark
+        cmd = robot.tick(snap(t, ball_at(1.0, 0.0), obstacles=on_ball), t)
+        states.append(cmd.result.state_of("Attacker"))
+        t += 0.05
+    assert "ApproachBall" in states and states[-1] == "MarkBall"
+    assert "WalkToMarkPose" in cmd.result.record("Attacker").children
+    assert cmd.gait[0] > 0.0                                       # toward the goal side of the ball, 0.6 m off
+    away = (Obstacle((2.0, 0.8), team_is_mine=False),)             # the ball is free again
+    cmd = robot.tick(snap(t, ball_at(1.0, 0.0), obstacles=away), t)
+    assert cmd.result.state_of("Attacker") == "ApproachBall"
