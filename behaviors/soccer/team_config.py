@@ -191,10 +191,12 @@ HYSTERESIS_PAIRS: Tuple[Tuple[str, str, str], ...] = (
     ("attacker", "kick_margin", "kick_stay_margin"),
     ("goalie", "clear_enter", "clear_leave"),
     ("goalie", "first_enter_s", "first_leave_s"),
+    ("attacker", "mark_enter_m", "mark_leave_m"),
 )
 #: ... and these dwell times and switching costs become 0.
 HYSTERESIS_DWELLS: Tuple[Tuple[str, str], ...] = (
     ("ball", "lost_hold"), ("roles", "attacker_bonus_s"), ("roles", "defender_bonus_m"),
+    ("attacker", "mark_again_after"), ("attacker", "mark_lineup_hold"),
 )
 
 
