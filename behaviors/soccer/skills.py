@@ -19,7 +19,7 @@ from behaviors.engine.conditions import after, condition
 from .commands import HeadTarget
 from .aim import Aim, ShotAim, aim_of, fresh_aim
 from .geometry import Vec2, bearing, clamp, field_to_robot, norm, wrap
-from .sensors import KickRegion, SoccerSensors
+from .sensors import KickRegion, Obstacle, SoccerSensors
 from .team_config import pick
 from .world import ball_robot, goal_target_robot, open_aim_robot, own_ball_ok, robots_around
 
@@ -283,8 +283,8 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     return yield_to_robots(s, limit_gait(p, vx, vy, wz), p["touch_gap"])
 
 
-#: m: this robot's own footprint radius (as `Obstacle.radius` is the others').
-OWN_RADIUS = 0.15
+#: m: this robot's own footprint radius: the same as every other robot's (`Obstacle.radius`).
+OWN_RADIUS = Obstacle.radius
 
 
 def yield_to_robots(s: SoccerSensors, gait: tuple, gap: float) -> tuple:

@@ -204,13 +204,13 @@ def robots_around(s: SoccerSensors, stale_s: float = 2.5) -> Tuple[Obstacle, ...
     for m in fresh_teammates(s, stale_s):
         rel = field_to_robot(s.pose.pose_field, (m.pose_field[0], m.pose_field[1]))
         radius = FALLEN_RADIUS if m.fallen else Obstacle.radius
-        seen = [i for i, o in enumerate(out) if o.team_is_mine is not False and i < len(s.obstacles)
-                and math.hypot(rel[0] - o.position_robot[0], rel[1] - o.position_robot[1]) < SAME_ROBOT_M]
-        if not seen:
+        seen = next((i for i, o in enumerate(s.obstacles) if o.team_is_mine is not False
+                     and math.hypot(rel[0] - o.position_robot[0], rel[1] - o.position_robot[1]) < SAME_ROBOT_M),
+                    None)
+        if seen is None:
             out.append(Obstacle(rel, team_is_mine=True, radius=radius))
         elif m.fallen:
-            i = seen[0]
-            out[i] = Obstacle(out[i].position_robot, team_is_mine=True, radius=max(radius, out[i].radius))
+            out[seen] = Obstacle(out[seen].position_robot, team_is_mine=True, radius=max(radius, out[seen].radius))
     return tuple(out)
 
 
