@@ -157,13 +157,20 @@ def avoid_obstacle(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
         ux, uy = x / centre, y / centre
         side = -1.0 if y >= 0 else 1.0     # go around on the far side of the obstacle
         t = p["tangential"] * (1.0 - d / p["radius"])
-        vx += -k * ux
+        if in_lane or x < 0 or d < BESIDE_TOUCH_M:
+            vx += -k * ux
+        # (a robot beside the lane ahead only pushes sideways: two of them either side of the way
+        # to the ball held an Attacker 0.5 m short of them for 35 s, their pushes back adding up)
         vy += -k * uy + side * t
         if in_lane and d < p["brake_distance"]:
             vx -= p["max_forward"] * (1.0 - d / p["brake_distance"])
     if vx == 0.0 and vy == 0.0:
         return None
     return (vx, vy, 0.0)
+
+
+#: m between footprints: a robot beside the walking lane this near pushes back too.
+BESIDE_TOUCH_M = 0.1
 
 
 def opponent_near_ball(s: SoccerSensors, ball: Vec2, radius: float, ahead_only: bool = False) -> bool:
@@ -266,11 +273,21 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     ball = ball_robot(s, p)
     if ball is None:
         return None
+    facing = ctx.memory.get("facing_ball", False)
+    if facing:
+        facing = ball[0] < BALL_AHEAD_X or abs(bearing(ball)) > BALL_FACED
+    else:
+        facing = ball[0] < BALL_BEHIND_X
+    ctx.memory["facing_ball"] = facing
+    if facing:
+        return face_ball_behind(p, ball)
     if opponent_near_ball(s, ball, p["contest_radius"]):
         # Contested: no time to turn the shot; put the ball in the nearest region of a kick that
         # does not send it into the robot at the ball.
         k = nearest_kick(ball, free_kicks(s, ball))
-        return yield_to_robots(s, shuffle_into(p, ball, k), p["touch_gap"]) if k is not None else (0.0, 0.0, 0.0)
+        if k is None:
+            return (0.0, 0.0, 0.0)
+        return yield_to_robots(s, shuffle_into(p, ball, k), p["touch_gap"], p["stale_s"])
     k = lined_up_kick(s, ctx, ball)
     if k is None:
         return None
@@ -280,19 +297,41 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     bx, by = ball
     vx = wz * by + p["lineup_gain"] * (bx - cx)
     vy = -wz * bx + p["lineup_gain"] * (by - cy)
-    return yield_to_robots(s, limit_gait(p, vx, vy, wz), p["touch_gap"])
+    return yield_to_robots(s, limit_gait(p, vx, vy, wz), p["touch_gap"], p["stale_s"])
+
+
+#: m (robot frame x): a ball further back than this is behind the robot: turn to it on the spot
+#: until it is this far in front (orbiting it for a kick sooner swung it behind again) ...
+BALL_BEHIND_X = 0.0
+BALL_AHEAD_X = 0.1
+BALL_FACED = math.radians(60.0)  # ... and within this of straight ahead
+#: ... and one this near it is at its heels: turning there kicks it, so step forward while turning.
+HEELS_M = 0.2
+#: The share of the turn limit it turns at: at the full rate, with robots around the ball, more fell.
+FACE_TURN_SHARE = 0.6
+
+
+def face_ball_behind(p: Mapping[str, Any], ball: Vec2) -> tuple:
+    """Turn on the spot toward a ball behind the robot. Shuffling it into a kick region would
+    walk backward into it: a robot pushed the ball with its heels toward its own goal for up to a
+    minute (a third of all LineUp time in seeds 0 and 2), the ball always just behind it."""
+    vx = 0.3 * p["max_forward"] if norm(ball) < HEELS_M else 0.0
+    turn = FACE_TURN_SHARE * p["max_turn"]
+    return limit_gait(p, vx, 0.0, clamp(p["lineup_turn_gain"] * bearing(ball), -turn, turn))
 
 
 #: m: this robot's own footprint radius: the same as every other robot's (`Obstacle.radius`).
 OWN_RADIUS = Obstacle.radius
 
 
-def yield_to_robots(s: SoccerSensors, gait: tuple, gap: float) -> tuple:
+def yield_to_robots(s: SoccerSensors, gait: tuple, gap: float, stale_s: float) -> tuple:
     """The gait without the part that walks into a robot whose footprint is within ``gap`` of
     this one's: lining up at a ball an opponent also plays, both robots shuffled into each other
-    and one tipped over (a third of the falls in 600 s matches). Turning and moving away stay."""
+    and one tipped over (a third of the falls in 600 s matches). Turning and moving away stay.
+    Every robot it knows of counts (`robots_around`): with camera perception an Attacker lined up
+    beside a teammate lying at the ball, which its camera did not show as a robot, and both fell."""
     vx, vy, wz = gait
-    for ob in s.obstacles:
+    for ob in robots_around(s, stale_s):
         x, y = ob.position_robot
         centre = math.hypot(x, y)
         if centre < 1e-6 or centre - ob.radius - OWN_RADIUS > gap:
@@ -371,7 +410,7 @@ def settle_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     k = nearest_kick(ball, free)
     if k is None or any(r.contains(ball, p["kick_vote_margin"]) for r in free) or s.motion.state != "standing":
         return (0.0, 0.0, 0.0)
-    return yield_to_robots(s, shuffle_into(p, ball, k), p["touch_gap"])
+    return yield_to_robots(s, shuffle_into(p, ball, k), p["touch_gap"], p["stale_s"])
 
 
 @condition(name="Kick Started")
@@ -452,7 +491,7 @@ def make_line_up(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> Be
     """``aim``: the robot's committed shot direction, shared with the kick vote and the role's
     transitions (None: each decides afresh every tick)."""
     return Behavior.leaf("LineUpForKick", {"gait": line_up},
-                         params=_with_aim(pick(params, "gait", "ball", "attacker"), aim),
+                         params=_with_aim(pick(params, "gait", "ball", "attacker", "roles"), aim),
                          doc="Orbit the ball to aim a kick; put the ball in its region")
 
 
@@ -464,7 +503,7 @@ def make_kick_ball(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> 
         ControlState("Kicking", transitions=[Transition("Done", kick_over, min_dwell=0.2),
                                              Transition("Done", after(params["kick_timeout"]), name="Kick Timeout")]),
         ControlState("Done", final=True),
-    ], writes=("kick", "gait"), params=_with_aim(pick(params, "gait", "ball", "attacker"), aim),
+    ], writes=("kick", "gait"), params=_with_aim(pick(params, "gait", "ball", "attacker", "roles"), aim),
         doc="Vote for the kicks whose region holds the ball")
 
 

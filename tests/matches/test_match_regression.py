@@ -218,10 +218,11 @@ def test_a_brain_rate_outside_the_control_rate_is_a_clear_error(hz):
 
 
 #: The pile-up guard's bounds (per 10 min of PLAYING), set from measurements with margin
-#: (docs/matches.md, "Play"). This match measured 0 teammate contacts per team and 0.9 falls per
-#: robot (one fall; before the play fixes the same seed gave 29 and 8.8). 600 s matches of
-#: 5f46433 (seeds 0-9): 3.0 teammate contacts per team and 2.7 falls per robot on average, the
-#: worst seeds 13.6 and 5.2. A bound of 3.5 falls lets this match have three falls, not four.
+#: (docs/matches.md, "Play"). This match measured 0 teammate contacts per team and 1.8 falls per
+#: robot (two falls; 0.9 before the line-up turned to a ball behind it, 29 and 8.8 before the
+#: play fixes). 600 s matches of 5f46433 (seeds 0-9): 3.0 teammate contacts per team and 2.7
+#: falls per robot on average, the worst seeds 13.6 and 5.2. A bound of 3.5 falls lets this
+#: match have three falls, not four.
 PILE_UP_SEED = 3
 MAX_TEAMMATE_CONTACTS_PER_TEAM = 10.0
 MAX_FALLS_PER_ROBOT = 3.5

@@ -107,6 +107,18 @@ def test_walk_to_ball_plus_avoid_obstacle_is_a_detour():
     assert blocked.gait[0] < free.gait[0]     # and slow down
 
 
+def test_robots_either_side_of_the_way_do_not_hold_the_attacker_back():
+    """Two robots ahead, one each side of the walking lane: their pushes back added up and held an
+    Attacker 0.5 m short of them for 35 s. Beside the lane they only push sideways."""
+    robot = build_soccer_robot()
+    gate = (Obstacle((0.4, 0.34), team_is_mine=False), Obstacle((0.45, -0.32), team_is_mine=False))
+    cmd = [robot.tick(snap(i * 0.05, ball_at(1.2, 0.0), obstacles=gate), i * 0.05) for i in range(4)][-1]
+    assert cmd.result.state_of("Attacker") == "ApproachBall"
+    trace = {c.behavior: c for c in cmd.result.fusion["gait"].trace}
+    assert trace["AvoidObstacle"].outcome == "used"
+    assert cmd.gait[0] > 0.1                  # still walking on between them
+
+
 def test_kick_vote_picks_the_kick_whose_region_holds_the_ball():
     for region in DEFAULT_KICKS:
         robot = build_soccer_robot()
@@ -281,10 +293,25 @@ def test_lining_up_never_steps_into_a_touching_robot():
     from behaviors.soccer.skills import OWN_RADIUS, yield_to_robots
     touching = Obstacle((OWN_RADIUS + 0.15, 0.0), team_is_mine=False)
     s = snap(0.0, ball_at(0.15, 0.0), obstacles=(touching,))
-    assert yield_to_robots(s, (0.1, 0.05, 0.3), 0.03) == (0.0, 0.05, 0.3)
-    assert yield_to_robots(s, (-0.1, 0.0, 0.0), 0.03) == (-0.1, 0.0, 0.0)      # backing off stays
+    assert yield_to_robots(s, (0.1, 0.05, 0.3), 0.03, 2.5) == (0.0, 0.05, 0.3)
+    assert yield_to_robots(s, (-0.1, 0.0, 0.0), 0.03, 2.5) == (-0.1, 0.0, 0.0)      # backing off stays
     apart = snap(0.0, ball_at(0.15, 0.0), obstacles=(Obstacle((0.6, 0.0), team_is_mine=False),))
-    assert yield_to_robots(apart, (0.1, 0.0, 0.0), 0.03) == (0.1, 0.0, 0.0)
+    assert yield_to_robots(apart, (0.1, 0.0, 0.0), 0.03, 2.5) == (0.1, 0.0, 0.0)
+
+
+def test_lining_up_yields_to_a_lying_teammate_the_camera_does_not_show():
+    """With camera perception an Attacker lined up beside a teammate lying at the ball, which it
+    did not see as a robot, and both fell: the yield counts the teammate from its message, with
+    a lying robot's footprint."""
+    from behaviors.soccer import TeammateInfo
+    from behaviors.soccer.skills import yield_to_robots
+    lying = TeammateInfo("home_3", 3, pose_field=(-0.55, 0.0, 0.0), pose_confidence=0.9, fallen=True,
+                         age_s=0.2)                                # 0.45 m ahead of the robot at (-1, 0)
+    s = SoccerSensors(now=0.0, me=ME, pose=POSE, ball=ball_at(0.15, 0.0), team=(lying,))
+    assert yield_to_robots(s, (0.1, 0.0, 0.2), 0.03, 2.5) == (0.0, 0.0, 0.2)
+    standing = TeammateInfo("home_3", 3, pose_field=(-0.55, 0.0, 0.0), pose_confidence=0.9, age_s=0.2)
+    s = SoccerSensors(now=0.0, me=ME, pose=POSE, ball=ball_at(0.15, 0.0), team=(standing,))
+    assert yield_to_robots(s, (0.1, 0.0, 0.2), 0.03, 2.5) == (0.1, 0.0, 0.2)   # 0.15 m between footprints
 
 
 def test_goalie_leaves_a_ball_in_its_box_to_a_teammate_that_gets_there_first():
@@ -322,3 +349,24 @@ def test_an_opponent_first_at_the_ball_is_marked_from_the_goal_side_not_pushed_i
     away = (Obstacle((2.0, 0.8), team_is_mine=False),)             # the ball is free again
     cmd = robot.tick(snap(t, ball_at(1.0, 0.0), obstacles=away), t)
     assert cmd.result.state_of("Attacker") == "ApproachBall"
+
+
+def test_lining_up_at_a_ball_behind_turns_to_it_instead_of_backing_into_it():
+    """Shuffling a ball behind the robot into a kick region walked backward into it: the robot
+    pushed the ball toward its own goal with its heels for up to a minute. It turns to the ball
+    on the spot (stepping off it when the ball is at its heels) and lines up once it is ahead."""
+    robot = build_soccer_robot()
+    t, cmd = 0.0, None
+    for _ in range(10):                                           # approach, then Ball Close
+        cmd = robot.tick(snap(t, ball_at(0.3, 0.2)), t)
+        t += 0.05
+    assert cmd.result.state_of("Attacker") == "LineUp"
+    for ball in ((-0.12, 0.1), (0.05, 0.25), (0.05, 0.05)):       # behind, then beside: still turning
+        cmd = robot.tick(snap(t, ball_at(*ball)), t)
+        t += 0.05
+        assert cmd.result.state_of("Attacker") == "LineUp"
+        assert cmd.gait[0] >= 0.0                                 # never backward into it
+        assert cmd.gait[2] > 0.1                                  # turning toward the ball (on its left)
+    assert cmd.gait[0] > 0.0                                      # at the heels: stepping off it while turning
+    cmd = robot.tick(snap(t, ball_at(0.35, 0.05)), t)             # ahead again: the usual line-up
+    assert cmd.gait[0] > 0.0 and abs(cmd.gait[2]) < 0.5
