@@ -275,9 +275,9 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
         return None
     facing = ctx.memory.get("facing_ball", False)
     if facing:
-        facing = ball[0] < BALL_AHEAD_X or abs(bearing(ball)) > BALL_FACED
+        facing = ball[0] < p["face_leave_x"] or abs(bearing(ball)) > math.radians(p["face_leave_deg"])
     else:
-        facing = ball[0] < BALL_BEHIND_X
+        facing = ball[0] < p["face_enter_x"]
     ctx.memory["facing_ball"] = facing
     if facing:
         return face_ball_behind(p, ball)
@@ -300,23 +300,18 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     return yield_to_robots(s, limit_gait(p, vx, vy, wz), p["touch_gap"], p["stale_s"])
 
 
-#: m (robot frame x): a ball further back than this is behind the robot: turn to it on the spot
-#: until it is this far in front (orbiting it for a kick sooner swung it behind again) ...
-BALL_BEHIND_X = 0.0
-BALL_AHEAD_X = 0.1
-BALL_FACED = math.radians(60.0)  # ... and within this of straight ahead
-#: ... and one this near it is at its heels: turning there kicks it, so step forward while turning.
+#: m: a ball behind the robot this near it is at its heels: turning there kicks it, so the robot
+#: steps forward while it turns.
 HEELS_M = 0.2
-#: The share of the turn limit it turns at: at the full rate, with robots around the ball, more fell.
-FACE_TURN_SHARE = 0.6
 
 
 def face_ball_behind(p: Mapping[str, Any], ball: Vec2) -> tuple:
-    """Turn on the spot toward a ball behind the robot. Shuffling it into a kick region would
-    walk backward into it: a robot pushed the ball with its heels toward its own goal for up to a
-    minute (a third of all LineUp time in seeds 0 and 2), the ball always just behind it."""
+    """Turn on the spot toward a ball behind the robot (LineUp, from `face_enter_x` until
+    `face_leave_x` / `face_leave_deg`: orbiting for the kick sooner swung it behind again).
+    Shuffling it into a kick region walked backward into it: robots pushed the ball with their
+    heels toward their own goal for up to a minute (118 of 186 s of LineUp in a 300 s match)."""
     vx = 0.3 * p["max_forward"] if norm(ball) < HEELS_M else 0.0
-    turn = FACE_TURN_SHARE * p["max_turn"]
+    turn = p["face_turn_share"] * p["max_turn"]
     return limit_gait(p, vx, 0.0, clamp(p["lineup_turn_gain"] * bearing(ball), -turn, turn))
 
 

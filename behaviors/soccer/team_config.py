@@ -101,6 +101,10 @@ class AttackerSection:
     mark_again_after: float = 2.0  # ... and approach at least this long before marking again
     mark_lineup_hold: float = 1.0  # s: lining up, an opponent nearer the ball this long: mark it
     touch_gap: float = 0.03        # m between footprints: lining up, never step toward a robot this near
+    face_enter_x: float = 0.0      # m, robot frame: a ball further back is behind: LineUp turns to it on the spot ...
+    face_leave_x: float = 0.1      # ... until it is this far in front ...
+    face_leave_deg: float = 60.0   # ... and within this of straight ahead
+    face_turn_share: float = 0.6   # of max_turn: turning there at the full rate, with robots about, more fell
     search_look_s: float = 3.0     # stand and sweep the head first ...
     search_turn_s: float = 4.0     # ... then turn in place while sweeping
     search_turn_speed: float = 0.5  # rad/s
@@ -192,6 +196,7 @@ HYSTERESIS_PAIRS: Tuple[Tuple[str, str, str], ...] = (
     ("goalie", "clear_enter", "clear_leave"),
     ("goalie", "first_enter_s", "first_leave_s"),
     ("attacker", "mark_enter_m", "mark_leave_m"),
+    ("attacker", "face_enter_x", "face_leave_x"),
 )
 #: ... and these dwell times and switching costs become 0.
 HYSTERESIS_DWELLS: Tuple[Tuple[str, str], ...] = (
