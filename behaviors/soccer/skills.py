@@ -157,10 +157,10 @@ def avoid_obstacle(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
         ux, uy = x / centre, y / centre
         side = -1.0 if y >= 0 else 1.0     # go around on the far side of the obstacle
         t = p["tangential"] * (1.0 - d / p["radius"])
+        # A robot beside the lane ahead only pushes sideways: two of them either side of the way
+        # to the ball held an Attacker 0.5 m short of them for 35 s, their pushes back adding up.
         if in_lane or x < 0 or d < BESIDE_TOUCH_M:
             vx += -k * ux
-        # (a robot beside the lane ahead only pushes sideways: two of them either side of the way
-        # to the ball held an Attacker 0.5 m short of them for 35 s, their pushes back adding up)
         vy += -k * uy + side * t
         if in_lane and d < p["brake_distance"]:
             vx -= p["max_forward"] * (1.0 - d / p["brake_distance"])
