@@ -15,6 +15,7 @@ from typing import Any, Callable, Dict, Mapping, Optional
 
 from behaviors.engine.behavior import Behavior, Command, ControlState, Policy, Transition
 from behaviors.engine.conditions import after, condition
+from behaviors.engine.hysteresis import Hysteresis
 
 from .commands import HeadTarget
 from .aim import Aim, ShotAim, aim_of, fresh_aim
@@ -273,13 +274,7 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     ball = ball_robot(s, p)
     if ball is None:
         return None
-    facing = ctx.memory.get("facing_ball", False)
-    if facing:
-        facing = ball[0] < p["face_leave_x"] or abs(bearing(ball)) > math.radians(p["face_leave_deg"])
-    else:
-        facing = ball[0] < p["face_enter_x"]
-    ctx.memory["facing_ball"] = facing
-    if facing:
+    if ctx.latch(BALL_BEHIND.name):
         return face_ball_behind(p, ball)
     if opponent_near_ball(s, ball, p["contest_radius"]):
         # Contested: no time to turn the shot; put the ball in the nearest region of a kick that
@@ -303,6 +298,22 @@ def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
 #: m: a ball behind the robot this near it is at its heels: turning there kicks it, so the robot
 #: steps forward while it turns.
 HEELS_M = 0.2
+
+
+def _ball_behind_enter(s: SoccerSensors, ctx: Any) -> bool:
+    ball = ball_robot(s, ctx.params)
+    return ball is not None and ball[0] < ctx.params["face_enter_x"]
+
+
+def _ball_behind_leave(s: SoccerSensors, ctx: Any) -> bool:
+    p = ctx.params
+    ball = ball_robot(s, p)
+    return ball is not None and ball[0] >= p["face_leave_x"] and abs(bearing(ball)) <= math.radians(p["face_leave_deg"])
+
+
+#: LineUp's latch: a ball behind the robot (robot-frame x < `face_enter_x`) until it is
+#: `face_leave_x` in front and within `face_leave_deg` of straight ahead.
+BALL_BEHIND = Hysteresis("Ball Behind", enter=_ball_behind_enter, leave=_ball_behind_leave)
 
 
 def face_ball_behind(p: Mapping[str, Any], ball: Vec2) -> tuple:
@@ -485,7 +496,7 @@ def _with_aim(params: Dict[str, Any], aim: Optional[ShotAim]) -> Dict[str, Any]:
 def make_line_up(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> Behavior:
     """``aim``: the robot's committed shot direction, shared with the kick vote and the role's
     transitions (None: each decides afresh every tick)."""
-    return Behavior.leaf("LineUpForKick", {"gait": line_up},
+    return Behavior.leaf("LineUpForKick", {"gait": line_up}, latches=(BALL_BEHIND,),
                          params=_with_aim(pick(params, "gait", "ball", "attacker", "roles"), aim),
                          doc="Orbit the ball to aim a kick; put the ball in its region")
 
