@@ -8,7 +8,9 @@ these per-match figures with 95 % intervals.
 
 A *shot* is a kick whose ball path crosses the attacked goal line between the posts: while the
 kicker is the last robot to have touched the ball, the ball's straight rolling path (its stopping
-distance from the rolling deceleration below) reaches the goal mouth, or the ball crosses it.
+distance from the rolling deceleration below) reaches the goal mouth, or the ball crosses it. The
+path starts from the speed the ball will roll at once it stops sliding, not from the speed it
+leaves the foot with: a ball struck without spin keeps 60 % of it, so its path is a third as long.
 """
 
 from __future__ import annotations
@@ -24,9 +26,13 @@ RATE_SECONDS = 600.0
 IDLE_AFTER_S = 30.0
 #: Rolling deceleration of the ball (m/s^2): the arena's ball, rolling friction 0.0068, stops from
 #: 2 m/s in about 4 m (docs/world.md). A shot's path is the distance it rolls before it stops,
-#: with a quarter added for the slip of a struck ball.
+#: with a tenth added for the spread of that figure.
 BALL_DECELERATION = 0.5
-PATH_MARGIN = 1.25
+PATH_MARGIN = 1.1
+#: The ball is a hollow shell, I = k m r^2 with k = 2/3 (matches/arena/field.py). A struck ball
+#: slides until ground friction has matched its spin to its speed; its angular momentum about the
+#: contact point is kept, so it then rolls at (v + k r (w x z)) / (1 + k).
+SHELL_INERTIA_K = 2.0 / 3.0
 #: A kick's ball path is judged from its start until this long after it (the kick motion is up to
 #: 3.5 s, the ball rolls a few seconds more); another robot's touch or a restart ends it sooner.
 SHOT_WINDOW_S = 6.0
@@ -47,10 +53,17 @@ class _Kick:
     until: float
 
 
+def rolling_velocity(vel: tuple[float, float], spin: tuple[float, float, float], radius: float) -> tuple[float, float]:
+    """The ball's velocity (world xy) once it rolls without slipping, from its velocity and its
+    angular velocity (world frame, rad/s) now; a ball rolling already keeps its velocity."""
+    k = SHELL_INERTIA_K
+    return ((vel[0] + k * radius * spin[1]) / (1.0 + k), (vel[1] - k * radius * spin[0]) / (1.0 + k))
+
+
 def path_reaches_goal(x: float, y: float, vx: float, vy: float, attack_sign: float, spec: FieldSpec,
                       ball_radius: float) -> bool:
-    """The ball at (x, y) rolling at (vx, vy) crosses the goal line at x = attack_sign * half_length
-    between the posts before it stops."""
+    """The ball at (x, y) rolling (not sliding) at (vx, vy) crosses the goal line at
+    x = attack_sign * half_length between the posts before it stops."""
     line = attack_sign * spec.half_length
     if abs(x) > spec.half_length and x * attack_sign > 0:  # already over the line
         return abs(y) < spec.goal_width / 2 - ball_radius
@@ -79,9 +92,11 @@ class PlayTracker:
     _last_toucher: str | None = None
 
     def on_tick(self, t: float, dt: float, playing: bool, ball: tuple[float, float], ball_vel: tuple[float, float],
-                touching: set[str], kicks_started: list[tuple[str, str, float]], restarted: bool) -> None:
+                touching: set[str], kicks_started: list[tuple[str, str, float]], restarted: bool,
+                ball_spin: tuple[float, float, float] | None = None) -> None:
         """`kicks_started`: (robot, team, attack sign) of each kick that began this tick;
-        `restarted`: the referee placed the ball this tick (a goal, an out, a dropped ball)."""
+        `restarted`: the referee placed the ball this tick (a goal, an out, a dropped ball);
+        `ball_spin`: the ball's angular velocity (world frame), None for a ball known to roll."""
         if touching:
             self._last_touch_t = t
             self._last_toucher = sorted(touching)[-1] if self._last_toucher not in touching else self._last_toucher
@@ -97,12 +112,13 @@ class PlayTracker:
             self.playing_s += dt
             if t - self._last_touch_t > IDLE_AFTER_S:
                 self.idle_s += dt
+        roll = ball_vel if ball_spin is None else rolling_velocity(ball_vel, ball_spin, self.ball_radius)
         kept = []
         for k in self._kicks:
             if t > k.until or (touching and k.robot not in touching):
                 continue  # its time is up, or another robot touched the ball
             if self._last_toucher == k.robot and path_reaches_goal(
-                    ball[0], ball[1], ball_vel[0], ball_vel[1], k.attack_sign, self.spec, self.ball_radius):
+                    ball[0], ball[1], roll[0], roll[1], k.attack_sign, self.spec, self.ball_radius):
                 self.shots[k.team] = self.shots.get(k.team, 0) + 1
                 continue
             kept.append(k)

@@ -188,8 +188,10 @@ class MatchRunner:
             robots[name] = (float(pos[0]), float(pos[1]), math.atan2(R[1, 0], R[0, 0]), float(R[2, 2]))
         ball = d.xpos[self.ball_body]
         vel = d.qvel[self.ball_qvel:self.ball_qvel + 2]
+        spin = d.cvel[self.ball_body][:3]  # angular velocity, world frame (a free joint's qvel has it in the ball's)
         return {"ball": (float(ball[0]), float(ball[1]), float(ball[2])),
-                "ball_vel": (float(vel[0]), float(vel[1])), "robots": robots}
+                "ball_vel": (float(vel[0]), float(vel[1])),
+                "ball_spin": (float(spin[0]), float(spin[1]), float(spin[2])), "robots": robots}
 
     def _fault(self, slot: RobotSlot, t: float, what: str, exc: BaseException | None = None) -> None:
         detail = f"{type(exc).__name__}: {exc}" if exc else ""
@@ -375,7 +377,7 @@ class MatchRunner:
         kicks = [(name, slot.team, self.referee.attacking_sign(slot.team)) for name, slot in self.slots.items()
                  if slot.last_tick is not None and slot.last_tick.kick_started]
         self.play.on_tick(t, dt, playing, truth["ball"][:2], truth["ball_vel"], touching, kicks,
-                          self._ball_placed)
+                          self._ball_placed, truth["ball_spin"])
         self._ball_placed = False
         if self.timeline.due(t):
             self._timeline_sample(t, truth)

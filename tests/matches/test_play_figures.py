@@ -94,3 +94,16 @@ def test_the_tournament_summary_gives_each_play_figure_a_mean_and_interval():
     assert summary["goals_per_10min"]["ci95"][0] < 2.0 < summary["goals_per_10min"]["ci95"][1]
     assert summary["goalless_matches"] == {"count": 1, "of": 3}
     assert summary["shots_per_10min"]["n"] == 0           # a figure no match has: no mean
+
+
+def test_a_ball_that_leaves_the_foot_sliding_is_judged_by_the_speed_it_will_roll_at():
+    """Struck without spin, the shell ball keeps 60 % of its speed once it rolls: 2 m/s from 2 m
+    out rolls about 1.4 m, short of the line; the same ball rolling already reaches it."""
+    from matches.play_figures import rolling_velocity
+    assert rolling_velocity((2.0, 0.0), (0.0, 0.0, 0.0), R) == pytest.approx((1.2, 0.0))
+    rolling = (0.0, 2.0 / R, 0.0)                                  # topspin that matches the speed
+    assert rolling_velocity((2.0, 0.0), rolling, R) == pytest.approx((2.0, 0.0))
+    sliding, rolls = PlayTracker(SPEC, R), PlayTracker(SPEC, R)
+    for tr, spin in ((sliding, (0.0, 0.0, 0.0)), (rolls, rolling)):
+        tr.on_tick(0.0, DT, True, (2.5, 0.0), (2.0, 0.0), {"home_2"}, [("home_2", "home", +1.0)], False, spin)
+    assert sliding.shots == {"home": 0} and rolls.shots == {"home": 1}
