@@ -25,7 +25,7 @@ from .geometry import norm, wrap
 from .sensors import SoccerSensors
 from .team_config import pick
 from .aim import ShotAim
-from .world import ball_field, fresh_teammates, own_ball_ok, time_to_ball
+from .world import ball_field, fresh_teammates, open_aim_robot, own_ball_ok, time_to_ball
 
 
 # --- conditions (named: the names label the transitions in logs and graphs) -----------------
@@ -93,7 +93,7 @@ class Conditions:
             if not own_ball_ok(s, p["lost_confidence"]):
                 return None
             bf = ball_field(s, p)
-            if bf is not None and not _in_own_penalty_area(s, bf, 0.3):
+            if bf is not None and not _in_penalty_area(s, bf, 0.3, -1.0):
                 return math.inf
             return s.ball.distance
 
@@ -138,12 +138,12 @@ class Conditions:
 
         self.their_set_play = their_set_play
 
-        def dribble_lane(max_deg: float, max_m: float, clear: float):
+        def dribble_lane(max_deg: float, max_goal_deg: float, max_m: float, clear: float):
             def test(s: SoccerSensors, ctx: Any) -> bool:
                 if not own_ball_ok(s, p["lost_confidence"]) or s.ball.distance > max_m:
                     return False
                 geo = sk.dribble_geometry(s, p, s.ball.position_robot)
-                if geo is None or max(abs(geo[0]), abs(geo[1])) > math.radians(max_deg):
+                if geo is None or abs(geo[0]) > math.radians(max_deg) or abs(geo[1]) > math.radians(max_goal_deg):
                     return False
                 return not sk.opponent_near_ball(s, s.ball.position_robot, clear, ahead_only=True)
             return test
@@ -153,6 +153,9 @@ class Conditions:
                 if not own_ball_ok(s, p["lost_confidence"]):
                     return False
                 ball = s.ball.position_robot
+                bf = ball_field(s, p)
+                if bf is not None and _in_goal_area(s, bf, 0.3, +1.0):
+                    return False  # their goalie at a ball in its area: a mark gives it the ball; contest it
                 mine = norm(ball)
                 for ob in s.obstacles:
                     if ob.team_is_mine is True:
@@ -167,14 +170,39 @@ class Conditions:
                              opponent_on_ball(p["mark_leave_m"], 0.0))
         self.opponent_on_ball = Hysteresis("Opponent On Ball", enter=enter_on, leave=lambda s, c: not stay_on(s, c))
 
-        enter_lane = dribble_lane(p["dribble_enter_deg"], p["dribble_enter_m"], p["dribble_clear_enter"])
-        stay_lane = dribble_lane(p["dribble_leave_deg"], p["dribble_leave_m"], p["dribble_clear_leave"])
+        enter_lane = dribble_lane(p["dribble_enter_deg"], p["dribble_enter_deg"], p["dribble_enter_m"],
+                                  p["dribble_clear_enter"])
+        # Leaving, the goal's direction has its own, wider limit: near the goal the goalie blocks the
+        # middle and the aim moves to the far post, 50 deg and more off the line. Dropping the dribble
+        # there kicked a 1 m ball at the goalie from 1.6 m out; the dribble turns to the open side.
+        stay_lane = dribble_lane(p["dribble_leave_deg"], p["dribble_leave_goal_deg"], p["dribble_leave_m"],
+                                 p["dribble_clear_leave"])
+        @condition(name="In Shot Range")
+        def in_shot_range(s: SoccerSensors, ctx: Any) -> bool:
+            """An open aim point in the goal near enough for the kick to reach it: shoot, before the
+            goalie comes out to the dribbled ball."""
+            if not own_ball_ok(s, p["lost_confidence"]):
+                return False
+            ball = s.ball.position_robot
+            aim = open_aim_robot(s, ball, p["shot_corridor"], p["shot_check_range"])
+            return aim is not None and norm((aim[0] - ball[0], aim[1] - ball[1])) < p["shot_range_m"]
+
+        self.in_shot_range = in_shot_range
         self.dribble_lane = Hysteresis("Dribble Lane", enter=enter_lane, leave=lambda s, c: not stay_lane(s, c))
 
 
-def _in_own_penalty_area(s: SoccerSensors, b, margin: float) -> bool:
-    f = s.field
-    return b[0] < -f.half_length + f.penalty_area_length + margin and abs(b[1]) < f.penalty_area_half_width + margin
+def _in_area(s: SoccerSensors, b, length: float, half_width: float, margin: float, end: float) -> bool:
+    """The field point ``b`` in (or within ``margin`` of) the area ``length`` deep and
+    2 ``half_width`` wide in front of a goal: ``end`` -1 ours, +1 theirs."""
+    return end * b[0] > s.field.half_length - length - margin and abs(b[1]) < half_width + margin
+
+
+def _in_penalty_area(s: SoccerSensors, b, margin: float, end: float) -> bool:
+    return _in_area(s, b, s.field.penalty_area_length, s.field.penalty_area_half_width, margin, end)
+
+
+def _in_goal_area(s: SoccerSensors, b, margin: float, end: float) -> bool:
+    return _in_area(s, b, s.field.goal_area_length, s.field.goal_area_half_width, margin, end)
 
 
 class _ParamsOnly:
@@ -237,6 +265,7 @@ def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
         ControlState("Dribble", activates=[k.dribble, k.track_ball, k.avoid],
                      transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
                                   Transition("LineUp", ~c.dribble_lane & c.ball_close, name="Lane Closed"),
+                                  Transition("LineUp", c.in_shot_range & c.ball_close, name="Shot Range"),
                                   Transition("ApproachBall", ~c.dribble_lane, name="Lane Lost")]),
         ControlState("LineUp", activates=[k.line_up, k.track_ball],
                      transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),

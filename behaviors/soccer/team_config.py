@@ -83,13 +83,15 @@ class AttackerSection:
     shot_check_range: float = 2.5  # m: only robots this close along the shot can block it
     blocked_kick_after: float = 4.0  # s lined up with a blocked shot: kick anyway
     dribble_enter_deg: float = 25.0  # ball and goal this near straight ahead: Dribble ...
-    dribble_leave_deg: float = 50.0  # ... until either is beyond this
+    dribble_leave_deg: float = 50.0  # ... until the ball is beyond this ...
+    dribble_leave_goal_deg: float = 90.0  # ... or the goal: near it the open side is far off the line, and the dribble turns to it
     dribble_enter_m: float = 0.45  # m: the ball this close to start dribbling ...
     dribble_leave_m: float = 0.8   # ... and lost from the feet beyond this
     dribble_clear_enter: float = 1.0  # m: no opponent's footprint this near the ball to start ...
     dribble_clear_leave: float = 0.6  # ... and one this near makes the Attacker line up a kick
     dribble_speed: float = 0.15    # m/s
     dribble_lateral_gain: float = 1.5  # m/s of side-step per m the ball is off the centre line
+    shot_range_m: float = 1.4      # m: dribbling, an open aim point in the goal this near the ball: line up the shot
     contest_radius: float = 0.45   # m: an opponent's footprint this close to the ball contests it ...
     contest_kick_after: float = 0.3  # s: ... and the ball in a kick region is kicked at once, aimed or not
     kick_timeout: float = 4.0      # s
@@ -151,8 +153,11 @@ class SpacingSection:
 @dataclass(frozen=True)
 class GoalieSection:
     guard_offset: float = 0.35     # m in front of the goal line
-    clear_enter: float = 0.9       # m: ball this close and in the penalty area -> clear it
-    clear_leave: float = 1.4
+    # Its area, not its box: at 0.9 / 1.4 m the goalie walked out to every ball dribbled at it, up
+    # to 2 m from its goal, met the attacker there and left the goal open (a lone attacker scored
+    # against it from the centre in 5 of 24 seeds, with 21 falls; at 0.5 / 0.8 m 13 of 24, 9 falls).
+    clear_enter: float = 0.5       # m: ball this close (in its goal area, the goalie 0.35 m out) -> clear it
+    clear_leave: float = 0.8
     first_enter_s: float = 1.0     # s: clears only when this much sooner at the ball than every field teammate ...
     first_leave_s: float = -0.5    # ... and leaves it to a teammate that gets there this much sooner
     block_speed: float = 0.3       # m/s toward the goal: block (side-step to the crossing)

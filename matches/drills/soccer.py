@@ -1,4 +1,4 @@
-"""Soccer drills: `score` and `avoid` (issue 6). Each is a short match with fewer robots.
+"""Soccer drills: `score`, `finish` and `avoid`. Each is a short match with fewer robots.
 
 Both use the full robot-side pipeline (camera perception by default, the behavior HSM with the
 Attacker role fixed, the motion manager) and the match runner; only the start is scripted.
@@ -58,6 +58,36 @@ def score(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         "drill": "score", "seed": seed, "scored": scored,
         "time_to_goal_s": goals[0]["t"] if scored else None,
         "falls": result["robots"]["home_2"]["falls"],
+        "kicks": result["robots"]["home_2"]["kicks"],
+        "start": {"robot": [round(x, 3), round(y, 3), round(yaw, 3)], "ball": [round(bx, 3), round(by, 3)]},
+        "sim_seconds": result["sim_seconds"], "perception": params["perception"],
+    }
+
+
+@drill("finish", help="one attacker near the centre with the ball, the opponents' goalie in its goal: score within the time",
+       seconds=120.0, perception="camera")
+def finish(seed: int, params: dict[str, Any]) -> dict[str, Any]:
+    """What a match's attack comes down to: a ball at the centre line, 4.5 m from a goal that a
+    goalie keeps. A 1 m kick only scores from near the goal, so this measures the dribble, the
+    shot and the goalie at once (docs/matches.md gives the figures)."""
+    rng = np.random.default_rng(seed)
+    bx, by = float(rng.uniform(-0.5, 0.5)), float(rng.uniform(-1.5, 1.5))
+    d, a = float(rng.uniform(0.6, 1.5)), float(rng.uniform(-1.25, 1.25))
+    x, y, yaw = bx - d * math.cos(a), by - d * math.sin(a), float(rng.uniform(-1.0, 1.0))
+    seconds = float(params["seconds"])
+    setup = MatchSetup(
+        seconds=seconds, seed=seed, perception=params["perception"], rerun=False,
+        home=TeamFile(robots=1), away=TeamFile(robots=1),
+        placements={"home": (RobotPlacement(2, x, y, yaw),), "away": (RobotPlacement(1, 4.1, 0.0, math.pi),)},
+        ball_xy=(bx, by), fixed_roles={"home_2": "Attacker", "away_1": "Goalie"}, referee=_drill_referee(seconds),
+    )
+    result = run_match(setup, stop_when=lambda runner: bool(runner.goals))
+    goals = result["goals"]
+    scored = bool(goals) and goals[0]["team"] == "home"
+    return {
+        "drill": "finish", "seed": seed, "scored": scored,
+        "time_to_goal_s": goals[0]["t"] if scored else None,
+        "falls": result["robots"]["home_2"]["falls"] + result["robots"]["away_1"]["falls"],
         "kicks": result["robots"]["home_2"]["kicks"],
         "start": {"robot": [round(x, 3), round(y, 3), round(yaw, 3)], "ball": [round(bx, 3), round(by, 3)]},
         "sim_seconds": result["sim_seconds"], "perception": params["perception"],

@@ -1,9 +1,10 @@
 """Soccer benchmark (issue 6): drills over seeds and a 3v3 match, camera perception. Prints figures.
 
     MUJOCO_GL=egl .venv/bin/python tests/benchmarks/bench_soccer.py [--seeds 10] [--workers 2]
-        [--perception camera] [--match-seconds 120] [--only score|avoid|match]
+        [--perception camera] [--match-seconds 120] [--only score|finish|avoid|match]
 
-Figures: drill score (scored within 90 s, time to goal, falls), drill avoid (reached the ball,
+Figures: drill score (scored within 90 s, time to goal, falls), drill finish (scored against a
+goalie within 120 s from the centre, time to goal, falls of both robots), drill avoid (reached the ball,
 robot contacts), and for a 3v3 match the longest stretch with two attackers on a team, role changes
 per robot per minute and state flip-flops (A -> B -> A within 1 s) per behavior.
 """
@@ -40,19 +41,19 @@ def main() -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--perception", default="camera")
     ap.add_argument("--match-seconds", type=float, default=120.0)
-    ap.add_argument("--only", choices=["score", "avoid", "match"])
+    ap.add_argument("--only", choices=["score", "finish", "avoid", "match"])
     args = ap.parse_args()
     report: dict = {"perception": args.perception, "seeds": args.seeds}
     seeds = range(1, args.seeds + 1)
     start = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        for name in ("score", "avoid"):
+        for name in ("score", "finish", "avoid"):
             if args.only and args.only != name:
                 continue
             runs = list(pool.map(_drill, [(name, s, args.perception) for s in seeds]))
-            if name == "score":
+            if name in ("score", "finish"):
                 times = [r["time_to_goal_s"] for r in runs if r["scored"]]
-                report["score"] = {
+                report[name] = {
                     "scored": sum(r["scored"] for r in runs), "of": len(runs),
                     "time_to_goal_s_median": statistics.median(times) if times else None,
                     "falls_total": sum(r["falls"] for r in runs),

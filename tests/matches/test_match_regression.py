@@ -236,3 +236,22 @@ def test_two_default_teams_do_not_pile_up():
     assert play["teammate_contacts_per_team_per_10min"] <= MAX_TEAMMATE_CONTACTS_PER_TEAM, play
     assert play["falls_per_robot_per_10min"] <= MAX_FALLS_PER_ROBOT, play
     assert play["fallen_penalties"] == 0, play
+
+
+#: A lone attacker near the centre with the ball against the opponents' goalie (the `finish`
+#: drill, oracle). Measured: seeds 1-6 all scored (11 of seeds 1-12); before the dribble turned
+#: to the open side, shot from range, contested the goalie in its area and the goalie kept to its
+#: area, 2 of seeds 1-6 scored (3 of 12).
+FINISH_SEEDS, FINISH_NEEDED = range(1, 7), 4
+
+
+def test_a_lone_attacker_scores_past_a_goalie_from_the_centre():
+    from matches.drills import run_drill
+
+    scored, missed = 0, 0
+    for seed in FINISH_SEEDS:
+        if scored >= FINISH_NEEDED or missed > len(FINISH_SEEDS) - FINISH_NEEDED:
+            break  # the verdict is in
+        result = run_drill("finish", seed, {"perception": "oracle"})
+        scored, missed = scored + result["scored"], missed + (not result["scored"])
+    assert scored >= FINISH_NEEDED, (scored, missed)

@@ -324,7 +324,7 @@ def test_goalie_leaves_a_ball_in_its_box_to_a_teammate_that_gets_there_first():
     def goalie_state(team):
         robot = build_soccer_robot()
         for i in range(20):
-            s = SoccerSensors(now=0.05 * i, me=me, pose=keeper, ball=ball_at(0.5, 0.0), team=team)
+            s = SoccerSensors(now=0.05 * i, me=me, pose=keeper, ball=ball_at(0.4, 0.0), team=team)
             cmd = robot.tick(s, 0.05 * i)
         assert cmd.role == "Goalie"
         return cmd.result.state_of("Goalie")
@@ -370,3 +370,53 @@ def test_lining_up_at_a_ball_behind_turns_to_it_instead_of_backing_into_it():
     assert cmd.gait[0] > 0.0                                      # at the heels: stepping off it while turning
     cmd = robot.tick(snap(t, ball_at(0.35, 0.05)), t)             # ahead again: the usual line-up
     assert cmd.gait[0] > 0.0 and abs(cmd.gait[2]) < 0.5
+
+
+def _dribbling_robot(pose):
+    """A robot that has just started dribbling a ball at its feet, at ``pose``, facing the goal."""
+    robot = build_soccer_robot()
+    t, cmd = 0.0, None
+    for ball in (ball_at(1.0, 0.0), ball_at(1.0, 0.0), ball_at(0.3, 0.02), ball_at(0.25, 0.02)):
+        cmd = robot.tick(SoccerSensors(now=t, me=ME, pose=pose, ball=ball), t)
+        t += 0.05
+    assert cmd.result.state_of("Attacker") == "Dribble"
+    return robot, t
+
+
+def test_a_dribble_turns_to_a_goal_far_off_its_line_instead_of_kicking_from_afar():
+    """Near the goal the aim moves to the side the goalie leaves open, 50 deg and more off the
+    dribble's line; dropping the dribble there kicked a 1 m ball at the goalie from 1.6 m out."""
+    robot, t = _dribbling_robot(PoseBelief(1.0, 0.0, 0.0, 0.9))
+    turned = PoseBelief(1.0, 0.0, 1.0, 0.9)                      # the goal 57 deg to the right
+    for _ in range(5):
+        cmd = robot.tick(SoccerSensors(now=t, me=ME, pose=turned, ball=ball_at(0.25, 0.02)), t)
+        t += 0.05
+    assert cmd.result.state_of("Attacker") == "Dribble"
+    assert cmd.gait[2] < -0.1                                    # turning to it with the ball
+    behind = PoseBelief(1.0, 0.0, 1.8, 0.9)                      # the goal 103 deg off: that is no dribble
+    cmd = robot.tick(SoccerSensors(now=t, me=ME, pose=behind, ball=ball_at(0.25, 0.02)), t)
+    assert cmd.result.state_of("Attacker") == "LineUp"
+
+
+def test_a_dribble_into_shot_range_lines_up_the_shot():
+    robot, t = _dribbling_robot(PoseBelief(1.5, 0.0, 0.0, 0.9))
+    far = robot.tick(SoccerSensors(now=t, me=ME, pose=PoseBelief(2.5, 0.0, 0.0, 0.9), ball=ball_at(0.25, 0.02)), t)
+    assert far.result.state_of("Attacker") == "Dribble"           # 2 m from the aim point: walk on
+    near = PoseBelief(3.3, 0.0, 0.0, 0.9)                         # the aim point 1.25 m from the ball
+    cmd = robot.tick(SoccerSensors(now=t + 0.05, me=ME, pose=near, ball=ball_at(0.25, 0.02)), t + 0.05)
+    assert cmd.result.state_of("Attacker") == "LineUp"
+
+
+def test_their_goalie_at_a_ball_in_its_box_is_contested_not_marked():
+    """Marking hands the ball to a goalie that clears it: in their penalty area the Attacker goes
+    on to the ball (midfield, the same opponent is marked: the test above)."""
+    robot = build_soccer_robot()
+    t, states = 0.0, []
+    pose = PoseBelief(2.6, 0.0, 0.0, 0.9)                         # the ball 1 m ahead, 0.9 m from their line
+    keeper = (Obstacle((1.15, 0.0), team_is_mine=False),)
+    for _ in range(60):
+        cmd = robot.tick(SoccerSensors(now=t, me=ME, pose=pose, ball=ball_at(1.0, 0.0), obstacles=keeper), t)
+        states.append(cmd.result.state_of("Attacker"))
+        t += 0.05
+    assert "MarkBall" not in states and states[-1] == "ApproachBall"
+    assert cmd.gait[0] > 0.0
