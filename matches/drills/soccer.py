@@ -34,6 +34,23 @@ def _random_ball_near_goal(rng: np.random.Generator, max_from_goal: float = 3.5)
             return float(x), float(y)
 
 
+def _play_until_home_scores(name: str, setup: MatchSetup, robot: tuple[float, float, float],
+                            ball: tuple[float, float], fallers: tuple[str, ...]) -> dict[str, Any]:
+    """Plays the drill's match until the first goal; the figures of home_2, the attacker
+    (``falls`` adds up the robots named in ``fallers``)."""
+    result = run_match(setup, stop_when=lambda runner: bool(runner.goals))
+    goals = result["goals"]
+    scored = bool(goals) and goals[0]["team"] == "home"
+    return {
+        "drill": name, "seed": setup.seed, "scored": scored,
+        "time_to_goal_s": goals[0]["t"] if scored else None,
+        "falls": sum(result["robots"][r]["falls"] for r in fallers),
+        "kicks": result["robots"]["home_2"]["kicks"],
+        "start": {"robot": [round(float(v), 3) for v in robot], "ball": [round(float(v), 3) for v in ball]},
+        "sim_seconds": result["sim_seconds"], "perception": setup.perception,
+    }
+
+
 @drill("score", help="one attacker 1-3 m from a ball within 3.5 m of the empty goal: score within the time",
        seconds=90.0, perception="camera")
 def score(seed: int, params: dict[str, Any]) -> dict[str, Any]:
@@ -51,17 +68,7 @@ def score(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         home=TeamFile(robots=1), placements={"home": (RobotPlacement(2, float(x), float(y), yaw),)},
         ball_xy=(bx, by), fixed_roles={"home_2": "Attacker"}, referee=_drill_referee(seconds),
     )
-    result = run_match(setup, stop_when=lambda runner: bool(runner.goals))
-    goals = result["goals"]
-    scored = bool(goals) and goals[0]["team"] == "home"
-    return {
-        "drill": "score", "seed": seed, "scored": scored,
-        "time_to_goal_s": goals[0]["t"] if scored else None,
-        "falls": result["robots"]["home_2"]["falls"],
-        "kicks": result["robots"]["home_2"]["kicks"],
-        "start": {"robot": [round(x, 3), round(y, 3), round(yaw, 3)], "ball": [round(bx, 3), round(by, 3)]},
-        "sim_seconds": result["sim_seconds"], "perception": params["perception"],
-    }
+    return _play_until_home_scores("score", setup, (x, y, yaw), (bx, by), ("home_2",))
 
 
 @drill("finish", help="one attacker near the centre with the ball, the opponents' goalie in its goal: score within the time",
@@ -81,17 +88,7 @@ def finish(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         placements={"home": (RobotPlacement(2, x, y, yaw),), "away": (RobotPlacement(1, 4.1, 0.0, math.pi),)},
         ball_xy=(bx, by), fixed_roles={"home_2": "Attacker", "away_1": "Goalie"}, referee=_drill_referee(seconds),
     )
-    result = run_match(setup, stop_when=lambda runner: bool(runner.goals))
-    goals = result["goals"]
-    scored = bool(goals) and goals[0]["team"] == "home"
-    return {
-        "drill": "finish", "seed": seed, "scored": scored,
-        "time_to_goal_s": goals[0]["t"] if scored else None,
-        "falls": result["robots"]["home_2"]["falls"] + result["robots"]["away_1"]["falls"],
-        "kicks": result["robots"]["home_2"]["kicks"],
-        "start": {"robot": [round(x, 3), round(y, 3), round(yaw, 3)], "ball": [round(bx, 3), round(by, 3)]},
-        "sim_seconds": result["sim_seconds"], "perception": params["perception"],
-    }
+    return _play_until_home_scores("finish", setup, (x, y, yaw), (bx, by), ("home_2", "away_1"))
 
 
 @drill("avoid", help="an opponent stands between the attacker and the ball: reach the ball without contact",
