@@ -93,7 +93,7 @@ class Conditions:
             if not own_ball_ok(s, p["lost_confidence"]):
                 return None
             bf = ball_field(s, p)
-            if bf is not None and not _in_penalty_area(s, bf, 0.3, -1.0):
+            if bf is not None and not _in_own_penalty_area(s, bf, 0.3):
                 return math.inf
             return s.ball.distance
 
@@ -153,9 +153,6 @@ class Conditions:
                 if not own_ball_ok(s, p["lost_confidence"]):
                     return False
                 ball = s.ball.position_robot
-                bf = ball_field(s, p)
-                if bf is not None and _in_goal_area(s, bf, 0.3, +1.0):
-                    return False  # their goalie at a ball in its area: a mark gives it the ball; contest it
                 mine = norm(ball)
                 for ob in s.obstacles:
                     if ob.team_is_mine is True:
@@ -191,18 +188,9 @@ class Conditions:
         self.dribble_lane = Hysteresis("Dribble Lane", enter=enter_lane, leave=lambda s, c: not stay_lane(s, c))
 
 
-def _in_area(s: SoccerSensors, b, length: float, half_width: float, margin: float, end: float) -> bool:
-    """The field point ``b`` in (or within ``margin`` of) the area ``length`` deep and
-    2 ``half_width`` wide in front of a goal: ``end`` -1 ours, +1 theirs."""
-    return end * b[0] > s.field.half_length - length - margin and abs(b[1]) < half_width + margin
-
-
-def _in_penalty_area(s: SoccerSensors, b, margin: float, end: float) -> bool:
-    return _in_area(s, b, s.field.penalty_area_length, s.field.penalty_area_half_width, margin, end)
-
-
-def _in_goal_area(s: SoccerSensors, b, margin: float, end: float) -> bool:
-    return _in_area(s, b, s.field.goal_area_length, s.field.goal_area_half_width, margin, end)
+def _in_own_penalty_area(s: SoccerSensors, b, margin: float) -> bool:
+    f = s.field
+    return b[0] < -f.half_length + f.penalty_area_length + margin and abs(b[1]) < f.penalty_area_half_width + margin
 
 
 class _ParamsOnly:

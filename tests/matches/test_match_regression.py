@@ -239,10 +239,9 @@ def test_two_default_teams_do_not_pile_up():
 
 
 #: A lone attacker near the centre with the ball against the opponents' goalie (the `finish`
-#: drill, oracle). Measured: seeds 1-6 all scored (11 of seeds 1-12); before the dribble turned
-#: to the open side, shot from range, contested the goalie in its area and the goalie kept to its
-#: area, 2 of seeds 1-6 scored (3 of 12).
-FINISH_SEEDS, FINISH_NEEDED = range(1, 7), 4
+#: drill, oracle). Measured: 8 of seeds 1-12 scored; before the dribble turned to the open side,
+#: shot from range and the goalie kept to its area, 3 of 12 (seeds 2, 4, 9).
+FINISH_SEEDS, FINISH_NEEDED = range(1, 13), 6
 
 
 def test_a_lone_attacker_scores_past_a_goalie_from_the_centre():

@@ -406,17 +406,3 @@ def test_a_dribble_into_shot_range_lines_up_the_shot():
     cmd = robot.tick(SoccerSensors(now=t + 0.05, me=ME, pose=near, ball=ball_at(0.25, 0.02)), t + 0.05)
     assert cmd.result.state_of("Attacker") == "LineUp"
 
-
-def test_their_goalie_at_a_ball_in_its_box_is_contested_not_marked():
-    """Marking hands the ball to a goalie that clears it: in their penalty area the Attacker goes
-    on to the ball (midfield, the same opponent is marked: the test above)."""
-    robot = build_soccer_robot()
-    t, states = 0.0, []
-    pose = PoseBelief(2.6, 0.0, 0.0, 0.9)                         # the ball 1 m ahead, 0.9 m from their line
-    keeper = (Obstacle((1.15, 0.0), team_is_mine=False),)
-    for _ in range(60):
-        cmd = robot.tick(SoccerSensors(now=t, me=ME, pose=pose, ball=ball_at(1.0, 0.0), obstacles=keeper), t)
-        states.append(cmd.result.state_of("Attacker"))
-        t += 0.05
-    assert "MarkBall" not in states and states[-1] == "ApproachBall"
-    assert cmd.gait[0] > 0.0
