@@ -174,6 +174,7 @@ class Conditions:
         # there kicked a 1 m ball at the goalie from 1.6 m out; the dribble turns to the open side.
         stay_lane = dribble_lane(p["dribble_leave_deg"], p["dribble_leave_goal_deg"], p["dribble_leave_m"],
                                  p["dribble_clear_leave"])
+
         @condition(name="In Shot Range")
         def in_shot_range(s: SoccerSensors, ctx: Any) -> bool:
             """An open aim point in the goal near enough for the kick to reach it: shoot, before the

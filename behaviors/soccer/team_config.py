@@ -154,8 +154,8 @@ class SpacingSection:
 class GoalieSection:
     guard_offset: float = 0.35     # m in front of the goal line
     # Its area, not its box: at 0.9 / 1.4 m the goalie walked out to every ball dribbled at it, up
-    # to 2 m from its goal, met the attacker there and left the goal open (a lone attacker scored
-    # against it from the centre in 5 of 24 seeds, with 21 falls; at 0.5 / 0.8 m 13 of 24, 9 falls).
+    # to 2 m from its goal, met the attacker there and left the goal open (the finish drill,
+    # docs/matches.md: with 0.5 / 0.8 m a lone attacker scored from the centre far more often).
     clear_enter: float = 0.5       # m: ball this close (in its goal area, the goalie 0.35 m out) -> clear it
     clear_leave: float = 0.8
     first_enter_s: float = 1.0     # s: clears only when this much sooner at the ball than every field teammate ...

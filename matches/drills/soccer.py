@@ -1,6 +1,6 @@
 """Soccer drills: `score`, `finish` and `avoid`. Each is a short match with fewer robots.
 
-Both use the full robot-side pipeline (camera perception by default, the behavior HSM with the
+All use the full robot-side pipeline (camera perception by default, the behavior HSM with the
 Attacker role fixed, the motion manager) and the match runner; only the start is scripted.
 """
 
