@@ -48,6 +48,11 @@ class FieldSpec:
         return (x, y), (x, -y)
 
 
+#: A thin hollow shell's moment of inertia in units of m r^2 (the ball's; the shot test in
+#: matches/play_figures.py reads it to know how fast a struck ball rolls once it stops sliding).
+SHELL_INERTIA_RATIO = 2.0 / 3.0
+
+
 @dataclass(frozen=True)
 class BallSpec:
     """A FIFA size-1 ball: a hollow 0.2 kg shell. Friction is (sliding, torsional, rolling)."""
@@ -72,4 +77,4 @@ class BallSpec:
         return self.diameter / 2
 
     def shell_inertia(self) -> float:
-        return 2.0 / 3.0 * self.mass * self.radius**2
+        return SHELL_INERTIA_RATIO * self.mass * self.radius**2

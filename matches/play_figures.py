@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from matches.field_spec import FieldSpec
+from matches.field_spec import SHELL_INERTIA_RATIO, FieldSpec
 
 #: Seconds of PLAYING one rate is given per: a KidSize half.
 RATE_SECONDS = 600.0
@@ -29,10 +29,6 @@ IDLE_AFTER_S = 30.0
 #: with a tenth added for the spread of that figure.
 BALL_DECELERATION = 0.5
 PATH_MARGIN = 1.1
-#: The ball is a hollow shell, I = k m r^2 with k = 2/3 (matches/arena/field.py). A struck ball
-#: slides until ground friction has matched its spin to its speed; its angular momentum about the
-#: contact point is kept, so it then rolls at (v + k r (w x z)) / (1 + k).
-SHELL_INERTIA_K = 2.0 / 3.0
 #: A kick's ball path is judged from its start until this long after it (the kick motion is up to
 #: 3.5 s, the ball rolls a few seconds more); another robot's touch or a restart ends it sooner.
 SHOT_WINDOW_S = 6.0
@@ -55,8 +51,12 @@ class _Kick:
 
 def rolling_velocity(vel: tuple[float, float], spin: tuple[float, float, float], radius: float) -> tuple[float, float]:
     """The ball's velocity (world xy) once it rolls without slipping, from its velocity and its
-    angular velocity (world frame, rad/s) now; a ball rolling already keeps its velocity."""
-    k = SHELL_INERTIA_K
+    angular velocity (world frame, rad/s) now; a ball rolling already keeps its velocity.
+
+    The ball is a hollow shell, I = k m r^2 (`SHELL_INERTIA_RATIO`). A struck ball slides until
+    ground friction has matched its spin to its speed; its angular momentum about the contact
+    point is kept, so it then rolls at (v + k r (w x z)) / (1 + k)."""
+    k = SHELL_INERTIA_RATIO
     return ((vel[0] + k * radius * spin[1]) / (1.0 + k), (vel[1] - k * radius * spin[0]) / (1.0 + k))
 
 
@@ -112,6 +112,8 @@ class PlayTracker:
             self.playing_s += dt
             if t - self._last_touch_t > IDLE_AFTER_S:
                 self.idle_s += dt
+        if not self._kicks:
+            return
         roll = ball_vel if ball_spin is None else rolling_velocity(ball_vel, ball_spin, self.ball_radius)
         kept = []
         for k in self._kicks:
