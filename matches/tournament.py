@@ -5,11 +5,12 @@
 
 Match k is seed `seed + k` and writes DIR/matches/seed_<seed+k>/result.json (atomically, and
 checkpointed while it runs). The tournament is resumable: a seed whose result.json is valid, not
-partial and was run with the same settings is not run again. A match that raises (or whose worker
-process dies) is recorded and retried once; the others go on either way. DIR/summary.json holds
-wins/draws/losses (home's view), goals, falls, the mean real-time factor and 95 % intervals:
-Wilson score intervals for the win/draw/loss rates, Student-t intervals for the mean goal
-difference, goals and falls per match.
+partial and was run with the same settings is not run again; one that does not parse, is not an
+object, is partial or holds figures that are not numbers is played again (the log says so), never
+trusted. A match that raises (or whose worker process dies) is recorded and retried once; the
+others go on either way. DIR/summary.json holds wins/draws/losses (home's view), goals, falls, the
+mean real-time factor and 95 % intervals: Wilson score intervals for the win/draw/loss rates,
+Student-t intervals for the mean goal difference, goals and falls per match.
 
 Each match runs in a fresh process (a pool with one task per child; Ray with max_calls=1), so a
 crash or a leak in one match cannot touch another.
@@ -18,7 +19,6 @@ crash or a leak in one match cannot touch another.
 from __future__ import annotations
 
 import concurrent.futures as cf
-import json
 import math
 import multiprocessing
 import os
@@ -27,6 +27,7 @@ import traceback
 from dataclasses import asdict, dataclass
 from typing import Any, Callable
 
+from matches.output_dir import read_result
 from matches.play_figures import SUMMARY_FIGURES
 from matches.results import write_json_atomic
 
@@ -144,20 +145,61 @@ def play_summary(records: list[dict]) -> dict:
     return out
 
 
+def resume_state(job: MatchJob) -> tuple[dict | None, str]:
+    """(the record of a finished match for this job, "") or (None, why it must be played: "" when
+    its folder holds no result.json). Never trusts a result.json it cannot parse: truncated,
+    corrupt, not an object, partial, or with figures that are not numbers is played again, and the
+    match's atomic write replaces the file."""
+    found = read_result(job.out_dir)
+    if found.state == "missing":
+        return None, ""
+    if found.state != "finished" or found.result is None:
+        return None, f"result.json {found.problem}"
+    result = found.result
+    config = result.get("config")
+    home = config.get("home") if isinstance(config, dict) else None
+    away = config.get("away") if isinstance(config, dict) else None
+    if not (isinstance(config, dict) and isinstance(home, dict) and isinstance(away, dict)):
+        return None, "result.json has no readable config"
+    same = (result.get("seed") == job.seed and config.get("seconds") == job.seconds
+            and config.get("perception") == job.perception
+            and home.get("source") == (job.home or "default") and away.get("source") == (job.away or "default"))
+    if not same:
+        return None, "result.json is of other settings"
+    try:
+        record = record_of(result)
+    except (AttributeError, TypeError, ValueError, OverflowError) as exc:
+        return None, f"result.json has unreadable figures ({type(exc).__name__}: {exc})"
+    bad = _unreadable_figure(record)
+    return (None, f"result.json has an unreadable figure ({bad})") if bad else (record, "")
+
+
+def _is_figure(value: Any) -> bool:
+    return value is None or (isinstance(value, (int, float)) and not isinstance(value, bool)
+                             and math.isfinite(value))
+
+
+def _unreadable_figure(record: dict) -> str | None:
+    """The first of a record's figures that the summaries could not average, or None."""
+    for key in ("real_time_factor", "sim_seconds", "wall_seconds"):
+        if not _is_figure(record.get(key)):
+            return key
+    for key, value in record["play"].items():
+        if not _is_figure(value):
+            return f"play.{key}"
+    teams = record.get("teams")
+    if not isinstance(teams, dict) or not all(isinstance(t, dict) for t in teams.values()):
+        return "teams"
+    for team, figures in teams.items():
+        for key, value in figures.items():
+            if not isinstance(value, (dict, list)) and not _is_figure(value):
+                return f"teams.{team}.{key}"
+    return None
+
+
 def finished_record(job: MatchJob) -> dict | None:
     """The record of a finished match for this job, or None (missing, partial, unreadable, other settings)."""
-    path = os.path.join(job.out_dir, "result.json")
-    try:
-        with open(path) as fh:
-            result = json.load(fh)
-    except (OSError, ValueError):
-        return None
-    config = result.get("config") or {}
-    same = (result.get("partial") is False and result.get("seed") == job.seed
-            and config.get("seconds") == job.seconds and config.get("perception") == job.perception
-            and (config.get("home") or {}).get("source") == (job.home or "default")
-            and (config.get("away") or {}).get("source") == (job.away or "default"))
-    return record_of(result) if same else None
+    return resume_state(job)[0]
 
 
 # ---- statistics -----------------------------------------------------------------------------------
@@ -340,19 +382,25 @@ def play_jobs(jobs: list[MatchJob], config: TournamentConfig, match_fn: Callable
     records: dict[MatchJob, dict] = {}
     skipped: list[MatchJob] = []
     todo = []
+    replays: list[tuple[MatchJob, str]] = []
     for job in jobs:
-        record = finished_record(job)
+        record, why = resume_state(job)
         if record is not None:
             records[job] = record
             skipped.append(job)
         else:
             todo.append(job)
-    if skipped:
-        log(f"resuming: {len(skipped)} finished match(es) skipped")
-    attempts: dict[MatchJob, list[str]] = {}
+            if why:
+                replays.append((job, why))
 
     def label(job: MatchJob) -> str:
         return f"seed {job.seed}" if len({j.seed for j in jobs}) == len(jobs) else job.out_dir
+
+    if skipped:
+        log(f"resuming: {len(skipped)} finished match(es) skipped")
+    for job, why in replays:  # what is already there is not replaced without saying so
+        log(f"{label(job)}: {why}; playing it again")
+    attempts: dict[MatchJob, list[str]] = {}
 
     def on_done(job: MatchJob, record: dict) -> None:
         if record.get("ok"):

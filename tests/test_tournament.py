@@ -10,7 +10,9 @@ from matches.results import write_json_atomic
 from matches.tournament import (
     MatchJob,
     TournamentConfig,
+    finished_record,
     mean_interval,
+    resume_state,
     run_tournament,
     t_quantile_975,
     wilson_interval,
@@ -125,6 +127,61 @@ def test_a_worker_process_that_dies_loses_no_other_match(tmp_path):
     summary = run_tournament(config, match_fn=crashing_match)
     assert summary["matches_finished"] == 3 and summary["failed"] == []
     assert 1 in summary["retried_and_finished"]
+
+
+def test_a_corrupt_or_partial_result_json_is_played_again_and_the_tournament_completes(tmp_path):
+    config = TournamentConfig(matches=4, workers=2, seconds=1.0, perception="oracle", out_dir=str(tmp_path))
+    first = run_tournament(config, match_fn=_fake_result)
+    seed_dir = tmp_path / "matches"
+    truncated = (seed_dir / "seed_1" / "result.json").read_text()
+    (seed_dir / "seed_1" / "result.json").write_text(truncated[: len(truncated) // 2])  # killed mid-write
+    (seed_dir / "seed_2" / "result.json").write_text("[1, 2]\n")  # parses, but is no result
+    partial = json.loads((seed_dir / "seed_3" / "result.json").read_text())
+    (seed_dir / "seed_3" / "result.json").write_text(json.dumps({**partial, "partial": True}))
+    log = []
+    again = run_tournament(config, match_fn=_fake_result, log=log.append)
+    assert again["skipped_finished"] == [0]
+    assert again["matches_finished"] == 4 and again["failed"] == []
+    scores = [[(r["seed"], r["home_goals"], r["away_goals"]) for r in s["per_match"]] for s in (first, again)]
+    assert scores[0] == scores[1] and len(scores[1]) == 4
+    for seed in (1, 2, 3):  # each replaced by the replay's (atomic) write
+        result = json.loads((seed_dir / f"seed_{seed}" / "result.json").read_text())
+        assert result["partial"] is False and result["seed"] == seed
+    text = "\n".join(log)
+    assert "seed 1: result.json cannot be read" in text and "seed 2: result.json is not a JSON object" in text
+    assert "seed 3: result.json is partial" in text and "playing it again" in text
+
+
+_GOOD = {"seed": 0, "partial": False, "score": {"home": 1, "away": 0}, "robots": {"home_1": {"falls": 0}},
+         "real_time_factor": 2.0, "teams": {"home": {"falls": 0}},
+         "config": {"seconds": 1.0, "perception": "oracle", "home": {"source": "default"},
+                    "away": {"source": "default"}}}
+
+
+@pytest.mark.parametrize("text, why", [
+    ("", "cannot be read"),
+    ('{"seed": 0, "partial": fal', "cannot be read"),
+    ("null", "not a JSON object"),
+    ('"done"', "not a JSON object"),
+    (json.dumps({**_GOOD, "partial": True}), "is partial"),
+    (json.dumps({k: v for k, v in _GOOD.items() if k != "partial"}), "no \"partial\""),
+    (json.dumps({**_GOOD, "config": ["oracle"]}), "no readable config"),
+    (json.dumps({**_GOOD, "config": {**_GOOD["config"], "home": "default"}}), "no readable config"),
+    (json.dumps({**_GOOD, "score": {"home": "two", "away": 0}}), "unreadable figures"),
+    (json.dumps({**_GOOD, "score": [1, 0]}), "unreadable figures"),
+    (json.dumps({**_GOOD, "robots": ["home_1"]}), "unreadable figures"),
+    (json.dumps({**_GOOD, "real_time_factor": "fast"}), "unreadable figure (real_time_factor)"),
+    (json.dumps({**_GOOD, "teams": {"home": {"falls": "many"}}}), "unreadable figure (teams.home.falls)"),
+    (json.dumps({**_GOOD, "score": {"home": float("inf"), "away": 0}}), "unreadable figures"),
+])
+def test_resume_never_trusts_a_result_json_it_cannot_read(tmp_path, text, why):
+    job = MatchJob(seed=0, out_dir=str(tmp_path), home=None, away=None, seconds=1.0, perception="oracle",
+                   rerun=False, video=False)
+    (tmp_path / "result.json").write_text(json.dumps(_GOOD))
+    assert finished_record(job)["home_goals"] == 1  # the good one counts as done
+    (tmp_path / "result.json").write_text(text)
+    record, reason = resume_state(job)
+    assert record is None and why in reason
 
 
 def test_bad_tournament_settings_are_refused(tmp_path):

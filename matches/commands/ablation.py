@@ -28,11 +28,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from matches.ablation import AblationConfig, run_ablation
+    from matches.ablation import VARIANTS, AblationConfig, run_ablation
+    from matches.output_dir import match_bytes, prepare_dir
 
     config = AblationConfig(matches=args.matches, workers=args.workers, seconds=args.seconds, seed=args.seed,
                             perception=args.perception, backend=args.backend, out_dir=args.out,
                             ray_address=args.ray_address)
+    config.tournament()  # the settings' errors first
+    # Before any match: a bad --out is one clear error. Finished matches in it are kept (resumed).
+    prepare_dir(args.out, len(VARIANTS) * config.matches * match_bytes(config.seconds))
     doc = run_ablation(config, log=lambda line: print(line, file=sys.stderr))
     for v in doc["variants"]:
         print(f"{v['name']:17s} {v['wins']} W {v['draws']} D {v['losses']} L  goals "

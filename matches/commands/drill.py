@@ -18,6 +18,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from matches.drills import parse_params, registry, run_drill
+    from matches.output_dir import prepare_file
     from matches.results import write_json_atomic
 
     specs = registry()
@@ -29,6 +30,8 @@ def run(args: argparse.Namespace) -> int:
     if args.name not in specs:
         raise ValueError(f"unknown drill {args.name!r}; known: {', '.join(sorted(specs))}")
     params = parse_params(specs[args.name], args.param)
+    if args.json:  # before the drill runs: a --json that cannot be written is one clear error
+        prepare_file(args.json, flag="--json")
     result = run_drill(args.name, args.seed, params)
     text = json.dumps(result, indent=2, sort_keys=True)
     print(text)

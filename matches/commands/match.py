@@ -11,7 +11,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("match", help="run a match; writes DIR/result.json, match.mp4, match.rrd")
     p.add_argument("--seconds", type=float, default=60.0, help="simulated seconds (default 60)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--out", required=True, help="output folder (a finished match already there is kept: "
+                                                "the command refuses unless --overwrite)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace a finished match already in --out (its result.json, video, recording, report)")
     p.add_argument("--perception", default="camera", choices=["camera", "oracle", "noisy-oracle"],
                    help="camera: robots act on their head cameras; oracle modes read simulator truth")
     p.add_argument("--video", action="store_true", help="write an H.264 broadcast video (match.mp4)")
@@ -29,6 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from matches.match import MatchSetup, run_match
     from matches.messages import MessageConfig
+    from matches.output_dir import match_bytes, prepare_match_dir
     from matches.team_file import load_team_file
 
     setup = MatchSetup(
@@ -37,6 +41,11 @@ def run(args: argparse.Namespace) -> int:
         halves=args.halves, progress=sys.stderr.isatty(),
         messages=MessageConfig(rate_hz=args.message_rate, latency_s=args.message_latency, loss=args.message_loss),
     )
+    # Before any simulation: a bad --out is one clear error, and what it replaces is said.
+    prepare_match_dir(args.out, overwrite=args.overwrite,
+                      need_bytes=match_bytes(args.seconds, rerun=setup.rerun, video=args.video,
+                                             perception=args.perception),
+                      log=lambda line: print(line, file=sys.stderr))
     result = run_match(setup)
     if not args.no_report:  # also after Ctrl-C: the partial result gets its report
         from matches.report import write_report

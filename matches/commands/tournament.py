@@ -40,12 +40,16 @@ def play_lines(play: dict) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from matches.output_dir import match_bytes, prepare_dir
     from matches.tournament import TournamentConfig, run_tournament
 
     config = TournamentConfig(home=args.home, away=args.away, matches=args.matches, workers=args.workers,
                               backend=args.backend, seconds=args.seconds, perception=args.perception,
                               seed=args.seed, out_dir=args.out, rerun=args.rerun, video=args.video,
                               ray_address=args.ray_address)
+    # Before any match: a bad --out is one clear error. Finished matches in it are kept (resumed).
+    prepare_dir(args.out, config.matches * match_bytes(config.seconds, rerun=config.rerun, video=config.video,
+                                                       perception=config.perception))
     s = run_tournament(config, log=lambda line: print(line, file=sys.stderr))
     gd = s["goal_difference"]
     print(f"{s['matches_finished']}/{s['matches_requested']} matches in {s['wall_seconds']:.1f} s: "
