@@ -23,6 +23,7 @@ from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_w
 from matches.messages import MessageConfig
 from matches.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain
 from matches.profiler import NO_TIMER
+from matches.recording.camera_policy import DEFAULT_CAMERA_POLICY, camera_policy
 from matches.referee import RefereeConfig
 from matches.robot_io import RobotIO
 from matches.runner import MatchRunner, RunnerConfig
@@ -39,6 +40,9 @@ class MatchSetup:
     perception: str = "camera"
     video: bool = False
     rerun: bool = True
+    #: Which head-camera images match.rrd keeps (matches/recording/camera_policy.py): "none",
+    #: "low" (the default, 2 Hz per robot: a full match's recording stays <= 150 MB) or "full".
+    rerun_cameras: str = DEFAULT_CAMERA_POLICY
     home: TeamFile = field(default_factory=TeamFile)
     away: TeamFile = field(default_factory=TeamFile)
     ready_seconds: float = 5.0  # the rules allow up to 45 s; short matches use less
@@ -70,6 +74,7 @@ class MatchSetup:
                              f"{', '.join(PERCEPTION_MODES)}")
         if not (math.isfinite(self.seconds) and self.seconds > 0):
             raise ValueError(f"--seconds must be positive, got {self.seconds}")
+        camera_policy(self.rerun_cameras)  # an unknown name: ValueError naming the choices
         control_hz = RunnerConfig().control_hz
         if not (math.isfinite(self.behavior_hz) and 0 < self.behavior_hz <= control_hz):
             raise ValueError(f"behavior_hz must be in (0, {control_hz:g}] (the control rate), got {self.behavior_hz}")
@@ -89,7 +94,8 @@ class MatchSetup:
     def describe(self) -> dict:
         return {
             "seconds": self.seconds, "seed": self.seed, "perception": self.perception, "video": self.video,
-            "rerun": self.rerun, "halves": self.halves, "ready_seconds": self.ready_seconds,
+            "rerun": self.rerun, "rerun_cameras": self.rerun_cameras, "halves": self.halves,
+            "ready_seconds": self.ready_seconds,
             "home": self.home.describe(), "away": self.away.describe(),
             "messages": vars(self.messages), "behavior_hz": self.behavior_hz,
             "start_jitter_m": self.start_jitter_m, "start_jitter_deg": self.start_jitter_deg,
@@ -177,7 +183,8 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
     if out and setup.rerun:
         from matches.recording.rerun_log import MatchRecorder
 
-        recorder = MatchRecorder(os.path.join(out, "match.rrd"), robots, recording_id=f"match-seed-{setup.seed}")
+        recorder = MatchRecorder(os.path.join(out, "match.rrd"), robots, recording_id=f"match-seed-{setup.seed}",
+                                 cameras=camera_policy(setup.rerun_cameras))
     on_frame = None
     config = RunnerConfig(seconds=setup.seconds, seed=setup.seed, referee=setup.referee_config(),
                           messages=setup.messages, progress=setup.progress)

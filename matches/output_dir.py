@@ -27,11 +27,14 @@ MATCH_OUTPUTS = ("result.json", "match.mp4", "match.rrd", "report.html")
 _MB = 1_000_000
 
 #: Bytes per simulated second of each output, measured (seed 1): result.json ~1.8 kB/s (14 kB for
-#: 8 s); match.mp4 ~32 kB/s (258 kB for 8 s, 960x540); match.rrd 0.73 MB/s with head-camera images
-#: (21.8 MB for the README's 30 s camera match), 0.32 MB/s without (oracle perception).
+#: 8 s); match.mp4 ~32 kB/s (258 kB for 8 s, 960x540); match.rrd by its head-camera policy
+#: (`--rerun-cameras`, matches/recording/camera_policy.py), the README's 30 s camera match:
+#: low (the default, 2 Hz) 2.80 MB, 93 kB/s; full (15 Hz) 14.5 MB, 483 kB/s; none 1.23 MB,
+#: 41 kB/s (oracle perception, which logs no images: 1.19 MB). Before the policy and the chunk
+#: batching of issue 19 it was 21.4 MB (0.71 MB/s).
 RESULT_BYTES_PER_S = 2_000
 VIDEO_BYTES_PER_S = 50_000
-RERUN_BYTES_PER_S = {"camera": 750_000, "oracle": 320_000}
+RERUN_BYTES_PER_S = {"none": 45_000, "low": 100_000, "full": 500_000}
 #: Per match on top: the HTML report and the files' slack.
 MATCH_BYTES = 200_000
 #: Never count on filling a disk to its last byte.
@@ -42,11 +45,14 @@ class OutputDirError(ValueError):
     """An output path that cannot be used; the message is one line: the problem and the fix."""
 
 
-def match_bytes(seconds: float, rerun: bool = False, video: bool = False, perception: str = "camera") -> int:
-    """About how many bytes one match of `seconds` writes (a rough upper figure, see the rates)."""
+def match_bytes(seconds: float, rerun: bool = False, video: bool = False, perception: str = "camera",
+                cameras: str = "low") -> int:
+    """About how many bytes one match of `seconds` writes (a rough upper figure, see the rates).
+    `cameras` is the recording's head-camera policy (`--rerun-cameras`); the oracle modes log no
+    camera images whatever it says."""
     rate = RESULT_BYTES_PER_S + (VIDEO_BYTES_PER_S if video else 0)
     if rerun:
-        rate += RERUN_BYTES_PER_S["camera" if perception == "camera" else "oracle"]
+        rate += RERUN_BYTES_PER_S[cameras if perception == "camera" else "none"]
     return int(MATCH_BYTES + seconds * rate)
 
 

@@ -262,6 +262,11 @@ class MatchRunner:
                                             tick.hsm_result.transitions if tick.hsm_result is not None else ())
             if self.recorder is not None and tick.transitions:
                 slot.unrecorded_transitions.extend(f"t={t:.2f} {line}" for line in tick.transitions)
+            if self.recorder is not None and tick.camera_frame is not None:
+                # Every frame is offered as it is taken; the recorder's camera policy keeps some.
+                with timer.stage("logging"):
+                    image, circle, posts = tick.camera_frame
+                    self.recorder.log_camera(t, name, image, circle, posts)
             bus = self.buses[slot.team]
             if tick.message is not None and bus.due(name, t):
                 bus.send(name, t, tick.message)
@@ -498,9 +503,6 @@ class MatchRunner:
             text = render_text(tick.hsm_result) if tick.hsm_result is not None else ""
             rec.log_hsm(t, name, text, slot.unrecorded_transitions)
             slot.unrecorded_transitions = []
-            if tick.camera_frame is not None:
-                image, circle, posts = tick.camera_frame
-                rec.log_camera(t, name, image, circle, posts)
 
     # ---- results ----------------------------------------------------------------------------------
 

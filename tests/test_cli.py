@@ -52,3 +52,27 @@ def test_match_bad_input_gets_a_clear_error(tmp_path, capsys):
     assert main(["match", "--seconds", "3", "--out", str(tmp_path), "--home", str(bad)]) == 2
     err = capsys.readouterr().err
     assert "unknown key 'close_entr' in [attacker]" in err and "close_enter" in err
+
+
+def test_match_rerun_cameras_is_threaded_and_an_unknown_value_is_refused(tmp_path, capsys, monkeypatch):
+    import pytest
+
+    setups = []
+
+    def fake_run_match(setup):
+        setups.append(setup)
+        return {"score": {}, "sim_seconds": 1.0, "wall_seconds": 1.0, "real_time_factor": 1.0,
+                "partial": False, "interrupted": None}
+
+    monkeypatch.setattr("matches.match.run_match", fake_run_match)
+    quick = ["match", "--seconds", "1", "--no-report"]
+    assert main([*quick, "--out", str(tmp_path / "a")]) == 0
+    assert main([*quick, "--out", str(tmp_path / "b"), "--rerun-cameras", "full"]) == 0
+    assert [s.rerun_cameras for s in setups] == ["low", "full"]
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as exit_:
+        main([*quick, "--out", str(tmp_path / "c"), "--rerun-cameras", "hd"])
+    assert exit_.value.code == 2 and len(setups) == 2
+    err = capsys.readouterr().err
+    assert "argument --rerun-cameras: invalid choice: 'hd'" in err
+    assert all(name in err for name in ("none", "low", "full"))

@@ -130,3 +130,15 @@ def test_a_partial_match_in_out_is_replaced_with_a_note(tmp_path, capsys):
     assert main(QUICK_MATCH + ["--out", str(tmp_path)]) == 0
     assert "replacing the partial match" in capsys.readouterr().err
     assert json.loads((tmp_path / "result.json").read_text())["partial"] is False
+
+
+def test_the_recording_estimate_of_a_full_match_fits_the_budget_by_default():
+    """issue 19: a 2 x 10 min match's match.rrd <= 150 MB by default; full-rate images are more."""
+    from matches.output_dir import match_bytes
+
+    def rerun_mb(**kw) -> float:
+        return (match_bytes(1200, rerun=True, **kw) - match_bytes(1200)) / 1e6
+
+    assert 80 <= rerun_mb() <= 150
+    assert rerun_mb(cameras="full") > 3 * rerun_mb()
+    assert rerun_mb(perception="oracle", cameras="full") == rerun_mb(cameras="none") < rerun_mb()

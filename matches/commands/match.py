@@ -6,6 +6,8 @@ import argparse
 import os
 import sys
 
+from matches.recording.camera_policy import CAMERA_POLICIES, DEFAULT_CAMERA_POLICY
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("match", help="run a match; writes DIR/result.json, match.mp4, match.rrd")
@@ -19,6 +21,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="camera: robots act on their head cameras; oracle modes read simulator truth")
     p.add_argument("--video", action="store_true", help="write an H.264 broadcast video (match.mp4)")
     p.add_argument("--no-rerun", action="store_true", help="do not write the rerun recording (match.rrd)")
+    p.add_argument("--rerun-cameras", default=DEFAULT_CAMERA_POLICY, choices=list(CAMERA_POLICIES),
+                   help="head-camera images in match.rrd: low (default) 2 per robot per second, which keeps a "
+                        "full 2 x 10 min match's recording under 150 MB; full: every frame (15 Hz, ~5x larger); "
+                        "none: no images")
     p.add_argument("--no-report", action="store_true", help="do not write the HTML report (report.html)")
     p.add_argument("--home", help="home team TOML file (default: the default team, 3 robots)")
     p.add_argument("--away", help="away team TOML file")
@@ -37,14 +43,14 @@ def run(args: argparse.Namespace) -> int:
 
     setup = MatchSetup(
         seconds=args.seconds, seed=args.seed, out_dir=args.out, perception=args.perception, video=args.video,
-        rerun=not args.no_rerun, home=load_team_file(args.home), away=load_team_file(args.away),
-        halves=args.halves, progress=sys.stderr.isatty(),
+        rerun=not args.no_rerun, rerun_cameras=args.rerun_cameras, home=load_team_file(args.home),
+        away=load_team_file(args.away), halves=args.halves, progress=sys.stderr.isatty(),
         messages=MessageConfig(rate_hz=args.message_rate, latency_s=args.message_latency, loss=args.message_loss),
     )
     # Before any simulation: a bad --out is one clear error, and what it replaces is said.
     prepare_match_dir(args.out, overwrite=args.overwrite,
                       need_bytes=match_bytes(args.seconds, rerun=setup.rerun, video=args.video,
-                                             perception=args.perception),
+                                             perception=args.perception, cameras=args.rerun_cameras),
                       log=lambda line: print(line, file=sys.stderr))
     result = run_match(setup)
     if not args.no_report:  # also after Ctrl-C: the partial result gets its report

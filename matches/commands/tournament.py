@@ -19,7 +19,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per match (default 60)")
     p.add_argument("--perception", default="camera", choices=["camera", "oracle", "noisy-oracle"])
     p.add_argument("--seed", type=int, default=0, help="seed of the first match")
-    p.add_argument("--rerun", action="store_true", help="write each match's rerun recording")
+    p.add_argument("--rerun", action="store_true",
+                   help="write each match's rerun recording (head-camera images as match's default, "
+                        "--rerun-cameras low)")
     p.add_argument("--video", action="store_true", help="write each match's broadcast video")
     p.add_argument("--no-report", action="store_true", help="do not write the HTML reports (report.html)")
     p.add_argument("--out", required=True, help="output folder: summary.json, matches/seed_<k>/result.json")

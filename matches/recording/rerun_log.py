@@ -11,6 +11,14 @@ Entity layout (all on the `sim_time` timeline):
 
 The blueprint puts the 3D field beside a tab per robot camera, the gait time series and the logs.
 The file is streamed as the match runs, so an interrupted match leaves a readable recording.
+
+Size (issue 19: a full 2 x 10 min match in <= 150 MB): head-camera images follow a CameraPolicy
+(matches/recording/camera_policy.py; by default 2 Hz per robot, `--rerun-cameras full` every
+frame), and rows are batched into chunks of many rows (`FLUSH_EVERY_S`, `BATCHING`): rerun's
+default batching wrote one chunk per log call here (records are 5 Hz, its flush tick 0.2 s), and
+a chunk's ~1.8 kB of schema and metadata made up ~80 % of the file. A match killed hard (SIGKILL, power loss) loses
+the rows not yet flushed, at most the last FLUSH_EVERY_S (10 s) of simulated time; a Ctrl-C or a
+finished match flushes all.
 """
 
 from __future__ import annotations
@@ -23,6 +31,16 @@ import mujoco
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+
+from matches.recording.camera_policy import CAMERA_POLICIES, DEFAULT_CAMERA_POLICY, CameraPolicy, CameraSampler
+
+#: Rows are flushed into chunks every FLUSH_EVERY_S of simulated time (the recorder asks), so a
+#: chunk holds 50 rows of a 5 Hz entity on any machine, fast or slow. rerun's default (a flush
+#: every 0.2 s of wall time) made one chunk per row: 9.8k chunks and 21.4 MB for the README's 30 s
+#: camera match (seed 1). The batcher's own tick and size limit are only a backstop (a stalled
+#: match still gets written within a minute; a chunk stays under 8 MB).
+FLUSH_EVERY_S = 10.0
+BATCHING = rr.ChunkBatcherConfig(flush_tick=60.0, flush_num_bytes=8_000_000)
 
 TEAM_RGB = {"home": (25, 75, 240), "away": (205, 25, 190)}
 
@@ -78,16 +96,28 @@ class _RobotGeoms:
 
 
 class MatchRecorder:
-    """Writes one match to an .rrd file. All methods take simulated time `t` in seconds."""
+    """Writes one match to an .rrd file. All methods take simulated time `t` in seconds.
 
-    def __init__(self, path: str, robots: list[str], recording_id: str = "match"):
+    `cameras` decides which head-camera frames given to `log_camera` are kept (see CameraPolicy);
+    `images_logged` counts the kept ones per robot.
+    """
+
+    def __init__(self, path: str, robots: list[str], recording_id: str = "match",
+                 cameras: CameraPolicy = CAMERA_POLICIES[DEFAULT_CAMERA_POLICY]):
         self.path = path
         self.robots = robots
-        self.rec = rr.RecordingStream("hsm-soccer", recording_id=recording_id)
+        self.cameras = cameras
+        self._camera_sampler = CameraSampler(cameras)
+        self.images_logged: dict[str, int] = {r: 0 for r in robots}
+        self.rec = rr.RecordingStream("hsm-soccer", recording_id=recording_id, batcher_config=BATCHING)
         self.rec.save(path, default_blueprint=_blueprint(robots))
         self._geoms: dict[str, _RobotGeoms] = {}
+        self._next_flush = FLUSH_EVERY_S
 
     def _at(self, t: float) -> None:
+        if t >= self._next_flush:  # what was logged before t becomes chunks (written, not waited for)
+            self.rec.flush(timeout_sec=0.0)
+            self._next_flush = t + FLUSH_EVERY_S
         self.rec.set_time("sim_time", duration=float(t))
 
     # ---- static scene ----------------------------------------------------------------------------
@@ -170,12 +200,18 @@ class MatchRecorder:
 
     def log_camera(self, t: float, robot: str, image: np.ndarray,
                    ball_circle: tuple[float, float, float] | None = None,
-                   posts: list[tuple[float, float]] | None = None) -> None:
+                   posts: list[tuple[float, float]] | None = None) -> bool:
+        """A head-camera frame taken at `t` and what was detected in it, if the camera policy keeps
+        it (the runner offers every frame); returns whether it was logged."""
+        if not self._camera_sampler.take(robot, t):
+            return False
         self._at(t)
         # OpenCV's JPEG encoder is about twice as fast as rerun's compress() for the same quality.
-        ok, jpeg = cv2.imencode(".jpg", cv2.cvtColor(image, cv2.COLOR_RGB2BGR), (cv2.IMWRITE_JPEG_QUALITY, 75))
+        ok, jpeg = cv2.imencode(".jpg", cv2.cvtColor(image, cv2.COLOR_RGB2BGR),
+                                (cv2.IMWRITE_JPEG_QUALITY, self.cameras.jpeg_quality))
         if ok:
             self.rec.log(f"robots/{robot}/camera", rr.EncodedImage(contents=jpeg.tobytes(), media_type="image/jpeg"))
+            self.images_logged[robot] = self.images_logged.get(robot, 0) + 1
         if ball_circle is not None:
             u, v, r = ball_circle
             self.rec.log(f"robots/{robot}/camera/detections/ball", rr.Ellipses2D(
@@ -187,6 +223,7 @@ class MatchRecorder:
                 posts, radii=4, colors=[(0, 255, 255)]))
         else:
             self.rec.log(f"robots/{robot}/camera/detections/posts", rr.Clear(recursive=False))
+        return True
 
     def log_hsm(self, t: float, robot: str, path_text: str, transitions: list[str]) -> None:
         self._at(t)
