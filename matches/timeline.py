@@ -1,5 +1,6 @@
 """A compact match timeline for reports: game state, ball possession and each robot's role, state
-and status over time, sampled at a few Hz and run-length encoded.
+and status over time, sampled at a few Hz and run-length encoded, plus where the ball and each
+robot were once a second.
 
 result.json's per-robot statistics are totals; the HTML report (matches/report/) plots how they
 came about. Runs are `[t, value]` pairs, a new pair only when the value changes, so a minute of
@@ -16,7 +17,9 @@ from dataclasses import dataclass, field
 TIMELINE_HZ = 5.0
 #: The team of the nearest robot within this distance of the ball has possession; nobody otherwise.
 POSSESSION_RADIUS_M = 0.5
-#: Cumulative distance walked is sampled this often (it changes smoothly: no run-length code).
+#: Cumulative distance walked, and the ball's and every robot's field position, are sampled this
+#: often (they change smoothly: no run-length code). The positions are what a reader needs to see
+#: where play stalls (two Attackers at one ball, the ball by a touch line) without replaying.
 DISTANCE_EVERY_S = 1.0
 NO_POSSESSION = "none"
 
@@ -51,6 +54,11 @@ class _RobotTrack:
     state: RunLengths = field(default_factory=RunLengths)
     status: RunLengths = field(default_factory=RunLengths)
     distance_m: list[float] = field(default_factory=list)
+    xy: list[list[float]] = field(default_factory=list)
+
+
+def _cm(xy: tuple[float, float]) -> list[float]:
+    return [round(float(xy[0]), 2), round(float(xy[1]), 2)]
 
 
 def possession(ball_xy: tuple[float, float], robots: dict[str, RobotSample],
@@ -80,6 +88,7 @@ class MatchTimeline:
         self.t_end = 0.0
         self.game = RunLengths()
         self.possession = RunLengths()
+        self.ball_xy: list[list[float]] = []
         self.robots: dict[str, _RobotTrack] = {}
 
     def due(self, t: float) -> bool:
@@ -94,6 +103,7 @@ class MatchTimeline:
         take_distance = t + 1e-9 >= self._distance_samples * self.distance_every_s
         if take_distance:
             self._distance_samples = math.floor(t / self.distance_every_s + 1e-9) + 1
+            self.ball_xy.append(_cm(ball_xy))
         for name, r in robots.items():
             track = self.robots.setdefault(name, _RobotTrack(r.team))
             track.role.add(t, r.role)
@@ -101,6 +111,7 @@ class MatchTimeline:
             track.status.add(t, r.status)
             if take_distance:
                 track.distance_m.append(round(r.distance_m, 2))
+                track.xy.append(_cm(r.xy))
 
     def as_dict(self) -> dict:
         return {
@@ -110,7 +121,9 @@ class MatchTimeline:
             "distance_every_s": self.distance_every_s,
             "game": list(self.game.runs),
             "possession": list(self.possession.runs),
+            "ball_xy": list(self.ball_xy),
             "robots": {name: {"team": tr.team, "role": list(tr.role.runs), "state": list(tr.state.runs),
-                              "status": list(tr.status.runs), "distance_m": list(tr.distance_m)}
+                              "status": list(tr.status.runs), "distance_m": list(tr.distance_m),
+                              "xy": list(tr.xy)}
                        for name, tr in self.robots.items()},
         }

@@ -25,13 +25,16 @@ def test_samples_at_the_timeline_rate_and_stores_only_changes():
         if tl.due(t):
             taken += 1
             role = "Defender" if t < 1.5 else "Attacker"
-            tl.sample(t, "PLAYING", (0.0, 0.0), {"home_1": _robot("home", (1.0, 0.0), role=role, distance=t)})
+            tl.sample(t, "PLAYING", (0.5 * t, 0.0), {"home_1": _robot("home", (1.0, -t), role=role, distance=t)})
     assert taken == 15
     out = tl.as_dict()
     track = out["robots"]["home_1"]
     assert track["role"] == [[0.0, "Defender"], [1.6, "Attacker"]]
     assert track["status"] == [[0.0, "playing"]]
     assert track["distance_m"] == pytest.approx([0.0, 1.0, 2.0])
+    # where the robot and the ball were, once a second (field frame, cm)
+    assert track["xy"] == [[1.0, 0.0], [1.0, -1.0], [1.0, -2.0]]
+    assert out["ball_xy"] == [[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]]
     assert out["game"] == [[0.0, "PLAYING"]] and out["t_end"] == pytest.approx(2.8)
 
 
