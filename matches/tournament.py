@@ -197,11 +197,6 @@ def _unreadable_figure(record: dict) -> str | None:
     return None
 
 
-def finished_record(job: MatchJob) -> dict | None:
-    """The record of a finished match for this job, or None (missing, partial, unreadable, other settings)."""
-    return resume_state(job)[0]
-
-
 # ---- statistics -----------------------------------------------------------------------------------
 
 

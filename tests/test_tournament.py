@@ -10,7 +10,6 @@ from matches.results import write_json_atomic
 from matches.tournament import (
     MatchJob,
     TournamentConfig,
-    finished_record,
     mean_interval,
     resume_state,
     run_tournament,
@@ -178,7 +177,7 @@ def test_resume_never_trusts_a_result_json_it_cannot_read(tmp_path, text, why):
     job = MatchJob(seed=0, out_dir=str(tmp_path), home=None, away=None, seconds=1.0, perception="oracle",
                    rerun=False, video=False)
     (tmp_path / "result.json").write_text(json.dumps(_GOOD))
-    assert finished_record(job)["home_goals"] == 1  # the good one counts as done
+    assert resume_state(job)[0]["home_goals"] == 1  # the good one counts as done
     (tmp_path / "result.json").write_text(text)
     record, reason = resume_state(job)
     assert record is None and why in reason

@@ -41,10 +41,6 @@ class CameraPolicy:
         if not 1 <= self.jpeg_quality <= 100:
             raise ValueError(f"camera policy {self.name!r}: jpeg_quality must be in 1..100, got {self.jpeg_quality}")
 
-    @property
-    def logs_images(self) -> bool:
-        return self.rate_hz is None or self.rate_hz > 0
-
 
 #: The named policies of `--rerun-cameras`. `low` is 2 Hz at JPEG quality 60 (~4.4 kB an image
 #: with its overlays, ~53 kB per simulated second for six robots): with the rest of the recording
