@@ -118,6 +118,14 @@ class RobotAgent:
         self._next_decision_t = -math.inf
         self.perceiver.reset()
 
+    def change_ends(self, side_sign: float, pose_world: tuple[float, float, float]) -> None:
+        """Half time: the robot now attacks toward `side_sign` and was placed at `pose_world`. Its
+        perception is told both (as the game controller and the handlers tell a real robot), so its
+        field frame turns with the team and its localization restarts at the known pose."""
+        self.side_sign = side_sign
+        self.perceiver.change_ends(side_sign, pose_world)
+        self.reset_after_placement()
+
     def control_tick(self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: Any = None) -> AgentTick:
         timer = self.timer
         with timer.stage("gait"):

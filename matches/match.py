@@ -32,8 +32,15 @@ from matches.team_file import TeamFile, load_team_file
 PERCEPTION_MODES = ("camera", "oracle", "noisy-oracle")
 
 
+#: A match with `half_seconds` runs until FINISHED; the simulated time is capped at the planned
+#: phases plus this many extra kick-offs (READY + SET after a goal) per half, so a hung match ends.
+EXTRA_KICKOFFS_PER_HALF = 20
+
+
 @dataclass(frozen=True)
 class MatchSetup:
+    #: Simulated seconds of a match whose halves share it evenly (READY and SET included), as
+    #: `--seconds` for one half. Not used when `half_seconds` is given.
     seconds: float = 60.0
     seed: int = 0
     out_dir: str | None = None
@@ -48,6 +55,11 @@ class MatchSetup:
     ready_seconds: float = 5.0  # the rules allow up to 45 s; short matches use less
     set_seconds: float = 1.0
     halves: int = 1
+    #: Seconds of PLAYING per half (the clock runs only in PLAYING; the rules: 600). None: the
+    #: halves share `seconds`. Given: the match runs until FINISHED (see `sim_seconds`).
+    half_seconds: float | None = None
+    #: The break between two halves (the rules: 5 minutes; short matches use less).
+    half_time_seconds: float = 5.0
     messages: MessageConfig = field(default_factory=MessageConfig)
     progress: bool = False
     #: For drills and tests: replace the default formation (team name -> placements).
@@ -74,6 +86,10 @@ class MatchSetup:
                              f"{', '.join(PERCEPTION_MODES)}")
         if not (math.isfinite(self.seconds) and self.seconds > 0):
             raise ValueError(f"--seconds must be positive, got {self.seconds}")
+        if self.half_seconds is not None and not (math.isfinite(self.half_seconds) and self.half_seconds > 0):
+            raise ValueError(f"--half-seconds must be positive, got {self.half_seconds}")
+        if not (math.isfinite(self.half_time_seconds) and self.half_time_seconds >= 0):
+            raise ValueError(f"--half-time-seconds must be 0 or more, got {self.half_time_seconds}")
         camera_policy(self.rerun_cameras)  # an unknown name: ValueError naming the choices
         control_hz = RunnerConfig().control_hz
         if not (math.isfinite(self.behavior_hz) and 0 < self.behavior_hz <= control_hz):
@@ -84,18 +100,39 @@ class MatchSetup:
         if not (math.isfinite(self.start_jitter_deg) and 0 <= self.start_jitter_deg <= 45):
             raise ValueError(f"start_jitter_deg must be in [0, 45], got {self.start_jitter_deg}")
 
+    def _breaks_seconds(self) -> float:
+        return (self.halves - 1) * self.half_time_seconds
+
     def referee_config(self) -> RefereeConfig:
         if self.referee is not None:
             return self.referee
-        play = max(1.0, self.seconds / self.halves - self.ready_seconds - self.set_seconds)
+        play = self.half_seconds
+        if play is None:
+            play = max(1.0, (self.seconds - self._breaks_seconds()) / self.halves - self.ready_seconds - self.set_seconds)
         return RefereeConfig(half_seconds=play, halves=self.halves, ready_seconds=self.ready_seconds,
-                             set_seconds=self.set_seconds)
+                             set_seconds=self.set_seconds, half_time_seconds=self.half_time_seconds)
+
+    def planned_seconds(self) -> float:
+        """Simulated seconds of the match without stoppages: `seconds`, or with `half_seconds` each
+        half's READY, SET and PLAYING plus the breaks."""
+        if self.half_seconds is None:
+            return self.seconds
+        return self.halves * (self.ready_seconds + self.set_seconds + self.half_seconds) + self._breaks_seconds()
+
+    def sim_seconds(self) -> float:
+        """The runner's limit on simulated time: `seconds`, or with `half_seconds` the planned time
+        plus `EXTRA_KICKOFFS_PER_HALF` kick-offs per half (the clock stops after each goal)."""
+        if self.half_seconds is None:
+            return self.seconds
+        extra = self.halves * EXTRA_KICKOFFS_PER_HALF * (self.ready_seconds + self.set_seconds)
+        return self.planned_seconds() + extra
 
     def describe(self) -> dict:
         return {
-            "seconds": self.seconds, "seed": self.seed, "perception": self.perception, "video": self.video,
+            "seconds": self.sim_seconds(), "seed": self.seed, "perception": self.perception, "video": self.video,
             "rerun": self.rerun, "rerun_cameras": self.rerun_cameras, "halves": self.halves,
-            "ready_seconds": self.ready_seconds,
+            "ready_seconds": self.ready_seconds, "half_seconds": self.referee_config().half_seconds,
+            "half_time_seconds": self.half_time_seconds,
             "home": self.home.describe(), "away": self.away.describe(),
             "messages": vars(self.messages), "behavior_hz": self.behavior_hz,
             "start_jitter_m": self.start_jitter_m, "start_jitter_deg": self.start_jitter_deg,
@@ -186,7 +223,7 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
         recorder = MatchRecorder(os.path.join(out, "match.rrd"), robots, recording_id=f"match-seed-{setup.seed}",
                                  cameras=camera_policy(setup.rerun_cameras))
     on_frame = None
-    config = RunnerConfig(seconds=setup.seconds, seed=setup.seed, referee=setup.referee_config(),
+    config = RunnerConfig(seconds=setup.sim_seconds(), seed=setup.seed, referee=setup.referee_config(),
                           messages=setup.messages, progress=setup.progress)
     if out and setup.video:
         from matches.broadcast import BackgroundVideo, BroadcastView

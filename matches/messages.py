@@ -78,6 +78,11 @@ class MessageBus:
                 keep.append((arrive, receiver, msg))
         self._in_flight = keep
 
+    def clear(self) -> None:
+        """Half time: messages in flight and received speak of the old ends' field frame; drop them."""
+        self._in_flight = []
+        self._inbox = {m: {} for m in self.members}
+
     def latest(self, robot: str) -> dict[str, TeamMessage]:
         """The newest message from each teammate that `robot` has received."""
         return dict(self._inbox[robot])

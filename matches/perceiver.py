@@ -5,9 +5,11 @@ model) and fills `behaviors.soccer.SoccerSensors` from the world model's snapsho
 state, the referee's broadcast and the team messages. Its mode is the world model's: `camera`
 (the robot acts on what its head camera sees) or the explicitly named `oracle` / `noisy-oracle`.
 
-Frames: perception works in the world frame (x toward the away goal); behaviors always attack +x,
-so for a team that attacks -x every field position is turned by a half turn on the way in (and the
-runner turns beliefs back for the recording).
+Frames: perception works in the fixed world frame (x toward the goal away defends in half 1); behaviors
+always attack +x, so for a team that attacks -x every field position is turned by a half turn on
+the way in (and the runner turns beliefs back for the recording). At half time the teams change
+ends: `change_ends` gives the perceiver its new side and restarts its localization at the pose the
+robot was placed at, so the behaviors' frame turns with the team.
 """
 
 from __future__ import annotations
@@ -74,12 +76,17 @@ class PerceptionView:
     head: tuple[float, float] = (0.0, 0.0)  # measured head yaw, pitch (encoders)
 
 
+#: Referee phases the GameController does not broadcast, as a robot receives them: between the
+#: halves the GameController is in INITIAL of the second half.
+_BROADCAST_PHASE = {"HALF_TIME": "INITIAL"}
+
+
 def _game_info(game: Any, team: str, robot: str) -> GameInfo:
     if game is None:
         return GameInfo()
     penalty_left = next((s for name, s in game.penalized if name == robot), 0.0)
     return GameInfo(
-        phase=game.phase.value, set_play=game.set_play.value,
+        phase=_BROADCAST_PHASE.get(game.phase.value, game.phase.value), set_play=game.set_play.value,
         kicking_team_is_us=None if game.kicking_team is None else game.kicking_team == team,
         penalized=game.is_penalized(robot), penalty_seconds_remaining=penalty_left,
         seconds_remaining=game.seconds_remaining, secondary_seconds_remaining=game.secondary_seconds_remaining,
@@ -114,6 +121,12 @@ class SoccerPerceiver:
     def reset(self) -> None:
         """After the referee placed the robot: forget nearby robots; localization re-converges from posts."""
         self.obstacles.reset()
+
+    def change_ends(self, side_sign: float, pose_world: tuple[float, float, float]) -> None:
+        """Half time: the team now attacks toward `side_sign`; the robot stands at `pose_world`."""
+        self.side_sign = side_sign
+        self.perception.relocalize(pose_world)
+        self.reset()
 
     def update(self, t: float, proprio: Any, odometry: tuple[float, float, float], data: Any,
                truth: dict | None, inbox: dict) -> PerceptionView:
@@ -215,6 +228,9 @@ class BlindPerceiver:
 
     def reset(self) -> None:
         """Nothing to forget."""
+
+    def change_ends(self, side_sign: float, pose_world: tuple[float, float, float]) -> None:
+        """Nothing to turn."""
 
     def update(self, t, proprio, odometry, data, truth, inbox) -> PerceptionView:
         return PerceptionView(snapshot=None, ball_field=None, ball_confidence=0.0, pose_field=None)

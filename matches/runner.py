@@ -29,14 +29,16 @@ import numpy as np
 
 from behaviors import render_text
 from gait import JOINTS
-from matches.agent import AgentTick, RobotAgent
+from matches.agent import AgentTick, RobotAgent, mirror_pose
 from matches.arena import World
+from matches.halves import HalfLog, HalfStart
 from matches.messages import MessageBus, MessageConfig
 from matches.play_figures import PlayTracker, play_figures
 from matches.physics_guard import StateCheckpoint, all_sane, is_blown_up, place_standing, robot_slices
 from matches.profiler import NO_TIMER
 from matches.referee import (
     FALLEN_PENALTY_REASON,
+    EndsChanged,
     FallCounted,
     GamePhase,
     Goal,
@@ -159,6 +161,12 @@ class MatchRunner:
         self.fallen_penalties = {t.name: 0 for t in world.config.teams}
         self._ball_placed = False  # the referee placed the ball this tick (for the play figures)
         self.timeline = MatchTimeline()  # role/state/possession over time, for the HTML report
+        #: Where each robot started, in its team's own frame (x toward the goal it attacks): at half
+        #: time it is carried to the same pose on its new side.
+        self.start_poses = {f"{t.name}_{r.number}": mirror_pose((r.x, r.y, r.yaw), self.referee.attacking_sign(t.name))
+                            for t in world.config.teams for r in t.robots}
+        self.half_log = HalfLog(self.referee.teams)
+        self._begin_half(0.0)
         self.checkpoint = StateCheckpoint(self.model)
         self._stop = False
         self._interrupted: str | None = None
@@ -301,7 +309,7 @@ class MatchRunner:
         out = self.referee.update(t, truth["ball"], robots, sorted(contacts[0]))
         for ev in out.events:
             if isinstance(ev, Goal):
-                self.goals.append({"t": round(ev.t, 3), "team": ev.team, "scorer": ev.scorer})
+                self.goals.append({"t": round(ev.t, 3), "team": ev.team, "scorer": ev.scorer, "half": ev.half})
                 self._event(t, "goal", team=ev.team, scorer=ev.scorer, score=dict(self.referee.score))
             elif isinstance(ev, FallCounted):
                 self.slots[ev.robot].stats.falls += 1
@@ -316,6 +324,9 @@ class MatchRunner:
                 self._event(t, "restart", set_play=ev.kind.value, team=ev.team, x=ev.x, y=ev.y)
             elif isinstance(ev, PhaseChange):
                 self._event(t, "phase", phase=ev.phase.value, half=ev.half)
+            elif isinstance(ev, EndsChanged):
+                self._event(t, "ends_changed", half=ev.half, plus_x_team=ev.plus_x_team)
+                self._change_ends(t)
         for p in out.placements:
             if isinstance(p, PlaceBall):
                 self._ball_placed = True
@@ -333,6 +344,28 @@ class MatchRunner:
             mujoco.mj_forward(self.model, self.data)
             return None
         return contacts
+
+    def _begin_half(self, t: float) -> None:
+        ref = self.referee
+        self.half_log.begin(HalfStart(ref.half, t, {team: ref.attacking_sign(team) for team in ref.teams},
+                                      ref.kicking_team, dict(self.play.shots)))
+
+    def _change_ends(self, t: float) -> None:
+        """Half time: every robot still in the match is carried to its slot on its new side, and
+        told which way it attacks now; team messages of the old ends are dropped."""
+        self._begin_half(t)
+        for bus in self.buses.values():
+            bus.clear()
+        for name, slot in self.slots.items():
+            if not slot.active:
+                continue
+            sign = self.referee.attacking_sign(slot.team)
+            pose = mirror_pose(self.start_poses[name], sign)
+            place_standing(self.model, self.data, slot.slices, self.standing_qpos, *pose, self.sole_height[slot.team])
+            slot.penalized = slot.fallen = False
+            if slot.agent is not None:
+                slot.agent.change_ends(sign, pose)
+        mujoco.mj_forward(self.model, self.data)
 
     def _contacts(self) -> tuple[set[str], set[tuple[int, int]]]:
         """One pass over MuJoCo's contacts: the robots touching the ball (names), and the pairs of
@@ -417,8 +450,10 @@ class MatchRunner:
         view = self.referee.view(t)
         clock = view.seconds_remaining
         score = " : ".join(f"{team} {goals}" for team, goals in view.score)
+        first = self.referee.teams[0]
+        ends = f"{first} attacks {'+x' if self.referee.attacking_sign(first) > 0 else '-x'}"
         return f"{score}   {view.phase.value} {view.set_play.value if view.set_play.value != 'NONE' else ''}" \
-               f"  half {view.half}  {int(clock // 60):d}:{int(clock % 60):02d}   sim {t:5.1f}s"
+               f"  half {view.half} ({ends})  {int(clock // 60):d}:{int(clock % 60):02d}   sim {t:5.1f}s"
 
     def run(self, result_path: str | None = None) -> dict:
         self.result_path = result_path
@@ -518,6 +553,7 @@ class MatchRunner:
         return {
             "score": dict(self.referee.score),
             "goals": list(self.goals),
+            "halves": self.half_log.as_list(list(self.goals), dict(self.play.shots), sim),
             "play": play_figures(self.play, dict(self.referee.score), list(robots.values()), teams,
                                  self.fallen_penalties),
             "robots": robots,

@@ -5,7 +5,9 @@ robot were once a second.
 result.json's per-robot statistics are totals; the HTML report (matches/report/) plots how they
 came about. Runs are `[t, value]` pairs, a new pair only when the value changes, so a minute of
 play costs a few hundred bytes per robot. Times are simulated seconds (never wall clock), so the
-same seed gives the same timeline.
+same seed gives the same timeline. Positions are in the simulator's fixed field frame (x toward the
+goal the home team attacks in the first half): the teams change ends at half time, and result.json's
+`halves` says which way each team attacked when (`FRAME`).
 """
 
 from __future__ import annotations
@@ -22,6 +24,8 @@ POSSESSION_RADIUS_M = 0.5
 #: where play stalls (two Attackers at one ball, the ball by a touch line) without replaying.
 DISTANCE_EVERY_S = 1.0
 NO_POSSESSION = "none"
+#: How to read ball_xy and robots.<name>.xy (kept in the timeline for a reader of result.json).
+FRAME = "field frame, fixed: x toward the goal home attacks in half 1; halves[].attacks gives each half's ends"
 
 
 @dataclass(frozen=True)
@@ -119,6 +123,7 @@ class MatchTimeline:
             "t_end": self.t_end,
             "possession_radius_m": POSSESSION_RADIUS_M,
             "distance_every_s": self.distance_every_s,
+            "xy_frame": FRAME,
             "game": list(self.game.runs),
             "possession": list(self.possession.runs),
             "ball_xy": list(self.ball_xy),

@@ -99,6 +99,13 @@ class RobotPerception:
                 self.world.observe_oracle(oracle)
         return self.world.snapshot()
 
+    def relocalize(self, pose: tuple[float, float, float]) -> None:
+        """The robot was placed at `pose` (field frame) by hand: the world model restarts there,
+        and the IMU's yaw jump from being turned over is not taken as a turn of the robot."""
+        self.world.relocalize(pose)
+        self._imu_yaw = None
+        self.fall = FallGuard()
+
     def _with_imu_turn(self, imu_quat, odometry: Odometry) -> Odometry:
         """The odometry with its dtheta replaced by the IMU's yaw change since the last tick."""
         _, yaw = FallGuard.tilt_and_yaw(imu_quat)

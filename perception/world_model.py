@@ -134,8 +134,12 @@ class WorldModel:
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.intrinsics = intrinsics
         self.localization = ParticleFilter(landmarks, initial_pose, self.rng, config.localization)
-        self.ball = BallFilter(config.ball)
         self.time = 0.0
+        self._forget_observations()
+
+    def _forget_observations(self) -> None:
+        """Ball, goal, obstacles and the oracle pose as before any frame."""
+        self.ball = BallFilter(self.config.ball)
         self._ball_source = "none"
         self._ball_seen = False
         self._goal = GoalObservation(False, math.inf, None, None, None, None, ())
@@ -143,6 +147,14 @@ class WorldModel:
         self._obstacles: tuple[Obstacle, ...] = ()
         self._frame = False
         self._oracle_pose: PoseEstimate | None = None
+
+    def relocalize(self, pose: tuple[float, float, float],
+                   std: tuple[float, float, float] = (0.05, 0.05, 0.03)) -> None:
+        """The robot was carried to a known pose (field frame), as handlers do at half time: the
+        filter restarts there (the field is symmetric, so a tracker left alone could lock onto the
+        mirrored pose) and what was seen from the old pose (the ball, in the robot frame) is dropped."""
+        self.localization.reset(pose, std)
+        self._forget_observations()
 
     # ---- prediction ----------------------------------------------------------------------------
 

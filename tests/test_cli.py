@@ -54,9 +54,8 @@ def test_match_bad_input_gets_a_clear_error(tmp_path, capsys):
     assert "unknown key 'close_entr' in [attacker]" in err and "close_enter" in err
 
 
-def test_match_rerun_cameras_is_threaded_and_an_unknown_value_is_refused(tmp_path, capsys, monkeypatch):
-    import pytest
-
+def _fake_matches(monkeypatch) -> list:
+    """`hsm-soccer match` without a simulation: the setups it would run are collected."""
     setups = []
 
     def fake_run_match(setup):
@@ -65,6 +64,13 @@ def test_match_rerun_cameras_is_threaded_and_an_unknown_value_is_refused(tmp_pat
                 "partial": False, "interrupted": None}
 
     monkeypatch.setattr("matches.match.run_match", fake_run_match)
+    return setups
+
+
+def test_match_rerun_cameras_is_threaded_and_an_unknown_value_is_refused(tmp_path, capsys, monkeypatch):
+    import pytest
+
+    setups = _fake_matches(monkeypatch)
     quick = ["match", "--seconds", "1", "--no-report"]
     assert main([*quick, "--out", str(tmp_path / "a")]) == 0
     assert main([*quick, "--out", str(tmp_path / "b"), "--rerun-cameras", "full"]) == 0
@@ -76,3 +82,26 @@ def test_match_rerun_cameras_is_threaded_and_an_unknown_value_is_refused(tmp_pat
     err = capsys.readouterr().err
     assert "argument --rerun-cameras: invalid choice: 'hd'" in err
     assert all(name in err for name in ("none", "low", "full"))
+
+
+def test_match_length_flags_halves_and_conflicts(tmp_path, capsys, monkeypatch):
+    setups = _fake_matches(monkeypatch)
+    base = ["match", "--no-report", "--no-rerun"]
+    assert main([*base, "--out", str(tmp_path / "a"), "--halves", "2"]) == 0
+    assert main([*base, "--out", str(tmp_path / "b"), "--halves", "2", "--half-seconds", "20",
+                 "--half-time-seconds", "2"]) == 0
+    assert main([*base, "--out", str(tmp_path / "c"), "--seconds", "7"]) == 0
+    two, short, one = setups
+    assert two.referee_config().half_seconds == 600 and two.referee_config().halves == 2
+    assert short.referee_config().half_seconds == 20 and short.referee_config().half_time_seconds == 2
+    assert short.sim_seconds() > short.planned_seconds() == 2 * (5 + 1 + 20) + 2
+    assert one.half_seconds is None and one.sim_seconds() == 7
+    capsys.readouterr()
+    for bad, says in ((["--halves", "2", "--seconds", "30"], "with --halves 2 give --half-seconds"),
+                      (["--seconds", "30", "--half-seconds", "20"], "not both"),
+                      (["--half-time-seconds", "3"], "needs --halves 2"),
+                      (["--halves", "2", "--half-seconds", "-1"], "--half-seconds must be positive")):
+        assert main([*base, "--out", str(tmp_path / "bad"), *bad]) == 2
+        err = capsys.readouterr().err
+        assert says in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert len(setups) == 3

@@ -2,7 +2,8 @@
 
 Every robot's names carry a prefix ``<team>_<number>/`` (``home_1/trunk``, ``away_3/left_knee``), so
 one adapter per robot can find its joints, actuators, sensors and camera by prefix. The home team
-defends the goal at -x and attacks +x; the away team the reverse.
+defends the goal at -x and attacks +x; the away team the reverse (in the first half: with two
+halves the teams change ends, matches/referee/referee.py).
 """
 
 from __future__ import annotations

@@ -11,7 +11,8 @@ from matches.recording.camera_policy import CAMERA_POLICIES, DEFAULT_CAMERA_POLI
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("match", help="run a match; writes DIR/result.json, match.mp4, match.rrd")
-    p.add_argument("--seconds", type=float, default=60.0, help="simulated seconds (default 60)")
+    p.add_argument("--seconds", type=float, default=None,
+                   help="simulated seconds of a one-half match, READY and SET included (default 60)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", required=True, help="output folder (a finished match already there is kept: "
                                                 "the command refuses unless --overwrite)")
@@ -28,11 +29,42 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-report", action="store_true", help="do not write the HTML report (report.html)")
     p.add_argument("--home", help="home team TOML file (default: the default team, 3 robots)")
     p.add_argument("--away", help="away team TOML file")
-    p.add_argument("--halves", type=int, default=1, choices=[1, 2])
+    p.add_argument("--halves", type=int, default=1, choices=[1, 2],
+                   help="2: the rules' game, two halves of --half-seconds with a break; teams change ends")
+    p.add_argument("--half-seconds", type=float, default=None,
+                   help=f"seconds of PLAYING per half, the clock stopped outside PLAYING (default {RULES_HALF_SECONDS:g} "
+                        "with --halves 2); the match runs until FINISHED. Not with --seconds")
+    p.add_argument("--half-time-seconds", type=float, default=None,
+                   help="the half-time break with --halves 2 (default 5; the rules: 300)")
     p.add_argument("--message-rate", type=float, default=4.0, help="team messages per robot per second")
     p.add_argument("--message-latency", type=float, default=0.1, help="team message latency, seconds")
     p.add_argument("--message-loss", type=float, default=0.05, help="probability a team message is lost")
     p.set_defaults(func=run)
+
+
+#: A KidSize half: 10 minutes of PLAYING.
+RULES_HALF_SECONDS = 600.0
+DEFAULT_SECONDS = 60.0
+
+
+def match_length(halves: int, seconds: float | None, half_seconds: float | None,
+                 half_time_seconds: float | None) -> dict:
+    """MatchSetup's length fields from the flags. `--seconds` is a one-half match's whole
+    simulated time (as it always was); `--half-seconds` is PLAYING per half. One or the other."""
+    if seconds is not None and half_seconds is not None:
+        raise ValueError("give --seconds (a one-half match's simulated time) or --half-seconds "
+                         "(PLAYING per half), not both")
+    if halves == 1 and half_time_seconds is not None:
+        raise ValueError("--half-time-seconds needs --halves 2")
+    if halves == 2 and seconds is not None:
+        raise ValueError("--seconds is a one-half match's simulated time; with --halves 2 give --half-seconds "
+                         f"(PLAYING per half, default {RULES_HALF_SECONDS:g})")
+    if halves == 2 and half_seconds is None:
+        half_seconds = RULES_HALF_SECONDS
+    out: dict = {"seconds": DEFAULT_SECONDS if seconds is None else seconds, "half_seconds": half_seconds}
+    if half_time_seconds is not None:
+        out["half_time_seconds"] = half_time_seconds
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -41,15 +73,16 @@ def run(args: argparse.Namespace) -> int:
     from matches.output_dir import match_bytes, prepare_match_dir
     from matches.team_file import load_team_file
 
+    length = match_length(args.halves, args.seconds, args.half_seconds, args.half_time_seconds)
     setup = MatchSetup(
-        seconds=args.seconds, seed=args.seed, out_dir=args.out, perception=args.perception, video=args.video,
+        **length, seed=args.seed, out_dir=args.out, perception=args.perception, video=args.video,
         rerun=not args.no_rerun, rerun_cameras=args.rerun_cameras, home=load_team_file(args.home),
         away=load_team_file(args.away), halves=args.halves, progress=sys.stderr.isatty(),
         messages=MessageConfig(rate_hz=args.message_rate, latency_s=args.message_latency, loss=args.message_loss),
     )
     # Before any simulation: a bad --out is one clear error, and what it replaces is said.
     prepare_match_dir(args.out, overwrite=args.overwrite,
-                      need_bytes=match_bytes(args.seconds, rerun=setup.rerun, video=args.video,
+                      need_bytes=match_bytes(setup.planned_seconds(), rerun=setup.rerun, video=args.video,
                                              perception=args.perception, cameras=args.rerun_cameras),
                       log=lambda line: print(line, file=sys.stderr))
     result = run_match(setup)

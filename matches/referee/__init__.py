@@ -3,6 +3,7 @@
 from .game_state import GamePhase, GameStateView, SetPlay
 from .referee import (
     FALLEN_PENALTY_REASON,
+    EndsChanged,
     FallCounted,
     Goal,
     Penalty,
@@ -17,7 +18,7 @@ from .referee import (
 )
 
 __all__ = [
-    "FALLEN_PENALTY_REASON", "GamePhase", "GameStateView", "SetPlay", "FallCounted", "Goal", "Penalty",
+    "FALLEN_PENALTY_REASON", "EndsChanged", "GamePhase", "GameStateView", "SetPlay", "FallCounted", "Goal", "Penalty",
     "PhaseChange", "PlaceBall", "PlaceRobot", "Referee", "RefereeConfig", "RefereeOutput", "Restart",
     "RobotTruth",
 ]

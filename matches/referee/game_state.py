@@ -15,6 +15,9 @@ class GamePhase(str, Enum):
     READY = "READY"
     SET = "SET"
     PLAYING = "PLAYING"
+    #: The break between the halves. The GameController has no such state (robots get INITIAL of
+    #: the next half meanwhile, see matches/perceiver.py); the referee names it for results.
+    HALF_TIME = "HALF_TIME"
     FINISHED = "FINISHED"
 
 

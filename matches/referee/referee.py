@@ -6,7 +6,8 @@ the ball, remove or return a robot) that the match runner carries out. It import
 its rules are tested with plain numbers (tests/matches/test_referee.py).
 
 Rules implemented (RoboCup Humanoid KidSize 2025, virtual-league where they differ):
-- INITIAL -> READY (walk to formation) -> SET (ball on the centre spot) -> PLAYING -> ... -> FINISHED.
+- INITIAL -> READY (walk to formation) -> SET (ball on the centre spot) -> PLAYING -> ... -> FINISHED;
+  with two halves, PLAYING -> HALF_TIME (`half_time_seconds`) -> READY -> SET -> PLAYING of half 2.
 - A goal when the whole ball is past the goal line, between the posts and under the crossbar;
   counted once, then READY with kick-off for the conceding team. No goal directly from a kick-off
   (only the kicker touched the ball): a goal kick instead.
@@ -16,8 +17,12 @@ Rules implemented (RoboCup Humanoid KidSize 2025, virtual-league where they diff
 - Dropped ball when the ball moves less than 5 cm in `stuck_seconds` of play.
 - A fall is counted each time a robot goes down; a robot down for 20 s gets a 10 s removal penalty
   and re-enters on the touch line level with its own penalty mark.
-- Two halves; the clock runs in PLAYING. Teams do not swap sides at half time (no human referee to
-  mirror for, and it keeps field frames fixed for recordings).
+- Two halves; the clock runs in PLAYING. Teams change ends at half time: `attacking_sign` flips for
+  both teams when HALF_TIME begins (an `EndsChanged` event says so), and everything that reads it
+  follows (goal crediting, goal kicks, penalty re-entry, the runner's formations and shots). The
+  field frame of the simulator stays fixed; only which team attacks +x changes. The second half's
+  kick-off goes to the team that did not kick off the first; penalties still running at the end of
+  a half are lifted (the robots are placed for the second half during the break).
 """
 
 from __future__ import annotations
@@ -40,6 +45,8 @@ class RefereeConfig:
     halves: int = 2
     ready_seconds: float = 45.0
     set_seconds: float = 5.0
+    #: The break between the halves (the rules' 5 minutes); the robots stand and are re-placed.
+    half_time_seconds: float = 300.0
     kickoff_free_seconds: float = 10.0  # ball in play this long after the signal, moved or not
     ball_moved_in_play_m: float = 0.05
     set_play_seconds: float = 10.0  # opponents keep 0.75 m away this long
@@ -80,6 +87,7 @@ class Goal:
     t: float
     team: str  # the team credited
     scorer: str | None  # last robot to touch the ball (may be an own goal)
+    half: int = 1
 
 
 @dataclass(frozen=True)
@@ -110,6 +118,16 @@ class PhaseChange:
     t: float
     phase: GamePhase
     half: int
+
+
+@dataclass(frozen=True)
+class EndsChanged:
+    """Half time: the teams change ends. `plus_x_team` attacks the goal at +x from now on; the
+    runner re-places the robots on their new sides and tells each robot which side it attacks."""
+
+    t: float
+    half: int
+    plus_x_team: str
 
 
 @dataclass(frozen=True)
@@ -174,12 +192,24 @@ class Referee:
         self._stuck_anchor: tuple[float, float, float] | None = None  # x, y, since
         self._robots: dict[str, _RobotRecord] = {}
         self.goals: list[Goal] = []
+        self._ends_changed = False  # True in the second half: teams[1] attacks +x
 
     # ---- queries -----------------------------------------------------------------------------
 
     def attacking_sign(self, team: str) -> float:
-        """+1 if `team` attacks the goal at +x (the first team does)."""
-        return 1.0 if team == self.teams[0] else -1.0
+        """+1 if `team` attacks the goal at +x: the first team in the first half, the second team
+        after the teams changed ends at half time."""
+        first = 1.0 if team == self.teams[0] else -1.0
+        return -first if self._ends_changed else first
+
+    def plus_x_team(self) -> str:
+        """The team that attacks the goal at +x now."""
+        return self.teams[0] if self.attacking_sign(self.teams[0]) > 0 else self.teams[1]
+
+    def defending(self, x: float) -> str:
+        """The team whose own goal is at the end of the field where `x` lies."""
+        plus = self.plus_x_team()
+        return self.other(plus) if x > 0 else plus
 
     def other(self, team: str) -> str:
         return self.teams[1] if team == self.teams[0] else self.teams[0]
@@ -194,6 +224,8 @@ class Referee:
             secondary = cfg.ready_seconds - (t - self._phase_since)
         elif self.phase == GamePhase.SET:
             secondary = cfg.set_seconds - (t - self._phase_since)
+        elif self.phase == GamePhase.HALF_TIME:
+            secondary = cfg.half_time_seconds - (t - self._phase_since)
         elif self.set_play != SetPlay.NONE:
             secondary = cfg.set_play_seconds - (t - self._set_play_since)
         else:
@@ -231,6 +263,8 @@ class Referee:
             self.set_play, self.kicking_team, self._ball_in_play = SetPlay.NONE, None, True
         elif self.phase == GamePhase.INITIAL:
             self._enter(GamePhase.READY, t, out)
+        elif self.phase == GamePhase.HALF_TIME and t - self._phase_since >= self.config.half_time_seconds:
+            self._enter(GamePhase.READY, t, out)
         elif self.phase == GamePhase.READY and t - self._phase_since >= self.config.ready_seconds:
             self._enter(GamePhase.SET, t, out)
             out.placements.append(PlaceBall(*self._kickoff_spot))
@@ -240,7 +274,7 @@ class Referee:
         elif self.phase == GamePhase.PLAYING:
             self._clock += dt
             self._play(t, ball_xyz, touches, out)
-        if self.phase not in (GamePhase.INITIAL, GamePhase.FINISHED):
+        if self.phase not in (GamePhase.INITIAL, GamePhase.HALF_TIME, GamePhase.FINISHED):
             self._robot_rules(t, robots, ball_xyz, out)
         return out
 
@@ -273,7 +307,7 @@ class Referee:
             return
         r = self.ball_radius
         if abs(bx) > f.half_length + r:
-            defending = self.teams[0] if bx < 0 else self.teams[1]
+            defending = self.defending(bx)
             attacking = self.other(defending)
             if abs(by) < f.goal_width / 2 - r and bz < f.goal_height - r:
                 self._goal(t, attacking, defending, out)
@@ -310,7 +344,7 @@ class Referee:
             self._goal_kick(t, defending, out)
             return
         self.score[attacking] += 1
-        goal = Goal(t=t, team=attacking, scorer=self._last_touch)
+        goal = Goal(t=t, team=attacking, scorer=self._last_touch, half=self.half)
         self.goals.append(goal)
         out.events.append(goal)
         self.kicking_team = defending
@@ -358,13 +392,25 @@ class Referee:
 
     def _end_half(self, t: float, out: RefereeOutput) -> None:
         if self.half < self.config.halves:
-            self.half += 1
-            self._clock = 0.0
-            self.kicking_team = self.other(self.first_kickoff)
-            self._enter(GamePhase.READY, t, out)
+            self._change_ends(t, out)
         else:
             self._enter(GamePhase.FINISHED, t, out)
             self.set_play = SetPlay.NONE
+
+    def _change_ends(self, t: float, out: RefereeOutput) -> None:
+        """Half time: the next half's clock, kick-off and ends; the break starts with the ball on
+        the centre spot and no penalty running (the robots are placed anew)."""
+        self.half += 1
+        self._clock = 0.0
+        self._ends_changed = not self._ends_changed
+        self.kicking_team = self.other(self.first_kickoff)
+        self._ball_in_play = False
+        for rec in self._robots.values():
+            rec.penalized_until = rec.fallen_since = None
+        self._enter(GamePhase.HALF_TIME, t, out)
+        self.set_play = SetPlay.NONE
+        out.events.append(EndsChanged(t, self.half, self.plus_x_team()))
+        out.placements.append(PlaceBall(*self._kickoff_spot))
 
     def _robot_rules(self, t: float, robots: list[RobotTruth], ball_xyz, out: RefereeOutput) -> None:
         f = self.field

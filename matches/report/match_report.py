@@ -1,5 +1,5 @@
-"""The report of one match (DIR/report.html from DIR/result.json): score, a timeline of goals and
-game states, each robot's role, state and status over time, ball possession, distance walked,
+"""The report of one match (DIR/report.html from DIR/result.json): score (per half too), a
+timeline of goals and game states, each robot's role, state and status over time, ball possession, distance walked,
 and the broadcast video when there is one.
 
 The time series come from result.json's `timeline` (matches/timeline.py); a result written
@@ -134,11 +134,36 @@ def _stats_table(result: dict) -> str:
                   "role changes / min", "flip-flops", "faults", "removed"], rows)
 
 
+def _halves_table(result: dict) -> str:
+    """One row per half: which way each team attacked (positions are in the fixed field frame),
+    the kick-off, the score and shots of that half."""
+    halves = result.get("halves") or []
+    if not halves:
+        return ""
+    rows = []
+    for h in halves:
+        score, shots = h.get("score") or {}, h.get("shots") or {}
+        rows.append([f"half {h.get('half')}", fmt(h.get("start_t"), 4), fmt(h.get("end_t"), 4),
+                     ", ".join(f"{team} {way}" for team, way in (h.get("attacks") or {}).items()),
+                     h.get("kick_off") or "-", f"{score.get('home', 0)} : {score.get('away', 0)}",
+                     f"{shots.get('home', 0)} : {shots.get('away', 0)}"])
+    return table(["half", "from (s)", "to (s)", "attacks", "kick-off", "score home : away", "shots home : away"], rows)
+
+
+def _half_scores(result: dict) -> str:
+    """' (1 : 0, 0 : 2)' for a match of two halves; '' for one half."""
+    halves = result.get("halves") or []
+    if len(halves) < 2:
+        return ""
+    parts = [f"{(h.get('score') or {}).get('home', 0)} : {(h.get('score') or {}).get('away', 0)}" for h in halves]
+    return f" ({', '.join(parts)})"
+
+
 def _goals_and_events(result: dict) -> str:
     goals = result.get("goals", [])
     if goals:
-        goal_table = table(["t (s)", "team", "scorer"], [[fmt(g["t"], 4), g["team"], g.get("scorer") or "-"]
-                                                          for g in goals],
+        goal_table = table(["t (s)", "half", "team", "scorer"],
+                           [[fmt(g["t"], 4), g.get("half", 1), g["team"], g.get("scorer") or "-"] for g in goals],
                            [f'class="seek" data-t="{float(g["t"]):.2f}"' for g in goals])
     else:
         goal_table = '<p class="none">no goals</p>'
@@ -147,7 +172,7 @@ def _goals_and_events(result: dict) -> str:
             for e in events]
     event_table = (f"<details><summary>all {len(events)} events</summary>{table(['t (s)', 'event', 'details'], rows)}"
                    "</details>")
-    return section("Goals and events", goal_table, event_table)
+    return section("Goals and events", _halves_table(result), goal_table, event_table)
 
 
 def _video_section(out_dir: str) -> str:
@@ -165,7 +190,7 @@ def build_match_report(result: dict, out_dir: str) -> str:
     """The HTML of one match's report; `out_dir` is where the video (if any) lies beside it."""
     score = result.get("score") or {}
     config = result.get("config") or {}
-    title = f"home {score.get('home', 0)} : {score.get('away', 0)} away"
+    title = f"home {score.get('home', 0)} : {score.get('away', 0)} away{_half_scores(result)}"
     home, away = (config.get("home") or {}).get("source"), (config.get("away") or {}).get("source")
     subtitle = (f"seed {esc(result.get('seed'))}, {esc(config.get('perception', '?'))} perception, "
                 f"{fmt(result.get('sim_seconds'), 4)} simulated seconds, final phase {esc(result.get('final_phase'))}; "

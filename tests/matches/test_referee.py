@@ -3,10 +3,12 @@
 import pytest
 
 from matches.referee import (
+    EndsChanged,
     FallCounted,
     GamePhase,
     Goal,
     Penalty,
+    PhaseChange,
     PlaceBall,
     PlaceRobot,
     Referee,
@@ -151,7 +153,8 @@ def test_fall_counted_then_removal_after_twenty_seconds_and_return():
 
 
 def test_halves_and_finish():
-    ref = Referee(("home", "away"), RefereeConfig(half_seconds=3, halves=2, ready_seconds=1, set_seconds=1))
+    ref = Referee(("home", "away"), RefereeConfig(half_seconds=3, halves=2, ready_seconds=1, set_seconds=1,
+                                                  half_time_seconds=1))
     t = 0.0
     phases = []
     while ref.phase != GamePhase.FINISHED and t < 30:
@@ -160,7 +163,69 @@ def test_halves_and_finish():
             phases.append((ref.phase, ref.half))
         t += 0.01
     assert (GamePhase.PLAYING, 2) in phases and phases[-1] == (GamePhase.FINISHED, 2)
-    assert 9.5 < t < 11  # 2 x (1 s READY + 1 s SET + 3 s play)
+    assert 10.5 < t < 12  # 2 x (1 s READY + 1 s SET + 3 s play) + 1 s break
+
+
+HALVES = RefereeConfig(half_seconds=3, halves=2, ready_seconds=1, set_seconds=1, half_time_seconds=2)
+
+
+def to_second_half(ref, t=0.0):
+    """Plays the first half out (no goals); returns the time and every event up to PLAYING of half 2."""
+    events = []
+    while not (ref.half == 2 and ref.phase == GamePhase.PLAYING):
+        events += ref.update(t, (0, 0, R), robots(), []).events
+        t += 0.01
+    return t, events
+
+
+def test_teams_change_ends_at_half_time():
+    ref = Referee(("home", "away"), HALVES)
+    assert ref.attacking_sign("home") == 1 and ref.attacking_sign("away") == -1
+    _, events = to_second_half(ref)
+    assert ref.attacking_sign("home") == -1 and ref.attacking_sign("away") == 1
+    changed = [e for e in events if isinstance(e, EndsChanged)]
+    assert len(changed) == 1 and changed[0].half == 2 and changed[0].plus_x_team == "away"
+
+
+def test_half_time_break_comes_before_ready_and_lasts_its_seconds():
+    ref = Referee(("home", "away"), HALVES)
+    _, events = to_second_half(ref)
+    phases = [(e.phase, e.half, e.t) for e in events if isinstance(e, PhaseChange)]
+    k = next(i for i, p in enumerate(phases) if p[0] == GamePhase.HALF_TIME)
+    assert phases[k - 1][0] == GamePhase.PLAYING and phases[k + 1][:2] == (GamePhase.READY, 2)
+    assert phases[k + 1][2] - phases[k][2] == pytest.approx(2.0, abs=0.02)
+
+
+def test_second_half_kick_off_goes_to_the_team_that_did_not_kick_off_the_first():
+    ref = Referee(("home", "away"), HALVES)
+    assert ref.kicking_team == "home"
+    t, _ = to_second_half(ref)
+    assert ref.view(t).kicking_team == "away" and ref.view(t).half == 2
+
+
+def test_a_goal_over_the_plus_x_line_in_the_second_half_counts_for_the_team_now_attacking_it():
+    ref = Referee(("home", "away"), HALVES)
+    t, _ = to_second_half(ref)
+    ref.update(t, (-1.0, 0, R), robots(), ["away_1"])
+    ref.update(t + 0.01, (2.0, 0, R), robots(), ["home_1"])  # a home touch last: an own goal
+    out = ref.update(t + 0.02, (4.5 + R + 0.05, 0.3, R), robots(), [])
+    goals = [e for e in out.events if isinstance(e, Goal)]
+    assert len(goals) == 1 and goals[0].team == "away" and goals[0].half == 2
+    assert ref.score == {"home": 0, "away": 1} and ref.kicking_team == "home"
+
+
+def test_second_half_goal_kick_and_penalty_re_entry_follow_the_new_ends():
+    ref = Referee(("home", "away"), RefereeConfig(half_seconds=40, halves=2, ready_seconds=1, set_seconds=1,
+                                                  half_time_seconds=1))
+    t, _ = to_second_half(ref)
+    out = ref.update(t, (4.5 + R + 0.05, 1.5, R), robots(), ["away_1"])  # away shoots wide of +x
+    restart = next(e for e in out.events if isinstance(e, Restart))
+    assert restart.kind == SetPlay.GOAL_KICK and restart.team == "home" and restart.x == pytest.approx(3.5)
+    placements = []
+    for i in range(3100):  # home_1 down 20 s, removed 10 s, back
+        placements += ref.update(t + 0.01 + i * 0.01, (0, 0, R), robots(fallen=("home_1",)), []).placements
+    back = [p for p in placements if isinstance(p, PlaceRobot) and not p.penalized]
+    assert back and back[0].x == pytest.approx(3.0)  # level with its own penalty mark, now at +x
 
 
 def test_bad_config_is_refused():

@@ -85,3 +85,14 @@ def test_teammate_ball_fills_in_when_ours_is_lost():
     assert snap.ball.position_field == pytest.approx((1.0, 1.0), abs=0.05)
     with pytest.raises(ValueError):
         wm.fuse_teammate_ball((1.0, 1.0), confidence=2.0)
+
+
+def test_relocalize_restarts_the_pose_at_the_placed_pose_and_drops_the_ball():
+    """Half time: a robot carried to the other side is told its pose; the old ball (robot frame) goes."""
+    wm = WorldModel(FieldLandmarks(), (-1.0, 0.2, 0.0), rng=np.random.default_rng(0))
+    assert wm.fuse_teammate_ball((0.5, 0.0), confidence=0.8)
+    wm.relocalize((1.0, -0.2, math.pi))
+    pose = wm.pose()
+    assert (pose.x, pose.y) == pytest.approx((1.0, -0.2), abs=0.03) and abs(math.remainder(pose.theta - math.pi, 2 * math.pi)) < 0.03
+    snap = wm.snapshot()
+    assert snap.ball.confidence == 0.0 and snap.ball.source == "none"
