@@ -4,6 +4,7 @@ Imports only robot_models (and placo, numpy). Takes proprioception as plain arra
 (`Proprioception`) and returns joint targets; it never reads simulator ground truth.
 """
 
+from .determinism import reset_placo_random
 from .fall import FallConfig, FallDetector, FallStatus
 from .limits import Clip, GaitLimits, InvalidGaitVector
 from .manager import ManagerConfig, MotionManager, MotionMode, MotionState
@@ -13,5 +14,5 @@ from .walk import WalkConfig, WalkEngine
 __all__ = [
     "FallConfig", "FallDetector", "FallStatus", "Clip", "GaitLimits", "InvalidGaitVector",
     "ManagerConfig", "MotionManager", "MotionMode", "MotionState", "JOINTS", "Proprioception",
-    "WalkConfig", "WalkEngine",
+    "WalkConfig", "WalkEngine", "reset_placo_random",
 ]

@@ -17,7 +17,7 @@ from typing import Any, Callable
 import numpy as np
 
 from behaviors.soccer import build_soccer_robot
-from gait import ManagerConfig, MotionManager
+from gait import ManagerConfig, MotionManager, reset_placo_random
 from matches.agent import RobotAgent
 from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation
 from matches.messages import MessageConfig
@@ -205,6 +205,7 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
 
     `timer` (a matches.profiler.StageTimer) collects where the wall time goes; None: not timed.
     """
+    reset_placo_random()  # the same seed plays the same match whatever ran before in this process
     world = _world(setup)
     rig = None
     if setup.perception == "camera" and any(t.brain != "stand" for t in (setup.home, setup.away)):

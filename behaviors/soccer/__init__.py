@@ -6,6 +6,7 @@ Pure Python: no simulator, motion or vision import.  Entry point for a match run
 """
 from .actuators import VA_NAMES, actuator_set
 from .commands import HeadTarget, SoccerCommands, TeamMessageOut
+from .policy import PolicyBehavior
 from .robot import SoccerRobot, build_hierarchy, build_soccer_robot
 from .sensors import (DEFAULT_KICKS, MOTION_STATES, PHASES, ROLES, BallBelief, FieldDims, GameInfo,
                       GoalBelief, KickRegion, MotionInfo, Obstacle, PoseBelief, RobotId, SoccerSensors,
@@ -17,4 +18,5 @@ __all__ = [
     "GoalBelief", "HeadTarget", "KickRegion", "MotionInfo", "Obstacle", "PoseBelief", "RobotId",
     "SoccerCommands", "SoccerSensors", "TeamMessageOut", "TeammateInfo",
     "VA_NAMES", "actuator_set", "SoccerRobot", "build_hierarchy", "build_soccer_robot", "TeamConfig",
+    "PolicyBehavior",
 ]

@@ -28,6 +28,7 @@ from .geometry import clamp
 from .roles import make_roles
 from .sensors import SoccerSensors
 from .team import make_team
+from .team_policies import apply_policies
 from .team_config import TeamConfig
 
 
@@ -79,6 +80,8 @@ def build_hierarchy(config: TeamConfig = TeamConfig()) -> Behavior:
             raise ValueError(f"[team] plugin {config.team.plugin!r} defines no customize(roles, params, config)")
         changed = customize(dict(roles), p, config)
         roles = dict(changed) if changed is not None else roles
+    if config.policies:  # [policies]: PolicyBehaviors in place of named sub-behaviors
+        roles = apply_policies(roles, config.policies, config.base_dir)
     team = make_team(p, roles, hold=0.0) if plain else make_team(p, roles)
     track = _find(roles["Attacker"], "TrackBall")
     return make_game(p, team, track)

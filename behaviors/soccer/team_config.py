@@ -27,6 +27,8 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any, Dict, Mapping, Optional, Tuple
 
+from .team_policies import check_policies
+
 
 @dataclass(frozen=True)
 class TeamSection:
@@ -244,16 +246,22 @@ class TeamConfig:
     actuators: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     #: the free-form [plugin] table, handed to the plugin's customize() as config.plugin
     plugin: Mapping[str, Any] = field(default_factory=dict)
+    #: [policies]: {"Behavior.State.Sub": "module:callable"}, PolicyBehaviors put in place of
+    #: sub-behaviors (behaviors/soccer/team_policies.py)
+    policies: Mapping[str, str] = field(default_factory=dict)
     #: folder the plugin path is relative to (the TOML file's folder)
     base_dir: str = "."
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], *, base_dir: str = ".", source: str = "config") -> "TeamConfig":
-        known = sorted([*_SECTIONS, "actuators", "plugin"])
+        known = sorted([*_SECTIONS, "actuators", "plugin", "policies"])
         kwargs: Dict[str, Any] = {"base_dir": base_dir}
         for section, values in data.items():
             if section == "actuators":
                 kwargs["actuators"] = _check_actuators(values, source)
+                continue
+            if section == "policies":
+                kwargs["policies"] = check_policies(values, source)
                 continue
             if section == "plugin":  # the plugin's own parameters: it checks them
                 if not isinstance(values, Mapping):

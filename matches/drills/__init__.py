@@ -12,6 +12,8 @@ import importlib
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+from gait import reset_placo_random
+
 DrillFn = Callable[[int, dict[str, Any]], dict[str, Any]]
 
 #: Modules whose import registers drills (others add theirs here, e.g. score/avoid).
@@ -83,5 +85,6 @@ def run_drill(name: str, seed: int, params: dict[str, Any] | None = None) -> dic
     spec = specs[name]
     full = dict(spec.params)
     full.update(params or {})
+    reset_placo_random()  # the same seed gives the same drill whatever ran before in this process
     metrics = spec.fn(int(seed), full)
     return {"drill": name, "seed": int(seed), "params": full, **metrics}
