@@ -47,6 +47,9 @@ class MatchSetup:
     perception: str = "camera"
     video: bool = False
     rerun: bool = True
+    #: DIR/match.mlog, what `hsm-soccer replay` renders a video from (matches/recording/match_log.py):
+    #: on by default, it costs ~0.3 MB per simulated minute and ~1 % of a match's time.
+    match_log: bool = True
     #: Which head-camera images match.rrd keeps (matches/recording/camera_policy.py): "none",
     #: "low" (the default, 2 Hz per robot: a full match's recording stays <= 150 MB) or "full".
     rerun_cameras: str = DEFAULT_CAMERA_POLICY
@@ -130,7 +133,7 @@ class MatchSetup:
     def describe(self) -> dict:
         return {
             "seconds": self.sim_seconds(), "seed": self.seed, "perception": self.perception, "video": self.video,
-            "rerun": self.rerun, "rerun_cameras": self.rerun_cameras, "halves": self.halves,
+            "match_log": self.match_log, "rerun": self.rerun, "rerun_cameras": self.rerun_cameras, "halves": self.halves,
             "ready_seconds": self.ready_seconds, "half_seconds": self.referee_config().half_seconds,
             "half_time_seconds": self.half_time_seconds,
             "home": self.home.describe(), "away": self.away.describe(),
@@ -238,10 +241,11 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
         def on_frame(t, data, labels, header):
             video.submit(data, header, labels)
 
+    match_log = _open_match_log(out, world, robots, setup) if out and setup.match_log else None
     runner = MatchRunner(world, agents, config, extra_result={"config": setup.describe()},
                          on_frame=on_frame, recorder=recorder,
                          truth_for_oracle=setup.perception != "camera", stop_when=stop_when,
-                         timer=timer if timer is not None else NO_TIMER)
+                         timer=timer if timer is not None else NO_TIMER, match_log=match_log)
     if on_runner is not None:
         on_runner(runner)
     switch = sys.getswitchinterval()
@@ -255,6 +259,8 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
         sys.setswitchinterval(switch)
         if video is not None:
             video.close()
+        if match_log is not None:
+            match_log.close()
         if recorder is not None:
             recorder.close()
         for agent in agents.values():
@@ -263,6 +269,14 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
                 close()
         if rig is not None:
             rig.close()
+
+
+def _open_match_log(out: str, world: World, robots: list[str], setup: MatchSetup) -> Any:
+    """DIR/match.mlog, started with the world and the match's config (for `hsm-soccer replay`)."""
+    from matches.recording.match_log import LOG_NAME, MatchLogWriter
+
+    return MatchLogWriter(os.path.join(out, LOG_NAME), world.model, robots,
+                          meta={"seed": setup.seed, "config": setup.describe()})
 
 
 def with_seed(setup: MatchSetup, seed: int, out_dir: str | None = None) -> MatchSetup:

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Iterator
 
 #: What `hsm-soccer match` writes into its folder: one match's outputs, replaced together.
-MATCH_OUTPUTS = ("result.json", "match.mp4", "match.rrd", "report.html")
+MATCH_OUTPUTS = ("result.json", "match.mp4", "match.rrd", "match.mlog", "report.html")
 
 _MB = 1_000_000
 
@@ -35,6 +35,8 @@ _MB = 1_000_000
 RESULT_BYTES_PER_S = 2_000
 VIDEO_BYTES_PER_S = 50_000
 RERUN_BYTES_PER_S = {"none": 45_000, "low": 100_000, "full": 500_000}
+#: match.mlog (matches/recording/match_log.py): qpos and overlay text at 25 Hz, ~6 kB/s.
+MATCH_LOG_BYTES_PER_S = 10_000
 #: Per match on top: the HTML report and the files' slack.
 MATCH_BYTES = 200_000
 #: Never count on filling a disk to its last byte.
@@ -46,11 +48,11 @@ class OutputDirError(ValueError):
 
 
 def match_bytes(seconds: float, rerun: bool = False, video: bool = False, perception: str = "camera",
-                cameras: str = "low") -> int:
+                cameras: str = "low", match_log: bool = True) -> int:
     """About how many bytes one match of `seconds` writes (a rough upper figure, see the rates).
     `cameras` is the recording's head-camera policy (`--rerun-cameras`); the oracle modes log no
     camera images whatever it says."""
-    rate = RESULT_BYTES_PER_S + (VIDEO_BYTES_PER_S if video else 0)
+    rate = RESULT_BYTES_PER_S + (VIDEO_BYTES_PER_S if video else 0) + (MATCH_LOG_BYTES_PER_S if match_log else 0)
     if rerun:
         rate += RERUN_BYTES_PER_S[cameras if perception == "camera" else "none"]
     return int(MATCH_BYTES + seconds * rate)

@@ -106,8 +106,11 @@ class MatchRunner:
                  extra_result: dict | None = None,
                  on_frame: Callable[[float, mujoco.MjData, dict[str, str], str], None] | None = None,
                  recorder: Any = None, truth_for_oracle: bool = False,
-                 stop_when: Callable[["MatchRunner"], bool] | None = None, timer: Any = NO_TIMER):
+                 stop_when: Callable[["MatchRunner"], bool] | None = None, timer: Any = NO_TIMER,
+                 match_log: Any = None):
         self.world = world
+        #: matches.recording.match_log.MatchLogWriter: positions and overlay text at its own rate.
+        self.match_log = match_log
         #: Stage timing (matches.profiler.StageTimer) for `hsm-soccer bench`; NO_TIMER costs nothing.
         self.timer = timer
         for agent in agents.values():
@@ -494,6 +497,9 @@ class MatchRunner:
                     with timer.stage("video"):
                         self.on_frame(t, self.data, self.labels(), self.header(t))
                     next_frame += 1.0 / cfg.video_fps
+                if self.match_log is not None and self.match_log.due(t):
+                    with timer.stage("match log"):
+                        self.match_log.add(t, self.data.qpos, self.header(t), self.labels())
                 if self.recorder is not None and t >= next_record:
                     with timer.stage("logging"):
                         self._record(t)

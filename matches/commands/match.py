@@ -22,6 +22,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="camera: robots act on their head cameras; oracle modes read simulator truth")
     p.add_argument("--video", action="store_true", help="write an H.264 broadcast video (match.mp4)")
     p.add_argument("--no-rerun", action="store_true", help="do not write the rerun recording (match.rrd)")
+    p.add_argument("--no-log", action="store_true",
+                   help="do not write the match log (match.mlog), which `hsm-soccer replay` renders videos from")
     p.add_argument("--rerun-cameras", default=DEFAULT_CAMERA_POLICY, choices=list(CAMERA_POLICIES),
                    help="head-camera images in match.rrd: low (default) 2 per robot per second, which keeps a "
                         "full 2 x 10 min match's recording under 150 MB; full: every frame (15 Hz, ~5x larger); "
@@ -76,14 +78,16 @@ def run(args: argparse.Namespace) -> int:
     length = match_length(args.halves, args.seconds, args.half_seconds, args.half_time_seconds)
     setup = MatchSetup(
         **length, seed=args.seed, out_dir=args.out, perception=args.perception, video=args.video,
-        rerun=not args.no_rerun, rerun_cameras=args.rerun_cameras, home=load_team_file(args.home),
+        rerun=not args.no_rerun, match_log=not args.no_log, rerun_cameras=args.rerun_cameras,
+        home=load_team_file(args.home),
         away=load_team_file(args.away), halves=args.halves, progress=sys.stderr.isatty(),
         messages=MessageConfig(rate_hz=args.message_rate, latency_s=args.message_latency, loss=args.message_loss),
     )
     # Before any simulation: a bad --out is one clear error, and what it replaces is said.
     prepare_match_dir(args.out, overwrite=args.overwrite,
                       need_bytes=match_bytes(setup.planned_seconds(), rerun=setup.rerun, video=args.video,
-                                             perception=args.perception, cameras=args.rerun_cameras),
+                                             perception=args.perception, cameras=args.rerun_cameras,
+                                             match_log=setup.match_log),
                       log=lambda line: print(line, file=sys.stderr))
     result = run_match(setup)
     if not args.no_report:  # also after Ctrl-C: the partial result gets its report

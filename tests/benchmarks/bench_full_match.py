@@ -24,7 +24,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 MINUTE_MARKS = (2, 10, 20)
-OUTPUT_FILES = ("result.json", "match.mp4", "match.rrd", "report.html")
+OUTPUT_FILES = ("result.json", "match.mp4", "match.rrd", "match.mlog", "report.html")
 
 
 @dataclass
