@@ -1,0 +1,147 @@
+"""The match log and `hsm-soccer replay`: any match's video, rendered after the fact from its log,
+browser-playable, with the frames the options ask for, the same bytes twice; a killed match's log
+still replays; a goal's highlight clip."""
+
+import hashlib
+import json
+import os
+import shutil
+
+import numpy as np
+import pytest
+
+from matches.cli import main
+from matches.match import MatchSetup, run_match
+from matches.recording.match_log import LOG_NAME, MatchLog, _pack_qpos, _unpack_qpos, open_match_log
+from matches.recording.replay import ReplayOptions, frame_times, replay
+from matches.recording.video import probe_video
+from matches.team_file import TeamFile
+
+TWO = TeamFile(robots=2)
+#: 2 robots a team, oracle, 1 s READY + 1 s SET + ~13 s PLAYING, no video and no recording: the
+#: log is what a tournament match writes.
+SHORT = dict(perception="oracle", rerun=False, home=TWO, away=TWO, seconds=15.0, ready_seconds=1.0,
+             set_seconds=1.0)
+
+
+def _goal_after(done: list, playing_s: float = 10.5):
+    """Puts the ball over the +x goal line once, `playing_s` into PLAYING (past the kick-off's
+    protection, so a goal rather than a goal kick): a goal to replay."""
+
+    def hook(runner) -> bool:
+        ref, t = runner.referee, runner.data.time
+        if not done and ref.phase.value == "PLAYING" and \
+                ref.view(t).seconds_remaining <= ref.config.half_seconds - playing_s:
+            d, q, v = runner.data, runner.ball_qpos, runner.ball_qvel
+            d.qpos[q:q + 3] = (4.5 + 0.2, 0.3, 0.0725)
+            d.qvel[v:v + 6] = 0
+            done.append(t)
+        return False
+
+    return hook
+
+
+@pytest.fixture(scope="module")
+def played(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("played")
+    teleported: list[float] = []
+    result = run_match(MatchSetup(seed=2, out_dir=str(folder), **SHORT), stop_when=_goal_after(teleported))
+    assert teleported and result["goals"], "the test needs a goal to replay"
+    return folder, result
+
+
+def _sha(path) -> str:
+    return hashlib.sha256(open(path, "rb").read()).hexdigest()
+
+
+def test_qpos_packing_round_trips_to_the_log_unit():
+    rng = np.random.default_rng(0)
+    rows = np.cumsum(rng.normal(0, 0.01, (50, 37)), axis=0) + rng.uniform(-5, 5, 37)
+    back = _unpack_qpos(_pack_qpos(rows), 50, 37)
+    assert np.max(np.abs(back - rows)) <= 0.51e-5
+
+
+def test_every_match_writes_a_log_of_the_whole_match_at_25_hz(played):
+    folder, result = played
+    log = open_match_log(str(folder))
+    assert not log.truncated and log.rate_hz == 25.0
+    assert log.end == pytest.approx(result["sim_seconds"], abs=0.05)
+    assert log.frames_total == pytest.approx(25 * log.end, abs=2)
+    frames = log.frames(log.start, log.end)
+    assert np.all(np.diff(frames.times) > 0) and frames.qpos.shape == (log.frames_total, log.nq)
+    assert log.model().nq == log.nq
+    # The overlay text is there: the score after the goal, each robot's label.
+    assert "home 1" in frames.headers[-1] and set(frames.labels[-1]) == set(log.robots)
+    # Small enough to be on in every tournament match: well under 20 kB per simulated second.
+    assert os.path.getsize(folder / LOG_NAME) / log.end < 20_000
+
+
+def test_replay_renders_a_browser_playable_25_fps_video_the_same_bytes_twice(played, tmp_path):
+    folder, _ = played
+    log = open_match_log(str(folder))
+    first, second = tmp_path / "a.mp4", tmp_path / "b.mp4"
+    written = replay(str(folder), str(first), ReplayOptions())
+    replay(str(folder), str(second), ReplayOptions())
+    probe = probe_video(str(first))
+    assert probe["codec"] == "h264" and (probe["width"], probe["height"]) == (960, 540)
+    assert probe["frames"] == written["frames"]
+    assert abs(probe["frames"] - 25 * (log.end - log.start)) <= 1
+    assert _sha(first) == _sha(second)
+    assert not os.path.exists(f"{first}.part")
+
+
+def test_a_range_and_a_moving_camera_give_the_frames_asked_for(played, tmp_path):
+    folder, _ = played
+    options = ReplayOptions(camera="follow", t_from=9.0, t_to=13.0, fps=10)
+    assert len(frame_times(open_match_log(str(folder)), options)) == 41
+    written = replay(str(folder), str(tmp_path / "follow.mp4"), options)
+    assert probe_video(str(tmp_path / "follow.mp4"))["frames"] == written["frames"] == 41
+    wide = replay(str(folder), str(tmp_path / "wide.mp4"), ReplayOptions(t_from=9.0, t_to=13.0, fps=10))
+    assert wide["frames"] == 41 and _sha(tmp_path / "wide.mp4") != _sha(tmp_path / "follow.mp4")
+    replay(str(folder), str(tmp_path / "head.mp4"), ReplayOptions(camera="head:home_2", t_from=4.0, t_to=5.0))
+
+
+def test_a_killed_matchs_log_replays_up_to_its_last_whole_chunk(played, tmp_path):
+    folder, _ = played
+    torn = tmp_path / "torn"
+    torn.mkdir()
+    data = (folder / LOG_NAME).read_bytes()
+    (torn / LOG_NAME).write_bytes(data[:len(data) - 200])  # the last chunk torn, as by a SIGKILL
+    log = MatchLog(str(torn / LOG_NAME))
+    whole = open_match_log(str(folder))
+    assert log.truncated and 0 < log.frames_total < whole.frames_total
+    written = replay(str(torn), str(tmp_path / "torn.mp4"), ReplayOptions(fps=5))
+    assert written["truncated_log"] and written["to_s"] <= log.end
+
+
+def test_highlights_give_a_clip_of_each_goal_linked_from_an_index(played, tmp_path):
+    folder, result = played
+    copy = tmp_path / "match"
+    shutil.copytree(folder, copy)
+    assert main(["replay", str(copy), "--highlights", "--before", "2", "--after", "1", "--fps", "10"]) == 0
+    index = json.loads((copy / "highlights" / "index.json").read_text())
+    assert len(index) == len(result["goals"])
+    clip = index[0]
+    assert clip["goal_t"] == result["goals"][0]["t"] and clip["team"] == "home"
+    assert probe_video(str(copy / clip["file"]))["frames"] == clip["frames"] == 31
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--camera", "sky"], "is not a camera"),
+    (["--camera", "robot:nobody"], "no robot 'nobody'"),
+    (["--from", "5", "--to", "2"], "must be after --from"),
+    (["--from", "500", "--to", "600"], "select nothing"),
+    (["--out", "video.avi"], "ending in .mp4"),
+])
+def test_replay_bad_options_are_one_clear_line_and_exit_2(played, tmp_path, capsys, args, message):
+    folder, _ = played
+    if "--out" in args:
+        args = ["--out", str(tmp_path / args[1])]
+    assert main(["replay", str(folder), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1 and "Traceback" not in err
+
+
+def test_replay_of_a_folder_without_a_log_says_why(tmp_path, capsys):
+    assert main(["replay", str(tmp_path)]) == 2
+    assert "has no match log" in capsys.readouterr().err
