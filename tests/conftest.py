@@ -20,3 +20,25 @@ def world_3v3():
     from matches.arena import build_world, default_3v3
 
     return build_world(default_3v3())
+
+
+@pytest.fixture(scope="session")
+def goal_hook():
+    """`goal_hook(done, half=1, playing_s=10.5)`: a match's `stop_when` hook that puts the ball over
+    the +x goal line once, `playing_s` into that half's PLAYING (past the kick-off's protection: a
+    goal, not a goal kick), and appends the time to `done`. For tests that need a goal."""
+
+    def make(done: list, half: int = 1, playing_s: float = 10.5):
+        def hook(runner) -> bool:
+            ref, t = runner.referee, runner.data.time
+            if not done and ref.half == half and ref.phase.value == "PLAYING" and \
+                    ref.view(t).seconds_remaining <= ref.config.half_seconds - playing_s:
+                d, q, v = runner.data, runner.ball_qpos, runner.ball_qvel
+                d.qpos[q:q + 3] = (4.5 + 0.2, 0.3, 0.0725)
+                d.qvel[v:v + 6] = 0
+                done.append(t)
+            return False
+
+        return hook
+
+    return make

@@ -14,27 +14,10 @@ HALVES = dict(perception="oracle", rerun=False, home=TWO, away=TWO, halves=2, ha
               half_time_seconds=2.0, ready_seconds=1.0, set_seconds=1.0)
 
 
-def _ball_over_plus_x_in_second_half(done: list, after_s: float = 11.0):
-    """Puts the ball over the +x goal line once, `after_s` into the second half's PLAYING (past the
-    kick-off's protection: a goal, not a goal kick); appends the time to `done`."""
-
-    def hook(runner) -> bool:
-        ref, t = runner.referee, runner.data.time
-        if not done and ref.half == 2 and ref.phase.value == "PLAYING" and \
-                ref.view(t).seconds_remaining <= ref.config.half_seconds - after_s:
-            d, q, v = runner.data, runner.ball_qpos, runner.ball_qvel
-            d.qpos[q:q + 3] = (4.5 + 0.2, 0.3, 0.0725)
-            d.qvel[v:v + 6] = 0
-            done.append(t)
-        return False
-
-    return hook
-
-
-def test_two_halves_change_ends_and_credit_the_second_half_goal_to_the_team_attacking_it(tmp_path):
+def test_two_halves_change_ends_and_credit_the_second_half_goal_to_the_team_attacking_it(tmp_path, goal_hook):
     teleported: list[float] = []
     result = run_match(MatchSetup(seed=1, out_dir=str(tmp_path), **HALVES),
-                       stop_when=_ball_over_plus_x_in_second_half(teleported))
+                       stop_when=goal_hook(teleported, half=2, playing_s=11.0))
     assert result["final_phase"] == "FINISHED" and not result["partial"]
     first, second = result["halves"]
     assert first["attacks"] == {"home": "+x", "away": "-x"} and second["attacks"] == {"home": "-x", "away": "+x"}

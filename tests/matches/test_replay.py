@@ -24,28 +24,11 @@ SHORT = dict(perception="oracle", rerun=False, home=TWO, away=TWO, seconds=15.0,
              set_seconds=1.0)
 
 
-def _goal_after(done: list, playing_s: float = 10.5):
-    """Puts the ball over the +x goal line once, `playing_s` into PLAYING (past the kick-off's
-    protection, so a goal rather than a goal kick): a goal to replay."""
-
-    def hook(runner) -> bool:
-        ref, t = runner.referee, runner.data.time
-        if not done and ref.phase.value == "PLAYING" and \
-                ref.view(t).seconds_remaining <= ref.config.half_seconds - playing_s:
-            d, q, v = runner.data, runner.ball_qpos, runner.ball_qvel
-            d.qpos[q:q + 3] = (4.5 + 0.2, 0.3, 0.0725)
-            d.qvel[v:v + 6] = 0
-            done.append(t)
-        return False
-
-    return hook
-
-
 @pytest.fixture(scope="module")
-def played(tmp_path_factory):
+def played(tmp_path_factory, goal_hook):
     folder = tmp_path_factory.mktemp("played")
     teleported: list[float] = []
-    result = run_match(MatchSetup(seed=2, out_dir=str(folder), **SHORT), stop_when=_goal_after(teleported))
+    result = run_match(MatchSetup(seed=2, out_dir=str(folder), **SHORT), stop_when=goal_hook(teleported))
     assert teleported and result["goals"], "the test needs a goal to replay"
     return folder, result
 
