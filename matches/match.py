@@ -24,6 +24,7 @@ from matches.messages import MessageConfig
 from matches.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain
 from matches.profiler import NO_TIMER
 from matches.recording.camera_policy import DEFAULT_CAMERA_POLICY, camera_policy
+from matches.recording.live import LiveConfig
 from matches.referee import RefereeConfig
 from matches.robot_io import RobotIO
 from matches.runner import MatchRunner, RunnerConfig
@@ -50,6 +51,9 @@ class MatchSetup:
     #: DIR/match.mlog, what `hsm-soccer replay` renders a video from (matches/recording/match_log.py):
     #: on by default, it costs ~0.3 MB per simulated minute and ~1 % of a match's time.
     match_log: bool = True
+    #: Stream the rerun recording to a viewer while the match plays (matches/recording/live.py);
+    #: None: not live. The recording on disk is the same either way.
+    live: LiveConfig | None = None
     #: Which head-camera images match.rrd keeps (matches/recording/camera_policy.py): "none",
     #: "low" (the default, 2 Hz per robot: a full match's recording stays <= 150 MB) or "full".
     rerun_cameras: str = DEFAULT_CAMERA_POLICY
@@ -209,6 +213,11 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
     `timer` (a matches.profiler.StageTimer) collects where the wall time goes; None: not timed.
     """
     reset_placo_random()  # the same seed plays the same match whatever ran before in this process
+    live = None
+    if setup.live is not None:  # first: a port in use is said before anything is built
+        from matches.recording.live import LiveStream
+
+        live = LiveStream(setup.live)
     world = _world(setup)
     rig = None
     if setup.perception == "camera" and any(t.brain != "stand" for t in (setup.home, setup.away)):
@@ -221,11 +230,14 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
     out = setup.out_dir
     if out:
         os.makedirs(out, exist_ok=True)
-    if out and setup.rerun:
+    if (out and setup.rerun) or live is not None:
         from matches.recording.rerun_log import MatchRecorder
 
-        recorder = MatchRecorder(os.path.join(out, "match.rrd"), robots, recording_id=f"match-seed-{setup.seed}",
-                                 cameras=camera_policy(setup.rerun_cameras))
+        recorder = MatchRecorder(os.path.join(out, "match.rrd") if out and setup.rerun else None, robots,
+                                 recording_id=f"match-seed-{setup.seed}", cameras=camera_policy(setup.rerun_cameras),
+                                 live=live)
+        if live is not None:
+            live.start_viewer(say=lambda line: print(line, file=sys.stderr, flush=True))
     on_frame = None
     config = RunnerConfig(seconds=setup.sim_seconds(), seed=setup.seed, referee=setup.referee_config(),
                           messages=setup.messages, progress=setup.progress)

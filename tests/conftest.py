@@ -42,3 +42,30 @@ def goal_hook():
         return hook
 
     return make
+
+
+CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-sync",
+                  "--disable-background-networking", "--disable-component-update"]
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """Debian's Chromium driven by Playwright (never a downloaded browser). Missing: a skip, but a
+    failure under CI, which installs it (.ci/run)."""
+    import shutil
+
+    executable = shutil.which("chromium")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        sync_playwright = None
+    missing = ("chromium is not installed (apt-get install chromium)" if executable is None else
+               "playwright is not installed (pip install -e '.[test]')" if sync_playwright is None else None)
+    if missing:
+        if os.environ.get("CI"):
+            pytest.fail(f"browser test under CI: {missing}")
+        pytest.skip(missing)
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=executable, args=CHROMIUM_FLAGS)
+        yield b
+        b.close()

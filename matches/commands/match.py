@@ -29,6 +29,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "full 2 x 10 min match's recording under 150 MB; full: every frame (15 Hz, ~5x larger); "
                         "none: no images")
     p.add_argument("--no-report", action="store_true", help="do not write the HTML report (report.html)")
+    p.add_argument("--live", nargs="?", const="auto", default=None, metavar="native|web",
+                   help="watch the match as it plays: rerun's viewer where a display exists, else (or with "
+                        "'web') rerun's web viewer on a local port, whose address is printed")
+    p.add_argument("--live-port", type=int, default=9090, help="the web viewer's port with --live web (default 9090)")
+    p.add_argument("--live-grpc-port", type=int, default=9876,
+                   help="the port the live recording streams from (default 9876)")
     p.add_argument("--home", help="home team TOML file (default: the default team, 3 robots)")
     p.add_argument("--away", help="away team TOML file")
     p.add_argument("--halves", type=int, default=1, choices=[1, 2],
@@ -73,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
     from matches.match import MatchSetup, run_match
     from matches.messages import MessageConfig
     from matches.output_dir import match_bytes, prepare_match_dir
+    from matches.recording.live import LiveConfig
     from matches.team_file import load_team_file
 
     length = match_length(args.halves, args.seconds, args.half_seconds, args.half_time_seconds)
@@ -82,6 +89,8 @@ def run(args: argparse.Namespace) -> int:
         home=load_team_file(args.home),
         away=load_team_file(args.away), halves=args.halves, progress=sys.stderr.isatty(),
         messages=MessageConfig(rate_hz=args.message_rate, latency_s=args.message_latency, loss=args.message_loss),
+        live=None if args.live is None else LiveConfig(args.live, web_port=args.live_port,
+                                                       grpc_port=args.live_grpc_port),
     )
     # Before any simulation: a bad --out is one clear error, and what it replaces is said.
     prepare_match_dir(args.out, overwrite=args.overwrite,

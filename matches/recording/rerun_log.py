@@ -24,6 +24,7 @@ finished match flushes all.
 from __future__ import annotations
 
 import math
+from typing import Any
 from dataclasses import dataclass
 
 import cv2
@@ -102,15 +103,18 @@ class MatchRecorder:
     `images_logged` counts the kept ones per robot.
     """
 
-    def __init__(self, path: str, robots: list[str], recording_id: str = "match",
-                 cameras: CameraPolicy = CAMERA_POLICIES[DEFAULT_CAMERA_POLICY]):
+    def __init__(self, path: str | None, robots: list[str], recording_id: str = "match",
+                 cameras: CameraPolicy = CAMERA_POLICIES[DEFAULT_CAMERA_POLICY], live: Any = None):
+        """`path`: the .rrd file (None: none); `live`: a matches.recording.live.LiveStream, whose
+        gRPC server gets the same stream, for a viewer watching the match as it plays."""
         self.path = path
         self.robots = robots
         self.cameras = cameras
         self._camera_sampler = CameraSampler(cameras)
         self.images_logged: dict[str, int] = {r: 0 for r in robots}
         self.rec = rr.RecordingStream("hsm-soccer", recording_id=recording_id, batcher_config=BATCHING)
-        self.rec.save(path, default_blueprint=_blueprint(robots))
+        sinks = ([rr.FileSink(path)] if path else []) + ([live.sink] if live is not None else [])
+        self.rec.set_sinks(*sinks, default_blueprint=_blueprint(robots))
         self._geoms: dict[str, _RobotGeoms] = {}
         self._next_flush = FLUSH_EVERY_S
 

@@ -4,7 +4,6 @@ the `hsm-soccer report` command, and the pages in headless Chromium (plots drawn
 import json
 import os
 import re
-import shutil
 
 import pytest
 
@@ -235,31 +234,6 @@ def test_report_command_writes_the_report_or_says_what_is_wrong(tmp_path, capsys
 
 
 # ---- in a browser ------------------------------------------------------------------------------------
-
-CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-sync",
-                  "--disable-background-networking", "--disable-component-update"]
-
-
-@pytest.fixture(scope="module")
-def browser():
-    """Debian's Chromium driven by Playwright (never a downloaded browser). Missing: a skip, but a
-    failure under CI, which installs it (.ci/run)."""
-    executable = shutil.which("chromium")
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        sync_playwright = None
-    missing = ("chromium is not installed (apt-get install chromium)" if executable is None else
-               "playwright is not installed (pip install -e '.[test]')" if sync_playwright is None else None)
-    if missing:
-        if os.environ.get("CI"):
-            pytest.fail(f"browser test under CI: {missing}")
-        pytest.skip(missing)
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=executable, args=CHROMIUM_FLAGS)
-        yield b
-        b.close()
-
 
 _PROBE = """() => Array.from(document.querySelectorAll('svg.chart')).map(svg => {
     const box = svg.getBoundingClientRect();
