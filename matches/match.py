@@ -47,6 +47,10 @@ class MatchSetup:
     out_dir: str | None = None
     perception: str = "camera"
     video: bool = False
+    #: The video (match.mp4, rendered from the match log): frames per second and camera
+    #: (matches/recording/replay.py: follow, wide, robot:NAME, head:NAME).
+    video_fps: int = 25
+    video_camera: str = "follow"
     rerun: bool = True
     #: DIR/match.mlog, what `hsm-soccer replay` renders a video from (matches/recording/match_log.py):
     #: on by default, it costs ~0.3 MB per simulated minute and ~1 % of a match's time.
@@ -88,6 +92,10 @@ class MatchSetup:
     start_jitter_deg: float = 5.0
 
     def __post_init__(self) -> None:
+        if self.video:
+            from matches.recording.replay import ReplayOptions
+
+            ReplayOptions(fps=self.video_fps, camera=self.video_camera)  # their errors name the flags
         if self.perception not in PERCEPTION_MODES:
             raise ValueError(f"unknown perception mode {self.perception!r}; choose one of "
                              f"{', '.join(PERCEPTION_MODES)}")
@@ -238,24 +246,16 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
                                  live=live)
         if live is not None:
             live.start_viewer(say=lambda line: print(line, file=sys.stderr, flush=True))
-    on_frame = None
     config = RunnerConfig(seconds=setup.sim_seconds(), seed=setup.seed, referee=setup.referee_config(),
                           messages=setup.messages, progress=setup.progress)
+    match_log = _open_match_log(out, world, robots, setup) if out and (setup.match_log or setup.video) else None
     if out and setup.video:
-        from matches.broadcast import BackgroundVideo, BroadcastView
-        from matches.recording.video import VideoWriter
+        from matches.recording.video_worker import VideoWorker
 
-        width, height = config.video_size
-        # Rendered, labelled and encoded on worker threads (the second core); frames stay in order.
-        video = BackgroundVideo(BroadcastView(world.model, width, height, threaded=True),
-                                VideoWriter(os.path.join(out, "match.mp4"), width, height, fps=int(config.video_fps)))
-
-        def on_frame(t, data, labels, header):
-            video.submit(data, header, labels)
-
-    match_log = _open_match_log(out, world, robots, setup) if out and setup.match_log else None
+        # Rendered from the log by a process of its own (the other core), not on the match thread.
+        video = VideoWorker(out, os.path.join(out, "match.mp4"), fps=setup.video_fps, camera=setup.video_camera)
     runner = MatchRunner(world, agents, config, extra_result={"config": setup.describe()},
-                         on_frame=on_frame, recorder=recorder,
+                         recorder=recorder,
                          truth_for_oracle=setup.perception != "camera", stop_when=stop_when,
                          timer=timer if timer is not None else NO_TIMER, match_log=match_log)
     if on_runner is not None:
@@ -269,10 +269,12 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
         return runner.run(os.path.join(out, "result.json") if out else None)
     finally:
         sys.setswitchinterval(switch)
-        if video is not None:
-            video.close()
         if match_log is not None:
             match_log.close()
+        if video is not None:  # after the log is closed: the worker renders its last seconds
+            problem = video.finish()
+            if problem:
+                print(f"hsm-soccer match: {problem}", file=sys.stderr)
         if recorder is not None:
             recorder.close()
         for agent in agents.values():

@@ -30,7 +30,6 @@ STAGES = (
     "referee/stats",         # ground truth, referee, statistics, messages
     "logging",               # rerun recording
     "match log",             # match.mlog: qpos and overlay text at 25 Hz (matches/recording/match_log.py)
-    "video",                 # broadcast render + H.264 encoding
     "results",               # result.json checkpoints
 )
 

@@ -31,6 +31,7 @@ from behaviors import render_text
 from gait import JOINTS
 from matches.agent import AgentTick, RobotAgent, mirror_pose
 from matches.arena import World
+from matches.broadcast import Scoreboard
 from matches.halves import HalfLog, HalfStart
 from matches.messages import MessageBus, MessageConfig
 from matches.play_figures import PlayTracker, play_figures
@@ -63,8 +64,6 @@ class RunnerConfig:
     seconds: float = 60.0
     seed: int = 0
     control_hz: float = 100.0
-    video_fps: float = 10.0
-    video_size: tuple[int, int] = (960, 540)
     record_hz: float = 5.0
     checkpoint_every_s: float = 5.0
     referee: RefereeConfig = field(default_factory=RefereeConfig)
@@ -76,8 +75,8 @@ class RunnerConfig:
             raise ValueError(f"--seconds must be a positive number, got {self.seconds}")
         if not (0 < self.control_hz <= 500):
             raise ValueError(f"control_hz must be in (0, 500], got {self.control_hz}")
-        if self.video_fps <= 0 or self.record_hz <= 0:
-            raise ValueError("video_fps and record_hz must be positive")
+        if self.record_hz <= 0:
+            raise ValueError("record_hz must be positive")
 
 
 @dataclass
@@ -104,7 +103,6 @@ class MatchRunner:
 
     def __init__(self, world: World, agents: dict[str, RobotAgent], config: RunnerConfig,
                  extra_result: dict | None = None,
-                 on_frame: Callable[[float, mujoco.MjData, dict[str, str], str], None] | None = None,
                  recorder: Any = None, truth_for_oracle: bool = False,
                  stop_when: Callable[["MatchRunner"], bool] | None = None, timer: Any = NO_TIMER,
                  match_log: Any = None):
@@ -119,7 +117,6 @@ class MatchRunner:
         self.data = world.make_data()
         self.config = config
         self.extra_result = extra_result or {}
-        self.on_frame = on_frame
         self.recorder = recorder
         self.truth_for_oracle = truth_for_oracle
         self.stop_when = stop_when
@@ -449,14 +446,18 @@ class MatchRunner:
                 out[name] = slot.last_tick.label if slot.last_tick else ""
         return out
 
-    def header(self, t: float) -> str:
+    def scoreboard(self, t: float) -> Scoreboard:
+        """What the broadcast's score bug shows at `t`."""
         view = self.referee.view(t)
-        clock = view.seconds_remaining
-        score = " : ".join(f"{team} {goals}" for team, goals in view.score)
         first = self.referee.teams[0]
-        ends = f"{first} attacks {'+x' if self.referee.attacking_sign(first) > 0 else '-x'}"
-        return f"{score}   {view.phase.value} {view.set_play.value if view.set_play.value != 'NONE' else ''}" \
-               f"  half {view.half} ({ends})  {int(clock // 60):d}:{int(clock % 60):02d}   sim {t:5.1f}s"
+        return Scoreboard(
+            teams=tuple(team for team, _ in view.score), score=tuple(goals for _, goals in view.score),
+            phase=view.phase.value, set_play=view.set_play.value if view.set_play.value != "NONE" else "",
+            half=view.half, clock_s=view.seconds_remaining, sim_t=t,
+            first_attacks="+x" if self.referee.attacking_sign(first) > 0 else "-x")
+
+    def header(self, t: float) -> str:
+        return self.scoreboard(t).text()
 
     def run(self, result_path: str | None = None) -> dict:
         self.result_path = result_path
@@ -464,7 +465,6 @@ class MatchRunner:
         dt = self.model.opt.timestep
         steps_per_control = max(1, round(1.0 / (cfg.control_hz * dt)))
         control_dt = steps_per_control * dt
-        next_frame = 0.0
         next_record = 0.0
         next_checkpoint = cfg.checkpoint_every_s
         total_ticks = int(math.ceil(cfg.seconds / control_dt))
@@ -493,13 +493,9 @@ class MatchRunner:
                 if self.data.time < self.checkpoint.time:  # MuJoCo reset the whole model
                     self._recover_from_reset(t)
                 t = self.data.time
-                if self.on_frame is not None and t >= next_frame:
-                    with timer.stage("video"):
-                        self.on_frame(t, self.data, self.labels(), self.header(t))
-                    next_frame += 1.0 / cfg.video_fps
                 if self.match_log is not None and self.match_log.due(t):
                     with timer.stage("match log"):
-                        self.match_log.add(t, self.data.qpos, self.header(t), self.labels())
+                        self.match_log.add(t, self.data.qpos, self.scoreboard(t), self.labels())
                 if self.recorder is not None and t >= next_record:
                     with timer.stage("logging"):
                         self._record(t)

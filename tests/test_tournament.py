@@ -243,4 +243,4 @@ def test_bench_prints_every_configuration(tmp_path, capsys):
     camera = report["configs"]["camera"]
     assert camera["peak_rss_mb"] > 0 and camera["real_time_factor"] > 0
     assert "perception.render" in camera["stages"] and "perception.detect" in camera["stages"]
-    assert "video" in report["configs"]["camera+outputs"]["stages"]
+    assert "match log" in report["configs"]["camera+outputs"]["stages"]  # the video renders from it, elsewhere

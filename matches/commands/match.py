@@ -20,10 +20,16 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="replace a finished match already in --out (its result.json, video, recording, report)")
     p.add_argument("--perception", default="camera", choices=["camera", "oracle", "noisy-oracle"],
                    help="camera: robots act on their head cameras; oracle modes read simulator truth")
-    p.add_argument("--video", action="store_true", help="write an H.264 broadcast video (match.mp4)")
+    p.add_argument("--video", action="store_true",
+                   help="write an H.264 broadcast video (match.mp4), rendered from the match log by a process "
+                        "of its own while the match plays")
+    p.add_argument("--video-fps", type=int, default=25, help="the video's frames per second (default 25)")
+    p.add_argument("--video-camera", default="follow",
+                   help="follow (default: closer, with the ball), wide (the whole field), robot:NAME or head:NAME")
     p.add_argument("--no-rerun", action="store_true", help="do not write the rerun recording (match.rrd)")
     p.add_argument("--no-log", action="store_true",
-                   help="do not write the match log (match.mlog), which `hsm-soccer replay` renders videos from")
+                   help="do not write the match log (match.mlog), which `hsm-soccer replay` renders videos from "
+                        "(with --video it is written all the same: the video is rendered from it)")
     p.add_argument("--rerun-cameras", default=DEFAULT_CAMERA_POLICY, choices=list(CAMERA_POLICIES),
                    help="head-camera images in match.rrd: low (default) 2 per robot per second, which keeps a "
                         "full 2 x 10 min match's recording under 150 MB; full: every frame (15 Hz, ~5x larger); "
@@ -85,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
     length = match_length(args.halves, args.seconds, args.half_seconds, args.half_time_seconds)
     setup = MatchSetup(
         **length, seed=args.seed, out_dir=args.out, perception=args.perception, video=args.video,
+        video_fps=args.video_fps, video_camera=args.video_camera,
         rerun=not args.no_rerun, match_log=not args.no_log, rerun_cameras=args.rerun_cameras,
         home=load_team_file(args.home),
         away=load_team_file(args.away), halves=args.halves, progress=sys.stderr.isatty(),

@@ -77,7 +77,7 @@ class MatchEpisodes:
 
             self._view = BroadcastView(runner.model, *self.options.render_size)
         t = float(runner.data.time)
-        return self._view.frame(runner.data, runner.header(t), runner.labels())
+        return self._view.frame(runner.data, runner.scoreboard(t), runner.labels())
 
     def close(self) -> None:
         if self._view is not None:

@@ -3,7 +3,8 @@ can be rendered after the fact (`hsm-soccer replay`), also one played without `-
 
 Why this shape: a video frame is a function of the simulator's positions (qpos: with the model,
 `mj_kinematics` gives every body, geom and camera pose) and of the overlay text (the header with
-score, clock and game state; each robot's label with its role and state). So the log keeps, at
+score, clock and game state: matches.broadcast.Scoreboard; each robot's label with its role and
+state). So the log keeps, at
 `rate_hz` (25 Hz, a video's rate), the whole model's qpos (to 10 um / 10 urad, QPOS_UNIT) and
 those strings, and once the compiled world itself (MJB, so that a replay needs neither the team
 files nor the code version that built the world). Frames are grouped into chunks of
@@ -14,8 +15,11 @@ File: the 8-byte MAGIC, then records `tag (1 byte) | payload length (u32) | crc3
 
 - `M`: zlib'd JSON (format version, rate, nq, robots in label order, MuJoCo version, the match's config);
 - `W`: the compiled world, zlib'd MJB;
+- `E`: the end (empty): the match closed its log; a log without it is still being written, or
+  its match was killed;
 - `C`: a chunk: `t_first, t_last (f64), frames (u32)` then zlib'd
-  `text length (u32) | JSON {"headers": [...], "labels": [[per robot], ...]} | times f64[n] | qpos (_pack_qpos, 4 n nq bytes)`.
+  `text length (u32) | JSON {"boards": [Scoreboard.to_json(), ...], "labels": [[per robot], ...]} |
+  times f64[n] | qpos (_pack_qpos, 4 n nq bytes)`.
 
 Records are only ever appended, each with one write and a flush, so a match killed at any point
 leaves a log that reads up to its last whole chunk (a torn last record fails its length or CRC
@@ -32,6 +36,8 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+
+from matches.broadcast import Scoreboard
 
 LOG_NAME = "match.mlog"
 MAGIC = b"HSMLOG\x00\x01"
@@ -100,7 +106,7 @@ class MatchLogWriter:
         self._next = 0.0
         self._times: list[float] = []
         self._qpos: list[np.ndarray] = []
-        self._headers: list[str] = []
+        self._boards: list[dict] = []
         self._labels: list[list[str]] = []
         buffer = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
         mujoco.mj_saveModel(model, None, buffer)
@@ -117,11 +123,11 @@ class MatchLogWriter:
     def due(self, t: float) -> bool:
         return t >= self._next
 
-    def add(self, t: float, qpos: np.ndarray, header: str, labels: dict[str, str]) -> None:
-        """One frame: the positions at `t` and the overlay text of that moment."""
+    def add(self, t: float, qpos: np.ndarray, board: Scoreboard, labels: dict[str, str]) -> None:
+        """One frame: the positions at `t` and the overlay of that moment."""
         self._times.append(float(t))
         self._qpos.append(np.array(qpos, dtype=np.float64))
-        self._headers.append(header)
+        self._boards.append(board.to_json())
         self._labels.append([labels.get(robot, "") for robot in self.robots])
         self.frames += 1
         self._next += 1.0 / self.config.rate_hz
@@ -134,18 +140,19 @@ class MatchLogWriter:
         """Writes the frames held so far as one chunk."""
         if not self._times:
             return
-        text = json.dumps({"headers": self._headers, "labels": self._labels}, separators=(",", ":")).encode()
+        text = json.dumps({"boards": self._boards, "labels": self._labels}, separators=(",", ":")).encode()
         body = (_TEXT_LEN.pack(len(text)) + text + np.asarray(self._times, dtype="<f8").tobytes()
                 + _pack_qpos(np.stack(self._qpos)))
         head = _CHUNK.pack(self._times[0], self._times[-1], len(self._times))
         self._write(_record(b"C", head + zlib.compress(body, _ZLIB_LEVEL)))
-        self._times, self._qpos, self._headers, self._labels = [], [], [], []
+        self._times, self._qpos, self._boards, self._labels = [], [], [], []
 
     def close(self) -> None:
         if self._file.closed:
             return
         try:
             self.flush()
+            self._write(_record(b"E", b""))
         finally:
             self._file.close()
 
@@ -161,11 +168,11 @@ class ChunkRef:
 
 @dataclass(frozen=True)
 class LogFrames:
-    """Consecutive logged frames: times (n,), qpos (n, nq), and the overlay text."""
+    """Consecutive logged frames: times (n,), qpos (n, nq), and the overlay."""
 
     times: np.ndarray
     qpos: np.ndarray
-    headers: list[str]
+    boards: list[Scoreboard]
     labels: list[dict[str, str]]
 
 
@@ -175,29 +182,51 @@ class MatchLog:
 
     def __init__(self, path: str):
         self.path = path
-        try:
-            with open(path, "rb") as fh:
-                self._scan(fh)
-        except OSError as exc:
-            raise MatchLogError(f"cannot read the match log {path!r}: {exc.strerror or exc}") from None
-        self.robots: list[str] = list(self.meta["robots"])
-        self.rate_hz = float(self.meta["rate_hz"])
-        self.nq = int(self.meta["nq"])
-
-    def _scan(self, fh) -> None:
-        if fh.read(len(MAGIC)) != MAGIC:
-            raise MatchLogError(f"{self.path!r} is not a match log (or of another format version)")
         self.meta: dict = {}
         self._world: bytes | None = None
         self.chunks: list[ChunkRef] = []
+        #: The match closed the log (its `E` record): nothing more will come.
+        self.complete = False
+        #: Bytes at the end that are not a whole record (a torn write, or one being written now).
         self.truncated = False
+        self._offset = 0  # where the next record starts
+        self.refresh()
+        if not self.meta or self._world is None:
+            raise MatchLogError(f"the match log {self.path!r} ends before its world was written "
+                                "(the match was stopped at once); play the match again")
+        if self.meta.get("format") != FORMAT_VERSION:
+            raise MatchLogError(f"the match log {self.path!r} is of format {self.meta.get('format')}, "
+                                f"this version reads {FORMAT_VERSION}")
+        self.robots: list[str] = list(self.meta["robots"])
+        self.rate_hz = float(self.meta["rate_hz"])
+        self.nq = int(self.meta["nq"])
+        self._drop_torn_tail()
+
+    def refresh(self) -> int:
+        """Reads the records appended since the last call (a log being written grows); returns
+        how many chunks were added."""
+        before = len(self.chunks)
+        try:
+            with open(self.path, "rb") as fh:
+                if self._offset == 0:
+                    if fh.read(len(MAGIC)) != MAGIC:
+                        raise MatchLogError(f"{self.path!r} is not a match log (or of another format version)")
+                    self._offset = len(MAGIC)
+                self._scan(fh)
+        except OSError as exc:
+            raise MatchLogError(f"cannot read the match log {self.path!r}: {exc.strerror or exc}") from None
+        return len(self.chunks) - before
+
+    def _scan(self, fh) -> None:
         size = os.fstat(fh.fileno()).st_size
-        while True:
+        fh.seek(self._offset)
+        self.truncated = False
+        while not self.complete:
             head = fh.read(_RECORD.size)
             if not head:
                 break
-            tag, length, crc = _RECORD.unpack(head) if len(head) == _RECORD.size else (b"", 0, 0)
             offset = fh.tell()
+            tag, length, crc = _RECORD.unpack(head) if len(head) == _RECORD.size else (b"", 0, 0)
             if not tag or offset + length > size:
                 self.truncated = True
                 break
@@ -205,22 +234,18 @@ class MatchLog:
                 t_first, t_last, frames = _CHUNK.unpack(fh.read(_CHUNK.size))
                 self.chunks.append(ChunkRef(t_first, t_last, frames, offset, length))
                 fh.seek(offset + length)
-                continue
-            payload = fh.read(length)
-            if zlib.crc32(payload) != crc:
-                self.truncated = True
-                break
-            if tag == b"M":
-                self.meta = json.loads(zlib.decompress(payload))
-            elif tag == b"W":
-                self._world = zlib.decompress(payload)
-        if not self.meta or self._world is None:
-            raise MatchLogError(f"the match log {self.path!r} ends before its world was written "
-                                "(the match was stopped at once); play the match again")
-        if self.meta.get("format") != FORMAT_VERSION:
-            raise MatchLogError(f"the match log {self.path!r} is of format {self.meta.get('format')}, "
-                                f"this version reads {FORMAT_VERSION}")
-        self._drop_torn_tail()
+            else:
+                payload = fh.read(length)
+                if zlib.crc32(payload) != crc:
+                    self.truncated = True
+                    break
+                if tag == b"M":
+                    self.meta = json.loads(zlib.decompress(payload))
+                elif tag == b"W":
+                    self._world = zlib.decompress(payload)
+                elif tag == b"E":
+                    self.complete = True
+            self._offset = offset + length
 
     def _drop_torn_tail(self) -> None:
         """A kill can tear only the last record: if its CRC fails, it is left out."""
@@ -273,7 +298,7 @@ class MatchLog:
         at += 8 * n
         qpos = _unpack_qpos(body[at:at + 4 * n * self.nq], n, self.nq)
         labels = [dict(zip(self.robots, row)) for row in text["labels"]]
-        return LogFrames(times.copy(), qpos, list(text["headers"]), labels)
+        return LogFrames(times.copy(), qpos, [Scoreboard.from_json(b) for b in text["boards"]], labels)
 
     def frames(self, t_from: float, t_to: float) -> LogFrames:
         """Every logged frame of the chunks that hold [t_from, t_to], one chunk's margin each side."""
@@ -283,7 +308,7 @@ class MatchLog:
         if not parts:
             return LogFrames(np.zeros(0), np.zeros((0, self.nq)), [], [])
         return LogFrames(np.concatenate([p.times for p in parts]), np.concatenate([p.qpos for p in parts]),
-                         [h for p in parts for h in p.headers], [lab for p in parts for lab in p.labels])
+                         [b for p in parts for b in p.boards], [lab for p in parts for lab in p.labels])
 
 
 def open_match_log(folder: str) -> MatchLog:

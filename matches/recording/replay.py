@@ -22,11 +22,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from matches.recording.match_log import LogFrames, MatchLog, MatchLogError, open_match_log
+from matches.recording.match_log import LOG_NAME, LogFrames, MatchLog, MatchLogError, open_match_log
 
 WIDE, FOLLOW = "wide", "follow"
-#: The broadcast camera's viewing direction (matches/arena/field.py: 27.7 deg down, towards +y).
-_BROADCAST_FORWARD = np.array([0.0, 0.885, -0.465])
 
 
 @dataclass(frozen=True)
@@ -42,6 +40,8 @@ class ReplayOptions:
     smoothing_s: float = 1.5
     #: How far the moving cameras stand from the point they look at, metres (the wide one: 9 m).
     follow_distance_m: float = 5.5
+    #: How far below the horizon the moving cameras look (the wide one: 27.7 deg), towards +y.
+    follow_tilt_deg: float = 34.0
 
     def __post_init__(self) -> None:
         if not (1 <= self.fps <= 60):
@@ -71,26 +71,45 @@ def frame_times(log: MatchLog, options: ReplayOptions) -> np.ndarray:
     return start + np.arange(count) / options.fps
 
 
+def _free_xy(model: mujoco.MjModel, frames: LogFrames, body: str) -> np.ndarray:
+    """A free body's (x, y) in every logged frame."""
+    body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
+    if body_id < 0:
+        raise ValueError(f"the match has no {body!r}")
+    joint = model.body_jntadr[body_id]
+    if joint < 0 or model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
+        raise ValueError(f"{body!r} is not a free body, a camera cannot follow it")
+    adr = model.jnt_qposadr[joint]
+    return frames.qpos[:, adr:adr + 2]
+
+
 class _Target:
-    """Where a moving camera looks: a body's window-mean position over the logged frames."""
+    """Where a moving camera looks, and how much it must show: per logged frame a point and a
+    spread (m), window-meaned over +-`smoothing_s` so the camera glides.
 
-    def __init__(self, model: mujoco.MjModel, frames: LogFrames, body: str, smoothing_s: float):
-        body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
-        if body_id < 0:
-            raise ValueError(f"the match has no {body!r}")
-        joint = model.body_jntadr[body_id]
-        if joint < 0 or model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
-            raise ValueError(f"{body!r} is not a free body, a camera cannot follow it")
-        adr = model.jnt_qposadr[joint]
-        self.times = frames.times
-        self.xy = frames.qpos[:, adr:adr + 2]
-        self.smoothing_s = smoothing_s
+    Following a robot: its position, no spread. Following play: the ball and the two robots
+    nearest it (60/40), the spread their distance from that point, so they stay in frame."""
 
-    def at(self, t: float) -> np.ndarray:
+    def __init__(self, model: mujoco.MjModel, frames: LogFrames, body: str, smoothing_s: float,
+                 others: list[str] = ()):
+        self.times, self.smoothing_s = frames.times, smoothing_s
+        xy = _free_xy(model, frames, body)
+        if not others or len(xy) == 0:
+            self.point, self.spread = xy, np.zeros(len(xy))
+            return
+        robots = np.stack([_free_xy(model, frames, other) for other in others], axis=1)  # (n, robots, 2)
+        gaps = np.linalg.norm(robots - xy[:, None, :], axis=2)
+        nearest = np.take_along_axis(robots, np.argsort(gaps, axis=1)[:, :2, None], axis=1)
+        self.point = 0.6 * xy + 0.4 * nearest.mean(axis=1)
+        self.spread = np.max(np.linalg.norm(np.concatenate([xy[:, None], nearest], axis=1)
+                                            - self.point[:, None], axis=2), axis=1)
+
+    def at(self, t: float) -> tuple[np.ndarray, float]:
         lo, hi = np.searchsorted(self.times, [t - self.smoothing_s, t + self.smoothing_s + 1e-9])
         if hi <= lo:
-            return self.xy[min(lo, len(self.xy) - 1)]
-        return self.xy[lo:hi].mean(axis=0)
+            k = min(lo, len(self.point) - 1)
+            return self.point[k], float(self.spread[k])
+        return self.point[lo:hi].mean(axis=0), float(self.spread[lo:hi].mean())
 
 
 class ReplayCamera:
@@ -113,7 +132,13 @@ class ReplayCamera:
                                  f"(robots: {', '.join(_robots(model))})")
             self.target = _Target(model, frames, f"{name}/trunk", options.smoothing_s)
         elif kind == FOLLOW:
-            self.target = _Target(model, frames, "ball", options.smoothing_s)
+            trunks = [f"{robot}/trunk" for robot in _robots(model)]
+            self.target = _Target(model, frames, "ball", options.smoothing_s, others=trunks)
+        if self.target is not None:  # a camera that looks across the field at `follow_tilt_deg` down
+            tilt = np.radians(options.follow_tilt_deg)
+            self.forward = np.array([0.0, np.cos(tilt), -np.sin(tilt)])
+            half_turn = (np.pi / 2 - tilt) / 2  # about x, from MuJoCo's camera looking straight down
+            model.cam_quat[self.cam_id] = [np.cos(half_turn), np.sin(half_turn), 0.0, 0.0]
         ground = model.geom("turf") if _has_geom(model, "turf") else None
         half = ground.size[:2] if ground is not None else np.array([5.5, 4.0])
         self.limits = np.maximum(half - [2.0, 1.5], 0.0)
@@ -122,9 +147,12 @@ class ReplayCamera:
         """Moves the camera for the frame at `t` (before mj_camlight)."""
         if self.target is None:
             return
-        look = np.clip(self.target.at(t), -self.limits, self.limits)
+        look, spread = self.target.at(t)
+        look = np.clip(look, -self.limits, self.limits)
         point = np.array([look[0], 0.5 * look[1], 0.0])
-        self.model.cam_pos[self.cam_id] = point - self.options.follow_distance_m * _BROADCAST_FORWARD
+        distance = float(np.clip(self.options.follow_distance_m + 1.2 * max(spread - 1.0, 0.0),
+                                 self.options.follow_distance_m, 2 * self.options.follow_distance_m))
+        self.model.cam_pos[self.cam_id] = point - distance * self.forward
 
 
 def _has_geom(model: mujoco.MjModel, name: str) -> bool:
@@ -136,51 +164,133 @@ def _robots(model: mujoco.MjModel) -> list[str]:
     return [n.split("/")[0] for n in names if n.endswith("/trunk")]
 
 
-def replay(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(),
-           progress=None) -> dict:
-    """Renders `folder`'s match log to `out_path` (H.264 MP4); returns what was written."""
-    from matches.broadcast import BroadcastView
-    from matches.recording.video import VideoWriter
+class _Renderer:
+    """Renders logged frames at given times into one H.264 file, batch after batch."""
 
-    log = open_match_log(folder)
-    times = frame_times(log, options)
-    model = log.model()
-    margin = options.smoothing_s + 1.0
-    frames = log.frames(float(times[0]) - margin, float(times[-1]) + margin)
-    camera = ReplayCamera(model, frames, options)
-    data = mujoco.MjData(model)
-    camera_name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_CAMERA, camera.cam_id)
-    view = BroadcastView(model, options.width, options.height, camera=camera_name, threaded=True)
-    # Rendered to a temporary name and renamed when complete: an interrupted replay leaves no
-    # half video under the name asked for (and an earlier one there stays until the new one is whole).
-    partial = f"{out_path}.part"
-    writer = VideoWriter(partial, options.width, options.height, fps=options.fps)
-    pending = []
-    complete = False
-    try:
-        shown = np.searchsorted(frames.times, times + 1e-9, side="right") - 1
-        for k, (t, index) in enumerate(zip(times, np.maximum(shown, 0))):
-            data.qpos[:] = frames.qpos[index]
+    def __init__(self, model: mujoco.MjModel, options: ReplayOptions, path: str):
+        from matches.broadcast import BroadcastView
+        from matches.recording.video import VideoWriter
+
+        self.model, self.options = model, options
+        self.data = mujoco.MjData(model)
+        empty = LogFrames(np.zeros(1), np.zeros((1, model.nq)), [], [])
+        camera = ReplayCamera(model, empty, options)  # checks the camera's name before anything is written
+        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_CAMERA, camera.cam_id)
+        self.view = BroadcastView(model, options.width, options.height, camera=name, threaded=True)
+        self.writer = VideoWriter(path, options.width, options.height, fps=options.fps)
+
+    @property
+    def frames(self) -> int:
+        return self.writer.frames
+
+    def render(self, frames: LogFrames, times: np.ndarray, progress=None) -> None:
+        """The frames at `times`: each the latest logged frame at or before its time; `frames`
+        must hold every logged frame within the moving camera's window of them."""
+        camera = ReplayCamera(self.model, frames, self.options)
+        shown = np.maximum(np.searchsorted(frames.times, times + 1e-9, side="right") - 1, 0)
+        pending = []
+        for k, (t, index) in enumerate(zip(times, shown)):
+            self.data.qpos[:] = frames.qpos[index]
             camera.aim(float(t))
-            mujoco.mj_kinematics(model, data)
-            mujoco.mj_camlight(model, data)
-            pending.append(view.request(data, frames.headers[index], frames.labels[index]))
+            mujoco.mj_kinematics(self.model, self.data)
+            mujoco.mj_camlight(self.model, self.data)
+            pending.append(self.view.request(self.data, frames.boards[index], frames.labels[index]))
             if len(pending) >= 3:  # the render thread draws while this one prepares the next
-                writer.write(view.finish(pending.pop(0)))
+                self.writer.write(self.view.finish(pending.pop(0)))
             if progress is not None and k % 250 == 0:
                 progress(k, len(times))
         for frame in pending:
-            writer.write(view.finish(frame))
+            self.writer.write(self.view.finish(frame))
+
+    def close(self) -> None:
+        try:
+            self.view.close()
+        finally:
+            self.writer.close()
+
+
+def _window(log: MatchLog, times: np.ndarray, options: ReplayOptions) -> LogFrames:
+    margin = options.smoothing_s + 1.0
+    return log.frames(float(times[0]) - margin, float(times[-1]) + margin)
+
+
+def replay(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(),
+           progress=None) -> dict:
+    """Renders `folder`'s match log to `out_path` (H.264 MP4); returns what was written."""
+    log = open_match_log(folder)
+    times = frame_times(log, options)
+    model = log.model()
+    # Rendered to a temporary name and renamed when complete: an interrupted replay leaves no
+    # half video under the name asked for (and an earlier one there stays until the new one is whole).
+    partial = f"{out_path}.part"
+    renderer = _Renderer(model, options, partial)
+    complete = False
+    try:
+        renderer.render(_window(log, times, options), times, progress)
         complete = True
     finally:
-        view.close()
-        writer.close()
+        renderer.close()
         if complete:
             os.replace(partial, out_path)
         elif os.path.exists(partial):
             os.unlink(partial)
-    return {"path": out_path, "frames": writer.frames, "fps": options.fps, "camera": options.camera,
+    return {"path": out_path, "frames": renderer.frames, "fps": options.fps, "camera": options.camera,
             "from_s": float(times[0]), "to_s": float(times[-1]), "truncated_log": log.truncated}
+
+
+def follow(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(), parent_pid: int | None = None,
+           poll_s: float = 0.5, batch_s: float = 4.0) -> dict:
+    """Renders the log of a match that is being played, as it grows, into `out_path` (a
+    fragmented MP4, playable at any moment): the frames `replay` gives for the whole match.
+    Ends when the match closes its log, or when `parent_pid` (the match) is gone and the log
+    no longer grows (a killed match: the video ends with its log). `parent_pid` must be this
+    process's parent."""
+    import time
+
+    path = os.path.join(folder, LOG_NAME)
+    log = None
+    renderer = None
+    next_t = None  # the time of the next video frame
+    quiet = 0
+    try:
+        while True:
+            grew = 0
+            if log is None and os.path.isfile(path):
+                try:
+                    log = MatchLog(path)
+                    grew = 1
+                except MatchLogError:
+                    log = None  # its world is not written yet
+            elif log is not None:
+                grew = log.refresh()
+            if log is not None and log.chunks:
+                if renderer is None:
+                    renderer = _Renderer(log.model(), options, out_path)
+                    next_t = log.start
+                # What the moving camera's window needs is in, unless the log is complete.
+                horizon = log.end if log.complete else log.end - options.smoothing_s - 1.0 / log.rate_hz
+                count = int(np.floor((horizon - next_t) * options.fps + 1e-6)) + 1
+                if count > 0 and (log.complete or (horizon - next_t) >= batch_s):
+                    times = next_t + np.arange(count) / options.fps
+                    renderer.render(_window(log, times, options), times)
+                    next_t = float(times[-1]) + 1.0 / options.fps
+                    continue
+            if log is not None and log.complete:
+                break
+            parent_gone = parent_pid is not None and os.getppid() != parent_pid  # re-parented: the match died
+            quiet = 0 if grew else quiet + 1
+            if parent_gone and quiet >= 3:
+                if log is not None and log.chunks and renderer is not None:
+                    times = next_t + np.arange(int(np.floor((log.end - next_t) * options.fps + 1e-6)) + 1) / options.fps
+                    if len(times) and times[0] <= log.end:
+                        renderer.render(_window(log, times, options), times)
+                break
+            time.sleep(poll_s)
+    finally:
+        if renderer is not None:
+            renderer.close()
+    return {"path": out_path, "frames": renderer.frames if renderer else 0, "fps": options.fps,
+            "camera": options.camera, "complete_log": bool(log and log.complete)}
 
 
 def default_video_name(options: ReplayOptions) -> str:

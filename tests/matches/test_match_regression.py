@@ -125,6 +125,26 @@ def _start_match(out, seconds=120):
     )
 
 
+def _wait_for_video_worker(out, timeout=120.0):
+    """The match's video worker (its own process) ends after the match: after a kill, once it
+    sees the match gone and has rendered what the log holds."""
+    start = time.time()
+    while True:
+        workers = []
+        for pid in os.listdir("/proc"):
+            try:
+                cmdline = open(f"/proc/{pid}/cmdline", "rb").read().decode(errors="replace")
+            except (OSError, ValueError):
+                continue
+            if "video_worker" in cmdline and str(out) in cmdline:
+                workers.append(pid)
+        if not workers:
+            return
+        if time.time() - start > timeout:
+            raise AssertionError(f"the video worker is still running {timeout:.0f} s after its match stopped")
+        time.sleep(0.5)
+
+
 def _wait_for(path, timeout=240.0):
     start = time.time()
     while not os.path.exists(path):
@@ -149,8 +169,9 @@ def test_ctrl_c_or_kill_leaves_a_valid_partial_result_and_a_playable_video(tmp_p
     assert 4.9 <= result["sim_seconds"] < 120
     if how == "SIGINT":
         assert result["interrupted"] == "interrupted (SIGINT)"
+    _wait_for_video_worker(tmp_path)
     video = probe_video(str(tmp_path / "match.mp4"))
-    assert video["codec"] == "h264" and video["frames"] >= 40  # at 10 fps: 4 s or more of play
+    assert video["codec"] == "h264" and video["frames"] >= 100  # at 25 fps: 4 s or more of play
 
 
 def test_match_writes_video_recording_and_result(tmp_path):
@@ -167,7 +188,8 @@ def test_match_writes_video_recording_and_result(tmp_path):
                 "state_transitions", "flip_flops"):
         assert key in robot
     video = probe_video(str(tmp_path / "match.mp4"))
-    assert video["codec"] == "h264" and video["frames"] >= 35 and (video["width"], video["height"]) == (960, 540)
+    assert video["codec"] == "h264" and (video["width"], video["height"]) == (960, 540)
+    assert abs(video["frames"] - 25 * result["sim_seconds"]) <= 1  # 25 fps, the whole match
     rrd = tmp_path / "match.rrd"
     assert rrd.stat().st_size > 10_000
     stats = subprocess.run([os.path.join(os.path.dirname(sys.executable), "rerun"), "rrd", "stats", str(rrd)],

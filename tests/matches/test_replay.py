@@ -18,9 +18,9 @@ from matches.recording.video import probe_video
 from matches.team_file import TeamFile
 
 TWO = TeamFile(robots=2)
-#: 2 robots a team, oracle, 1 s READY + 1 s SET + ~13 s PLAYING, no video and no recording: the
-#: log is what a tournament match writes.
-SHORT = dict(perception="oracle", rerun=False, home=TWO, away=TWO, seconds=15.0, ready_seconds=1.0,
+#: 2 robots a team, oracle, 1 s READY + 1 s SET + ~13 s PLAYING, with the video (rendered from
+#: the log by its worker process) and no recording.
+SHORT = dict(perception="oracle", rerun=False, video=True, home=TWO, away=TWO, seconds=15.0, ready_seconds=1.0,
              set_seconds=1.0)
 
 
@@ -54,7 +54,7 @@ def test_every_match_writes_a_log_of_the_whole_match_at_25_hz(played):
     assert np.all(np.diff(frames.times) > 0) and frames.qpos.shape == (log.frames_total, log.nq)
     assert log.model().nq == log.nq
     # The overlay text is there: the score after the goal, each robot's label.
-    assert "home 1" in frames.headers[-1] and set(frames.labels[-1]) == set(log.robots)
+    assert frames.boards[-1].score == (1, 0) and set(frames.labels[-1]) == set(log.robots)
     # Small enough to be on in every tournament match: well under 20 kB per simulated second.
     assert os.path.getsize(folder / LOG_NAME) / log.end < 20_000
 
@@ -71,6 +71,42 @@ def test_replay_renders_a_browser_playable_25_fps_video_the_same_bytes_twice(pla
     assert abs(probe["frames"] - 25 * (log.end - log.start)) <= 1
     assert _sha(first) == _sha(second)
     assert not os.path.exists(f"{first}.part")
+
+
+def test_the_match_video_is_the_replay_of_its_log_at_25_fps(played, tmp_path):
+    """match --video renders in a worker process from the log as it grows: the same frames, and
+    the same bytes, as replaying the finished match with the video's camera."""
+    folder, result = played
+    video = probe_video(str(folder / "match.mp4"))
+    assert video["codec"] == "h264" and abs(video["frames"] - 25 * result["sim_seconds"]) <= 1
+    replay(str(folder), str(tmp_path / "follow.mp4"), ReplayOptions(camera="follow"))
+    assert _sha(tmp_path / "follow.mp4") == _sha(folder / "match.mp4")
+
+
+_PLAY = """async (src) => {
+    const v = document.createElement('video');
+    v.muted = true;
+    v.src = src;
+    document.body.appendChild(v);
+    await new Promise((ok, fail) => { v.onloadeddata = ok; v.onerror = () => fail(new Error('video error ' + (v.error && v.error.code))); });
+    await v.play();
+    await new Promise(ok => setTimeout(ok, 800));
+    return {duration: v.duration, width: v.videoWidth, height: v.videoHeight, time: v.currentTime};
+}"""
+
+
+def test_a_browser_plays_the_replay(played, tmp_path, browser):
+    folder, _ = played
+    path = tmp_path / "replay.mp4"
+    written = replay(str(folder), str(path), ReplayOptions(t_from=3.0, t_to=9.0))
+    (tmp_path / "page.html").write_text("<!doctype html><body></body>")
+    page = browser.new_page()
+    page.goto(f"file://{tmp_path / 'page.html'}")
+    shown = page.evaluate(_PLAY, f"file://{path}")
+    page.close()
+    assert (shown["width"], shown["height"]) == (960, 540)
+    assert shown["duration"] == pytest.approx(written["frames"] / 25, abs=0.1)
+    assert shown["time"] > 0  # it played
 
 
 def test_a_range_and_a_moving_camera_give_the_frames_asked_for(played, tmp_path):
