@@ -7,7 +7,8 @@ Everything after ``--`` goes to ``hsm-soccer match`` unchanged, for example
 own process, so the figures are what a user's run costs. Every ``--poll`` seconds the script reads
 the process's resident memory (/proc) and how far the match has got (the ``sim_seconds`` of the
 result.json the runner checkpoints every 5 simulated seconds). It prints, and writes with --json:
-peak RSS, RSS at simulated minutes 2, 10 and 20, growth after minute 2, wall time, real-time
+peak RSS, RSS at simulated minutes 2, 10 and 20, growth after minute 2 (of the match process, and
+apart of its children: the video worker), wall time, real-time
 factor, the sizes of result.json, match.mp4 and match.rrd, and the robot faults the match logged
 (a physics reset is one). Prints numbers; not a test. Linux only (it reads /proc).
 """
@@ -31,7 +32,8 @@ OUTPUT_FILES = ("result.json", "match.mp4", "match.rrd", "match.mlog", "report.h
 class Sample:
     wall_s: float
     sim_s: float
-    rss_mb: float
+    rss_mb: float  # the match process
+    worker_rss_mb: float = 0.0  # its child processes (the video worker), summed
 
 
 @dataclass
@@ -44,6 +46,9 @@ class Figures:
     peak_rss_mb: float
     rss_at_minute_mb: dict[str, float | None]
     growth_after_minute_2: float | None
+    worker_peak_rss_mb: float
+    worker_rss_at_minute_mb: dict[str, float | None]
+    worker_growth_after_minute_2: float | None
     file_mb: dict[str, float | None]
     score: dict[str, int] = field(default_factory=dict)
     halves: int | None = None
@@ -60,6 +65,17 @@ def _status_kb(pid: int, key: str) -> float | None:
     except (FileNotFoundError, ProcessLookupError, PermissionError):
         return None
     return None
+
+
+def _children(pid: int) -> list[int]:
+    """The process's direct children (the video worker), from /proc."""
+    found = []
+    try:
+        for task in Path(f"/proc/{pid}/task").iterdir():
+            found += [int(c) for c in (task / "children").read_text().split()]
+    except (FileNotFoundError, ProcessLookupError, PermissionError):
+        pass
+    return found
 
 
 def _sim_seconds(result_path: Path) -> float | None:
@@ -81,16 +97,20 @@ def measure(out_dir: Path, match_args: list[str], poll_s: float) -> Figures:
     start = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     samples: list[Sample] = []
-    peak_kb = 0.0
+    peak_kb = worker_peak_kb = 0.0
     last_sim = 0.0
     while proc.poll() is None:
         rss = _status_kb(proc.pid, "VmRSS")
         peak_kb = max(peak_kb, _status_kb(proc.pid, "VmHWM") or 0.0)
+        children = _children(proc.pid)
+        worker_kb = sum(_status_kb(c, "VmRSS") or 0.0 for c in children)
+        worker_peak_kb = max(worker_peak_kb, sum(_status_kb(c, "VmHWM") or 0.0 for c in children))
         sim = _sim_seconds(result_path)
         if sim is not None:
             last_sim = sim
         if rss is not None:
-            samples.append(Sample(round(time.perf_counter() - start, 1), last_sim, round(rss / 1024, 1)))
+            samples.append(Sample(round(time.perf_counter() - start, 1), last_sim, round(rss / 1024, 1),
+                                  round(worker_kb / 1024, 1)))
         time.sleep(poll_s)
     wall = time.perf_counter() - start
     tail = proc.stdout.read() if proc.stdout else ""
@@ -99,6 +119,8 @@ def measure(out_dir: Path, match_args: list[str], poll_s: float) -> Figures:
     at = {str(m): _rss_at(samples, 60.0 * m) for m in MINUTE_MARKS}
     after_2 = [s.rss_mb for s in samples if s.sim_s >= 120.0]
     growth = (max(after_2) - after_2[0]) / after_2[0] if after_2 else None
+    worker_after_2 = [s.worker_rss_mb for s in samples if s.sim_s >= 120.0 and s.worker_rss_mb > 0]
+    worker_growth = ((max(worker_after_2) - worker_after_2[0]) / worker_after_2[0]) if worker_after_2 else None
     faults = [f"{name}: {f}" for name, robot in result.get("robots", {}).items() for f in robot.get("faults", [])]
     sizes = {name: round((out_dir / name).stat().st_size / 1e6, 2) if (out_dir / name).exists() else None
              for name in OUTPUT_FILES}
@@ -107,6 +129,10 @@ def measure(out_dir: Path, match_args: list[str], poll_s: float) -> Figures:
     return Figures(command=cmd, returncode=proc.returncode, wall_s=round(wall, 1), sim_s=sim,
                    real_time_factor=round(sim / wall, 3) if wall > 0 else None,
                    peak_rss_mb=round(peak_kb / 1024, 1), rss_at_minute_mb=at,
+                   worker_peak_rss_mb=round(worker_peak_kb / 1024, 1),
+                   worker_rss_at_minute_mb={str(m): next((s.worker_rss_mb for s in samples if s.sim_s >= 60.0 * m), None)
+                                            for m in MINUTE_MARKS},
+                   worker_growth_after_minute_2=round(worker_growth, 4) if worker_growth is not None else None,
                    growth_after_minute_2=round(growth, 4) if growth is not None else None,
                    file_mb=sizes, score=result.get("score", {}), halves=len(result.get("halves", []) or []) or None,
                    faults=faults, samples=samples)
