@@ -51,6 +51,9 @@ class MatchSetup:
     #: (matches/recording/replay.py: follow, wide, robot:NAME, head:NAME).
     video_fps: int = 25
     video_camera: str = "follow"
+    #: After a match with goals, a clip of each from the log (DIR/highlights/goal_N.mp4), linked
+    #: from the match's report and from tournament and ablation reports.
+    highlights: bool = True
     rerun: bool = True
     #: DIR/match.mlog, what `hsm-soccer replay` renders a video from (matches/recording/match_log.py):
     #: on by default, it costs ~0.3 MB per simulated minute and ~1 % of a match's time.
@@ -266,7 +269,7 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
         # default 5 ms switch interval would make it wait behind the match thread that long.
         sys.setswitchinterval(min(switch, 0.0005))
     try:
-        return runner.run(os.path.join(out, "result.json") if out else None)
+        result = runner.run(os.path.join(out, "result.json") if out else None)
     finally:
         sys.setswitchinterval(switch)
         if match_log is not None:
@@ -283,6 +286,20 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
                 close()
         if rig is not None:
             rig.close()
+    if out and match_log is not None and setup.highlights and result.get("goals"):
+        _write_highlights(out, setup)
+    return result
+
+
+def _write_highlights(out: str, setup: MatchSetup) -> None:
+    """A clip of each goal from the log (DIR/highlights/); a failure is said, never the match's."""
+    from matches.recording.highlights import write_highlights
+    from matches.recording.replay import ReplayOptions
+
+    try:
+        write_highlights(out, ReplayOptions(camera=setup.video_camera))
+    except Exception as exc:  # the match is played and written; its clips are extras
+        print(f"hsm-soccer match: highlights not written: {type(exc).__name__}: {exc}", file=sys.stderr)
 
 
 def _open_match_log(out: str, world: World, robots: list[str], setup: MatchSetup) -> Any:

@@ -23,6 +23,8 @@ from typing import Any, Callable, Iterator
 
 #: What `hsm-soccer match` writes into its folder: one match's outputs, replaced together.
 MATCH_OUTPUTS = ("result.json", "match.mp4", "match.rrd", "match.mlog", "report.html")
+#: ... and the folder of its goal clips (matches/recording/highlights.py).
+HIGHLIGHTS_DIR = "highlights"
 
 _MB = 1_000_000
 
@@ -160,7 +162,9 @@ def prepare_match_dir(path: str, overwrite: bool = False, need_bytes: int = 0,
         raise OutputDirError(f"--out {path!r} already holds a finished match (result.json), which is kept: "
                              "choose another --out, or add --overwrite to replace it")
     present = [name for name in MATCH_OUTPUTS if os.path.isfile(os.path.join(path, name))]
-    freed = sum(os.path.getsize(os.path.join(path, name)) for name in present)
+    if os.path.isdir(os.path.join(path, HIGHLIGHTS_DIR)):
+        present.append(HIGHLIGHTS_DIR)
+    freed = sum(os.path.getsize(os.path.join(path, name)) for name in present if name != HIGHLIGHTS_DIR)
     prepare_dir(path, max(0, need_bytes - freed))
     if not present:
         return
@@ -168,4 +172,7 @@ def prepare_match_dir(path: str, overwrite: bool = False, need_bytes: int = 0,
                                                                                    "an earlier match's outputs")
     log(f"replacing {what} in {path} ({', '.join(present)})")
     for name in present:
-        os.remove(os.path.join(path, name))
+        if name == HIGHLIGHTS_DIR:
+            shutil.rmtree(os.path.join(path, name))
+        else:
+            os.remove(os.path.join(path, name))

@@ -35,6 +35,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "full 2 x 10 min match's recording under 150 MB; full: every frame (15 Hz, ~5x larger); "
                         "none: no images")
     p.add_argument("--no-report", action="store_true", help="do not write the HTML report (report.html)")
+    p.add_argument("--no-highlights", action="store_true",
+                   help="do not cut a clip of each goal from the log (DIR/highlights/goal_N.mp4)")
     p.add_argument("--live", nargs="?", const="auto", default=None, metavar="native|web",
                    help="watch the match as it plays: rerun's viewer where a display exists, else (or with "
                         "'web') rerun's web viewer on a local port, whose address is printed")
@@ -91,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     length = match_length(args.halves, args.seconds, args.half_seconds, args.half_time_seconds)
     setup = MatchSetup(
         **length, seed=args.seed, out_dir=args.out, perception=args.perception, video=args.video,
-        video_fps=args.video_fps, video_camera=args.video_camera,
+        video_fps=args.video_fps, video_camera=args.video_camera, highlights=not args.no_highlights,
         rerun=not args.no_rerun, match_log=not args.no_log, rerun_cameras=args.rerun_cameras,
         home=load_team_file(args.home),
         away=load_team_file(args.away), halves=args.halves, progress=sys.stderr.isatty(),

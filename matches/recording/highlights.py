@@ -7,10 +7,10 @@ import json
 import os
 from dataclasses import replace
 
+from matches.output_dir import HIGHLIGHTS_DIR
 from matches.results import write_text_atomic
 from matches.recording.replay import ReplayOptions, replay
 
-HIGHLIGHTS_DIR = "highlights"
 INDEX_NAME = "index.json"
 
 
@@ -22,6 +22,17 @@ def goals_of(folder: str) -> list[dict]:
     except (OSError, ValueError):
         return []
     return [g for g in result.get("goals", []) if isinstance(g, dict) and "t" in g]
+
+
+def read_highlights(folder: str) -> list[dict]:
+    """The clips `write_highlights` made for the match in `folder` that are still there."""
+    try:
+        with open(os.path.join(folder, HIGHLIGHTS_DIR, INDEX_NAME)) as fh:
+            clips = json.load(fh)
+    except (OSError, ValueError):
+        return []
+    return [c for c in clips if isinstance(c, dict) and isinstance(c.get("file"), str)
+            and os.path.isfile(os.path.join(folder, c["file"]))] if isinstance(clips, list) else []
 
 
 def write_highlights(folder: str, options: ReplayOptions = ReplayOptions(), before_s: float = 6.0,

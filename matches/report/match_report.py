@@ -175,14 +175,34 @@ def _goals_and_events(result: dict) -> str:
     return section("Goals and events", _halves_table(result), goal_table, event_table)
 
 
+def _highlights(folder: str) -> list[dict]:
+    """The goal clips of the match in `folder` (highlights/index.json), [] if none."""
+    from matches.recording.highlights import read_highlights
+
+    return read_highlights(folder)
+
+
 def _video_section(out_dir: str) -> str:
     parts = []
+    has_log = os.path.isfile(os.path.join(out_dir, "match.mlog"))
     if os.path.isfile(os.path.join(out_dir, "match.mp4")):
         parts.append('<video id="match-video" controls preload="metadata" src="match.mp4"></video>')
+    elif has_log:
+        parts.append('<p class="none">no video: <code>hsm-soccer replay DIR</code> renders one from this '
+                     "match's log (match.mlog)</p>")
     else:
         parts.append('<p class="none">no video (run the match with --video for match.mp4)</p>')
+    clips = _highlights(out_dir)
+    if clips:
+        items = "".join(
+            f'<figure class="clip"><video controls preload="metadata" src="{esc(c["file"])}"></video>'
+            f'<figcaption>goal {k}: {esc(c.get("team"))} at {fmt(c.get("goal_t"), 4)} s '
+            f'(half {esc(c.get("half"))}, {esc(c.get("scorer") or "?")})</figcaption></figure>'
+            for k, c in enumerate(clips, start=1))
+        parts.append(f"<h3>Highlights</h3>{items}")
     if os.path.isfile(os.path.join(out_dir, "match.rrd")):
-        parts.append("<p>The rerun recording is match.rrd in this folder (open it with <code>rerun match.rrd</code>).</p>")
+        parts.append("<p>The rerun recording is match.rrd in this folder (open it with "
+                     "<code>hsm-soccer view DIR</code>).</p>")
     return section("Video", *parts)
 
 
@@ -210,4 +230,6 @@ def match_links(folder: str, rel: str) -> Raw:
     links = [f'<a href="{esc(rel + "/" + name)}">{label}</a>'
              for name, label in (("report.html", "report"), ("result.json", "result.json"), ("match.mp4", "video"))
              if os.path.isfile(os.path.join(folder, name))]
+    links += [f'<a href="{esc(rel + "/" + c["file"])}">goal {k}</a>'
+              for k, c in enumerate(_highlights(folder), start=1)]
     return Raw(" ".join(links))

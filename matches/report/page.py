@@ -24,6 +24,7 @@ th { background: #f3f3f3; } td:first-child, th:first-child, td.t { text-align: l
 .charts { display: flex; flex-wrap: wrap; gap: 10px; }
 svg.chart { background: #fff; max-width: 100%; height: auto; } .seek { cursor: pointer; }
 video { max-width: 100%; background: #000; }
+figure.clip { display: inline-block; margin: 0 12px 12px 0; } figure.clip video { width: 320px; }
 """
 
 #: Clicking a timeline marker or a row with data-t seeks the match video to that moment.

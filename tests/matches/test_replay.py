@@ -133,6 +133,22 @@ def test_a_killed_matchs_log_replays_up_to_its_last_whole_chunk(played, tmp_path
     assert written["truncated_log"] and written["to_s"] <= log.end
 
 
+def test_a_match_with_a_goal_cuts_its_clip_and_its_report_shows_it(played):
+    folder, result = played
+    from matches.recording.highlights import read_highlights
+    from matches.report import write_report
+    from matches.report.match_report import match_links
+
+    clips = read_highlights(str(folder))
+    assert [c["goal_t"] for c in clips] == [g["t"] for g in result["goals"]]
+    goal_t, end = clips[0]["goal_t"], open_match_log(str(folder)).end
+    seconds = min(goal_t + 3.0, end) - (goal_t - 6.0)  # 6 s before to 3 s after, or the match's end
+    assert probe_video(str(folder / clips[0]["file"]))["frames"] == int(seconds * 25 + 1e-6) + 1
+    html = open(write_report(str(folder))).read()
+    assert 'src="highlights/goal_1.mp4"' in html
+    assert 'href="seed_2/highlights/goal_1.mp4"' in str(match_links(str(folder), "seed_2"))
+
+
 def test_highlights_give_a_clip_of_each_goal_linked_from_an_index(played, tmp_path):
     folder, result = played
     copy = tmp_path / "match"
