@@ -62,10 +62,13 @@ class Scoreboard:
 class PendingFrame:
     """A broadcast frame whose image is being rendered; `BroadcastView.finish` completes it."""
 
-    __slots__ = ("ticket", "board", "labels")
+    __slots__ = ("ticket", "board", "labels", "marks")
 
-    def __init__(self, ticket, board: Scoreboard | str, labels: list[tuple[str, tuple[int, int], str]]):
+    def __init__(self, ticket, board: Scoreboard | str, labels: list[tuple[str, tuple[int, int], str]],
+                 marks: list[tuple[str, str, tuple[int, int], tuple[int, int] | None]] = ()):
         self.ticket, self.board, self.labels = ticket, board, labels
+        #: Belief markers in pixels: (robot, "ball" or "pose", point, arrow tip or None).
+        self.marks = list(marks)
 
 
 _FONT = cv2.FONT_HERSHEY_SIMPLEX
@@ -137,8 +140,10 @@ class BroadcastView:
                              threaded=threaded, max_in_flight=4)
         self._trunks: dict[str, int] = {}
 
-    def request(self, data: mujoco.MjData, board: Scoreboard | str, labels: dict[str, str]) -> PendingFrame:
-        """Starts a frame of `data` now (everything read from `data` is read here)."""
+    def request(self, data: mujoco.MjData, board: Scoreboard | str, labels: dict[str, str],
+                beliefs: dict[str, list] | None = None) -> PendingFrame:
+        """Starts a frame of `data` now (everything read from `data` is read here). `beliefs`:
+        each robot's [ball x, y, confidence, pose x, y, yaw] (MatchRunner.beliefs), drawn if given."""
         placed = []
         for robot, text in labels.items():
             body = self._trunks.get(robot)
@@ -150,11 +155,32 @@ class BroadcastView:
                             self.width, self.height)
             if pixel is not None and -50 <= pixel[0] <= self.width + 50 and -50 <= pixel[1] <= self.height + 50:
                 placed.append((robot, pixel, text))
-        return PendingFrame(self.rig.request(data, self.camera), board, placed)
+        marks = self._belief_marks(data, beliefs) if beliefs else []
+        return PendingFrame(self.rig.request(data, self.camera), board, placed, marks)
+
+    def _belief_marks(self, data: mujoco.MjData, beliefs: dict[str, list]) -> list:
+        marks = []
+        to_pixel = lambda x, y, z: project(self.model, data, self.camera, np.array([x, y, z]), self.width, self.height)
+        for robot, (bx, by, _, px, py, yaw) in sorted(beliefs.items()):
+            if bx is not None:
+                at = to_pixel(bx, by, 0.0725)
+                if at is not None:
+                    marks.append((robot, "ball", at, None))
+            if px is not None:
+                at, tip = to_pixel(px, py, 0.01), to_pixel(px + 0.35 * math.cos(yaw), py + 0.35 * math.sin(yaw), 0.01)
+                if at is not None and tip is not None:
+                    marks.append((robot, "pose", at, tip))
+        return marks
 
     def finish(self, pending: PendingFrame) -> np.ndarray:
         """The RGB frame with the score bug and the robots' labels."""
         image = pending.ticket.result()
+        for robot, kind, (u, v), tip in pending.marks:
+            color = TEAM_TEXT_RGB.get(robot.split("_")[0], (255, 255, 255))
+            if kind == "ball":
+                cv2.circle(image, (u, v), 7, color, 2, cv2.LINE_AA)
+            else:
+                cv2.arrowedLine(image, (u, v), tip, color, 2, cv2.LINE_AA, tipLength=0.35)
         bug_bottom = self._draw_board(image, pending.board)
         self._draw_labels(image, pending.labels, top=bug_bottom + 2)
         return image

@@ -446,6 +446,21 @@ class MatchRunner:
                 out[name] = slot.last_tick.label if slot.last_tick else ""
         return out
 
+    def beliefs(self) -> dict[str, list[float | None]]:
+        """Each robot's world-model estimates in the world frame, for the broadcast's overlay:
+        [ball x, ball y, ball confidence, pose x, pose y, pose yaw], None where it has none."""
+        out = {}
+        for name, slot in self.slots.items():
+            tick = slot.last_tick
+            if tick is None or not slot.active:
+                continue
+            ball, pose = tick.belief_ball_world, tick.belief_pose_world
+            out[name] = ([round(float(ball[0]), 3), round(float(ball[1]), 3), round(float(tick.belief_ball_confidence), 2)]
+                         if ball is not None else [None, None, None]) + \
+                        ([round(float(pose[0]), 3), round(float(pose[1]), 3), round(float(pose[2]), 3)]
+                         if pose is not None else [None, None, None])
+        return out
+
     def scoreboard(self, t: float) -> Scoreboard:
         """What the broadcast's score bug shows at `t`."""
         view = self.referee.view(t)
@@ -495,7 +510,7 @@ class MatchRunner:
                 t = self.data.time
                 if self.match_log is not None and self.match_log.due(t):
                     with timer.stage("match log"):
-                        self.match_log.add(t, self.data.qpos, self.scoreboard(t), self.labels())
+                        self.match_log.add(t, self.data.qpos, self.scoreboard(t), self.labels(), self.beliefs())
                 if self.recorder is not None and t >= next_record:
                     with timer.stage("logging"):
                         self._record(t)

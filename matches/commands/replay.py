@@ -16,6 +16,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--camera", default="wide",
                    help="wide (the whole field from the side, default), follow (closer, with the ball), "
                         "robot:NAME (closer, with that robot, e.g. robot:home_1) or head:NAME (its head camera)")
+    p.add_argument("--beliefs", action="store_true",
+                   help="draw each robot's beliefs over the picture: its ball estimate (a ring) and its own pose "
+                        "(an arrow on the turf), in its team's colour")
     p.add_argument("--from", dest="t_from", type=float, default=None, metavar="S",
                    help="first simulated second to show (the 'sim' clock of the video's header)")
     p.add_argument("--to", dest="t_to", type=float, default=None, metavar="S", help="last simulated second to show")
@@ -33,7 +36,8 @@ def run(args: argparse.Namespace) -> int:
     from matches.recording.match_log import MatchLogError, open_match_log
     from matches.recording.replay import ReplayOptions, check_video_path, default_video_name, replay
 
-    options = ReplayOptions(fps=args.fps, camera=args.camera, t_from=args.t_from, t_to=args.t_to)
+    options = ReplayOptions(fps=args.fps, camera=args.camera, t_from=args.t_from, t_to=args.t_to,
+                            beliefs=args.beliefs)
     try:
         open_match_log(args.dir)  # before anything is written: a folder without a usable log is one line
         if args.highlights:

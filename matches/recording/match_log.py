@@ -18,7 +18,8 @@ File: the 8-byte MAGIC, then records `tag (1 byte) | payload length (u32) | crc3
 - `E`: the end (empty): the match closed its log; a log without it is still being written, or
   its match was killed;
 - `C`: a chunk: `t_first, t_last (f64), frames (u32)` then zlib'd
-  `text length (u32) | JSON {"boards": [Scoreboard.to_json(), ...], "labels": [[per robot], ...]} |
+  `text length (u32) | JSON {"boards": [Scoreboard.to_json(), ...], "labels": [[per robot], ...],
+  "beliefs": [{robot: [ball x, y, confidence, pose x, y, yaw]}, ...]} |
   times f64[n] | qpos (_pack_qpos, 4 n nq bytes)`.
 
 Records are only ever appended, each with one write and a flush, so a match killed at any point
@@ -108,6 +109,7 @@ class MatchLogWriter:
         self._qpos: list[np.ndarray] = []
         self._boards: list[dict] = []
         self._labels: list[list[str]] = []
+        self._beliefs: list[dict] = []
         buffer = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
         mujoco.mj_saveModel(model, None, buffer)
         head = {"format": FORMAT_VERSION, "rate_hz": config.rate_hz, "chunk_seconds": config.chunk_seconds,
@@ -123,12 +125,15 @@ class MatchLogWriter:
     def due(self, t: float) -> bool:
         return t >= self._next
 
-    def add(self, t: float, qpos: np.ndarray, board: Scoreboard, labels: dict[str, str]) -> None:
-        """One frame: the positions at `t` and the overlay of that moment."""
+    def add(self, t: float, qpos: np.ndarray, board: Scoreboard, labels: dict[str, str],
+            beliefs: dict[str, list] | None = None) -> None:
+        """One frame: the positions at `t` and the overlay of that moment (score bug, labels and
+        each robot's beliefs: MatchRunner.beliefs)."""
         self._times.append(float(t))
         self._qpos.append(np.array(qpos, dtype=np.float64))
         self._boards.append(board.to_json())
         self._labels.append([labels.get(robot, "") for robot in self.robots])
+        self._beliefs.append(beliefs or {})
         self.frames += 1
         self._next += 1.0 / self.config.rate_hz
         if self._next <= t:  # fell behind (a reset clock): the next frame is the next tick
@@ -140,12 +145,12 @@ class MatchLogWriter:
         """Writes the frames held so far as one chunk."""
         if not self._times:
             return
-        text = json.dumps({"boards": self._boards, "labels": self._labels}, separators=(",", ":")).encode()
+        text = json.dumps({"boards": self._boards, "labels": self._labels, "beliefs": self._beliefs}, separators=(",", ":")).encode()
         body = (_TEXT_LEN.pack(len(text)) + text + np.asarray(self._times, dtype="<f8").tobytes()
                 + _pack_qpos(np.stack(self._qpos)))
         head = _CHUNK.pack(self._times[0], self._times[-1], len(self._times))
         self._write(_record(b"C", head + zlib.compress(body, _ZLIB_LEVEL)))
-        self._times, self._qpos, self._boards, self._labels = [], [], [], []
+        self._times, self._qpos, self._boards, self._labels, self._beliefs = [], [], [], [], []
 
     def close(self) -> None:
         if self._file.closed:
@@ -174,6 +179,8 @@ class LogFrames:
     qpos: np.ndarray
     boards: list[Scoreboard]
     labels: list[dict[str, str]]
+    #: Per frame, each robot's [ball x, y, confidence, pose x, y, yaw] (None where unknown).
+    beliefs: list[dict[str, list]]
 
 
 class MatchLog:
@@ -298,7 +305,8 @@ class MatchLog:
         at += 8 * n
         qpos = _unpack_qpos(body[at:at + 4 * n * self.nq], n, self.nq)
         labels = [dict(zip(self.robots, row)) for row in text["labels"]]
-        return LogFrames(times.copy(), qpos, [Scoreboard.from_json(b) for b in text["boards"]], labels)
+        return LogFrames(times.copy(), qpos, [Scoreboard.from_json(b) for b in text["boards"]], labels,
+                         text.get("beliefs") or [{}] * n)
 
     def frames(self, t_from: float, t_to: float) -> LogFrames:
         """Every logged frame of the chunks that hold [t_from, t_to], one chunk's margin each side."""
@@ -306,9 +314,10 @@ class MatchLog:
                   and c.t_first <= t_to + 1.0 / self.rate_hz]
         parts = [self._chunk(c) for c in picked]
         if not parts:
-            return LogFrames(np.zeros(0), np.zeros((0, self.nq)), [], [])
+            return LogFrames(np.zeros(0), np.zeros((0, self.nq)), [], [], [])
         return LogFrames(np.concatenate([p.times for p in parts]), np.concatenate([p.qpos for p in parts]),
-                         [b for p in parts for b in p.boards], [lab for p in parts for lab in p.labels])
+                         [b for p in parts for b in p.boards], [lab for p in parts for lab in p.labels],
+                         [b for p in parts for b in p.beliefs])
 
 
 def open_match_log(folder: str) -> MatchLog:

@@ -40,6 +40,9 @@ class ReplayOptions:
     smoothing_s: float = 1.5
     #: How far the moving cameras stand from the point they look at, metres (the wide one: 9 m).
     follow_distance_m: float = 5.5
+    #: Draw each robot's beliefs (its ball estimate, a ring, and its own pose, a short arrow on the
+    #: turf) in its team's colour, beside the truth.
+    beliefs: bool = False
     #: How far below the horizon the moving cameras look (the wide one: 27.7 deg), towards +y.
     follow_tilt_deg: float = 34.0
 
@@ -173,7 +176,7 @@ class _Renderer:
 
         self.model, self.options = model, options
         self.data = mujoco.MjData(model)
-        empty = LogFrames(np.zeros(1), np.zeros((1, model.nq)), [], [])
+        empty = LogFrames(np.zeros(1), np.zeros((1, model.nq)), [], [], [])
         camera = ReplayCamera(model, empty, options)  # checks the camera's name before anything is written
         name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_CAMERA, camera.cam_id)
         self.view = BroadcastView(model, options.width, options.height, camera=name, threaded=True)
@@ -194,7 +197,8 @@ class _Renderer:
             camera.aim(float(t))
             mujoco.mj_kinematics(self.model, self.data)
             mujoco.mj_camlight(self.model, self.data)
-            pending.append(self.view.request(self.data, frames.boards[index], frames.labels[index]))
+            beliefs = frames.beliefs[index] if self.options.beliefs else None
+            pending.append(self.view.request(self.data, frames.boards[index], frames.labels[index], beliefs))
             if len(pending) >= 3:  # the render thread draws while this one prepares the next
                 self.writer.write(self.view.finish(pending.pop(0)))
             if progress is not None and k % 250 == 0:

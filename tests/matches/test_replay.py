@@ -120,6 +120,18 @@ def test_a_range_and_a_moving_camera_give_the_frames_asked_for(played, tmp_path)
     replay(str(folder), str(tmp_path / "head.mp4"), ReplayOptions(camera="head:home_2", t_from=4.0, t_to=5.0))
 
 
+def test_the_beliefs_overlay_draws_what_each_robot_believes(played, tmp_path):
+    folder, _ = played
+    log = open_match_log(str(folder))
+    last = log.frames(log.end - 1, log.end).beliefs[-1]
+    assert set(last) == set(log.robots)
+    ball_x, ball_y, confidence, pose_x, pose_y, yaw = last["home_2"]  # oracle: it knows where all is
+    assert confidence > 0.5 and abs(pose_x) < 5 and abs(pose_y) < 3.5
+    plain = replay(str(folder), str(tmp_path / "plain.mp4"), ReplayOptions(t_from=9.0, t_to=9.4))
+    marked = replay(str(folder), str(tmp_path / "marked.mp4"), ReplayOptions(t_from=9.0, t_to=9.4, beliefs=True))
+    assert plain["frames"] == marked["frames"] and _sha(tmp_path / "plain.mp4") != _sha(tmp_path / "marked.mp4")
+
+
 def test_a_killed_matchs_log_replays_up_to_its_last_whole_chunk(played, tmp_path):
     folder, _ = played
     torn = tmp_path / "torn"
