@@ -139,6 +139,8 @@ class BroadcastView:
         self.rig = CameraRig(model, CameraConfig(width=width, height=height, msaa_samples=0, slices=16, stacks=10),
                              threaded=threaded, max_in_flight=4)
         self._trunks: dict[str, int] = {}
+        ball = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "ball")
+        self._ball_radius = float(model.geom_size[ball][0]) if ball >= 0 else 0.0
 
     def request(self, data: mujoco.MjData, board: Scoreboard | str, labels: dict[str, str],
                 beliefs: dict[str, list] | None = None) -> PendingFrame:
@@ -163,7 +165,7 @@ class BroadcastView:
         to_pixel = lambda x, y, z: project(self.model, data, self.camera, np.array([x, y, z]), self.width, self.height)
         for robot, (bx, by, _, px, py, yaw) in sorted(beliefs.items()):
             if bx is not None:
-                at = to_pixel(bx, by, 0.0725)
+                at = to_pixel(bx, by, self._ball_radius)
                 if at is not None:
                     marks.append((robot, "ball", at, None))
             if px is not None:

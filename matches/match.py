@@ -21,7 +21,7 @@ from gait import ManagerConfig, MotionManager, reset_placo_random
 from matches.agent import RobotAgent
 from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation
 from matches.messages import MessageConfig
-from matches.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain
+from matches.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain, field_dims
 from matches.profiler import NO_TIMER
 from matches.recording.camera_policy import DEFAULT_CAMERA_POLICY, camera_policy
 from matches.recording.live import LiveConfig
@@ -189,10 +189,7 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
     from perception.world_model import WorldModelConfig
 
     agents = {}
-    fs = world.config.field
-    landmarks = FieldLandmarks(half_length=fs.half_length, half_width=fs.half_width,
-                               goal_inner_width=fs.goal_width, goal_height=fs.goal_height,
-                               post_diameter=fs.post_diameter, ball_radius=world.config.ball.radius)
+    landmarks = FieldLandmarks(world.config.field, world.config.ball)
     for k, team in enumerate(world.config.teams):
         team_file = setup.home if team.name == "home" else setup.away
         side = 1.0 if team.name == "home" else -1.0
@@ -211,7 +208,7 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
                     world=WorldModelConfig(mode=setup.perception), description=team.description, rng=rng,
                     rig=rig,
                 )
-                perceiver = SoccerPerceiver(perception, side)
+                perceiver = SoccerPerceiver(perception, side, field_dims(world.config.field, world.config.ball))
             agents[name] = RobotAgent(name, team.name, r.number, io, motion, brain, perceiver, side,
                                       behavior_period_s=1.0 / setup.behavior_hz)
     return agents

@@ -37,6 +37,7 @@ from behaviors.soccer.sensors import (
 from gait import JOINTS
 from gait.kicks import KICK_TYPES
 from matches.agent import mirror_pose, mirror_xy
+from robot_models.pitch import BallSpec, FieldSpec
 from perception.obstacle_memory import ObstacleMemory
 from perception.world_model import Odometry, OracleTruth
 
@@ -107,10 +108,20 @@ def _teammates(inbox: dict, now: float) -> tuple[TeammateInfo, ...]:
     return tuple(out)
 
 
+def field_dims(pitch: FieldSpec, ball: BallSpec) -> FieldDims:
+    """The behaviours' field dimensions, from the match's pitch (behaviors/ imports none of ours)."""
+    return FieldDims(
+        half_length=pitch.half_length, half_width=pitch.half_width, goal_half_width=pitch.goal_width / 2,
+        goal_depth=pitch.goal_depth, goal_area_length=pitch.goal_area_depth,
+        goal_area_half_width=pitch.goal_area_width / 2, penalty_area_length=pitch.penalty_area_depth,
+        penalty_area_half_width=pitch.penalty_area_width / 2, penalty_mark_distance=pitch.penalty_mark_distance,
+        centre_circle_radius=pitch.center_circle_diameter / 2, ball_radius=ball.radius)
+
+
 class SoccerPerceiver:
     """Perception + virtual sensors for one soccer robot."""
 
-    def __init__(self, perception: Any, side_sign: float, field: FieldDims = FieldDims()):
+    def __init__(self, perception: Any, side_sign: float, field: FieldDims):
         self.perception = perception
         self.side_sign = side_sign
         self.field = field

@@ -45,17 +45,6 @@ POST_VISIBLE_HEIGHTS = (0.05, 0.15, 0.30)
 _GEOM = int(mujoco.mjtObj.mjOBJ_GEOM)
 
 
-def landmarks_from_field(field: FieldSpec = FieldSpec(), ball: BallSpec = BallSpec()) -> FieldLandmarks:
-    """The arena's field as perception's plain dataclass."""
-    return FieldLandmarks(
-        half_length=field.half_length, half_width=field.half_width, goal_inner_width=field.goal_width,
-        goal_height=field.goal_height, post_diameter=field.post_diameter, line_width=field.line_width,
-        center_circle_diameter=field.center_circle_diameter, goal_area_depth=field.goal_area_depth,
-        goal_area_width=field.goal_area_width, penalty_area_depth=field.penalty_area_depth,
-        penalty_area_width=field.penalty_area_width, ball_radius=ball.radius,
-    )
-
-
 def eval_world_config(field: FieldSpec = FieldSpec()) -> WorldConfig:
     home = tuple(RobotPlacement(i, -3.0 + i, 2.0) for i in (1, 2, 3))
     away = tuple(RobotPlacement(i, 3.0 - i, -2.0) for i in (1, 2, 3))
@@ -487,7 +476,7 @@ def localization_check(seconds: float = 60.0, seed: int = 0, rate_hz: float = 15
     stage = Stage()
     standing = stage.world.config.teams[0].description.standing_pose()
     start = scripted_path(0.0)
-    perception = RobotPerception(stage.model, OBSERVER, landmarks_from_field(stage.field), start,
+    perception = RobotPerception(stage.model, OBSERVER, FieldLandmarks(stage.field), start,
                                  camera=CameraConfig(rate_hz=rate_hz), rng=np.random.default_rng(seed + 1))
     dt = 1.0 / rate_hz
     steps = int(round(seconds * rate_hz))

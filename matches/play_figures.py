@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from matches.field_spec import SHELL_INERTIA_RATIO, FieldSpec
+from robot_models.pitch import SHELL_INERTIA_RATIO, FieldSpec
 
 #: Seconds of PLAYING one rate is given per: a KidSize half.
 RATE_SECONDS = 600.0

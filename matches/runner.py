@@ -124,7 +124,7 @@ class MatchRunner:
         teams = tuple(t.name for t in world.config.teams)
         if len(teams) == 1:  # a drill: a phantom opponent keeps the referee's two-team rules
             teams = (teams[0], "away" if teams[0] != "away" else "home")
-        self.referee = Referee(teams, config.referee, world.config.field, world.config.ball.radius)
+        self.referee = Referee(teams, config.referee, world.config.field, world.config.ball)
         self.standing_qpos = world.initial_qpos()
         self.sole_height = {t.name: t.description.standing_sole_height() for t in world.config.teams}
         self.slots: dict[str, RobotSlot] = {}
@@ -283,8 +283,9 @@ class MatchRunner:
             self._stats_tick(t, dt, truth, contacts)
 
     def _reset_robot(self, slot: RobotSlot) -> None:
-        x = -self.referee.attacking_sign(slot.team) * 3.0
-        y = 3.0 if slot.number % 2 else -3.0
+        # On the touch line of its own half, where a reset robot re-enters.
+        x = -self.referee.attacking_sign(slot.team) * self.world.config.field.half_length * 2 / 3
+        y = self.world.config.field.half_width * (1.0 if slot.number % 2 else -1.0)
         place_standing(self.model, self.data, slot.slices, self.standing_qpos, x, y,
                        -math.copysign(math.pi / 2, y), self.sole_height[slot.team])
         if slot.agent is not None:

@@ -13,10 +13,12 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
+
+from robot_models.pitch import BallSpec
 
 from .camera import CameraIntrinsics
 from .kinematics import CameraPose
@@ -36,8 +38,13 @@ class BallDetectorConfig:
     size_ratio_min: float = 0.55  # fitted radius / radius expected at the projected distance
     size_ratio_max: float = 1.7
     max_range_m: float = 11.0
-    ball_radius: float = 0.0725
     min_confidence: float = 0.2
+    #: The ball it looks for (robot_models.pitch; RobotPerception passes the match's).
+    ball: BallSpec = field(default_factory=BallSpec)
+
+    @property
+    def ball_radius(self) -> float:
+        return self.ball.radius
 
     def __post_init__(self) -> None:
         if not 0 <= self.hue_low < self.hue_high <= 180:

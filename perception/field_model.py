@@ -1,13 +1,15 @@
-"""The field as perception needs it: landmark positions in the field frame, as plain data.
+"""The field as perception needs it: landmark positions in the field frame.
 
-perception/ may not import matches/, so the match runner (or the eval) fills this from its own
-field description. Field frame: origin at the centre spot, x towards the away goal, y left, z up.
+Read from the one pitch description (robot_models.pitch: FieldSpec, BallSpec), so perception and
+the world it looks at always agree. Field frame: origin at the centre spot, x towards the away
+goal, y left, z up.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from robot_models.pitch import BallSpec, FieldSpec
 
 #: A goal's posts as seen from the field: 'left' is the post on the viewer's left when facing it.
 GOAL_SIDES = (1.0, -1.0)
@@ -15,27 +17,34 @@ GOAL_SIDES = (1.0, -1.0)
 
 @dataclass(frozen=True)
 class FieldLandmarks:
-    """Field dimensions (metres) that localization and the detectors rely on."""
+    """The pitch's landmarks: the field's lines and goal posts, and the ball's size."""
 
-    half_length: float = 4.5
-    half_width: float = 3.0
-    goal_inner_width: float = 2.6
-    goal_height: float = 1.2
-    post_diameter: float = 0.10
-    line_width: float = 0.05
-    center_circle_diameter: float = 1.5
-    goal_area_depth: float = 1.0
-    goal_area_width: float = 3.0
-    penalty_area_depth: float = 2.0
-    penalty_area_width: float = 5.0
-    ball_radius: float = 0.0725
+    pitch: FieldSpec = field(default_factory=FieldSpec)
+    ball: BallSpec = field(default_factory=BallSpec)
 
-    def __post_init__(self) -> None:
-        for name, value in vars(self).items():
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"FieldLandmarks.{name} must be a positive number of metres, got {value!r}")
-        if self.goal_inner_width >= 2 * self.half_width:
-            raise ValueError("FieldLandmarks.goal_inner_width must be smaller than the field width")
+    @property
+    def half_length(self) -> float:
+        return self.pitch.half_length
+
+    @property
+    def half_width(self) -> float:
+        return self.pitch.half_width
+
+    @property
+    def goal_inner_width(self) -> float:
+        return self.pitch.goal_width
+
+    @property
+    def post_diameter(self) -> float:
+        return self.pitch.post_diameter
+
+    @property
+    def line_width(self) -> float:
+        return self.pitch.line_width
+
+    @property
+    def ball_radius(self) -> float:
+        return self.ball.radius
 
     def post_xy(self, goal_side: float, label: str) -> tuple[float, float]:
         """Centre of a post. goal_side +1 is the goal at +x; label is 'left'/'right' as seen from the field."""
@@ -60,8 +69,8 @@ class FieldLandmarks:
         for side in GOAL_SIDES:
             x = side * (hl - c)
             segs.append(((x, -hw + c), (x, hw - c)))
-            for depth, width in ((self.goal_area_depth, self.goal_area_width),
-                                 (self.penalty_area_depth, self.penalty_area_width)):
+            for depth, width in ((self.pitch.goal_area_depth, self.pitch.goal_area_width),
+                                 (self.pitch.penalty_area_depth, self.pitch.penalty_area_width)):
                 xi = side * (hl - depth + c)
                 segs.append(((xi, -width / 2 + c), (xi, width / 2 - c)))
                 for s in (1.0, -1.0):
@@ -70,4 +79,4 @@ class FieldLandmarks:
 
     @property
     def center_circle_radius(self) -> float:
-        return self.center_circle_diameter / 2 - self.line_width / 2
+        return self.pitch.center_circle_diameter / 2 - self.line_width / 2

@@ -13,10 +13,12 @@ labelled pair, or of the single post seen.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
+
+from robot_models.pitch import FieldSpec
 
 from .camera import CameraIntrinsics
 from .kinematics import CameraPose
@@ -38,9 +40,6 @@ class GoalDetectorConfig:
     width_ratio_max: float = 2.2
     min_height_fraction: float = 0.55  # of the post's expected visible height
     min_taper: float = 0.55  # top width / bottom width
-    post_diameter: float = 0.10
-    post_height: float = 1.25
-    goal_width: float = 2.7  # between post centres
     pair_tolerance: float = 0.35  # relative error allowed on that separation
     max_range_m: float = 10.0
     border_px: int = 1  # a candidate touching the left/right image border is cut: unranged
@@ -48,6 +47,22 @@ class GoalDetectorConfig:
     # (a slanted line at the image border, a corner, a line cut by the ball) drifts sideways.
     max_drift_fraction: float = 0.45  # of the post's width, top quarter vs bottom quarter
     max_drift_px: float = 1.5  # allowed on top of that (pixel quantisation)
+    #: The field whose goals it looks for (robot_models.pitch; RobotPerception passes the match's).
+    pitch: FieldSpec = field(default_factory=FieldSpec)
+
+    @property
+    def post_diameter(self) -> float:
+        return self.pitch.post_diameter
+
+    @property
+    def post_height(self) -> float:
+        """Ground to the crossbar's top: the posts reach it."""
+        return self.pitch.goal_height + self.pitch.post_diameter / 2
+
+    @property
+    def goal_width(self) -> float:
+        """Between the posts' centres."""
+        return self.pitch.goal_width + self.pitch.post_diameter
 
     def __post_init__(self) -> None:
         if self.open_rows < 1 or self.min_height_px < 1:

@@ -17,10 +17,12 @@ square of the range).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
+
+from robot_models.pitch import FieldSpec
 
 from .camera import CameraIntrinsics
 from .kinematics import CameraPose
@@ -33,11 +35,16 @@ class LineDetectorConfig:
     saturation_max: int = 60
     row_step: int = 8
     col_step: int = 10
-    line_width: float = 0.05  # m
     width_slack: float = 2.5  # a run may be this many times the expected width ...
     width_slack_px: float = 3.0  # ... plus this many pixels (blur, oblique crossings)
     max_range_m: float = 4.0
     max_points: int = 48
+    #: The field whose lines it looks for (robot_models.pitch; RobotPerception passes the match's).
+    pitch: FieldSpec = field(default_factory=FieldSpec)
+
+    @property
+    def line_width(self) -> float:
+        return self.pitch.line_width
 
     def __post_init__(self) -> None:
         if self.row_step < 1 or self.col_step < 1 or self.max_points < 1:

@@ -7,11 +7,13 @@ obstacles, field-line points); the ball's pixels are masked out of the goal dete
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from time import perf_counter
 
 import cv2
 import numpy as np
+
+from robot_models.pitch import BallSpec, FieldSpec
 
 from .ball_detector import BallDetection, BallDetector, BallDetectorConfig, orange_mask
 from .camera import CameraIntrinsics
@@ -34,6 +36,11 @@ class FrameConfig:
     goal: GoalDetectorConfig = field(default_factory=GoalDetectorConfig)
     obstacles: ObstacleDetectorConfig | None = field(default_factory=ObstacleDetectorConfig)
     lines: LineDetectorConfig | None = field(default_factory=LineDetectorConfig)
+
+    def for_pitch(self, pitch: FieldSpec, ball: BallSpec) -> "FrameConfig":
+        """These detectors looking for `ball` and `pitch`'s goals (the match's, not the defaults)."""
+        lines = replace(self.lines, pitch=pitch) if self.lines is not None else None
+        return replace(self, ball=replace(self.ball, ball=ball), goal=replace(self.goal, pitch=pitch), lines=lines)
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,7 @@ class RobotPerception:
         self.camera = HeadCamera(model, self.robot, camera, renderer=renderer, rig=rig)
         self.sensors = SensorReader(model, self.robot)
         self.kinematics = HeadKinematics(description)
-        self.frames = FramePerception(self.camera.intrinsics, frame)
+        self.frames = FramePerception(self.camera.intrinsics, frame.for_pitch(landmarks.pitch, landmarks.ball))
         self.world = WorldModel(landmarks, initial_pose, world, rng=rng, intrinsics=self.camera.intrinsics)
         self.last_frame: FrameObservation | None = None
         self.last_image: np.ndarray | None = None

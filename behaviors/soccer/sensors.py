@@ -208,7 +208,9 @@ class KickRegion:
 
 @dataclass(frozen=True)
 class FieldDims:
-    """KidSize field geometry (rules 2025), metres."""
+    """KidSize field geometry (rules 2025), metres. In a match, matches/ fills it from the pitch
+    (robot_models.pitch, the one description: matches.perceiver.field_dims); these defaults are
+    that pitch's, for behaviours run on their own, and a test keeps them equal to it."""
 
     half_length: float = 4.5
     half_width: float = 3.0
@@ -220,7 +222,7 @@ class FieldDims:
     penalty_area_half_width: float = 2.5
     penalty_mark_distance: float = 1.5       # from the goal line
     centre_circle_radius: float = 0.75
-    ball_radius: float = 0.075
+    ball_radius: float = 0.0725
 
     @property
     def opponent_goal_field(self) -> Vec2:

@@ -14,7 +14,7 @@ import math
 
 import mujoco
 
-from matches.field_spec import BallSpec, FieldSpec
+from robot_models.pitch import BallSpec, FieldSpec
 
 WHITE = [0.95, 0.95, 0.95, 1.0]
 TURF = [0.16, 0.50, 0.18, 1.0]

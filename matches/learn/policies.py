@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from typing import Any, Sequence
 
 from behaviors.soccer.observation import INDEX
+from robot_models.pitch import BallSpec
 
 
 @dataclass(frozen=True)
@@ -27,7 +28,7 @@ class WalkToBallPolicy:
     walk_within_deg: float = 60.0  # the ball this far off the heading: turn on the spot first
     search_turn: float = 0.5  # rad/s
     camera_height: float = 0.42  # m: for the head pitch that centres the ball
-    ball_radius: float = 0.075
+    ball_radius: float = BallSpec().radius
 
     def __call__(self, obs: Sequence[float]) -> dict[str, Any]:
         if obs[INDEX["ball_known"]] < 0.5:

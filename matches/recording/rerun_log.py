@@ -117,6 +117,7 @@ class MatchRecorder:
         self.rec.set_sinks(*sinks, default_blueprint=_blueprint(robots))
         self._geoms: dict[str, _RobotGeoms] = {}
         self._next_flush = FLUSH_EVERY_S
+        self._ball_radius = 0.0  # the ball's, from the model at the first log_truth
 
     def _at(self, t: float) -> None:
         if t >= self._next_flush:  # what was logged before t becomes chunks (written, not waited for)
@@ -168,7 +169,8 @@ class MatchRecorder:
         """The true ball and every robot's collision geoms, with a label (role and state)."""
         self._at(t)
         ball = model.body("ball").id
-        self.rec.log("field/ball", rr.Points3D([data.xpos[ball]], radii=0.0725, colors=[(255, 115, 0)]))
+        self._ball_radius = float(model.geom_size[model.geom("ball").id][0])
+        self.rec.log("field/ball", rr.Points3D([data.xpos[ball]], radii=self._ball_radius, colors=[(255, 115, 0)]))
         for robot, geoms in self._geoms.items():
             team = robot.split("_")[0]
             self.rec.log(f"field/robots/{robot}/boxes", rr.Boxes3D(
@@ -192,7 +194,7 @@ class MatchRecorder:
         team = robot.split("_")[0]
         if ball_field is not None:
             self.rec.log(f"field/beliefs/{robot}/ball", rr.Points3D(
-                [[ball_field[0], ball_field[1], 0.0725]], radii=0.03,
+                [[ball_field[0], ball_field[1], self._ball_radius]], radii=0.03,
                 colors=[(*_rgb(team), int(80 + 175 * max(0.0, min(1.0, ball_confidence))))]))
         else:
             self.rec.log(f"field/beliefs/{robot}/ball", rr.Clear(recursive=False))

@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from matches.field_spec import FieldSpec
+from robot_models.pitch import BallSpec, FieldSpec
 
 from .game_state import GamePhase, GameStateView, SetPlay
 
@@ -166,13 +166,13 @@ class Referee:
     """Call `update` once per control tick with the truth; read `view()` for the robots."""
 
     def __init__(self, teams: tuple[str, str], config: RefereeConfig = RefereeConfig(),
-                 field: FieldSpec = FieldSpec(), ball_radius: float = 0.0725, first_kickoff: str | None = None):
+                 field: FieldSpec = FieldSpec(), ball: BallSpec = BallSpec(), first_kickoff: str | None = None):
         if len(teams) != 2 or teams[0] == teams[1]:
             raise ValueError(f"a match needs two differently named teams, got {teams!r}")
         self.teams = teams
         self.config = config
         self.field = field
-        self.ball_radius = ball_radius
+        self.ball_radius = ball.radius
         self.score = {t: 0 for t in teams}
         self.half = 1
         self.phase = GamePhase.INITIAL

@@ -3,7 +3,7 @@ their tournament summary."""
 
 import pytest
 
-from matches.field_spec import FieldSpec
+from robot_models.pitch import FieldSpec
 from matches.play_figures import PlayTracker, path_reaches_goal, per_ten_minutes, play_figures
 from matches.tournament import play_summary
 

@@ -88,7 +88,7 @@ def test_line_points_correct_a_drift_along_the_field():
     true = (3.2, 0.0, 0.0)  # 0.3 m in front of the goal-area line (x = 3.5)
     pf = ParticleFilter(lm, (3.0, 0.0, 0.0), np.random.default_rng(0), initial_std=(0.15, 0.15, 0.02))
     ys = np.linspace(-1.0, 1.0, 12)
-    line_x = lm.half_length - lm.goal_area_depth + lm.line_width / 2
+    line_x = lm.half_length - lm.pitch.goal_area_depth + lm.line_width / 2
     pts = np.column_stack([np.full_like(ys, line_x - true[0]), ys])
     for _ in range(30):
         pf.predict(0.0, 0.0, 0.0, dt=1 / 15)

@@ -1,4 +1,10 @@
-"""Field and ball dimensions as plain data: no MuJoCo, so the referee and the arena builder share them."""
+"""The pitch a robot plays on, as data: the field's and the ball's dimensions (KidSize rules).
+
+The one description of them: the arena builds the world from it, the referee judges by it,
+perception's field model and detectors read it, and matches/ fills the behaviours' field
+dimensions (behaviors.soccer.FieldDims) from it. tests/test_pitch_numbers.py fails if a field or
+ball number is written anywhere else.
+"""
 
 from __future__ import annotations
 
