@@ -58,9 +58,6 @@ class Key:
     vel: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
-FootKey = Key  # the kicking foot's keys: offsets from its rest position
-
-
 @dataclass(frozen=True)
 class KickType:
     """One kick: which foot, which way the ball goes, where it must be, and its spline script.

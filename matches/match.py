@@ -305,7 +305,3 @@ def _open_match_log(out: str, world: World, robots: list[str], setup: MatchSetup
 
     return MatchLogWriter(os.path.join(out, LOG_NAME), world.model, robots,
                           meta={"seed": setup.seed, "config": setup.describe()})
-
-
-def with_seed(setup: MatchSetup, seed: int, out_dir: str | None = None) -> MatchSetup:
-    return replace(setup, seed=seed, out_dir=out_dir)

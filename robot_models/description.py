@@ -241,12 +241,6 @@ class RobotDescription:
             out[name] = (math.radians(lo), math.radians(hi))
         return out
 
-    def total_mass(self) -> float:
-        per_side = ("shoulder", "upper_arm", "lower_arm", "hip_yaw_link", "hip_roll_link",
-                    "thigh", "shin", "ankle_link", "foot_link")
-        once = ("trunk", "neck", "head")
-        return sum(self.masses[k].mass for k in once) + 2 * sum(self.masses[k].mass for k in per_side)
-
     def leg_length(self) -> float:
         return self.thigh_length + self.calf_length + self.ankle_height
 

@@ -462,11 +462,6 @@ def walk_to_pose(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
 
 
 # --- factories -------------------------------------------------------------------------------
-def make_head_scan(params: Mapping[str, Any]) -> Behavior:
-    return Behavior.leaf("HeadScan", {"head": head_scan}, params=pick(params, "head"),
-                         doc="Sweep the head left-right, near and far")
-
-
 def make_track_ball(params: Mapping[str, Any]) -> Behavior:
     return Behavior.leaf("TrackBall", {"head": track_ball}, params=pick(params, "head", "ball"),
                          doc="Keep the ball in the camera image (priority 2)")
