@@ -86,7 +86,7 @@ class KickType:
     shot: tuple[float, float] = (1.1, 1.3)  # the shot window (s), for the lean and arm swing
     advance: tuple[float, float] = (0.0, 0.0)  # where the robot frame ends up (m), for odometry
 
-    def mirrored(self, foot: str, name: str) -> "KickType":
+    def mirrored(self, foot: str, name: str) -> KickType:
         """The same kick with the other foot (y flipped)."""
         def m(keys):
             return tuple(Key(k.t, (k.pos[0], -k.pos[1], k.pos[2]), (k.vel[0], -k.vel[1], k.vel[2]))

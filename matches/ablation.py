@@ -16,7 +16,7 @@ import os
 import time
 from dataclasses import dataclass
 from importlib import resources
-from typing import Callable
+from collections.abc import Callable
 
 from matches.play_figures import SUMMARY_FIGURES
 from matches.results import write_json_atomic, write_text_atomic
@@ -252,7 +252,7 @@ def findings(doc: dict) -> str:
                                                             "active_behaviors_per_tick") else ""
                 diffs.append(f"{d} {label} ({_fmt(v[key])} vs {_fmt(base[key])}){ratio}")
         text = f"{v['name']} ({v['description']}) won {v['wins']}, drew {v['draws']}, lost {v['losses']}"
-        text += (f"; at 95 % it had " + "; ".join(diffs)) if diffs else "; at 95 % no figure differs"
+        text += ("; at 95 % it had " + "; ".join(diffs)) if diffs else "; at 95 % no figure differs"
         if diffs and same:
             text += f"; its {', '.join(same)} are not distinguishable from hsm_fusion's"
         out.append(text + ".")

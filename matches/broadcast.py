@@ -54,7 +54,7 @@ class Scoreboard:
                 "first_attacks": self.first_attacks}
 
     @staticmethod
-    def from_json(d: dict) -> "Scoreboard":
+    def from_json(d: dict) -> Scoreboard:
         return Scoreboard(tuple(d["teams"]), tuple(d["score"]), d["phase"], d["set_play"], int(d["half"]),
                           float(d["clock_s"]), float(d["sim_t"]), d.get("first_attacks", "+x"))
 
@@ -162,7 +162,10 @@ class BroadcastView:
 
     def _belief_marks(self, data: mujoco.MjData, beliefs: dict[str, list]) -> list:
         marks = []
-        to_pixel = lambda x, y, z: project(self.model, data, self.camera, np.array([x, y, z]), self.width, self.height)
+
+        def to_pixel(x: float, y: float, z: float) -> tuple[int, int] | None:
+            return project(self.model, data, self.camera, np.array([x, y, z]), self.width, self.height)
+
         for robot, (bx, by, _, px, py, yaw) in sorted(beliefs.items()):
             if bx is not None:
                 at = to_pixel(bx, by, self._ball_radius)

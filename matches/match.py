@@ -12,7 +12,8 @@ import math
 import os
 import sys
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 import numpy as np
 
@@ -28,7 +29,7 @@ from matches.recording.live import LiveConfig
 from matches.referee import RefereeConfig
 from matches.robot_io import RobotIO
 from matches.runner import MatchRunner, RunnerConfig
-from matches.team_file import TeamFile, load_team_file
+from matches.team_file import TeamFile
 
 PERCEPTION_MODES = ("camera", "oracle", "noisy-oracle")
 

@@ -19,7 +19,8 @@ import shutil
 import tempfile
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, Callable, Iterator
+from typing import Any
+from collections.abc import Callable, Iterator
 
 #: What `hsm-soccer match` writes into its folder: one match's outputs, replaced together.
 MATCH_OUTPUTS = ("result.json", "match.mp4", "match.rrd", "match.mlog", "report.html")

@@ -98,7 +98,7 @@ def _game_info(game: Any, team: str, robot: str) -> GameInfo:
 
 def _teammates(inbox: dict, now: float) -> tuple[TeammateInfo, ...]:
     out = []
-    for sender, msg in sorted(inbox.items()):
+    for _sender, msg in sorted(inbox.items()):
         p: TeamMessageOut = msg.payload
         out.append(TeammateInfo(
             name=p.name, number=p.number, pose_field=tuple(p.pose_field), pose_confidence=p.pose_confidence,

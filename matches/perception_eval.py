@@ -32,8 +32,7 @@ from perception.pipeline import FramePerception
 from robot_models import joint_names
 from robot_models.proprioception import SensorReader
 
-from .arena import BallSpec, FieldSpec, RobotPlacement, TeamSetup, WorldConfig, build_world
-from .arena.world import TEAM_COLORS
+from .arena import FieldSpec, RobotPlacement, TeamSetup, WorldConfig, build_world
 
 OBSERVER = "home_1"
 DISTRACTORS = ("home_2", "home_3", "away_1", "away_2", "away_3")
@@ -246,7 +245,7 @@ class SceneGenerator:
             uv, r_px = (u0, v0), intr.fy * math.tan(alpha)
         frac = visible / full if full > 0 else 0.0
         posts = []
-        for side, tag in ((1.0, "away"), (-1.0, "home")):
+        for _side, tag in ((1.0, "away"), (-1.0, "home")):
             for label in ("left", "right"):
                 g = m.geom(f"goal_{tag}_post_{label}").id
                 c = d.geom_xpos[g][:2]

@@ -39,10 +39,10 @@ _NULL = contextlib.nullcontext()
 class _Stage:
     __slots__ = ("timer", "name", "t0", "child")
 
-    def __init__(self, timer: "StageTimer", name: str):
+    def __init__(self, timer: StageTimer, name: str):
         self.timer, self.name = timer, name
 
-    def __enter__(self) -> "_Stage":
+    def __enter__(self) -> _Stage:
         self.child = 0.0
         self.timer._stack.append(self)
         self.t0 = time.perf_counter()

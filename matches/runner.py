@@ -22,7 +22,8 @@ import sys
 import time
 import traceback
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 import mujoco
 import numpy as np
@@ -104,7 +105,7 @@ class MatchRunner:
     def __init__(self, world: World, agents: dict[str, RobotAgent], config: RunnerConfig,
                  extra_result: dict | None = None,
                  recorder: Any = None, truth_for_oracle: bool = False,
-                 stop_when: Callable[["MatchRunner"], bool] | None = None, timer: Any = NO_TIMER,
+                 stop_when: Callable[[MatchRunner], bool] | None = None, timer: Any = NO_TIMER,
                  match_log: Any = None):
         self.world = world
         #: matches.recording.match_log.MatchLogWriter: positions and overlay text at its own rate.

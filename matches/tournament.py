@@ -25,7 +25,8 @@ import os
 import time
 import traceback
 from dataclasses import asdict, dataclass
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 from matches.output_dir import read_result
 from matches.play_figures import SUMMARY_FIGURES

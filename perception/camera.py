@@ -67,7 +67,7 @@ class CameraIntrinsics:
     height: int
 
     @classmethod
-    def from_fovy(cls, fovy_deg: float, width: int, height: int) -> "CameraIntrinsics":
+    def from_fovy(cls, fovy_deg: float, width: int, height: int) -> CameraIntrinsics:
         f = (height / 2.0) / math.tan(math.radians(fovy_deg) / 2.0)
         return cls(f, f, width / 2.0, height / 2.0, width, height)
 
@@ -94,7 +94,7 @@ class HeadCamera:
     """One robot's head camera: fires at `rate_hz` of simulated time and renders RGB images."""
 
     def __init__(self, model: mujoco.MjModel, robot: str, config: CameraConfig = CameraConfig(),
-                 renderer: mujoco.Renderer | None = None, rig: "CameraRig | None" = None):
+                 renderer: mujoco.Renderer | None = None, rig: CameraRig | None = None):
         self.model = model
         self.config = config
         self.cam_id = resolve_camera(model, robot)

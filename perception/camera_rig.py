@@ -42,7 +42,7 @@ class RenderTicket:
 
     __slots__ = ("sim_time", "_done", "_image", "_error", "_scene", "_rig")
 
-    def __init__(self, rig: "CameraRig", scene: mujoco.MjvScene, sim_time: float):
+    def __init__(self, rig: CameraRig, scene: mujoco.MjvScene, sim_time: float):
         self._rig, self._scene, self.sim_time = rig, scene, sim_time
         self._done = threading.Event()
         self._image: np.ndarray | None = None

@@ -59,7 +59,7 @@ class LinePoints:
     ranges: np.ndarray
 
     @staticmethod
-    def empty() -> "LinePoints":
+    def empty() -> LinePoints:
         return LinePoints(np.zeros((0, 2)), np.zeros(0))
 
     def __len__(self) -> int:

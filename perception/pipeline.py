@@ -37,7 +37,7 @@ class FrameConfig:
     obstacles: ObstacleDetectorConfig | None = field(default_factory=ObstacleDetectorConfig)
     lines: LineDetectorConfig | None = field(default_factory=LineDetectorConfig)
 
-    def for_pitch(self, pitch: FieldSpec, ball: BallSpec) -> "FrameConfig":
+    def for_pitch(self, pitch: FieldSpec, ball: BallSpec) -> FrameConfig:
         """These detectors looking for `ball` and `pitch`'s goals (the match's, not the defaults)."""
         lines = replace(self.lines, pitch=pitch) if self.lines is not None else None
         return replace(self, ball=replace(self.ball, ball=ball), goal=replace(self.goal, pitch=pitch), lines=lines)

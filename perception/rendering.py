@@ -52,7 +52,7 @@ def make_renderer(model: mujoco.MjModel, width: int, height: int, msaa_samples: 
     return renderer
 
 
-def render_camera(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int) -> "object":
+def render_camera(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int) -> object:
     """An RGB uint8 image (H, W, 3) from a named or numbered camera."""
     renderer.update_scene(data, camera=camera)
     for flag in CHEAP_FLAGS_OFF:

@@ -221,7 +221,7 @@ class RobotDescription:
                 f"({2 * self.hip_offset_y:.3f} m), got {self.stand_feet_spacing}"
             )
 
-    def with_changes(self, **changes: object) -> "RobotDescription":
+    def with_changes(self, **changes: object) -> RobotDescription:
         """A copy with some fields replaced (validated again)."""
         return replace(self, **changes)
 

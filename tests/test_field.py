@@ -1,6 +1,5 @@
 """The pitch, goals, ball and 3v3 world follow the KidSize rules."""
 
-import math
 
 import mujoco
 import numpy as np
@@ -13,7 +12,6 @@ from matches.arena import (
     TeamSetup,
     WorldConfig,
     build_world,
-    default_3v3,
     kickoff_formation,
 )
 

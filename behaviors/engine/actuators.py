@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any, Iterable, Iterator, Mapping, Tuple
+from typing import Any
+from collections.abc import Iterable, Iterator, Mapping
 
 from .errors import HierarchyError
 from .fusion import make_fusion
@@ -48,7 +49,7 @@ class ActuatorSet(Mapping[str, VirtualActuator]):
         self._vas = vas
 
     @classmethod
-    def from_config(cls, config: Mapping[str, Mapping[str, Any]]) -> "ActuatorSet":
+    def from_config(cls, config: Mapping[str, Mapping[str, Any]]) -> ActuatorSet:
         """From plain data, e.g. a robot file::
 
             {"gait": {"fusion": {"type": "superposition", "max_norm": 0.3}, "default": (0, 0, 0)},
@@ -65,7 +66,7 @@ class ActuatorSet(Mapping[str, VirtualActuator]):
             vas.append(VirtualActuator(name, **spec))
         return cls(vas)
 
-    def replace(self, name: str, **changes: Any) -> "ActuatorSet":
+    def replace(self, name: str, **changes: Any) -> ActuatorSet:
         """A copy with one VA changed, e.g. ``replace("gait", fusion=Priority())``."""
         if name not in self._vas:
             raise HierarchyError(f"no virtual actuator {name!r}; have {list(self._vas)}")
@@ -82,7 +83,7 @@ class ActuatorSet(Mapping[str, VirtualActuator]):
         return len(self._vas)
 
     @property
-    def names(self) -> Tuple[str, ...]:
+    def names(self) -> tuple[str, ...]:
         return tuple(self._vas)
 
     def __repr__(self) -> str:

@@ -14,7 +14,8 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Callable, Mapping, NamedTuple, Optional, Sequence, Tuple, Union
+from typing import Any, NamedTuple
+from collections.abc import Callable, Mapping, Sequence
 
 from .conditions import condition_name
 from .errors import HierarchyError
@@ -28,8 +29,8 @@ class Command(NamedTuple):
     """
 
     value: Any
-    weight: Optional[float] = None
-    priority: Optional[float] = None
+    weight: float | None = None
+    priority: float | None = None
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,7 @@ class Transition:
 
     target: str
     condition: Callable[..., Any]
-    name: Optional[str] = None
+    name: str | None = None
     min_dwell: float = 0.0
     hold: float = 0.0
 
@@ -89,14 +90,14 @@ class ControlState:
     """
 
     name: str
-    activates: Sequence[Union[str, "Behavior"]] = ()
+    activates: Sequence[str | Behavior] = ()
     policies: Mapping[str, Any] = field(default_factory=dict)
     transitions: Sequence[Transition] = ()
-    joint_policy: Optional[Callable[..., Mapping[str, Any]]] = None
+    joint_policy: Callable[..., Mapping[str, Any]] | None = None
     final: bool = False
     doc: str = ""
     #: Behavior objects given inline in ``activates`` (so the engine can find their definitions)
-    inline: Tuple["Behavior", ...] = field(default=(), init=False, repr=False, compare=False)
+    inline: tuple[Behavior, ...] = field(default=(), init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         refs = tuple(self.activates) if not isinstance(self.activates, (str, Behavior)) else (self.activates,)
@@ -121,8 +122,8 @@ class Behavior:
 
     name: str
     states: Sequence[ControlState]
-    initial: Optional[str] = None
-    writes: Union[str, Sequence[str]] = ()
+    initial: str | None = None
+    writes: str | Sequence[str] = ()
     params: Mapping[str, Any] = field(default_factory=dict)
     keep_state: bool = False
     latches: Sequence[Hysteresis] = ()
@@ -151,15 +152,15 @@ class Behavior:
             raise HierarchyError(f"behavior {name!r}: initial state {initial!r} is not one of its states")
         object.__setattr__(self, "initial", initial)
         latches = {}
-        for lt in tuple(self.latches) + tuple(l for st in states for t in st.transitions
-                                               for l in getattr(t.condition, "latches", ())):
+        for lt in tuple(self.latches) + tuple(latch for st in states for t in st.transitions
+                                               for latch in getattr(t.condition, "latches", ())):
             if latches.setdefault(lt.name, lt) is not lt:
                 raise HierarchyError(f"behavior {name!r} uses two different latches named {lt.name!r}")
         object.__setattr__(self, "latches", tuple(latches.values()))
         for st in states:
             self._check_state(st, seen, writes)
 
-    def _check_state(self, st: ControlState, state_names: set, writes: Tuple[str, ...]) -> None:
+    def _check_state(self, st: ControlState, state_names: set, writes: tuple[str, ...]) -> None:
         where = f"behavior {self.name!r}, state {st.name!r}"
         if len(set(st.activates)) != len(st.activates):
             raise HierarchyError(f"{where} activates the same behavior twice: {list(st.activates)}")
@@ -186,12 +187,12 @@ class Behavior:
                 return st
         raise KeyError(f"behavior {self.name!r} has no state {name!r}")
 
-    def variant(self, name: str, **params: Any) -> "Behavior":
+    def variant(self, name: str, **params: Any) -> Behavior:
         """A copy under another name with some parameters changed (reuse with other settings)."""
         return dataclasses.replace(self, name=name, params={**self.params, **params})
 
     @classmethod
     def leaf(cls, name: str, policies: Mapping[str, Any], *, state: str = "Active",
-             **kwargs: Any) -> "Behavior":
+             **kwargs: Any) -> Behavior:
         """A one-state command behavior; the VAs it writes are its policies' keys."""
         return cls(name, [ControlState(state, policies=policies)], writes=tuple(policies), **kwargs)

@@ -8,7 +8,8 @@ runtime context, so one behavior definition can be shared by many robots.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Callable, Optional, Tuple
+from typing import TYPE_CHECKING, Any
+from collections.abc import Callable
 
 if TYPE_CHECKING:  # pragma: no cover
     from .context import BehaviorContext
@@ -22,7 +23,7 @@ class Condition:
 
     __slots__ = ("name", "fn", "latches")
 
-    def __init__(self, name: str, fn: Predicate, latches: Tuple["Hysteresis", ...] = ()) -> None:
+    def __init__(self, name: str, fn: Predicate, latches: tuple[Hysteresis, ...] = ()) -> None:
         if not name or not isinstance(name, str):
             raise ValueError("a Condition needs a non-empty name")
         if not callable(fn):
@@ -32,20 +33,20 @@ class Condition:
         #: hysteresis latches this condition reads; the behavior declares them automatically
         self.latches = latches
 
-    def __call__(self, sensors: Any, ctx: "BehaviorContext") -> bool:
+    def __call__(self, sensors: Any, ctx: BehaviorContext) -> bool:
         return bool(self.fn(sensors, ctx))
 
-    def __and__(self, other: "Condition") -> "Condition":
+    def __and__(self, other: Condition) -> Condition:
         a, b = self, as_condition(other)
         return Condition(f"({a.name} & {b.name})", lambda s, c: a(s, c) and b(s, c),
                          a.latches + b.latches)
 
-    def __or__(self, other: "Condition") -> "Condition":
+    def __or__(self, other: Condition) -> Condition:
         a, b = self, as_condition(other)
         return Condition(f"({a.name} | {b.name})", lambda s, c: a(s, c) or b(s, c),
                          a.latches + b.latches)
 
-    def __invert__(self) -> "Condition":
+    def __invert__(self) -> Condition:
         a = self
         return Condition(f"not {a.name}", lambda s, c: not a(s, c), a.latches)
 
@@ -53,7 +54,7 @@ class Condition:
         return f"Condition({self.name!r})"
 
 
-def condition_name(fn: Any) -> Optional[str]:
+def condition_name(fn: Any) -> str | None:
     """The name a transition log will show for ``fn``; None when it has no usable name."""
     if isinstance(fn, Condition):
         return fn.name
@@ -63,7 +64,7 @@ def condition_name(fn: Any) -> Optional[str]:
     return name
 
 
-def as_condition(fn: Any, name: Optional[str] = None) -> Condition:
+def as_condition(fn: Any, name: str | None = None) -> Condition:
     """Wrap a callable as a Condition (keeping an existing Condition as is)."""
     if isinstance(fn, Condition) and name is None:
         return fn
@@ -73,7 +74,7 @@ def as_condition(fn: Any, name: Optional[str] = None) -> Condition:
     return Condition(label, fn, getattr(fn, "latches", ()))
 
 
-def condition(fn: Any = None, *, name: Optional[str] = None) -> Any:
+def condition(fn: Any = None, *, name: str | None = None) -> Any:
     """Decorator: ``@condition`` or ``@condition(name="Ball Found")`` turns a function into a Condition."""
     if fn is None:
         return lambda f: as_condition(f, name)

@@ -7,7 +7,8 @@ mutates it; user code should only read it (``memory`` excepted).
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Tuple
+from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping
 
 if TYPE_CHECKING:  # pragma: no cover
     from .behavior import Behavior
@@ -28,7 +29,7 @@ class BehaviorContext:
                  "cstate", "active", "stamp", "_nodes", "_latches", "latch_steps", "hold_since",
                  "_compiled")
 
-    def __init__(self, definition: "Behavior", compiled: Mapping[str, Any], nodes: Mapping[str, "BehaviorContext"]) -> None:
+    def __init__(self, definition: Behavior, compiled: Mapping[str, Any], nodes: Mapping[str, BehaviorContext]) -> None:
         self.behavior: str = definition.name
         self.definition = definition
         self.params = definition.params
@@ -37,10 +38,10 @@ class BehaviorContext:
         self.active = False
         self.stamp = 0                     # tick number of the last tick that ran this behavior
         self.now = -math.inf
-        self.memory: Dict[str, Any] = {}
-        self._latches: Dict[str, List[Any]] = {}
-        self.latch_steps: Tuple[Tuple["Hysteresis", List[Any]], ...] = ()
-        self.hold_since: Optional[List[Optional[float]]] = None
+        self.memory: dict[str, Any] = {}
+        self._latches: dict[str, list[Any]] = {}
+        self.latch_steps: tuple[tuple[Hysteresis, list[Any]], ...] = ()
+        self.hold_since: list[float | None] | None = None
         self.restart(-math.inf)
 
     # --- read by user code -------------------------------------------------------------------

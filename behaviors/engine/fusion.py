@@ -22,7 +22,8 @@ from abc import ABC, abstractmethod
 from collections.abc import Mapping as _AbcMapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Callable, ClassVar, Dict, List, Mapping, NamedTuple, Optional, Sequence, Tuple, Type
+from typing import Any, ClassVar, NamedTuple
+from collections.abc import Callable, Mapping, Sequence
 
 from .errors import FusionError, HierarchyError
 
@@ -66,11 +67,11 @@ class FusionResult:
 
     va: str
     command: Any
-    trace: Tuple[Contribution, ...] = ()
+    trace: tuple[Contribution, ...] = ()
     detail: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
 
     @property
-    def contributors(self) -> Tuple[str, ...]:
+    def contributors(self) -> tuple[str, ...]:
         """Behaviors whose request shaped the command."""
         return tuple(c.behavior for c in self.trace if c.outcome == USED)
 
@@ -82,7 +83,7 @@ def _contrib(r: Request, share: float, outcome: str) -> Contribution:
     return _new(Contribution, (r.behavior, r.state, r.value, r.weight, r.priority, share, outcome))
 
 
-def _abstentions(requests: Sequence[Request]) -> List[Contribution]:
+def _abstentions(requests: Sequence[Request]) -> list[Contribution]:
     return [_contrib(r, 0.0, ABSTAINED) for r in requests if r.value is None]
 
 
@@ -98,17 +99,17 @@ class FusionMechanism(ABC):
         With nothing to fuse, return ``default`` as the command.
         """
 
-    def check_default(self, va: str, default: Any) -> None:
+    def check_default(self, va: str, default: Any) -> None:  # noqa: B027 (a hook: most accept any default)
         """Build-time hook: raise HierarchyError if ``default`` cannot be a command of this VA."""
 
 
-_REGISTRY: Dict[str, Type[FusionMechanism]] = {}
-FUSION_MECHANISMS: Mapping[str, Type[FusionMechanism]] = MappingProxyType(_REGISTRY)
+_REGISTRY: dict[str, type[FusionMechanism]] = {}
+FUSION_MECHANISMS: Mapping[str, type[FusionMechanism]] = MappingProxyType(_REGISTRY)
 
 
-def register_fusion(kind: str) -> Callable[[Type[FusionMechanism]], Type[FusionMechanism]]:
+def register_fusion(kind: str) -> Callable[[type[FusionMechanism]], type[FusionMechanism]]:
     """Class decorator: make a mechanism nameable in configs as ``kind``."""
-    def deco(cls: Type[FusionMechanism]) -> Type[FusionMechanism]:
+    def deco(cls: type[FusionMechanism]) -> type[FusionMechanism]:
         if not (isinstance(cls, type) and issubclass(cls, FusionMechanism)):
             raise TypeError(f"{cls!r} is not a FusionMechanism subclass")
         if kind in _REGISTRY and _REGISTRY[kind] is not cls:
@@ -140,7 +141,7 @@ def make_fusion(spec: Any, va: str = "?") -> FusionMechanism:
         raise HierarchyError(f"virtual actuator {va!r}: bad {kind!r} fusion options {options}: {exc}") from exc
 
 
-def _opt_tuple(x: Optional[Sequence[Any]]) -> Optional[Tuple[Any, ...]]:
+def _opt_tuple(x: Sequence[Any] | None) -> tuple[Any, ...] | None:
     return None if x is None else tuple(x)
 
 
@@ -155,16 +156,16 @@ class Superposition(FusionMechanism):
     numpy arrays); the command is a tuple of floats.  ``dims`` fixes the vector length.
     """
 
-    gains: Optional[Sequence[float]] = None
-    limits: Optional[Sequence[Tuple[float, float]]] = None
-    max_norm: Optional[float] = None
-    norm_axes: Optional[Sequence[int]] = None
+    gains: Sequence[float] | None = None
+    limits: Sequence[tuple[float, float]] | None = None
+    max_norm: float | None = None
+    norm_axes: Sequence[int] | None = None
     normalize: bool = False
-    dims: Optional[int] = None
+    dims: int | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "gains", _opt_tuple(self.gains))
-        object.__setattr__(self, "limits", None if self.limits is None else tuple(tuple(l) for l in self.limits))
+        object.__setattr__(self, "limits", None if self.limits is None else tuple(tuple(pair) for pair in self.limits))
         object.__setattr__(self, "norm_axes", _opt_tuple(self.norm_axes))
         lens = {len(x) for x in (self.gains, self.limits) if x is not None}
         if self.dims is not None:
@@ -249,8 +250,8 @@ class Voting(FusionMechanism):
             raise HierarchyError(f"virtual actuator {va!r}: default {default!r} is not one of {list(self.options)}")
 
     def fuse(self, va: str, requests: Sequence[Request], default: Any) -> FusionResult:
-        rank: Dict[Any, int] = self._rank  # type: ignore[attr-defined]
-        tally: Dict[Any, float] = {}
+        rank: dict[Any, int] = self._rank  # type: ignore[attr-defined]
+        tally: dict[Any, float] = {}
         ballots = []
         for r in requests:
             if r.value is None:

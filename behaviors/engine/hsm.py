@@ -32,7 +32,8 @@ from __future__ import annotations
 import math
 from collections import deque
 from types import MappingProxyType
-from typing import Any, Callable, Deque, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any
+from collections.abc import Callable, Iterable, Mapping, Sequence
 
 from .actuators import ActuatorSet, VirtualActuator
 from .behavior import Behavior, Command, ControlState
@@ -52,7 +53,7 @@ HIERARCHY_MODES = ("hsm", "flat")
 class _CTransition:
     __slots__ = ("target", "fn", "name", "min_dwell", "hold", "index")
 
-    def __init__(self, target: "_CState", fn: Callable[..., Any], name: str,
+    def __init__(self, target: _CState, fn: Callable[..., Any], name: str,
                  min_dwell: float, hold: float, index: int) -> None:
         self.target, self.fn, self.name = target, fn, name
         self.min_dwell, self.hold, self.index = min_dwell, hold, index
@@ -68,9 +69,9 @@ class _CState:
         self.name = st.name
         self.final = st.final
         self.child_names = tuple(st.activates)
-        self.children: Tuple[BehaviorContext, ...] = ()
-        self.children_rev: Tuple[BehaviorContext, ...] = ()  # pushed on the DFS stack
-        self.transitions: Tuple[_CTransition, ...] = ()
+        self.children: tuple[BehaviorContext, ...] = ()
+        self.children_rev: tuple[BehaviorContext, ...] = ()  # pushed on the DFS stack
+        self.transitions: tuple[_CTransition, ...] = ()
         self.has_hold = any(t.hold > 0 for t in st.transitions)
         # (va, fn, is_constant, weight, priority, overridable)
         self.policies = tuple((va, p.fn, not callable(p.fn), float(p.weight), float(p.priority), p.overridable)
@@ -83,10 +84,10 @@ def _raw(cond: Callable[..., Any]) -> Callable[..., Any]:
     return cond.fn if type(cond) is Condition else cond
 
 
-def _collect(root: Union[str, Behavior], behaviors: Iterable[Behavior]) -> Dict[str, Behavior]:
+def _collect(root: str | Behavior, behaviors: Iterable[Behavior]) -> dict[str, Behavior]:
     """All definitions by name: those given, the root, and any given inline in ``activates``."""
-    defs: Dict[str, Behavior] = {}
-    todo: List[Behavior] = list(behaviors) + ([root] if isinstance(root, Behavior) else [])
+    defs: dict[str, Behavior] = {}
+    todo: list[Behavior] = list(behaviors) + ([root] if isinstance(root, Behavior) else [])
     while todo:
         b = todo.pop(0)
         if not isinstance(b, Behavior):
@@ -102,8 +103,8 @@ def _collect(root: Union[str, Behavior], behaviors: Iterable[Behavior]) -> Dict[
 def _check_cycles(defs: Mapping[str, Behavior], root: str) -> None:
     """Raise on a cycle, naming it as behavior[state] hops (searched from the root first)."""
     grey, black = 1, 2
-    color: Dict[str, int] = {}
-    path: List[Tuple[str, str]] = []
+    color: dict[str, int] = {}
+    path: list[tuple[str, str]] = []
 
     def visit(name: str) -> None:
         color[name] = grey
@@ -133,7 +134,7 @@ class HSM:
     Definitions are shared data: build one HSM per robot from the same definitions.
     """
 
-    def __init__(self, root: Union[str, Behavior], actuators: Any, behaviors: Iterable[Behavior] = (),
+    def __init__(self, root: str | Behavior, actuators: Any, behaviors: Iterable[Behavior] = (),
                  *, log_size: int = 1024, hierarchy: str = "hsm", hysteresis: bool = True) -> None:
         if hierarchy not in HIERARCHY_MODES:
             raise HierarchyError(f"hierarchy must be one of {', '.join(map(repr, HIERARCHY_MODES))}, "
@@ -163,14 +164,14 @@ class HSM:
         _check_cycles(defs, self.root)
         self.behaviors: Mapping[str, Behavior] = MappingProxyType(defs)
         self._compile(defs)
-        self._vas: Tuple[VirtualActuator, ...] = tuple(self.actuators.values())
-        self._log: Deque[TransitionRecord] = deque(maxlen=log_size)
-        self.observers: List[Callable[[TickResult], None]] = []
+        self._vas: tuple[VirtualActuator, ...] = tuple(self.actuators.values())
+        self._log: deque[TransitionRecord] = deque(maxlen=log_size)
+        self.observers: list[Callable[[TickResult], None]] = []
         self.reset()
 
     def _compile(self, defs: Mapping[str, Behavior]) -> None:
-        nodes: Dict[str, BehaviorContext] = {}
-        compiled: Dict[str, Dict[str, _CState]] = {n: {st.name: _CState(st) for st in b.states}
+        nodes: dict[str, BehaviorContext] = {}
+        compiled: dict[str, dict[str, _CState]] = {n: {st.name: _CState(st) for st in b.states}
                                                    for n, b in defs.items()}
         for name, b in defs.items():
             nodes[name] = BehaviorContext(b, compiled[name], nodes)
@@ -187,9 +188,9 @@ class HSM:
         self._flat_order = self._reachable(nodes[self.root], compiled)
 
     @staticmethod
-    def _reachable(root: BehaviorContext, compiled: Mapping[str, Mapping[str, _CState]]) -> Tuple[BehaviorContext, ...]:
+    def _reachable(root: BehaviorContext, compiled: Mapping[str, Mapping[str, _CState]]) -> tuple[BehaviorContext, ...]:
         """Every behavior any state can activate, from ``root``: pre-order, each once."""
-        seen: Dict[str, BehaviorContext] = {}
+        seen: dict[str, BehaviorContext] = {}
         stack = [root]
         while stack:
             node = stack.pop()
@@ -214,23 +215,23 @@ class HSM:
             node.restart(-math.inf)
         self._tick = 0
         self._now = -math.inf
-        self._order: List[BehaviorContext] = []
+        self._order: list[BehaviorContext] = []
         self._log.clear()
 
     @property
-    def transition_log(self) -> Tuple[TransitionRecord, ...]:
+    def transition_log(self) -> tuple[TransitionRecord, ...]:
         """The most recent transitions (up to ``log_size``), oldest first."""
         return tuple(self._log)
 
     @property
-    def active(self) -> Tuple[str, ...]:
+    def active(self) -> tuple[str, ...]:
         return tuple(n.behavior for n in self._order)
 
     def context(self, behavior: str) -> BehaviorContext:
         """The runtime context of ``behavior`` (for tests and debugging)."""
         return self._nodes[behavior]
 
-    def state_of(self, behavior: str) -> Optional[str]:
+    def state_of(self, behavior: str) -> str | None:
         """Current state of ``behavior`` if active, else None."""
         node = self._nodes[behavior]
         return node.cstate.name if node.active else None
@@ -245,13 +246,13 @@ class HSM:
         self._tick += 1
         stamp = self._tick
         self._now = now
-        fired: List[TransitionRecord] = []
-        activated: List[str] = []
-        visits: List[Tuple[BehaviorContext, int, Optional[str]]] = []
-        extra: Dict[str, List[str]] = {}
+        fired: list[TransitionRecord] = []
+        activated: list[str] = []
+        visits: list[tuple[BehaviorContext, int, str | None]] = []
+        extra: dict[str, list[str]] = {}
 
         # 1. arbitration: top-down, depth-first pre-order, one transition per behavior at most
-        stack: List[Tuple[BehaviorContext, int, Optional[str]]] = [(self._nodes[self.root], 0, None)]
+        stack: list[tuple[BehaviorContext, int, str | None]] = [(self._nodes[self.root], 0, None)]
         flat = self.hierarchy == "flat"
         if flat:
             stack = []
@@ -291,8 +292,8 @@ class HSM:
         self._order = order = [v[0] for v in visits]
 
         # 2. flattening: every policy on the activation path writes its request
-        reqs: Dict[str, List[Request]] = {va.name: [] for va in self._vas}
-        defaults: List[Tuple[BehaviorContext, Request]] = []
+        reqs: dict[str, list[Request]] = {va.name: [] for va in self._vas}
+        defaults: list[tuple[BehaviorContext, Request]] = []
         for node in order:
             cs = node.cstate
             for va, fn, const, weight, prio, overridable in cs.policies:
@@ -312,7 +313,7 @@ class HSM:
         overridden = self._apply_defaults(defaults, reqs) if defaults else {}
 
         # 3. fusion, one mechanism per VA
-        commands: Dict[str, Any] = {}
+        commands: dict[str, Any] = {}
         results = {}
         for va in self._vas:
             res = self._fuse(va, reqs[va.name])
@@ -333,8 +334,8 @@ class HSM:
             obs(result)
         return result
 
-    def _tick_flat(self, sensors: Any, now: float, stamp: int, fired: List[TransitionRecord],
-                   activated: List[str], visits: List[Tuple[BehaviorContext, int, Optional[str]]]) -> None:
+    def _tick_flat(self, sensors: Any, now: float, stamp: int, fired: list[TransitionRecord],
+                   activated: list[str], visits: list[tuple[BehaviorContext, int, str | None]]) -> None:
         """``hierarchy="flat"``: every behavior runs its own FSA; none selects another."""
         try:
             for node in self._flat_order:
@@ -355,7 +356,7 @@ class HSM:
             raise
 
     def _arbitrate(self, node: BehaviorContext, sensors: Any, now: float,
-                   fired: List[TransitionRecord]) -> None:
+                   fired: list[TransitionRecord]) -> None:
         """Step the latches, then fire the first enabled transition of the current state."""
         plain = not self.hysteresis
         for latch, cell in node.latch_steps:
@@ -398,7 +399,7 @@ class HSM:
                            prio if value.priority is None else float(value.priority))
         return Request(node.behavior, node.cstate.name, va, value, weight, prio)
 
-    def _run_joint(self, node: BehaviorContext, sensors: Any, reqs: Dict[str, List[Request]]) -> None:
+    def _run_joint(self, node: BehaviorContext, sensors: Any, reqs: dict[str, list[Request]]) -> None:
         try:
             out = node.cstate.joint(sensors, node)
         except Exception as exc:
@@ -414,15 +415,15 @@ class HSM:
             reqs[va].append(self._request(node, va, value, 1.0, 0.0))
 
     @staticmethod
-    def _apply_defaults(defaults: List[Tuple[BehaviorContext, Request]],
-                        reqs: Dict[str, List[Request]]) -> Dict[str, List[Contribution]]:
+    def _apply_defaults(defaults: list[tuple[BehaviorContext, Request]],
+                        reqs: dict[str, list[Request]]) -> dict[str, list[Contribution]]:
         """Drop an ancestor's default request when its active subtree requests the same VA."""
-        own: Dict[str, set] = {}
+        own: dict[str, set] = {}
         for va, lst in reqs.items():
             for r in lst:
                 if r.value is not None:
                     own.setdefault(r.behavior, set()).add(va)
-        memo: Dict[str, frozenset] = {}
+        memo: dict[str, frozenset] = {}
 
         def below(node: BehaviorContext) -> frozenset:
             got = memo.get(node.behavior)
@@ -434,7 +435,7 @@ class HSM:
                 memo[node.behavior] = got = frozenset(acc)
             return got
 
-        overridden: Dict[str, List[Contribution]] = {}
+        overridden: dict[str, list[Contribution]] = {}
         for node, req in defaults:
             if req.va in below(node):
                 reqs[req.va] = [r for r in reqs[req.va] if r is not req]

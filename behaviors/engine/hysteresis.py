@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import math
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Callable, List, Optional
+from typing import TYPE_CHECKING, Any
+from collections.abc import Callable
 
 from .conditions import Condition, Predicate
 from .errors import HierarchyError
@@ -46,14 +47,14 @@ class Hysteresis(Condition):
         self.min_dwell = float(min_dwell)
         self.initial = bool(initial)
 
-    def _read(self, sensors: Any, ctx: "BehaviorContext") -> bool:
+    def _read(self, sensors: Any, ctx: BehaviorContext) -> bool:
         return ctx.latch(self.name)
 
-    def new_cell(self) -> List[Any]:
+    def new_cell(self) -> list[Any]:
         """Fresh per-instance state: [value, time of last switch]."""
         return [self.initial, -math.inf]
 
-    def step(self, cell: List[Any], sensors: Any, ctx: "BehaviorContext", now: float) -> None:
+    def step(self, cell: list[Any], sensors: Any, ctx: BehaviorContext, now: float) -> None:
         """Advance the latch one tick (called by the engine, once per active tick)."""
         if now - cell[1] < self.min_dwell:
             return
@@ -65,7 +66,7 @@ class Hysteresis(Condition):
             cell[0] = True
             cell[1] = now
 
-    def step_plain(self, cell: List[Any], sensors: Any, ctx: "BehaviorContext", now: float) -> None:
+    def step_plain(self, cell: list[Any], sensors: Any, ctx: BehaviorContext, now: float) -> None:
         """The latch without hysteresis (``HSM(hysteresis=False)``): on exactly while ``enter``
         holds, no dwell.  (The engine cannot split two opaque predicates; ``Threshold`` uses the
         midpoint of its pair instead.)"""
@@ -88,9 +89,9 @@ class Threshold(Hysteresis):
 
     __slots__ = ("signal", "thresholds", "_mid", "_high")
 
-    def __init__(self, name: str, signal: Callable[[Any, "BehaviorContext"], Optional[float]], *,
-                 enter_above: Optional[float] = None, leave_below: Optional[float] = None,
-                 enter_below: Optional[float] = None, leave_above: Optional[float] = None,
+    def __init__(self, name: str, signal: Callable[[Any, BehaviorContext], float | None], *,
+                 enter_above: float | None = None, leave_below: float | None = None,
+                 enter_below: float | None = None, leave_above: float | None = None,
                  min_dwell: float = 0.0, initial: bool = False) -> None:
         if not callable(signal):
             raise HierarchyError(f"threshold {name!r}: signal must be callable")
@@ -119,7 +120,7 @@ class Threshold(Hysteresis):
                                                               ("enter_below", enter_below), ("leave_above", leave_above))
                                             if v is not None})
 
-    def step_plain(self, cell: List[Any], sensors: Any, ctx: "BehaviorContext", now: float) -> None:
+    def step_plain(self, cell: list[Any], sensors: Any, ctx: BehaviorContext, now: float) -> None:
         """Without hysteresis: one threshold at the midpoint of the pair, no dwell; ``None`` keeps it."""
         x = self.signal(sensors, ctx)
         if x is None:
@@ -130,10 +131,10 @@ class Threshold(Hysteresis):
             cell[1] = now
 
 
-def _gt(x: Optional[float], t: float) -> bool:
+def _gt(x: float | None, t: float) -> bool:
     return x is not None and x > t
 
 
-def _lt(x: Optional[float], t: float) -> bool:
+def _lt(x: float | None, t: float) -> bool:
     return x is not None and x < t
 

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Dict, List, Mapping, NamedTuple, Optional, Tuple
+from typing import TYPE_CHECKING, Any, NamedTuple
+from collections.abc import Mapping
 
 from .fusion import FusionResult
 
@@ -23,12 +24,12 @@ class ActivationRecord(NamedTuple):
     behavior: str
     state: str
     depth: int
-    parent: Optional[str]            # the parent that reached it first (None for the root)
+    parent: str | None            # the parent that reached it first (None for the root)
     time_in_state: float
     time_since_activation: float
     params: Mapping[str, Any]
-    children: Tuple[str, ...]        # sub-behaviors its state activates
-    also_under: Tuple[str, ...] = ()  # other parents that activated it this tick (it ran once)
+    children: tuple[str, ...]        # sub-behaviors its state activates
+    also_under: tuple[str, ...] = ()  # other parents that activated it this tick (it ran once)
 
 
 class TransitionRecord(NamedTuple):
@@ -50,13 +51,13 @@ class TickResult:
     now: float
     commands: Mapping[str, Any]
     fusion: Mapping[str, FusionResult]
-    path: Tuple[ActivationRecord, ...]
-    transitions: Tuple[TransitionRecord, ...]
-    activated: Tuple[str, ...]
-    deactivated: Tuple[str, ...]
+    path: tuple[ActivationRecord, ...]
+    transitions: tuple[TransitionRecord, ...]
+    activated: tuple[str, ...]
+    deactivated: tuple[str, ...]
 
     @property
-    def active(self) -> Tuple[str, ...]:
+    def active(self) -> tuple[str, ...]:
         """Active behaviors in traversal (pre-)order."""
         return tuple(r.behavior for r in self.path)
 
@@ -66,14 +67,14 @@ class TickResult:
                 return r
         raise KeyError(f"behavior {behavior!r} is not active at tick {self.tick}")
 
-    def state_of(self, behavior: str) -> Optional[str]:
+    def state_of(self, behavior: str) -> str | None:
         """The behavior's state this tick, or None if it is not active."""
         for r in self.path:
             if r.behavior == behavior:
                 return r.state
         return None
 
-    def requests_of(self, behavior: str) -> Dict[str, Any]:
+    def requests_of(self, behavior: str) -> dict[str, Any]:
         """``{va: (value, outcome)}`` for every request ``behavior`` made this tick."""
         return {va: (c.value, c.outcome) for va, fr in self.fusion.items()
                 for c in fr.trace if c.behavior == behavior}
@@ -87,7 +88,7 @@ def render_text(result: TickResult, show_requests: bool = True) -> str:
           TrackBall: Track (1.20s)  head=... used
     """
     by_name = {r.behavior: r for r in result.path}
-    reqs: Dict[str, List[str]] = {}
+    reqs: dict[str, list[str]] = {}
     if show_requests:
         for va, fr in result.fusion.items():
             for c in fr.trace:
@@ -124,9 +125,9 @@ def _short(v: Any) -> str:
     return repr(v) if isinstance(v, str) else str(v)
 
 
-def _ordered(hsm: "HSM") -> List[str]:
+def _ordered(hsm: HSM) -> list[str]:
     """Behaviors reachable from the root in DFS order, then any others."""
-    out: List[str] = []
+    out: list[str] = []
     stack = [hsm.root]
     while stack:
         name = stack.pop()
@@ -142,12 +143,12 @@ def _dq(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def export_dot(hsm: "HSM") -> str:
+def export_dot(hsm: HSM) -> str:
     """The static hierarchy as Graphviz DOT: one cluster per behavior with its states and
     transitions (labelled with the condition names); dashed edges from a state to the initial state
     of each sub-behavior it activates.  Double circles mark initial states, grey boxes final ones."""
     lines = ["digraph HSM {", "  compound=true;", "  rankdir=TB;", "  node [shape=ellipse, fontsize=10];"]
-    edges: List[str] = []
+    edges: list[str] = []
     for name in _ordered(hsm):
         b = hsm.behaviors[name]
         lines.append(f"  subgraph {_dq('cluster_' + name)} {{")
@@ -178,11 +179,11 @@ def _mq(s: str) -> str:
     return '"' + s.replace('"', "#quot;") + '"'
 
 
-def export_mermaid(hsm: "HSM") -> str:
+def export_mermaid(hsm: HSM) -> str:
     """The static hierarchy as a Mermaid flowchart: a subgraph per behavior, solid labelled edges
     for transitions, dotted edges from a state to each sub-behavior it activates."""
     lines = ["flowchart TD"]
-    edges: List[str] = []
+    edges: list[str] = []
     for name in _ordered(hsm):
         b = hsm.behaviors[name]
         bid = "B_" + _mid(name)

@@ -12,9 +12,9 @@ import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any, Set
+from typing import Any
 
-_READ_ONLY_TYPES: Set[type] = {type(None), MappingProxyType}
+_READ_ONLY_TYPES: set[type] = {type(None), MappingProxyType}
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,8 @@ TOML can replace any VA's fusion (``[actuators.gait] fusion = {type = "priority"
 """
 from __future__ import annotations
 
-from typing import Any, Dict, Mapping
+from typing import Any
+from collections.abc import Mapping
 
 from behaviors.engine.actuators import ActuatorSet, VirtualActuator
 from behaviors.engine.errors import HierarchyError
@@ -28,7 +29,7 @@ from .team_config import GaitSection, TeamConfig
 VA_NAMES = ("gait", "head", "kick", "message", "role")
 
 
-def default_spec(gait: GaitSection = GaitSection()) -> Dict[str, Dict[str, Any]]:
+def default_spec(gait: GaitSection = GaitSection()) -> dict[str, dict[str, Any]]:
     """The default VA configuration as plain data (what a TOML override is merged into)."""
     return {
         "gait": {"fusion": {"type": "superposition", "dims": 3,

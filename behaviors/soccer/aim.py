@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Dict, Mapping, Optional, Tuple
+from collections.abc import Mapping
 
 from .geometry import Vec2, bearing
 from .sensors import SoccerSensors
@@ -72,8 +72,8 @@ class ShotAim:
     def __init__(self, p: Mapping[str, float], memory_s: float = AIM_MEMORY_S) -> None:
         self.corridor, self.reach = p["shot_corridor"], p["shot_check_range"]
         self.memory_s = memory_s
-        self._decisions: Dict[str, _Decision] = {}
-        self._tick: Dict[str, Tuple[float, Vec2, Aim]] = {}
+        self._decisions: dict[str, _Decision] = {}
+        self._tick: dict[str, tuple[float, Vec2, Aim]] = {}
 
     def __repr__(self) -> str:
         return f"ShotAim(memory_s={self.memory_s})"
@@ -110,7 +110,7 @@ class ShotAim:
         return fresh
 
 
-def aim_of(params: Mapping[str, object]) -> Optional[ShotAim]:
+def aim_of(params: Mapping[str, object]) -> ShotAim | None:
     """The ShotAim a behavior's parameters carry (None: decide afresh every tick)."""
     aim = params.get("aim")
     return aim if isinstance(aim, ShotAim) else None

@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Dict, Mapping, Optional, Sequence, Tuple
+from collections.abc import Mapping, Sequence
 
-Vec2 = Tuple[float, float]
+Vec2 = tuple[float, float]
 
 
 @dataclass(frozen=True)
@@ -33,8 +33,8 @@ class Candidate:
 
     number: int
     position_field: Vec2
-    time_to_ball_s: Optional[float]     # None: does not know where the ball is
-    claim: Optional[str]                # the role it currently claims
+    time_to_ball_s: float | None     # None: does not know where the ball is
+    claim: str | None                # the role it currently claims
     is_me: bool = False
 
     @property
@@ -43,10 +43,10 @@ class Candidate:
 
 
 def assign_roles(cands: Sequence[Candidate], p: Mapping[str, float], defend_spot: Vec2,
-                 own_goal: Vec2) -> Dict[int, str]:
+                 own_goal: Vec2) -> dict[int, str]:
     """player number -> role for every candidate (see the module docstring for the rules)."""
     pool = sorted(cands, key=lambda c: c.number)
-    roles: Dict[int, str] = {}
+    roles: dict[int, str] = {}
     goalie = next((c for c in pool if c.number == p["goalie_number"]), None)
     if goalie is None and len(pool) >= 3:
         goalie = min(pool, key=lambda c: (_dist(c.position_field, own_goal)

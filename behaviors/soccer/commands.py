@@ -15,7 +15,7 @@ VAs (configured in ``behaviors.soccer.actuators``; each has its own fusion, pape
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, NamedTuple, Optional, Tuple
+from typing import Any, NamedTuple
 
 from .sensors import Pose2, Vec2
 
@@ -35,10 +35,10 @@ class TeamMessageOut:
     number: int
     pose_field: Pose2
     pose_confidence: float
-    ball_field: Optional[Vec2]
+    ball_field: Vec2 | None
     ball_confidence: float
-    time_to_ball_s: Optional[float]
-    role: Optional[str]
+    time_to_ball_s: float | None
+    role: str | None
     fallen: bool
     penalized: bool
 
@@ -47,14 +47,14 @@ class TeamMessageOut:
 class SoccerCommands:
     """One robot's fused commands for one tick, plus the engine's TickResult for introspection."""
 
-    gait: Tuple[float, float, float]
+    gait: tuple[float, float, float]
     head: HeadTarget
-    kick: Optional[str]
-    message: Optional[TeamMessageOut]
-    role: Optional[str]
+    kick: str | None
+    message: TeamMessageOut | None
+    role: str | None
     result: Any = None          # behaviors.TickResult (path, transitions, fusion traces)
 
     @property
-    def path(self) -> Tuple[str, ...]:
+    def path(self) -> tuple[str, ...]:
         """Names of the active behaviors (pre-order), handy for logs and tests."""
         return tuple(r.behavior for r in self.result.path) if self.result is not None else ()

@@ -5,7 +5,8 @@ add a transition or a state.  Definitions are immutable, so each helper returns 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Mapping, Optional, Sequence
+from typing import Any
+from collections.abc import Mapping, Sequence
 
 from behaviors.engine.behavior import Behavior, ControlState, Transition
 
@@ -35,7 +36,7 @@ def _replace_state(behavior: Behavior, state: str, **changes: Any) -> Behavior:
 
 
 def add_to_state(behavior: Behavior, state: str, *subs: Any,
-                 policies: Optional[Mapping[str, Any]] = None) -> Behavior:
+                 policies: Mapping[str, Any] | None = None) -> Behavior:
     """``behavior`` with ``subs`` also activated in ``state`` (and optional extra policies)."""
     st = behavior.state(state)
     changes: dict = {"activates": [*activations(st), *subs]}

@@ -12,13 +12,13 @@ team message without a role (the Team behavior sends one with its role).
 """
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Any
+from collections.abc import Mapping
 
 from behaviors.engine.behavior import Behavior, ControlState, Policy, Transition
 from behaviors.engine.conditions import Condition
 
 from . import skills as sk
-from .sensors import SoccerSensors
 from .targets import formation_pose
 from .team import team_message
 from .team_config import pick

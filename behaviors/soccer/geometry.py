@@ -2,9 +2,8 @@
 from __future__ import annotations
 
 import math
-from typing import Tuple
 
-Vec2 = Tuple[float, float]
+Vec2 = tuple[float, float]
 
 
 def wrap(angle: float) -> float:
@@ -19,7 +18,7 @@ def clamp(x: float, lo: float, hi: float) -> float:
     return lo if x < lo else hi if x > hi else x
 
 
-def field_to_robot(pose_field: Tuple[float, float, float], p_field: Vec2) -> Vec2:
+def field_to_robot(pose_field: tuple[float, float, float], p_field: Vec2) -> Vec2:
     """A field-frame point seen from a robot at ``pose_field`` = (x, y, yaw)."""
     x, y, yaw = pose_field
     dx, dy = p_field[0] - x, p_field[1] - y
@@ -27,7 +26,7 @@ def field_to_robot(pose_field: Tuple[float, float, float], p_field: Vec2) -> Vec
     return (c * dx + s * dy, -s * dx + c * dy)
 
 
-def robot_to_field(pose_field: Tuple[float, float, float], p_robot: Vec2) -> Vec2:
+def robot_to_field(pose_field: tuple[float, float, float], p_robot: Vec2) -> Vec2:
     """A robot-frame point in the field frame."""
     x, y, yaw = pose_field
     c, s = math.cos(yaw), math.sin(yaw)

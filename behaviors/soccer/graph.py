@@ -5,16 +5,15 @@ Each behavior is expanded once, in depth-first order from the root; a behavior r
 """
 from __future__ import annotations
 
-from typing import List, Set
 
 from behaviors.engine.hsm import HSM
 from behaviors.engine.introspection import export_dot, export_mermaid
 
 
 def hierarchy_text(hsm: HSM) -> str:
-    lines: List[str] = [f"virtual actuators: " + ", ".join(
+    lines: list[str] = ["virtual actuators: " + ", ".join(
         f"{n} ({hsm.actuators[n].fusion.kind})" for n in hsm.actuators.names)]
-    seen: Set[str] = set()
+    seen: set[str] = set()
 
     def walk(name: str, depth: int) -> None:
         pad = "  " * depth

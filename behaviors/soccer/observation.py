@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Optional, Tuple
 
 from .geometry import clamp
 from .sensors import MOTION_STATES, PHASES, SoccerSensors
@@ -50,8 +49,8 @@ def _pos(name: str) -> Entry:
     return Entry(name, -MAX_RANGE_M, MAX_RANGE_M)
 
 
-def _layout() -> Tuple[Entry, ...]:
-    out: List[Entry] = [
+def _layout() -> tuple[Entry, ...]:
+    out: list[Entry] = [
         _pos("pose_x_field"), _pos("pose_y_field"), _unit("pose_cos_yaw"), _unit("pose_sin_yaw"),
         _flag("pose_confidence"),
         _flag("ball_seen_recently"), _flag("ball_confidence"), _flag("ball_known"),
@@ -79,28 +78,28 @@ def _layout() -> Tuple[Entry, ...]:
 
 
 #: The layout, in order: ``OBSERVATION[i].name`` names entry i of ``observe(s)``.
-OBSERVATION: Tuple[Entry, ...] = _layout()
-OBSERVATION_NAMES: Tuple[str, ...] = tuple(e.name for e in OBSERVATION)
+OBSERVATION: tuple[Entry, ...] = _layout()
+OBSERVATION_NAMES: tuple[str, ...] = tuple(e.name for e in OBSERVATION)
 INDEX = {name: i for i, name in enumerate(OBSERVATION_NAMES)}
 
 
-def _one_hot(value: str, options: Tuple[str, ...]) -> List[float]:
+def _one_hot(value: str, options: tuple[str, ...]) -> list[float]:
     return [1.0 if value == o else 0.0 for o in options]
 
 
-def _xy(p: Optional[Tuple[float, float]]) -> List[float]:
+def _xy(p: tuple[float, float] | None) -> list[float]:
     return [0.0, 0.0] if p is None else [float(p[0]), float(p[1])]
 
 
-def _team_sign(mine: Optional[bool]) -> float:
+def _team_sign(mine: bool | None) -> float:
     return 0.0 if mine is None else (1.0 if mine else -1.0)
 
 
-def observe(s: SoccerSensors) -> Tuple[float, ...]:
+def observe(s: SoccerSensors) -> tuple[float, ...]:
     """The observation of one snapshot, laid out as ``OBSERVATION`` (clipped into its bounds)."""
     b, g, m, game = s.ball, s.goal, s.motion, s.game
     yaw = s.pose.yaw_field
-    values: List[float] = [s.pose.x_field, s.pose.y_field, math.cos(yaw), math.sin(yaw), s.pose.confidence]
+    values: list[float] = [s.pose.x_field, s.pose.y_field, math.cos(yaw), math.sin(yaw), s.pose.confidence]
     values += [float(b.seen_recently), b.confidence, float(b.position_robot is not None)]
     values += _xy(b.position_robot) + _xy(b.position_field) + _xy(b.velocity_field)
     values.append(min(b.seconds_since_seen, MAX_AGE_S))

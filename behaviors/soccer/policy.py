@@ -22,7 +22,8 @@ import importlib.util
 import math
 import os
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping, Optional, Sequence, Tuple
+from typing import Any
+from collections.abc import Callable, Mapping, Sequence
 
 from behaviors.engine.behavior import Behavior, Command, ControlState
 
@@ -39,12 +40,12 @@ POLICY_HEAD_PRIORITY = 3.0
 class PolicyAction:
     """A decoded action: what each VA is asked for (None: no request)."""
 
-    gait: Optional[Tuple[float, float, float]] = None
-    kick: Optional[str] = None
-    head: Optional[HeadTarget] = None
+    gait: tuple[float, float, float] | None = None
+    kick: str | None = None
+    head: HeadTarget | None = None
 
 
-def kick_name(kick: Any, kicks: Sequence[KickRegion]) -> Optional[str]:
+def kick_name(kick: Any, kicks: Sequence[KickRegion]) -> str | None:
     """A kick choice as a kick name: 0 / None / "" is no kick, i >= 1 the i-th of ``kicks``."""
     if kick is None or kick == "":
         return None
@@ -61,7 +62,7 @@ def kick_name(kick: Any, kicks: Sequence[KickRegion]) -> Optional[str]:
     return kicks[index - 1].name if index else None
 
 
-def _floats(value: Any, n: int, what: str) -> Tuple[float, ...]:
+def _floats(value: Any, n: int, what: str) -> tuple[float, ...]:
     try:
         out = tuple(float(v) for v in value)
     except (TypeError, ValueError):

@@ -16,7 +16,8 @@ import importlib
 import importlib.util
 import os
 from dataclasses import dataclass
-from typing import Any, Dict, Mapping, Optional, Union
+from typing import Any
+from collections.abc import Mapping
 
 from behaviors.engine.behavior import Behavior
 from behaviors.engine.hsm import HSM
@@ -32,9 +33,9 @@ from .team_policies import apply_policies
 from .team_config import TeamConfig
 
 
-def flat_params(config: TeamConfig) -> Dict[str, Any]:
+def flat_params(config: TeamConfig) -> dict[str, Any]:
     """All behavior parameters in one flat dict (section keys are unique across sections)."""
-    out: Dict[str, Any] = {}
+    out: dict[str, Any] = {}
     for f in dataclasses.fields(config):
         value = getattr(config, f.name)
         if not dataclasses.is_dataclass(value) or f.name in ("team", "engine"):
@@ -109,7 +110,7 @@ class SoccerRobot:
     hsm: HSM
     config: TeamConfig
 
-    def tick(self, sensors: SoccerSensors, now: Optional[float] = None) -> SoccerCommands:
+    def tick(self, sensors: SoccerSensors, now: float | None = None) -> SoccerCommands:
         t = sensors.now if now is None else now
         result = self.hsm.tick(sensors, t)
         c = result.commands
@@ -136,8 +137,8 @@ class SoccerRobot:
         self.hsm.reset()
 
 
-def build_soccer_robot(config: Union[TeamConfig, str, None] = None, *, role: Optional[str] = None,
-                       actuators: Optional[Mapping[str, Mapping[str, Any]]] = None) -> SoccerRobot:
+def build_soccer_robot(config: TeamConfig | str | None = None, *, role: str | None = None,
+                       actuators: Mapping[str, Mapping[str, Any]] | None = None) -> SoccerRobot:
     """One robot's behavior stack from a TeamConfig or a team TOML path (None: the default team).
 
     ``role`` fixes the role (drills: ``role="Attacker"`` for ``drill score`` / ``drill avoid``);

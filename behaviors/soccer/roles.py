@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Dict, Mapping, Optional
+from typing import Any
+from collections.abc import Mapping
 
 from behaviors.engine.behavior import Behavior, ControlState, Transition
 from behaviors.engine.conditions import Condition, after, child_finished, condition
@@ -32,7 +33,7 @@ from .world import ball_field, fresh_teammates, open_aim_robot, own_ball_ok, tim
 class Conditions:
     """The perceptual conditions of the roles, bound to one team's parameters."""
 
-    def __init__(self, p: Mapping[str, Any], aim: Optional[ShotAim] = None) -> None:
+    def __init__(self, p: Mapping[str, Any], aim: ShotAim | None = None) -> None:
         self.p = p
         self.aim = aim if aim is not None else ShotAim(p)
         ap = {**p, "aim": self.aim}
@@ -46,7 +47,7 @@ class Conditions:
         def ball_lost(s: SoccerSensors, ctx: Any) -> bool:
             return not own_ball_ok(s, p["lost_confidence"])
 
-        def own_distance(s: SoccerSensors, ctx: Any) -> Optional[float]:
+        def own_distance(s: SoccerSensors, ctx: Any) -> float | None:
             return s.ball.distance if own_ball_ok(s, p["lost_confidence"]) else None
 
         self.ball_found = ball_found
@@ -65,7 +66,7 @@ class Conditions:
         self.ball_in_region = Hysteresis("Ball In Kick Region", enter=enter_in,
                                          leave=lambda s, c: not stay_in(s, c))
 
-        def aim_error(s: SoccerSensors, ctx: Any) -> Optional[float]:
+        def aim_error(s: SoccerSensors, ctx: Any) -> float | None:
             """Degrees between the wanted shot direction and the best kick holding the ball."""
             if not own_ball_ok(s, p["lost_confidence"]):
                 return None
@@ -88,7 +89,7 @@ class Conditions:
         both = self.goal_in_front & ~robot_in_way
         self.open_shot = Condition("Open Shot", both, both.latches)  # goal in front, nobody in the way
 
-        def box_ball_distance(s: SoccerSensors, ctx: Any) -> Optional[float]:
+        def box_ball_distance(s: SoccerSensors, ctx: Any) -> float | None:
             """Distance to a ball in (or just outside) our penalty area; farther balls are infinitely far."""
             if not own_ball_ok(s, p["lost_confidence"]):
                 return None
@@ -100,7 +101,7 @@ class Conditions:
         self.goalie_clear = Threshold("Ball In Box", box_ball_distance, enter_below=p["clear_enter"],
                                       leave_above=p["clear_leave"])
 
-        def goalie_lead(s: SoccerSensors, ctx: Any) -> Optional[float]:
+        def goalie_lead(s: SoccerSensors, ctx: Any) -> float | None:
             """Seconds by which this robot reaches the ball before every field teammate (from their
             messages; a fallen one reports itself slow). None without a ball."""
             mine = time_to_ball(s, p)
@@ -322,7 +323,7 @@ def make_goalie(p: Mapping[str, Any], k: Skills, c: Conditions, clear: Behavior)
     ], params=pick(p, "goalie"), doc="Stay between ball and goal; block shots; clear balls in the box")
 
 
-def make_roles(p: Mapping[str, Any]) -> Dict[str, Behavior]:
+def make_roles(p: Mapping[str, Any]) -> dict[str, Behavior]:
     """The default role behaviors for one team's parameters."""
     k = make_skills(p)
     c = Conditions(p, k.aim)

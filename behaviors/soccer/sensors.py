@@ -23,12 +23,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Optional, Tuple
 
 from behaviors.engine.sensors import VirtualSensors
 
-Vec2 = Tuple[float, float]
-Pose2 = Tuple[float, float, float]  # (x, y, yaw) in the frame its name says
+Vec2 = tuple[float, float]
+Pose2 = tuple[float, float, float]  # (x, y, yaw) in the frame its name says
 
 PHASES = ("INITIAL", "READY", "SET", "PLAYING", "FINISHED")
 MOTION_STATES = ("standing", "walking", "kicking", "getting_up", "fallen")
@@ -55,20 +54,20 @@ class BallBelief:
 
     seen_recently: bool = False
     confidence: float = 0.0
-    position_robot: Optional[Vec2] = None
-    position_field: Optional[Vec2] = None
+    position_robot: Vec2 | None = None
+    position_field: Vec2 | None = None
     velocity_field: Vec2 = (0.0, 0.0)
     seconds_since_seen: float = math.inf
 
     @property
-    def distance(self) -> Optional[float]:
+    def distance(self) -> float | None:
         """Range to the ball in metres (robot frame), or None if no estimate."""
         if self.position_robot is None:
             return None
         return math.hypot(*self.position_robot)
 
     @property
-    def bearing(self) -> Optional[float]:
+    def bearing(self) -> float | None:
         """Bearing to the ball in radians (robot frame, left positive), or None."""
         if self.position_robot is None:
             return None
@@ -99,11 +98,11 @@ class GoalBelief:
     """
 
     source: str = "none"
-    bearing_robot: Optional[float] = None   # to the goal centre, rad
-    distance: Optional[float] = None        # to the goal centre, m
+    bearing_robot: float | None = None   # to the goal centre, rad
+    distance: float | None = None        # to the goal centre, m
     posts_visible: int = 0
-    left_post_robot: Optional[Vec2] = None
-    right_post_robot: Optional[Vec2] = None
+    left_post_robot: Vec2 | None = None
+    right_post_robot: Vec2 | None = None
     seconds_since_seen: float = math.inf    # since a post was last seen
 
 
@@ -112,7 +111,7 @@ class Obstacle:
     """A robot seen nearby. ``team_is_mine`` is None when the jersey colour was not recognised."""
 
     position_robot: Vec2
-    team_is_mine: Optional[bool] = None
+    team_is_mine: bool | None = None
     radius: float = 0.15                     # footprint radius, m
 
     @property
@@ -126,7 +125,7 @@ class GameInfo:
 
     phase: str = "PLAYING"                  # one of PHASES
     set_play: str = "NONE"                  # "NONE", "KICK_OFF", "FREE_KICK", "CORNER_KICK", ...
-    kicking_team_is_us: Optional[bool] = None  # who has the kick-off / set play; None: nobody/unknown
+    kicking_team_is_us: bool | None = None  # who has the kick-off / set play; None: nobody/unknown
     penalized: bool = False                 # this robot is penalized (removed / must not move)
     penalty_seconds_remaining: float = 0.0
     seconds_remaining: float = 600.0        # in the half
@@ -149,10 +148,10 @@ class TeammateInfo:
     number: int
     pose_field: Pose2 = (0.0, 0.0, 0.0)
     pose_confidence: float = 0.0
-    ball_field: Optional[Vec2] = None
+    ball_field: Vec2 | None = None
     ball_confidence: float = 0.0
-    time_to_ball_s: Optional[float] = None
-    role: Optional[str] = None              # the role it claims (one of ROLES) or None
+    time_to_ball_s: float | None = None
+    role: str | None = None              # the role it claims (one of ROLES) or None
     fallen: bool = False
     penalized: bool = False
     age_s: float = 0.0
@@ -163,8 +162,8 @@ class MotionInfo:
     """What the motion layer is doing (read-only mirror of its state)."""
 
     state: str = "standing"                 # one of MOTION_STATES
-    current_kick: Optional[str] = None      # the kick being executed, if any
-    last_kick_done: Optional[str] = None    # the name of a kick that finished this tick
+    current_kick: str | None = None      # the kick being executed, if any
+    last_kick_done: str | None = None    # the name of a kick that finished this tick
     can_kick: bool = True                   # stable enough to start a kick now
     head_yaw: float = 0.0                   # measured head pan, rad (left positive)
     head_pitch: float = 0.0                 # measured head tilt, rad (positive looks down)
@@ -235,7 +234,7 @@ class FieldDims:
 
 #: Kicks a robot has when the motion layer provides none (tests, oracle drills).  Behaviors must
 #: read ``SoccerSensors.kicks``; this is only the snapshot's default.
-DEFAULT_KICKS: Tuple[KickRegion, ...] = (
+DEFAULT_KICKS: tuple[KickRegion, ...] = (
     KickRegion("forward_left", 0.08, 0.22, 0.01, 0.10, 0.0, 2.5),
     KickRegion("forward_right", 0.08, 0.22, -0.10, -0.01, 0.0, 2.5),
     KickRegion("side_left", 0.00, 0.14, -0.02, 0.09, math.pi / 2, 1.2),
@@ -252,9 +251,9 @@ class SoccerSensors(VirtualSensors):
     ball: BallBelief = field(default_factory=BallBelief)
     pose: PoseBelief = field(default_factory=PoseBelief)
     goal: GoalBelief = field(default_factory=GoalBelief)
-    obstacles: Tuple[Obstacle, ...] = ()
+    obstacles: tuple[Obstacle, ...] = ()
     game: GameInfo = field(default_factory=GameInfo)
-    team: Tuple[TeammateInfo, ...] = ()     # teammates only, not this robot
+    team: tuple[TeammateInfo, ...] = ()     # teammates only, not this robot
     motion: MotionInfo = field(default_factory=MotionInfo)
-    kicks: Tuple[KickRegion, ...] = DEFAULT_KICKS
+    kicks: tuple[KickRegion, ...] = DEFAULT_KICKS
     field: FieldDims = field(default_factory=FieldDims)

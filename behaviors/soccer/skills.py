@@ -11,7 +11,8 @@ AvoidObstacle running side by side produce a detour.  Head requests carry a prio
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Dict, Mapping, Optional
+from typing import Any
+from collections.abc import Callable, Mapping
 
 from behaviors.engine.behavior import Behavior, Command, ControlState, Policy, Transition
 from behaviors.engine.conditions import after, condition
@@ -75,7 +76,7 @@ def look_at(p: Mapping[str, float], point: Vec2, ground_height: float = 0.075) -
     return HeadTarget(yaw, pitch)
 
 
-def track_ball(s: SoccerSensors, ctx: Any) -> Optional[Command]:
+def track_ball(s: SoccerSensors, ctx: Any) -> Command | None:
     """Keep the ball centred; look where it was for a while after losing it; else abstain."""
     p = ctx.params
     b = s.ball
@@ -119,7 +120,7 @@ def approach_target(s: SoccerSensors, p: Mapping[str, float], ball: Vec2) -> Vec
 SWING_BACK_M = 0.25
 
 
-def walk_to_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+def walk_to_ball(s: SoccerSensors, ctx: Any) -> tuple | None:
     p = ctx.params
     ball = ball_robot(s, p)
     if ball is None:
@@ -128,7 +129,7 @@ def walk_to_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
     return walk_to_point(p, target, bearing(ball), p["walk_gain"])
 
 
-def avoid_obstacle(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+def avoid_obstacle(s: SoccerSensors, ctx: Any) -> tuple | None:
     """Potential field: push away from nearby robots plus a sideways push to go around them, and a
     brake for a robot right in the walking lane (stop rather than walk into it).
 
@@ -187,7 +188,7 @@ def opponent_near_ball(s: SoccerSensors, ball: Vec2, radius: float, ahead_only: 
 
 
 # --- dribble ---------------------------------------------------------------------------------
-def dribble_geometry(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> Optional[tuple]:
+def dribble_geometry(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> tuple | None:
     """(ball bearing, dribble direction from the ball) in the robot frame, rad; None without a goal.
 
     The direction is toward the first goal aim point no seen robot blocks (the middle, else the
@@ -198,7 +199,7 @@ def dribble_geometry(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> Opti
     return bearing(ball), bearing((goal[0] - ball[0], goal[1] - ball[1]))
 
 
-def dribble(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+def dribble(s: SoccerSensors, ctx: Any) -> tuple | None:
     """Walk the ball toward the goal: through it, turning toward the goal, the ball kept centred
     between the feet (KidSize teams move the ball this way far more than by kicks)."""
     p = ctx.params
@@ -217,7 +218,7 @@ def dribble(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
 
 
 # --- line-up and kick ------------------------------------------------------------------------
-def kick_by_name(s: SoccerSensors, name: Optional[str]) -> Optional[KickRegion]:
+def kick_by_name(s: SoccerSensors, name: str | None) -> KickRegion | None:
     for k in s.kicks:
         if k.name == name:
             return k
@@ -228,7 +229,7 @@ def kick_by_name(s: SoccerSensors, name: Optional[str]) -> Optional[KickRegion]:
 WEAK_KICK_COST = 0.3
 
 
-def choose_kick(s: SoccerSensors, ball: Vec2, aim_dir: float) -> Optional[KickRegion]:
+def choose_kick(s: SoccerSensors, ball: Vec2, aim_dir: float) -> KickRegion | None:
     """The kick needing the least rotation and shuffling for this ball and shot direction.
 
     A kick that sends the ball less far (`KickRegion.distance`, measured by the motion layer) costs
@@ -259,7 +260,7 @@ def shot_direction(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> float:
     return shot_aim(s, p, ball).direction
 
 
-def lined_up_kick(s: SoccerSensors, ctx: Any, ball: Vec2) -> Optional[KickRegion]:
+def lined_up_kick(s: SoccerSensors, ctx: Any, ball: Vec2) -> KickRegion | None:
     """The kick LineUp works toward: chosen once per activation (memory), so noise cannot flip feet."""
     k = kick_by_name(s, ctx.memory.get("kick"))
     if k is None:
@@ -268,7 +269,7 @@ def lined_up_kick(s: SoccerSensors, ctx: Any, ball: Vec2) -> Optional[KickRegion
     return k
 
 
-def line_up(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+def line_up(s: SoccerSensors, ctx: Any) -> tuple | None:
     """Orbit the ball to aim the chosen kick at the goal and shuffle the ball into its region."""
     p = ctx.params
     ball = ball_robot(s, p)
@@ -361,7 +362,7 @@ def free_kicks(s: SoccerSensors, ball: Vec2) -> list:
     return [k for k in s.kicks if not kick_jammed(s, ball, k)]
 
 
-def nearest_kick(ball: Vec2, kicks) -> Optional[KickRegion]:
+def nearest_kick(ball: Vec2, kicks) -> KickRegion | None:
     """The kick whose region centre is nearest the ball (None for no kicks)."""
     return min(kicks, key=lambda k: math.hypot(ball[0] - k.centre_robot[0], ball[1] - k.centre_robot[1]),
                default=None)
@@ -382,7 +383,7 @@ def kick_jammed(s: SoccerSensors, ball: Vec2, kick: KickRegion) -> bool:
     return False
 
 
-def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
+def kick_votes(s: SoccerSensors, ctx: Any) -> dict[str, float] | None:
     """Vote for every kick whose region holds the ball; kicks aimed at the goal get more.
 
     The Kick state is entered and kept with lenient margins (the walk takes a step or two to stop),
@@ -402,7 +403,7 @@ def kick_votes(s: SoccerSensors, ctx: Any) -> Optional[Dict[str, float]]:
     return votes or None
 
 
-def settle_ball(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+def settle_ball(s: SoccerSensors, ctx: Any) -> tuple | None:
     """Stopping at the ball takes a step or two, which can leave it a centimetre or two outside
     every kick region: then the robot, standing, shuffles it into the nearest region of a free
     kick; a ball inside one, or a robot still stopping, gets a zero gait (kicks start from a
@@ -443,7 +444,7 @@ def team_ball_known(s: SoccerSensors, ctx: Any) -> bool:
 
 
 # --- poses -----------------------------------------------------------------------------------
-def walk_to_pose(s: SoccerSensors, ctx: Any) -> Optional[tuple]:
+def walk_to_pose(s: SoccerSensors, ctx: Any) -> tuple | None:
     """Walk to ``params['target'](s, ctx)`` (field pose); face the target yaw when close."""
     p = ctx.params
     target = p["target"](s, ctx)
@@ -484,11 +485,11 @@ def make_avoid_obstacle(params: Mapping[str, Any]) -> Behavior:
                          doc="Potential field away from and around seen robots")
 
 
-def _with_aim(params: Dict[str, Any], aim: Optional[ShotAim]) -> Dict[str, Any]:
+def _with_aim(params: dict[str, Any], aim: ShotAim | None) -> dict[str, Any]:
     return {**params, "aim": aim} if aim is not None else params
 
 
-def make_line_up(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> Behavior:
+def make_line_up(params: Mapping[str, Any], aim: ShotAim | None = None) -> Behavior:
     """``aim``: the robot's committed shot direction, shared with the kick vote and the role's
     transitions (None: each decides afresh every tick)."""
     return Behavior.leaf("LineUpForKick", {"gait": line_up}, latches=(BALL_BEHIND,),
@@ -496,7 +497,7 @@ def make_line_up(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> Be
                          doc="Orbit the ball to aim a kick; put the ball in its region")
 
 
-def make_kick_ball(params: Mapping[str, Any], aim: Optional[ShotAim] = None) -> Behavior:
+def make_kick_ball(params: Mapping[str, Any], aim: ShotAim | None = None) -> Behavior:
     return Behavior("KickBall", [
         ControlState("Request", policies={"kick": kick_votes, "gait": settle_ball},
                      transitions=[Transition("Kicking", kick_started),
@@ -541,7 +542,7 @@ def wander(s: SoccerSensors, ctx: Any) -> tuple:
     return (p["search_wander_speed"], 0.0, 0.0)
 
 
-def make_search_ball(params: Mapping[str, Any], avoid: Optional[Behavior] = None) -> Behavior:
+def make_search_ball(params: Mapping[str, Any], avoid: Behavior | None = None) -> Behavior:
     """Stand and let the common head sweep look; then turn in place; go to the team ball if known.
 
     After `search_wander_after_s` of looking and turning from one spot, the robot walks to a new

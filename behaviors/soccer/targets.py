@@ -6,13 +6,13 @@ Every pose faces the ball when the ball is known.
 from __future__ import annotations
 
 import math
-from typing import Any, Optional, Tuple
+from typing import Any
 
 from .geometry import Vec2, clamp
 from .sensors import SoccerSensors
 from .world import ball_field, fresh_teammates
 
-Pose2 = Tuple[float, float, float]
+Pose2 = tuple[float, float, float]
 
 
 def _facing(s: SoccerSensors, x: float, y: float, ball) -> Pose2:
@@ -20,7 +20,7 @@ def _facing(s: SoccerSensors, x: float, y: float, ball) -> Pose2:
     return (x, y, yaw)
 
 
-def _inside(s: SoccerSensors, x: float, y: float, margin: float = 0.3) -> Tuple[float, float]:
+def _inside(s: SoccerSensors, x: float, y: float, margin: float = 0.3) -> tuple[float, float]:
     f = s.field
     return (clamp(x, -f.half_length + margin, f.half_length - margin),
             clamp(y, -f.half_width + margin, f.half_width - margin))
@@ -68,7 +68,7 @@ def _away_from_segment(x: float, y: float, a: Vec2, b: Vec2, clearance: float, p
     return (cx + ox / d * clearance, cy + oy / d * clearance)
 
 
-def keep_clear(s: SoccerSensors, ctx: Any, x: float, y: float, ball: Optional[Vec2]) -> Vec2:
+def keep_clear(s: SoccerSensors, ctx: Any, x: float, y: float, ball: Vec2 | None) -> Vec2:
     """A position for a robot that is not the Attacker: out of the lane from the Attacker to the
     ball, ``ball_clearance`` from the ball and ``teammate_spacing`` from every teammate.
 
@@ -134,7 +134,7 @@ def give_way_pose(s: SoccerSensors, ctx: Any) -> Pose2:
     return _facing(s, x, y, b)
 
 
-def mark_pose(s: SoccerSensors, ctx: Any) -> Optional[Pose2]:
+def mark_pose(s: SoccerSensors, ctx: Any) -> Pose2 | None:
     """An opponent plays the ball: ``mark_distance`` from it on the line to the own goal, facing
     it: in the way of its shot, clear of its feet, and first at the ball once it is kicked."""
     p = ctx.params
@@ -163,7 +163,7 @@ def guard_pose(s: SoccerSensors, ctx: Any) -> Pose2:
     return _facing(s, x, y, b)
 
 
-def block_pose(s: SoccerSensors, ctx: Any) -> Optional[Pose2]:
+def block_pose(s: SoccerSensors, ctx: Any) -> Pose2 | None:
     """Goalie: where the rolling ball will cross the guard line (None if it is not coming)."""
     p = ctx.params
     f = s.field

@@ -10,7 +10,8 @@ Attacker role is immediate, so two claimants resolve within one message round.
 """
 from __future__ import annotations
 
-from typing import Any, Dict, List, Mapping, Optional
+from typing import Any
+from collections.abc import Mapping
 
 from behaviors.engine.behavior import Behavior, ControlState, Policy, Transition
 from behaviors.engine.conditions import Condition
@@ -25,7 +26,7 @@ from .world import ball_field, time_to_ball
 ROLE_HOLD = 0.3
 
 
-def candidates(s: SoccerSensors, p: Mapping[str, Any], my_role: Optional[str]) -> List[Candidate]:
+def candidates(s: SoccerSensors, p: Mapping[str, Any], my_role: str | None) -> list[Candidate]:
     """This robot plus every fresh, standing, unpenalized teammate."""
     out = [Candidate(s.me.number, (s.pose.x_field, s.pose.y_field), time_to_ball(s, p), my_role, is_me=True)]
     for m in s.team:
@@ -35,7 +36,7 @@ def candidates(s: SoccerSensors, p: Mapping[str, Any], my_role: Optional[str]) -
     return out
 
 
-def assigned_roles(s: SoccerSensors, ctx: Any) -> Dict[int, str]:
+def assigned_roles(s: SoccerSensors, ctx: Any) -> dict[int, str]:
     """The team's assignment as this robot computes it, cached for the tick."""
     memo = ctx.memory.get("assignment")
     if memo is not None and memo[0] == s.now and memo[1] == ctx.state:
@@ -59,7 +60,7 @@ def assigned(role: str) -> Condition:
     return Condition(f"Assigned {role}", lambda s, ctx: my_assigned_role(s, ctx) == role)
 
 
-def team_message(s: SoccerSensors, ctx: Any, role: Optional[str]) -> TeamMessageOut:
+def team_message(s: SoccerSensors, ctx: Any, role: str | None) -> TeamMessageOut:
     """What this robot broadcasts: pose, ball, time to ball, role claim, fallen/penalized."""
     p = ctx.params
     b = ball_field(s, p) if s.ball.seen_recently else None
@@ -71,7 +72,7 @@ def team_message(s: SoccerSensors, ctx: Any, role: Optional[str]) -> TeamMessage
         penalized=s.game.penalized)
 
 
-def _message_policy(role: Optional[str], priority: float) -> Policy:
+def _message_policy(role: str | None, priority: float) -> Policy:
     return Policy(lambda s, ctx: team_message(s, ctx, role), priority=priority)
 
 
@@ -83,7 +84,7 @@ def make_team(p: Mapping[str, Any], roles: Mapping[str, Any], hold: float = ROLE
     if missing:
         raise ValueError(f"make_team: no behavior for roles {missing}")
 
-    def to_roles(current: Optional[str]) -> List[Transition]:
+    def to_roles(current: str | None) -> list[Transition]:
         # Giving the Attacker role up is immediate (a conflict must end fast); taking any role
         # must hold, so one glitchy message does not switch.
         h = 0.0 if current in (None, "Attacker") else hold

@@ -25,7 +25,8 @@ import math
 import os
 import tomllib
 from dataclasses import dataclass, field
-from typing import Any, Dict, Mapping, Optional, Tuple
+from typing import Any
+from collections.abc import Mapping
 
 from .team_policies import check_policies
 
@@ -33,7 +34,7 @@ from .team_policies import check_policies
 @dataclass(frozen=True)
 class TeamSection:
     name: str = "default"
-    plugin: Optional[str] = None   # a .py file (relative to the TOML) or a module: customize(roles, config)
+    plugin: str | None = None   # a .py file (relative to the TOML) or a module: customize(roles, config)
 
 
 @dataclass(frozen=True)
@@ -182,8 +183,8 @@ class RolesSection:
 @dataclass(frozen=True)
 class FormationSection:
     """Kick-off positions (field frame, own half), one [x, y] per player number 1..4."""
-    ours: Tuple[Tuple[float, float], ...] = ((-4.1, 0.0), (-0.5, 0.0), (-1.8, 1.2), (-2.5, -1.2))
-    theirs: Tuple[Tuple[float, float], ...] = ((-4.1, 0.0), (-1.3, 0.0), (-2.2, 1.2), (-2.8, -1.2))
+    ours: tuple[tuple[float, float], ...] = ((-4.1, 0.0), (-0.5, 0.0), (-1.8, 1.2), (-2.5, -1.2))
+    theirs: tuple[tuple[float, float], ...] = ((-4.1, 0.0), (-1.3, 0.0), (-2.2, 1.2), (-2.8, -1.2))
     tolerance: float = 0.15        # m: close enough to stop
 
 
@@ -195,7 +196,7 @@ class EngineSection:
 
 
 #: [engine] hysteresis = "off": these (enter, leave) pairs meet at their midpoint ...
-HYSTERESIS_PAIRS: Tuple[Tuple[str, str, str], ...] = (
+HYSTERESIS_PAIRS: tuple[tuple[str, str, str], ...] = (
     ("ball", "found_confidence", "lost_confidence"),
     ("attacker", "close_enter", "close_leave"),
     ("attacker", "align_enter_deg", "align_leave_deg"),
@@ -206,13 +207,13 @@ HYSTERESIS_PAIRS: Tuple[Tuple[str, str, str], ...] = (
     ("attacker", "face_enter_x", "face_leave_x"),
 )
 #: ... and these dwell times and switching costs become 0.
-HYSTERESIS_DWELLS: Tuple[Tuple[str, str], ...] = (
+HYSTERESIS_DWELLS: tuple[tuple[str, str], ...] = (
     ("ball", "lost_hold"), ("roles", "attacker_bonus_s"), ("roles", "defender_bonus_m"),
     ("attacker", "mark_again_after"), ("attacker", "mark_lineup_hold"),
 )
 
 
-_SECTIONS: Dict[str, type] = {
+_SECTIONS: dict[str, type] = {
     "team": TeamSection, "gait": GaitSection, "head": HeadSection, "ball": BallSection,
     "attacker": AttackerSection, "avoid": AvoidSection, "supporter": SupporterSection,
     "defender": DefenderSection, "spacing": SpacingSection, "goalie": GoalieSection, "roles": RolesSection,
@@ -221,7 +222,7 @@ _SECTIONS: Dict[str, type] = {
 
 
 #: section name -> its keys (behaviors receive only the sections they read, for readable logs)
-SECTION_KEYS: Dict[str, Tuple[str, ...]] = {
+SECTION_KEYS: dict[str, tuple[str, ...]] = {
     name: tuple(f.name for f in dataclasses.fields(kind)) for name, kind in _SECTIONS.items()}
 
 
@@ -253,9 +254,9 @@ class TeamConfig:
     base_dir: str = "."
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any], *, base_dir: str = ".", source: str = "config") -> "TeamConfig":
+    def from_dict(cls, data: Mapping[str, Any], *, base_dir: str = ".", source: str = "config") -> TeamConfig:
         known = sorted([*_SECTIONS, "actuators", "plugin", "policies"])
-        kwargs: Dict[str, Any] = {"base_dir": base_dir}
+        kwargs: dict[str, Any] = {"base_dir": base_dir}
         for section, values in data.items():
             if section == "actuators":
                 kwargs["actuators"] = _check_actuators(values, source)
@@ -276,7 +277,7 @@ class TeamConfig:
         return cls(**kwargs)
 
     @classmethod
-    def load(cls, path: str) -> "TeamConfig":
+    def load(cls, path: str) -> TeamConfig:
         """Read a team TOML file (errors name the file, section and key)."""
         with open(path, "rb") as f:
             try:
@@ -285,13 +286,13 @@ class TeamConfig:
                 raise ValueError(f"{path}: not valid TOML: {exc}") from None
         return cls.from_dict(data, base_dir=os.path.dirname(os.path.abspath(path)), source=path)
 
-    def replace(self, section: str, **values: Any) -> "TeamConfig":
+    def replace(self, section: str, **values: Any) -> TeamConfig:
         """A copy with some keys of one section changed (checked like a TOML file)."""
         current = getattr(self, section)
         return dataclasses.replace(self, **{section: _section(type(current), section, values, "replace",
                                                               base=current)})
 
-    def without_hysteresis(self) -> "TeamConfig":
+    def without_hysteresis(self) -> TeamConfig:
         """The behavior parameters of ``[engine] hysteresis = "off"``: every pair in
         HYSTERESIS_PAIRS set to its midpoint, every HYSTERESIS_DWELLS entry to 0."""
         out = self
@@ -306,7 +307,7 @@ class TeamConfig:
 
 def _section(kind: type, name: str, values: Mapping[str, Any], source: str, base: Any = None) -> Any:
     fields = {f.name: f for f in dataclasses.fields(kind)}
-    out: Dict[str, Any] = {}
+    out: dict[str, Any] = {}
     for key, value in values.items():
         if key not in fields:
             raise ValueError(f"{source}: unknown key {key!r} in [{name}]; known keys: {', '.join(fields)}")
@@ -346,7 +347,7 @@ def _coerce(value: Any, default: Any, where: str) -> Any:
     return value
 
 
-def _check_actuators(values: Any, source: str) -> Dict[str, Dict[str, Any]]:
+def _check_actuators(values: Any, source: str) -> dict[str, dict[str, Any]]:
     if not isinstance(values, Mapping):
         raise ValueError(f"{source}: [actuators] must be a table of [actuators.<va>] tables")
     out = {}
@@ -360,9 +361,9 @@ def _check_actuators(values: Any, source: str) -> Dict[str, Dict[str, Any]]:
     return out
 
 
-def pick(params: Mapping[str, Any], *sections: str) -> Dict[str, Any]:
+def pick(params: Mapping[str, Any], *sections: str) -> dict[str, Any]:
     """The keys of some sections out of a flat parameter dict (missing keys are an error)."""
-    out: Dict[str, Any] = {}
+    out: dict[str, Any] = {}
     for s in sections:
         for k in SECTION_KEYS[s]:
             out[k] = params[k]

@@ -14,7 +14,8 @@ checked when the file is read; the names and the import when the team's robots a
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Dict, Mapping
+from typing import Any
+from collections.abc import Mapping
 
 from behaviors.engine.behavior import Behavior
 
@@ -25,8 +26,8 @@ _FORM = ("[policies] keys are 'Behavior.State.SubBehavior' (quoted, or as nested
          "'module:callable' or 'file.py:callable'")
 
 
-def _flatten(values: Mapping[str, Any], prefix: str = "") -> Dict[str, Any]:
-    out: Dict[str, Any] = {}
+def _flatten(values: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
     for key, value in values.items():
         path = f"{prefix}.{key}" if prefix else str(key)
         if isinstance(value, Mapping):
@@ -36,7 +37,7 @@ def _flatten(values: Mapping[str, Any], prefix: str = "") -> Dict[str, Any]:
     return out
 
 
-def check_policies(values: Any, source: str) -> Dict[str, str]:
+def check_policies(values: Any, source: str) -> dict[str, str]:
     """The ``[policies]`` table as {"Behavior.State.Sub": "module:callable"}; a bad form is a ValueError."""
     if not isinstance(values, Mapping):
         raise ValueError(f"{source}: [policies] must be a table; {_FORM}")
@@ -51,8 +52,8 @@ def check_policies(values: Any, source: str) -> Dict[str, str]:
     return out
 
 
-def _definitions(roots: Mapping[str, Behavior]) -> Dict[str, Behavior]:
-    found: Dict[str, Behavior] = {}
+def _definitions(roots: Mapping[str, Behavior]) -> dict[str, Behavior]:
+    found: dict[str, Behavior] = {}
     stack = list(roots.values())
     while stack:
         b = stack.pop()
@@ -62,7 +63,7 @@ def _definitions(roots: Mapping[str, Behavior]) -> Dict[str, Behavior]:
     return found
 
 
-def _substitute(root: Behavior, new: Behavior, memo: Dict[int, Behavior]) -> Behavior:
+def _substitute(root: Behavior, new: Behavior, memo: dict[int, Behavior]) -> Behavior:
     """``root`` with every behavior named ``new.name`` below it (and itself) replaced by ``new``."""
     if root.name == new.name:
         return new
@@ -79,7 +80,7 @@ def _substitute(root: Behavior, new: Behavior, memo: Dict[int, Behavior]) -> Beh
     return out
 
 
-def with_policy(roles: Mapping[str, Behavior], path: str, policy: Any) -> Dict[str, Behavior]:
+def with_policy(roles: Mapping[str, Behavior], path: str, policy: Any) -> dict[str, Behavior]:
     """``roles`` with the sub-behavior at ``path`` ("Behavior.State.Sub") replaced by ``PolicyBehavior(policy)``."""
     owner_name, state_name, sub = path.split(".")
     defs = _definitions(roles)
@@ -99,11 +100,11 @@ def with_policy(roles: Mapping[str, Behavior], path: str, policy: Any) -> Dict[s
     subs = [replacement if (b.name if isinstance(b, Behavior) else b) == sub else b for b in activations(state)]
     edited = dataclasses.replace(owner, states=[dataclasses.replace(st, activates=subs) if st.name == state_name
                                                 else st for st in owner.states])
-    memo: Dict[int, Behavior] = {}
+    memo: dict[int, Behavior] = {}
     return {role: _substitute(b, edited, memo) for role, b in roles.items()}
 
 
-def apply_policies(roles: Mapping[str, Behavior], policies: Mapping[str, str], base_dir: str = ".") -> Dict[str, Behavior]:
+def apply_policies(roles: Mapping[str, Behavior], policies: Mapping[str, str], base_dir: str = ".") -> dict[str, Behavior]:
     """Every ``[policies]`` entry applied in turn (each callable loaded by ``load_callable``)."""
     out = dict(roles)
     for path, ref in policies.items():

@@ -6,7 +6,7 @@ so that every behavior interprets the snapshot the same way.  Nothing here reads
 from __future__ import annotations
 
 import math
-from typing import Mapping, Optional, Sequence, Tuple
+from collections.abc import Mapping, Sequence
 
 from .geometry import Vec2, bearing, field_to_robot, norm, robot_to_field
 from .sensors import Obstacle, SoccerSensors, TeammateInfo
@@ -18,7 +18,7 @@ def own_ball_ok(s: SoccerSensors, min_confidence: float) -> bool:
     return b.seen_recently and b.confidence >= min_confidence and b.position_robot is not None
 
 
-def team_ball_field(s: SoccerSensors, min_confidence: float, max_age: float) -> Optional[Vec2]:
+def team_ball_field(s: SoccerSensors, min_confidence: float, max_age: float) -> Vec2 | None:
     """The best teammate ball estimate (field frame): the most confident fresh, standing teammate."""
     best, best_score = None, -math.inf
     for m in s.team:
@@ -32,7 +32,7 @@ def team_ball_field(s: SoccerSensors, min_confidence: float, max_age: float) -> 
     return None if best is None else best[0]
 
 
-def ball_field(s: SoccerSensors, p: Mapping[str, float]) -> Optional[Vec2]:
+def ball_field(s: SoccerSensors, p: Mapping[str, float]) -> Vec2 | None:
     """Where the ball is on the field: own estimate if seen, else the team's."""
     if own_ball_ok(s, p["lost_confidence"]) and s.ball.position_field is not None:
         return s.ball.position_field
@@ -41,7 +41,7 @@ def ball_field(s: SoccerSensors, p: Mapping[str, float]) -> Optional[Vec2]:
     return team_ball_field(s, p["team_min_confidence"], p["team_max_age"])
 
 
-def ball_robot(s: SoccerSensors, p: Mapping[str, float]) -> Optional[Vec2]:
+def ball_robot(s: SoccerSensors, p: Mapping[str, float]) -> Vec2 | None:
     """Where the ball is in the robot frame: own estimate if seen, else the team ball via the pose."""
     if own_ball_ok(s, p["lost_confidence"]):
         return s.ball.position_robot
@@ -51,7 +51,7 @@ def ball_robot(s: SoccerSensors, p: Mapping[str, float]) -> Optional[Vec2]:
     return field_to_robot(s.pose.pose_field, tb)
 
 
-def goal_centre_robot(s: SoccerSensors) -> Optional[Vec2]:
+def goal_centre_robot(s: SoccerSensors) -> Vec2 | None:
     """The opponent goal centre in the robot frame (posts first, else the goal belief)."""
     g = s.goal
     if g.left_post_robot is not None and g.right_post_robot is not None:
@@ -64,7 +64,7 @@ def goal_centre_robot(s: SoccerSensors) -> Optional[Vec2]:
     return None
 
 
-def _goal_line_robot(s: SoccerSensors, c: Vec2) -> Tuple[Vec2, float]:
+def _goal_line_robot(s: SoccerSensors, c: Vec2) -> tuple[Vec2, float]:
     """The goal line's direction (field +y) in the robot frame, and half the mouth's width (m)."""
     g = s.goal
     if g.left_post_robot is not None and g.right_post_robot is not None:
@@ -77,7 +77,7 @@ def _goal_line_robot(s: SoccerSensors, c: Vec2) -> Tuple[Vec2, float]:
     return (math.sin(yaw), math.cos(yaw)), s.field.goal_half_width
 
 
-def goal_aim_points_robot(s: SoccerSensors, inset: float = 0.35) -> Tuple[Vec2, ...]:
+def goal_aim_points_robot(s: SoccerSensors, inset: float = 0.35) -> tuple[Vec2, ...]:
     """Points in the opponent goal to aim at (robot frame): centre first, then near each post.
 
     They lie half the goal's depth behind the line, not on it: from a ball near the line, the
@@ -93,7 +93,7 @@ def goal_aim_points_robot(s: SoccerSensors, inset: float = 0.35) -> Tuple[Vec2, 
     return ((bx, by), (bx + h * ux, by + h * uy), (bx - h * ux, by - h * uy))
 
 
-def goal_target_robot(s: SoccerSensors) -> Optional[Vec2]:
+def goal_target_robot(s: SoccerSensors) -> Vec2 | None:
     """The first aim point: the middle of the goal, half its depth behind the line (robot frame)."""
     points = goal_aim_points_robot(s)
     return points[0] if points else None
@@ -128,7 +128,7 @@ def shot_blocked(s: SoccerSensors, ball: Vec2, aim: Vec2, corridor: float, check
     return False
 
 
-def open_aim_robot(s: SoccerSensors, ball: Vec2, corridor: float, check_range: float) -> Optional[Vec2]:
+def open_aim_robot(s: SoccerSensors, ball: Vec2, corridor: float, check_range: float) -> Vec2 | None:
     """The first goal aim point with a free shot from the ball, or None (all blocked / goal unknown)."""
     for aim in goal_aim_points_robot(s):
         if not shot_blocked(s, ball, aim, corridor, check_range):
@@ -141,7 +141,7 @@ ESCAPE_ANGLES = tuple(sign * math.radians(a) for a in (25, 50, 75, 100) for sign
 
 
 def escape_aim_robot(s: SoccerSensors, ball: Vec2, corridor: float, check_range: float,
-                     margin: float = 0.3) -> Optional[Vec2]:
+                     margin: float = 0.3) -> Vec2 | None:
     """With the goal blocked: the free direction nearest the goal's, as an aim point 1.5 m out.
 
     Kicking into the robot that blocks the shot only jams the ball against its feet; a ball passed
@@ -167,7 +167,7 @@ def escape_aim_robot(s: SoccerSensors, ball: Vec2, corridor: float, check_range:
     return None
 
 
-def time_to_ball(s: SoccerSensors, p: Mapping[str, float]) -> Optional[float]:
+def time_to_ball(s: SoccerSensors, p: Mapping[str, float]) -> float | None:
     """This robot's time to reach the ball (s): walk + turn + a no-view cost; None if no ball."""
     b = ball_robot(s, p)
     if b is None:
@@ -182,7 +182,7 @@ def time_to_ball(s: SoccerSensors, p: Mapping[str, float]) -> Optional[float]:
     return t
 
 
-def fresh_teammates(s: SoccerSensors, stale_s: float) -> Tuple[TeammateInfo, ...]:
+def fresh_teammates(s: SoccerSensors, stale_s: float) -> tuple[TeammateInfo, ...]:
     """The teammates on the field whose last message is fresh: where they are and what they do."""
     return tuple(m for m in s.team if not m.penalized and m.age_s <= stale_s and m.number != s.me.number)
 
@@ -191,7 +191,7 @@ def fresh_teammates(s: SoccerSensors, stale_s: float) -> Tuple[TeammateInfo, ...
 SAME_ROBOT_M = 0.35
 
 
-def robots_around(s: SoccerSensors, stale_s: float = 2.5) -> Tuple[Obstacle, ...]:
+def robots_around(s: SoccerSensors, stale_s: float = 2.5) -> tuple[Obstacle, ...]:
     """Every robot this one knows of nearby (robot frame): the ones it sees, and the teammates
     that report where they are (behind it, or hidden from the camera) but are not seen.
 
@@ -218,5 +218,5 @@ def robots_around(s: SoccerSensors, stale_s: float = 2.5) -> Tuple[Obstacle, ...
 FALLEN_RADIUS = 0.3
 
 
-def nearest(points: Sequence[Vec2]) -> Optional[Vec2]:
+def nearest(points: Sequence[Vec2]) -> Vec2 | None:
     return min(points, key=norm) if points else None

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import os
 import subprocess
-import sys
 
 
 def register(sub: argparse._SubParsersAction) -> None:

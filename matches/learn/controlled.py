@@ -33,7 +33,7 @@ class ActionLimits:
     kicks: tuple[str, ...]
 
     @classmethod
-    def default(cls) -> "ActionLimits":
+    def default(cls) -> ActionLimits:
         g = ManagerConfig().walk.limits
         h = TeamConfig().head
         return cls(gait_low=(-g.max_vx_backward, -g.max_vy, -g.max_wz), gait_high=(g.max_vx_forward, g.max_vy, g.max_wz),

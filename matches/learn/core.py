@@ -18,7 +18,7 @@ from matches.agent import RobotAgent
 from .controlled import ActionLimits, ControlledBrain
 from .options import LearnOptions
 from .rewards import StepOutcome, make_reward
-from .session import MatchSession, Pause
+from .session import MatchSession
 
 
 class MatchEpisodes:

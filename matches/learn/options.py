@@ -11,7 +11,8 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 from matches.match import PERCEPTION_MODES, MatchSetup
 from matches.runner import RunnerConfig
@@ -95,7 +96,7 @@ class LearnOptions:
                                  "needs the soccer brain's perception (use another robot or team file)")
 
     @classmethod
-    def from_kwargs(cls, defaults: dict[str, Any] | None = None, **options: Any) -> "LearnOptions":
+    def from_kwargs(cls, defaults: dict[str, Any] | None = None, **options: Any) -> LearnOptions:
         """From keyword options; an unknown one is a ValueError listing the known ones."""
         known = [f.name for f in dataclasses.fields(cls)]
         for key in options:

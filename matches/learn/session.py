@@ -14,7 +14,8 @@ from __future__ import annotations
 import queue
 import threading
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 from matches.agent import RobotAgent
 from matches.match import MatchSetup, run_match
@@ -48,8 +49,8 @@ class MatchSession:
         self._tick = 0
         self._next_decision = 0
         self._goals_seen = 0
-        self._to_match: "queue.Queue[str]" = queue.Queue()
-        self._to_env: "queue.Queue[tuple[str, Any]]" = queue.Queue()
+        self._to_match: queue.Queue[str] = queue.Queue()
+        self._to_env: queue.Queue[tuple[str, Any]] = queue.Queue()
         self._thread: threading.Thread | None = None
         self.over = False
         self.result: dict | None = None

@@ -6,7 +6,7 @@ folder can be copied, zipped or opened offline.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from matches.report.svg import esc, fmt
 

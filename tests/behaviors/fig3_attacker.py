@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Optional, Tuple
 
 from behaviors import (HSM, ActuatorSet, Behavior, Command, ControlState, Priority, Superposition,
                        Threshold, Transition, VirtualActuator, VirtualSensors, Voting, after,
@@ -15,11 +14,11 @@ KICKS = ("right_forward", "left_forward", "right_side", "left_side")
 @dataclass(frozen=True)
 class FakeWorld(VirtualSensors):
     ball_seen: bool = False
-    ball_distance: Optional[float] = None   # m
+    ball_distance: float | None = None   # m
     ball_bearing: float = 0.0               # rad, robot frame
     goal_in_front: bool = False
     robot_in_way: bool = False
-    obstacle: Optional[Tuple[float, float]] = None  # robot frame (x, y), m
+    obstacle: tuple[float, float] | None = None  # robot frame (x, y), m
 
 
 @condition(name="Ball Found")

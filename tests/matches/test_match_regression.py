@@ -1,19 +1,16 @@
 """Regression matches: whole matches through the runner, referee, agents and outputs."""
 
 import json
-import math
 import os
 import signal
 import subprocess
 import sys
 import time
 
-import numpy as np
 import pytest
 
 from matches.match import MatchSetup, run_match
 from matches.recording.video import probe_video
-from matches.referee import RefereeConfig
 from matches.results import without_machine_figures
 from matches.team_file import TeamFile
 

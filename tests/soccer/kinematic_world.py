@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import random
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
 
 from behaviors.soccer import (BallBelief, GameInfo, MotionInfo, Obstacle, PoseBelief, RobotId,
                               SoccerSensors)
@@ -22,9 +21,9 @@ HALF_FOV = math.radians(29.0)
 @dataclass
 class KinematicWorld:
     seed: int
-    robot: Tuple[float, float, float] = (-2.0, 0.0, 0.0)
-    ball: Tuple[float, float] = (0.0, 0.0)
-    obstacles: List[Tuple[float, float]] = field(default_factory=list)
+    robot: tuple[float, float, float] = (-2.0, 0.0, 0.0)
+    ball: tuple[float, float] = (0.0, 0.0)
+    obstacles: list[tuple[float, float]] = field(default_factory=list)
     range_noise: float = 0.05
     bearing_noise: float = math.radians(2.0)
     number: int = 2
@@ -32,11 +31,11 @@ class KinematicWorld:
     def __post_init__(self) -> None:
         self.rng = random.Random(self.seed)
         self.last_seen = -math.inf
-        self.est: Optional[Tuple[float, float]] = None
-        self.kick: Optional[str] = None
+        self.est: tuple[float, float] | None = None
+        self.kick: str | None = None
         self.kick_until = 0.0
-        self.kick_done: Optional[str] = None
-        self.kicks_made: List[str] = []
+        self.kick_done: str | None = None
+        self.kicks_made: list[str] = []
         self.head_yaw = 0.0
         self.min_obstacle_distance = math.inf
 

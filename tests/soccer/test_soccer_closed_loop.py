@@ -24,7 +24,9 @@ def test_drill_avoid_logic_reaches_ball_without_contact():
     for seed in range(10):
         world = KinematicWorld(seed, robot=(-2.0, 0.0, 0.0), ball=(0.5, 0.05),
                                obstacles=[(-0.8, 0.02 * (seed - 5))])
-        reached = lambda w: math.hypot(w.robot[0] - w.ball[0], w.robot[1] - w.ball[1]) < 0.3
+
+        def reached(w):
+            return math.hypot(w.robot[0] - w.ball[0], w.robot[1] - w.ball[1]) < 0.3
         run(world, build_soccer_robot(), 60.0, until=reached)
         ok += reached(world) and world.min_obstacle_distance > 0.35   # two 0.15 m robots + margin
     assert ok >= 9

@@ -59,9 +59,12 @@ def test_guide_example_team_loads_ticks_and_shoots_early():
     # example's ShootFromDistance already votes to kick.
     import math
     from behaviors.soccer import Obstacle
-    s = lambda t: SoccerSensors(now=t, me=RobotId("home_2", "home", 2), ball=BallBelief(True, 1.0, (0.15, 0.05), seconds_since_seen=0.0),
-                                pose=PoseBelief(2.5, 0.0, math.radians(-10), 0.9),
-                                obstacles=(Obstacle((0.6, 0.9), team_is_mine=False),))
+    def s(t):
+        return SoccerSensors(now=t, me=RobotId("home_2", "home", 2),
+                             ball=BallBelief(True, 1.0, (0.15, 0.05), seconds_since_seen=0.0),
+                             pose=PoseBelief(2.5, 0.0, math.radians(-10), 0.9),
+                             obstacles=(Obstacle((0.6, 0.9), team_is_mine=False),))
+
     default = build_soccer_robot()
     kicks_ex, kicks_def = [], []
     for i in range(6):

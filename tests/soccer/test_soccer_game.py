@@ -3,7 +3,6 @@ import math
 
 from behaviors.soccer import (BallBelief, GameInfo, MotionInfo, PoseBelief, RobotId, SoccerSensors,
                               build_soccer_robot)
-from behaviors.soccer.geometry import robot_to_field
 
 
 def at(phase, pose, number=2, **game):
