@@ -50,7 +50,7 @@ class RobotPerception:
         self.gyro_heading = True
         self._imu_yaw: float | None = None
         #: Optional stage timer (anything with `stage(name)` -> context manager, e.g.
-        #: matches.profiler.StageTimer): times 'perception.render' and 'perception.detect'.
+        #: matches.play.profiler.StageTimer): times 'perception.render' and 'perception.detect'.
         self.timer = None
 
     def _stage(self, name: str):

@@ -55,7 +55,7 @@ class FieldSpec:
 
 
 #: A thin hollow shell's moment of inertia in units of m r^2 (the ball's; the shot test in
-#: matches/play_figures.py reads it to know how fast a struck ball rolls once it stops sliding).
+#: matches/play/play_figures.py reads it to know how fast a struck ball rolls once it stops sliding).
 SHELL_INERTIA_RATIO = 2.0 / 3.0
 
 

@@ -63,7 +63,7 @@ def _fake_matches(monkeypatch) -> list:
         return {"score": {}, "sim_seconds": 1.0, "wall_seconds": 1.0, "real_time_factor": 1.0,
                 "partial": False, "interrupted": None}
 
-    monkeypatch.setattr("matches.match.run_match", fake_run_match)
+    monkeypatch.setattr("matches.play.match.run_match", fake_run_match)
     return setups
 
 

@@ -40,5 +40,5 @@ def test_a_layer_imports_only_the_layers_below_it(layer):
 
 def test_the_check_sees_an_upward_import(tmp_path):
     bad = tmp_path / "x.py"
-    bad.write_text("import numpy\nfrom matches.match import run_match\nfrom .local import y\n")
+    bad.write_text("import numpy\nfrom matches.play.match import run_match\nfrom .local import y\n")
     assert _our_imports(bad) == {"matches"}

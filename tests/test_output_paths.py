@@ -1,4 +1,4 @@
-"""--out paths (matches/output_dir.py): a bad one is one clear line and a non-zero exit before any
+"""--out paths (matches/recording/output_dir.py): a bad one is one clear line and a non-zero exit before any
 simulation starts; a finished match in --out is kept unless --overwrite."""
 
 import json
@@ -11,10 +11,10 @@ from matches.cli import main
 
 #: Each command with the function that would start its simulation (patched to record a call).
 COMMANDS = {
-    "match": ("matches.match.run_match", ["match", "--seconds", "1", "--perception", "oracle"]),
-    "tournament": ("matches.tournament.run_tournament",
+    "match": ("matches.play.match.run_match", ["match", "--seconds", "1", "--perception", "oracle"]),
+    "tournament": ("matches.experiments.tournament.run_tournament",
                    ["tournament", "--matches", "1", "--seconds", "1", "--perception", "oracle"]),
-    "ablation": ("matches.ablation.run_ablation",
+    "ablation": ("matches.experiments.ablation.run_ablation",
                  ["ablation", "--matches", "1", "--seconds", "1", "--perception", "oracle"]),
 }
 QUICK_MATCH = ["match", "--seconds", "1", "--seed", "1", "--perception", "oracle", "--no-rerun", "--no-report"]
@@ -69,7 +69,7 @@ def test_drill_json_under_a_file_or_at_a_folder_is_one_clear_error(tmp_path, cap
 
 
 def test_an_out_without_permission_is_one_clear_error(tmp_path, capsys, no_simulation, monkeypatch):
-    import matches.output_dir as output_dir
+    import matches.recording.output_dir as output_dir
 
     out = tmp_path / "locked" / "out"
     real_makedirs = os.makedirs
@@ -88,7 +88,7 @@ def test_an_out_without_permission_is_one_clear_error(tmp_path, capsys, no_simul
 
 @pytest.mark.parametrize("command", ["match", "tournament"])
 def test_an_out_on_a_full_disk_is_one_clear_error(tmp_path, capsys, no_simulation, monkeypatch, command):
-    import matches.output_dir as output_dir
+    import matches.recording.output_dir as output_dir
 
     usage = namedtuple("usage", "total used free")
     monkeypatch.setattr(output_dir.shutil, "disk_usage", lambda path: usage(10**9, 10**9 - 10**6, 10**6))
@@ -134,7 +134,7 @@ def test_a_partial_match_in_out_is_replaced_with_a_note(tmp_path, capsys):
 
 def test_the_recording_estimate_of_a_full_match_fits_the_budget_by_default():
     """issue 19: a 2 x 10 min match's match.rrd <= 150 MB by default; full-rate images are more."""
-    from matches.output_dir import match_bytes
+    from matches.recording.output_dir import match_bytes
 
     def rerun_mb(**kw) -> float:
         return (match_bytes(1200, rerun=True, **kw) - match_bytes(1200)) / 1e6

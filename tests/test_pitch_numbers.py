@@ -5,7 +5,7 @@ import ast
 import os
 
 from behaviors.soccer import FieldDims
-from matches.perceiver import field_dims
+from matches.robot.perceiver import field_dims
 from robot_models.pitch import BallSpec, FieldSpec
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -5,9 +5,9 @@ import os
 
 import pytest
 
-from matches.profiler import NO_TIMER, StageTimer
-from matches.results import write_json_atomic
-from matches.tournament import (
+from matches.play.profiler import NO_TIMER, StageTimer
+from matches.play.results import write_json_atomic
+from matches.experiments.tournament import (
     MatchJob,
     TournamentConfig,
     mean_interval,

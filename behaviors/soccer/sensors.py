@@ -208,7 +208,7 @@ class KickRegion:
 @dataclass(frozen=True)
 class FieldDims:
     """KidSize field geometry (rules 2025), metres. In a match, matches/ fills it from the pitch
-    (robot_models.pitch, the one description: matches.perceiver.field_dims); these defaults are
+    (robot_models.pitch, the one description: matches.robot.perceiver.field_dims); these defaults are
     that pitch's, for behaviours run on their own, and a test keeps them equal to it."""
 
     half_length: float = 4.5

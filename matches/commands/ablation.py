@@ -7,7 +7,7 @@ import sys
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from matches.ablation import DEFAULT_SECONDS
+    from matches.experiments.ablation import DEFAULT_SECONDS
 
     p = sub.add_parser("ablation", help="the paper's design vs. its ablations (docs/ablation.md); "
                                         "DIR/ablation.json, DIR/ablation.md")
@@ -28,8 +28,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from matches.ablation import VARIANTS, AblationConfig, run_ablation
-    from matches.output_dir import match_bytes, prepare_dir
+    from matches.experiments.ablation import VARIANTS, AblationConfig, run_ablation
+    from matches.recording.output_dir import match_bytes, prepare_dir
 
     config = AblationConfig(matches=args.matches, workers=args.workers, seconds=args.seconds, seed=args.seed,
                             perception=args.perception, backend=args.backend, out_dir=args.out,

@@ -19,8 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from matches.bench import CONFIGS, format_report, run_bench
-    from matches.results import write_json_atomic
+    from matches.experiments.bench import CONFIGS, format_report, run_bench
+    from matches.play.results import write_json_atomic
 
     if not args.seconds > 0:
         raise ValueError(f"--seconds must be positive, got {args.seconds}")

@@ -18,8 +18,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from matches.drills import parse_params, registry, run_drill
-    from matches.output_dir import prepare_file
-    from matches.results import write_json_atomic
+    from matches.recording.output_dir import prepare_file
+    from matches.play.results import write_json_atomic
 
     specs = registry()
     if args.name == "list":

@@ -84,11 +84,11 @@ def match_length(halves: int, seconds: float | None, half_seconds: float | None,
 
 
 def run(args: argparse.Namespace) -> int:
-    from matches.match import MatchSetup, run_match
-    from matches.messages import MessageConfig
-    from matches.output_dir import match_bytes, prepare_match_dir
+    from matches.play.match import MatchSetup, run_match
+    from matches.robot.messages import MessageConfig
+    from matches.recording.output_dir import match_bytes, prepare_match_dir
     from matches.recording.live import LiveConfig
-    from matches.team_file import load_team_file
+    from matches.play.team_file import load_team_file
 
     length = match_length(args.halves, args.seconds, args.half_seconds, args.half_time_seconds)
     setup = MatchSetup(

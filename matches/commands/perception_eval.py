@@ -1,7 +1,7 @@
 """`hsm-soccer perception-eval --frames N --seed S [--json FILE] [--localization SECONDS]`.
 
 Renders N random scenes from a robot's head camera, runs the detectors and scores them against
-ground truth (see matches/perception_eval.py); with --localization, also walks a robot along a
+ground truth (see matches/experiments/perception_eval.py); with --localization, also walks a robot along a
 scripted path with camera perception and reports its pose error.
 """
 
@@ -26,8 +26,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from matches.perception_eval import evaluate, localization_check
-    from matches.results import write_text_atomic
+    from matches.experiments.perception_eval import evaluate, localization_check
+    from matches.play.results import write_text_atomic
     from perception.camera import CameraConfig
 
     if args.frames <= 0:

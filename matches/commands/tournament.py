@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def play_lines(play: dict) -> list[str]:
     """The summary's play figures, one a line: mean [95 % CI] per 10 minutes of PLAYING."""
-    from matches.play_figures import SUMMARY_FIGURES
+    from matches.play.play_figures import SUMMARY_FIGURES
 
     lines = [f"play, per 10 min of PLAYING (mean [95 % CI] over matches); "
              f"{play['goalless_matches']['count']} of {play['goalless_matches']['of']} matches 0:0"]
@@ -42,8 +42,8 @@ def play_lines(play: dict) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from matches.output_dir import match_bytes, prepare_dir
-    from matches.tournament import TournamentConfig, run_tournament
+    from matches.recording.output_dir import match_bytes, prepare_dir
+    from matches.experiments.tournament import TournamentConfig, run_tournament
 
     config = TournamentConfig(home=args.home, away=args.away, matches=args.matches, workers=args.workers,
                               backend=args.backend, seconds=args.seconds, perception=args.perception,

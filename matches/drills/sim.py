@@ -13,7 +13,7 @@ import mujoco
 import numpy as np
 
 from matches.arena import RobotPlacement, TeamSetup, WorldConfig, build_world, robot_prefix
-from matches.robot_io import RobotIO
+from matches.arena.robot_io import RobotIO
 
 CONTROL_DT = 0.01  # 100 Hz control, 5 physics steps of 2 ms each
 

@@ -12,9 +12,9 @@ from typing import Any
 import numpy as np
 
 from matches.arena import RobotPlacement
-from matches.match import MatchSetup, run_match
+from matches.play.match import MatchSetup, run_match
 from matches.referee import RefereeConfig
-from matches.team_file import TeamFile
+from matches.play.team_file import TeamFile
 
 from . import drill
 

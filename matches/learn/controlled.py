@@ -18,7 +18,7 @@ from behaviors.soccer.policy import PolicyAction, decode_action
 from behaviors.soccer.robot import flat_params
 from behaviors.soccer.team import team_message
 from gait import ManagerConfig
-from matches.perceiver import KICKS
+from matches.robot.perceiver import KICKS
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from behaviors.soccer.observation import observe
-from matches.agent import RobotAgent
+from matches.robot.agent import RobotAgent
 
 from .controlled import ActionLimits, ControlledBrain
 from .options import LearnOptions
@@ -73,7 +73,7 @@ class MatchEpisodes:
         """The broadcast frame (RGB, `render_size`) of the match as it stands."""
         runner = self._runner()
         if self._view is None:
-            from matches.broadcast import BroadcastView
+            from matches.recording.broadcast import BroadcastView
 
             self._view = BroadcastView(runner.model, *self.options.render_size)
         t = float(runner.data.time)

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 from typing import Any
 from collections.abc import Callable
 
-from matches.match import PERCEPTION_MODES, MatchSetup
-from matches.runner import RunnerConfig
-from matches.team_file import TeamFile, load_team_file
+from matches.play.match import PERCEPTION_MODES, MatchSetup
+from matches.play.runner import RunnerConfig
+from matches.play.team_file import TeamFile, load_team_file
 
 
 @dataclass(frozen=True)

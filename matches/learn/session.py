@@ -17,9 +17,9 @@ from dataclasses import dataclass
 from typing import Any
 from collections.abc import Callable
 
-from matches.agent import RobotAgent
-from matches.match import MatchSetup, run_match
-from matches.runner import MatchRunner
+from matches.robot.agent import RobotAgent
+from matches.play.match import MatchSetup, run_match
+from matches.play.runner import MatchRunner
 
 from .controlled import ControlledBrain
 

@@ -7,8 +7,8 @@ import json
 import os
 from dataclasses import replace
 
-from matches.output_dir import HIGHLIGHTS_DIR
-from matches.results import write_text_atomic
+from matches.recording.output_dir import HIGHLIGHTS_DIR
+from matches.play.results import write_text_atomic
 from matches.recording.replay import ReplayOptions, replay
 
 INDEX_NAME = "index.json"

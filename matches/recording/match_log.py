@@ -3,7 +3,7 @@ can be rendered after the fact (`hsm-soccer replay`), also one played without `-
 
 Why this shape: a video frame is a function of the simulator's positions (qpos: with the model,
 `mj_kinematics` gives every body, geom and camera pose) and of the overlay text (the header with
-score, clock and game state: matches.broadcast.Scoreboard; each robot's label with its role and
+score, clock and game state: matches.recording.broadcast.Scoreboard; each robot's label with its role and
 state). So the log keeps, at
 `rate_hz` (25 Hz, a video's rate), the whole model's qpos (to 10 um / 10 urad, QPOS_UNIT) and
 those strings, and once the compiled world itself (MJB, so that a replay needs neither the team
@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from matches.broadcast import Scoreboard
+from matches.recording.broadcast import Scoreboard
 
 LOG_NAME = "match.mlog"
 MAGIC = b"HSMLOG\x00\x01"

@@ -171,7 +171,7 @@ class _Renderer:
     """Renders logged frames at given times into one H.264 file, batch after batch."""
 
     def __init__(self, model: mujoco.MjModel, options: ReplayOptions, path: str):
-        from matches.broadcast import BroadcastView
+        from matches.recording.broadcast import BroadcastView
         from matches.recording.video import VideoWriter
 
         self.model, self.options = model, options
@@ -309,7 +309,7 @@ def default_video_name(options: ReplayOptions) -> str:
 
 def check_video_path(path: str) -> None:
     """A --out that cannot be written is one clear error before any rendering."""
-    from matches.output_dir import prepare_file
+    from matches.recording.output_dir import prepare_file
 
     if not path.endswith(".mp4"):
         raise ValueError(f"--out {path!r}: the replay is an MP4 video, give a name ending in .mp4")

@@ -16,7 +16,7 @@ class GamePhase(str, Enum):
     SET = "SET"
     PLAYING = "PLAYING"
     #: The break between the halves. The GameController has no such state (robots get INITIAL of
-    #: the next half meanwhile, see matches/perceiver.py); the referee names it for results.
+    #: the next half meanwhile, see matches/robot/perceiver.py); the referee names it for results.
     HALF_TIME = "HALF_TIME"
     FINISHED = "FINISHED"
 

@@ -13,8 +13,8 @@ import os
 
 from matches.report.match_report import build_match_report
 from matches.report.stats_report import build_ablation_report, build_tournament_report
-from matches.results import write_text_atomic
-from matches.tournament import match_dir
+from matches.play.results import write_text_atomic
+from matches.experiments.tournament import match_dir
 
 REPORT_NAME = "report.html"
 #: File that marks each kind of output folder, most specific first.

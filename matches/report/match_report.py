@@ -2,7 +2,7 @@
 timeline of goals and game states, each robot's role, state and status over time, ball possession, distance walked,
 and the broadcast video when there is one.
 
-The time series come from result.json's `timeline` (matches/timeline.py); a result written
+The time series come from result.json's `timeline` (matches/play/timeline.py); a result written
 before timelines existed still gets the score, the tables and the distance bars.
 """
 

@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import os
 
-from matches.play_figures import PLAY_UNITS, SUMMARY_FIGURES
+from matches.play.play_figures import PLAY_UNITS, SUMMARY_FIGURES
 from matches.report.match_report import match_links
 from matches.report.page import charts, interval, page, section, table
 from matches.report.svg import PALETTE, TEAM_COLORS, Bar, bar_chart, esc, fmt
-from matches.tournament import match_dir
+from matches.experiments.tournament import match_dir
 
 #: Ablation measures in report order: key -> (label, unit). Keys the schema adds later are shown too.
 ABLATION_MEASURES = {

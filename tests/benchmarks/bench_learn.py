@@ -47,7 +47,7 @@ def _episode(env, policies: dict, agents: list[str]) -> dict:
 def throughput(seconds: float, perception: str) -> dict:
     import matches.learn as learn
     from matches.learn.policies import RandomPolicy, walk_to_ball
-    from matches.match import run_match
+    from matches.play.match import run_match
     from matches.learn.options import LearnOptions
 
     out: dict = {"perception": perception, "seconds": seconds}
@@ -69,8 +69,8 @@ def throughput(seconds: float, perception: str) -> dict:
 
 
 def score(seeds: list[int], perception: str, seconds: float) -> dict:
-    from matches.match import MatchSetup, run_match
-    from matches.team_file import TeamFile, load_team_file
+    from matches.play.match import MatchSetup, run_match
+    from matches.play.team_file import TeamFile, load_team_file
 
     rows = []
     for seed in seeds:

@@ -9,7 +9,7 @@ import sys
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from matches.perception_eval import evaluate, localization_check  # noqa: E402
+from matches.experiments.perception_eval import evaluate, localization_check  # noqa: E402
 
 
 def main() -> None:

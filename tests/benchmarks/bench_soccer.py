@@ -30,7 +30,7 @@ def _drill(args: tuple[str, int, str]) -> dict:
 
 
 def _match(seconds: float, seed: int, perception: str) -> dict:
-    from matches.match import MatchSetup, run_match
+    from matches.play.match import MatchSetup, run_match
 
     return run_match(MatchSetup(seconds=seconds, seed=seed, perception=perception, rerun=False))
 

@@ -57,8 +57,8 @@ def test_a_random_policy_plays_a_whole_60_s_episode():
 
 
 def test_an_attacker_approaching_with_a_policy_behavior_scores_against_a_standing_team():
-    from matches.match import MatchSetup, run_match
-    from matches.team_file import TeamFile, load_team_file
+    from matches.play.match import MatchSetup, run_match
+    from matches.play.team_file import TeamFile, load_team_file
 
     setup = MatchSetup(seconds=180, seed=1, perception="oracle", rerun=False,
                        home=load_team_file(os.path.join(ROOT, "docs", "examples", "policy_attacker.toml")),

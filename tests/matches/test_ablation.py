@@ -15,11 +15,11 @@ from behaviors.soccer import build_soccer_robot
 from behaviors.soccer.actuators import actuator_set
 from behaviors.soccer.robot import build_hierarchy
 from behaviors.soccer.team_config import TeamConfig
-from matches.ablation import VARIANTS, AblationConfig, run_ablation
-from matches.results import write_json_atomic
-from matches.play_figures import SUMMARY_FIGURES
-from matches.team_file import load_team_file
-from matches.tournament import MatchJob
+from matches.experiments.ablation import VARIANTS, AblationConfig, run_ablation
+from matches.play.results import write_json_atomic
+from matches.play.play_figures import SUMMARY_FIGURES
+from matches.play.team_file import load_team_file
+from matches.experiments.tournament import MatchJob
 
 FILES = {v.name: v.path() for v in VARIANTS}
 
@@ -146,7 +146,7 @@ def test_flat_mode_ticks_every_behaviour_every_tick_and_fuses_all_requests():
 
 
 def test_flat_fusion_team_runs_all_its_behaviours_in_a_match(tmp_path):
-    from matches.match import MatchSetup, run_match
+    from matches.play.match import MatchSetup, run_match
 
     setup = MatchSetup(seconds=2.0, seed=3, perception="oracle", rerun=False, out_dir=str(tmp_path),
                        home=load_team_file(FILES["flat_fusion"]), away=load_team_file(None))
@@ -230,7 +230,7 @@ def fake_match(job: MatchJob) -> dict:
               "config": {"seconds": job.seconds, "perception": job.perception, "home": {"source": job.home},
                          "away": {"source": "default"}}}
     write_json_atomic(os.path.join(job.out_dir, "result.json"), result)
-    from matches.tournament import record_of
+    from matches.experiments.tournament import record_of
 
     return record_of(result)
 

@@ -3,10 +3,10 @@ right team, and result.json and the report give each half."""
 
 import json
 
-from matches.match import MatchSetup, run_match
+from matches.play.match import MatchSetup, run_match
 from matches.report import write_report
-from matches.results import without_machine_figures
-from matches.team_file import TeamFile
+from matches.play.results import without_machine_figures
+from matches.play.team_file import TeamFile
 
 #: Two robots a team (a goalie and a field player), oracle, 2 x 20 s of PLAYING: ~50 simulated s.
 TWO = TeamFile(robots=2)

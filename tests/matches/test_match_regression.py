@@ -9,10 +9,10 @@ import time
 
 import pytest
 
-from matches.match import MatchSetup, run_match
+from matches.play.match import MatchSetup, run_match
 from matches.recording.video import probe_video
-from matches.results import without_machine_figures
-from matches.team_file import TeamFile
+from matches.play.results import without_machine_figures
+from matches.play.team_file import TeamFile
 
 STAND = TeamFile(brain="stand")
 #: Short phases: READY 1 s, SET 1 s, then PLAYING; the kick-off protection lasts 10 s.

@@ -1,6 +1,6 @@
 import pytest
 
-from matches.messages import MessageBus, MessageConfig
+from matches.robot.messages import MessageBus, MessageConfig
 
 
 def test_messages_arrive_after_latency_and_rate_is_limited():

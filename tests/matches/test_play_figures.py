@@ -1,11 +1,11 @@
-"""Play figures (matches/play_figures.py): shots, idle ball, rates per 10 minutes of PLAYING, and
+"""Play figures (matches/play/play_figures.py): shots, idle ball, rates per 10 minutes of PLAYING, and
 their tournament summary."""
 
 import pytest
 
 from robot_models.pitch import FieldSpec
-from matches.play_figures import PlayTracker, path_reaches_goal, per_ten_minutes, play_figures
-from matches.tournament import play_summary
+from matches.play.play_figures import PlayTracker, path_reaches_goal, per_ten_minutes, play_figures
+from matches.experiments.tournament import play_summary
 
 SPEC = FieldSpec()
 R = 0.0725
@@ -99,7 +99,7 @@ def test_the_tournament_summary_gives_each_play_figure_a_mean_and_interval():
 def test_a_ball_that_leaves_the_foot_sliding_is_judged_by_the_speed_it_will_roll_at():
     """Struck without spin, the shell ball keeps 60 % of its speed once it rolls: 2 m/s from 2 m
     out rolls about 1.4 m, short of the line; the same ball rolling already reaches it."""
-    from matches.play_figures import rolling_velocity
+    from matches.play.play_figures import rolling_velocity
     assert rolling_velocity((2.0, 0.0), (0.0, 0.0, 0.0), R) == pytest.approx((1.2, 0.0))
     rolling = (0.0, 2.0 / R, 0.0)                                  # topspin that matches the speed
     assert rolling_velocity((2.0, 0.0), rolling, R) == pytest.approx((2.0, 0.0))

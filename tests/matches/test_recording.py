@@ -132,7 +132,7 @@ def test_the_recorder_logs_the_images_its_policy_keeps(tmp_path, name, per_robot
 
 
 def test_a_short_camera_match_records_fewer_images_by_default_than_full(tmp_path):
-    from matches.match import MatchSetup, run_match
+    from matches.play.match import MatchSetup, run_match
 
     counts, sizes = {}, {}
     for name in ("low", "full"):

@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 
 from matches.cli import main
-from matches.match import MatchSetup, run_match
+from matches.play.match import MatchSetup, run_match
 from matches.recording.match_log import LOG_NAME, MatchLog, _pack_qpos, _unpack_qpos, open_match_log
 from matches.recording.replay import ReplayOptions, frame_times, replay
 from matches.recording.video import probe_video
-from matches.team_file import TeamFile
+from matches.play.team_file import TeamFile
 
 TWO = TeamFile(robots=2)
 #: 2 robots a team, oracle, 1 s READY + 1 s SET + ~13 s PLAYING, with the video (rendered from

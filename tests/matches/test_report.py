@@ -8,13 +8,13 @@ import re
 import pytest
 
 from matches.cli import main
-from matches.play_figures import SUMMARY_FIGURES
+from matches.play.play_figures import SUMMARY_FIGURES
 from matches.report import detect_kind, write_report
 from matches.report.stats_report import ABLATION_MEASURES
 from matches.report.svg import Bar, bar_chart, nice_ticks, run_spans
-from matches.results import write_json_atomic
-from matches.timeline import MatchTimeline, RobotSample
-from matches.tournament import TournamentConfig, mean_interval, summarize, wilson_interval
+from matches.play.results import write_json_atomic
+from matches.play.timeline import MatchTimeline, RobotSample
+from matches.experiments.tournament import TournamentConfig, mean_interval, summarize, wilson_interval
 
 # ---- fixtures ----------------------------------------------------------------------------------------
 
@@ -276,7 +276,7 @@ def test_reports_render_in_headless_chromium(tmp_path, browser):
 
 
 def test_a_real_short_match_report_renders_with_its_video(tmp_path, browser):
-    from matches.match import MatchSetup, run_match
+    from matches.play.match import MatchSetup, run_match
 
     run_match(MatchSetup(seconds=5, seed=2, out_dir=str(tmp_path), perception="oracle", video=True, rerun=False,
                          ready_seconds=1.0, set_seconds=1.0))

@@ -6,7 +6,7 @@ import math
 import pytest
 
 from matches.arena import RobotPlacement, kickoff_formation
-from matches.match import MatchSetup, _world
+from matches.play.match import MatchSetup, _world
 
 
 def _starts(setup: MatchSetup) -> dict[str, tuple[float, float, float]]:
@@ -43,7 +43,7 @@ def test_bad_jitter_is_refused():
 
 def test_oracle_matches_differ_by_seed():
     """Before the jitter every seed played the same oracle match; now the walks differ."""
-    from matches.match import run_match
+    from matches.play.match import run_match
 
     walked = []
     for seed in (1, 2):

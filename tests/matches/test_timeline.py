@@ -2,7 +2,7 @@
 
 import pytest
 
-from matches.timeline import MatchTimeline, RobotSample, possession
+from matches.play.timeline import MatchTimeline, RobotSample, possession
 
 
 def _robot(team, xy, role="Attacker", state="Attacker.ApproachBall", status="playing", distance=0.0):

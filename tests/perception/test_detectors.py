@@ -67,7 +67,7 @@ def test_ball_above_horizon_is_rejected():
 
 def test_rendered_scenes_short():
     """A handful of real rendered scenes: the ball is found and posts are seen."""
-    from matches.perception_eval import evaluate
+    from matches.experiments.perception_eval import evaluate
 
     r = evaluate(25, seed=3)
     assert r["ball_eligible"] > 5

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from matches.perception_eval import OBSERVER, SceneGenerator, Stage
+from matches.experiments.perception_eval import OBSERVER, SceneGenerator, Stage
 from perception.ball_detector import _circles_3pts, fit_arc
 from perception.camera import CameraConfig, CameraIntrinsics, HeadCamera
 from perception.goal_detector import GoalDetector

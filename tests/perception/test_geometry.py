@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from matches.perception_eval import OBSERVER, Stage
+from matches.experiments.perception_eval import OBSERVER, Stage
 from perception.camera import CameraConfig, CameraIntrinsics, HeadCamera
 from perception.kinematics import HeadKinematics
 from perception.projection import ground_point, pixel_to_ground, project_point, project_points, sphere_from_circle

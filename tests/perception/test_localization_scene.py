@@ -1,6 +1,6 @@
 """A short version of the localization check: a few seconds of walking with the real camera."""
 
-from matches.perception_eval import localization_check
+from matches.experiments.perception_eval import localization_check
 
 
 def test_short_walk_stays_localised():

@@ -20,8 +20,8 @@ import mujoco
 import numpy as np
 
 from gait import MotionManager, MotionMode
-from matches.profiler import NO_TIMER
-from matches.robot_io import RobotIO
+from matches.play.profiler import NO_TIMER
+from matches.arena.robot_io import RobotIO
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,7 @@ class RobotAgent:
         self.total_behaviors = int(getattr(brain, "total_behaviors", 0))
 
     def use_timer(self, timer: Any) -> None:
-        """Stage timing (matches.profiler) for this agent and its perception; NO_TIMER turns it off."""
+        """Stage timing (matches.play.profiler) for this agent and its perception; NO_TIMER turns it off."""
         self.timer = timer
         perception = getattr(self.perceiver, "perception", None)
         if perception is not None and hasattr(perception, "timer"):

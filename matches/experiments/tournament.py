@@ -28,9 +28,9 @@ from dataclasses import asdict, dataclass
 from typing import Any
 from collections.abc import Callable
 
-from matches.output_dir import read_result
-from matches.play_figures import SUMMARY_FIGURES
-from matches.results import write_json_atomic
+from matches.recording.output_dir import read_result
+from matches.play.play_figures import SUMMARY_FIGURES
+from matches.play.results import write_json_atomic
 
 BACKENDS = ("local", "ray")
 
@@ -68,7 +68,7 @@ class TournamentConfig:
             raise ValueError("retries must not be negative")
         if not (math.isfinite(self.seconds) and self.seconds > 0):
             raise ValueError(f"--seconds must be positive, got {self.seconds}")
-        from matches.match import PERCEPTION_MODES
+        from matches.play.match import PERCEPTION_MODES
 
         if self.perception not in PERCEPTION_MODES:
             raise ValueError(f"unknown perception mode {self.perception!r}")
@@ -98,8 +98,8 @@ def match_dir(out_dir: str, seed: int) -> str:
 def play_match(job: MatchJob) -> dict:
     """Plays one match (in a worker process); returns a compact record. Raises on failure."""
     os.environ.setdefault("MUJOCO_GL", "egl")
-    from matches.match import MatchSetup, run_match
-    from matches.team_file import load_team_file
+    from matches.play.match import MatchSetup, run_match
+    from matches.play.team_file import load_team_file
 
     setup = MatchSetup(seconds=job.seconds, seed=job.seed, out_dir=job.out_dir, perception=job.perception,
                        video=job.video, rerun=job.rerun, home=load_team_file(job.home),
@@ -135,7 +135,7 @@ def record_of(result: dict) -> dict:
 
 
 def play_summary(records: list[dict]) -> dict:
-    """Each play figure (per 10 minutes of PLAYING, matches/play_figures.py) as a mean over the
+    """Each play figure (per 10 minutes of PLAYING, matches/play/play_figures.py) as a mean over the
     matches with its 95 % Student-t interval."""
     out = {}
     for key in SUMMARY_FIGURES:

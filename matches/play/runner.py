@@ -30,14 +30,14 @@ import numpy as np
 
 from behaviors import render_text
 from gait import JOINTS
-from matches.agent import AgentTick, RobotAgent, mirror_pose
+from matches.robot.agent import AgentTick, RobotAgent, mirror_pose
 from matches.arena import World
-from matches.broadcast import Scoreboard
-from matches.halves import HalfLog, HalfStart
-from matches.messages import MessageBus, MessageConfig
-from matches.play_figures import PlayTracker, play_figures
-from matches.physics_guard import StateCheckpoint, all_sane, is_blown_up, place_standing, robot_slices
-from matches.profiler import NO_TIMER
+from matches.recording.broadcast import Scoreboard
+from matches.play.halves import HalfLog, HalfStart
+from matches.robot.messages import MessageBus, MessageConfig
+from matches.play.play_figures import PlayTracker, play_figures
+from matches.arena.physics_guard import StateCheckpoint, all_sane, is_blown_up, place_standing, robot_slices
+from matches.play.profiler import NO_TIMER
 from matches.referee import (
     FALLEN_PENALTY_REASON,
     EndsChanged,
@@ -53,9 +53,9 @@ from matches.referee import (
     Restart,
     RobotTruth,
 )
-from matches.results import write_json_atomic
-from matches.stats import RobotStats, TeamContacts, TeamRoleMonitor, team_summary
-from matches.timeline import MatchTimeline, RobotSample
+from matches.play.results import write_json_atomic
+from matches.play.stats import RobotStats, TeamContacts, TeamRoleMonitor, team_summary
+from matches.play.timeline import MatchTimeline, RobotSample
 
 log = logging.getLogger("hsm_soccer.match")
 
@@ -110,7 +110,7 @@ class MatchRunner:
         self.world = world
         #: matches.recording.match_log.MatchLogWriter: positions and overlay text at its own rate.
         self.match_log = match_log
-        #: Stage timing (matches.profiler.StageTimer) for `hsm-soccer bench`; NO_TIMER costs nothing.
+        #: Stage timing (matches.play.profiler.StageTimer) for `hsm-soccer bench`; NO_TIMER costs nothing.
         self.timer = timer
         for agent in agents.values():
             agent.use_timer(timer)

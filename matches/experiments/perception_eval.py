@@ -32,7 +32,7 @@ from perception.pipeline import FramePerception
 from robot_models import joint_names
 from robot_models.proprioception import SensorReader
 
-from .arena import FieldSpec, RobotPlacement, TeamSetup, WorldConfig, build_world
+from matches.arena import FieldSpec, RobotPlacement, TeamSetup, WorldConfig, build_world
 
 OBSERVER = "home_1"
 DISTRACTORS = ("home_2", "home_3", "away_1", "away_2", "away_3")

@@ -6,7 +6,7 @@ the default team over the same seeds; DIR/ablation.json (schema: docs/ablation.m
 Variants are team files shipped in the package (matches/teams/ablation/<name>.toml), each the
 default team with one thing changed. Every variant plays home against the default team away, on
 seeds SEED .. SEED+N-1; match k of variant v writes DIR/<v>/matches/seed_<k>/result.json. All
-4 x N matches share one pool (matches.tournament.play_jobs): finished matches are skipped on a
+4 x N matches share one pool (matches.experiments.tournament.play_jobs): finished matches are skipped on a
 rerun, a failed one is retried once.
 """
 
@@ -18,9 +18,9 @@ from dataclasses import dataclass
 from importlib import resources
 from collections.abc import Callable
 
-from matches.play_figures import SUMMARY_FIGURES
-from matches.results import write_json_atomic, write_text_atomic
-from matches.tournament import (
+from matches.play.play_figures import SUMMARY_FIGURES
+from matches.play.results import write_json_atomic, write_text_atomic
+from matches.experiments.tournament import (
     MatchJob,
     TournamentConfig,
     match_dir,

@@ -8,7 +8,7 @@
 
 Each configuration runs in a fresh child process, so its peak memory (getrusage's ru_maxrss of
 that child) is its own and one configuration's caches cannot speed up another. The matches run
-with a matches.profiler.StageTimer, which reports where the wall time went.
+with a matches.play.profiler.StageTimer, which reports where the wall time went.
 """
 
 from __future__ import annotations
@@ -29,9 +29,9 @@ def _physics_only(seconds: float) -> dict:
     import numpy as np
 
     from gait import JOINTS
-    from matches.match import MatchSetup, _world
-    from matches.profiler import StageTimer
-    from matches.robot_io import RobotIO
+    from matches.play.match import MatchSetup, _world
+    from matches.play.profiler import StageTimer
+    from matches.arena.robot_io import RobotIO
 
     world = _world(MatchSetup())
     data = world.make_data()
@@ -51,8 +51,8 @@ def _physics_only(seconds: float) -> dict:
 
 
 def _match(name: str, seconds: float, seed: int) -> dict:
-    from matches.match import MatchSetup, run_match
-    from matches.profiler import StageTimer
+    from matches.play.match import MatchSetup, run_match
+    from matches.play.profiler import StageTimer
 
     outputs = name == "camera+outputs"
     perception = "oracle" if name == "oracle" else "camera"
@@ -87,7 +87,7 @@ def run_bench(seconds: float, seed: int = 1, configs: tuple[str, ...] = CONFIGS,
     rows = {}
     for name in configs:
         log(f"running {name} ({seconds:g} s simulated) ...")
-        proc = subprocess.run([sys.executable, "-m", "matches.bench", name, repr(float(seconds)), str(seed)],
+        proc = subprocess.run([sys.executable, "-m", "matches.experiments.bench", name, repr(float(seconds)), str(seed)],
                               capture_output=True, text=True)
         lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
         if proc.returncode != 0 or not lines:
@@ -133,5 +133,5 @@ def format_report(report: dict) -> str:
     return "\n".join(lines)
 
 
-if __name__ == "__main__":  # the child: python -m matches.bench CONFIG SECONDS SEED
+if __name__ == "__main__":  # the child: python -m matches.experiments.bench CONFIG SECONDS SEED
     print(json.dumps(run_child(sys.argv[1], float(sys.argv[2]), int(sys.argv[3]))))

@@ -36,7 +36,7 @@ from behaviors.soccer.sensors import (
 )
 from gait import JOINTS
 from gait.kicks import KICK_TYPES
-from matches.agent import mirror_pose, mirror_xy
+from matches.robot.agent import mirror_pose, mirror_xy
 from robot_models.pitch import BallSpec, FieldSpec
 from perception.obstacle_memory import ObstacleMemory
 from perception.world_model import Odometry, OracleTruth

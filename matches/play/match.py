@@ -19,17 +19,17 @@ import numpy as np
 
 from behaviors.soccer import build_soccer_robot
 from gait import ManagerConfig, MotionManager, reset_placo_random
-from matches.agent import RobotAgent
+from matches.robot.agent import RobotAgent
 from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation
-from matches.messages import MessageConfig
-from matches.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain, field_dims
-from matches.profiler import NO_TIMER
+from matches.robot.messages import MessageConfig
+from matches.robot.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain, field_dims
+from matches.play.profiler import NO_TIMER
 from matches.recording.camera_policy import DEFAULT_CAMERA_POLICY, camera_policy
 from matches.recording.live import LiveConfig
 from matches.referee import RefereeConfig
-from matches.robot_io import RobotIO
-from matches.runner import MatchRunner, RunnerConfig
-from matches.team_file import TeamFile
+from matches.arena.robot_io import RobotIO
+from matches.play.runner import MatchRunner, RunnerConfig
+from matches.play.team_file import TeamFile
 
 PERCEPTION_MODES = ("camera", "oracle", "noisy-oracle")
 
@@ -219,7 +219,7 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
               stop_when: Callable[[MatchRunner], bool] | None = None, timer: Any = None) -> dict:
     """Runs the match; writes result.json (and match.mp4, match.rrd) into setup.out_dir if given.
 
-    `timer` (a matches.profiler.StageTimer) collects where the wall time goes; None: not timed.
+    `timer` (a matches.play.profiler.StageTimer) collects where the wall time goes; None: not timed.
     """
     reset_placo_random()  # the same seed plays the same match whatever ran before in this process
     live = None

@@ -18,7 +18,7 @@ import contextlib
 import time
 from typing import Any
 
-#: The stages a match is cut into (matches/runner.py, matches/agent.py, matches/perceiver.py,
+#: The stages a match is cut into (matches/play/runner.py, matches/robot/agent.py, matches/robot/perceiver.py,
 #: perception/robot_perception.py), in report order.
 STAGES = (
     "physics",               # mj_step
