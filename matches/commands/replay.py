@@ -25,8 +25,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default=None, metavar="FILE.mp4",
                    help="the video to write (default DIR/replay.mp4, or a name that says the camera and range)")
     p.add_argument("--highlights", action="store_true",
-                   help="instead of one video: a clip of each goal (DIR/highlights/goal_N.mp4, from "
-                        "--before s before the goal to --after s after)")
+                   help="instead of one video: a clip of each goal and shot (DIR/highlights/goal_N.mp4, "
+                        "shot_N.mp4, from --before s before it to --after s after)")
     p.add_argument("--before", type=float, default=6.0, help="highlight seconds before a goal (default 6)")
     p.add_argument("--after", type=float, default=3.0, help="highlight seconds after a goal (default 3)")
     p.set_defaults(func=run)
@@ -45,9 +45,9 @@ def run(args: argparse.Namespace) -> int:
 
             clips = write_highlights(args.dir, options, before_s=args.before, after_s=args.after)
             for clip in clips:
-                print(f"  {clip['path']}  ({clip['frames']} frames, goal at {clip['goal_t']:.1f} s)")
+                print(f"  {clip['path']}  ({clip['frames']} frames, {clip['kind']} at {clip['t']:.1f} s)")
             if not clips:
-                print(f"  no goals in {args.dir}: no highlights written")
+                print(f"  no goals or shots in {args.dir}: no highlights written")
             return 0
         out = args.out or os.path.join(args.dir, default_video_name(options))
         check_video_path(out)

@@ -284,7 +284,7 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
                 close()
         if rig is not None:
             rig.close()
-    if out and match_log is not None and setup.highlights and result.get("goals"):
+    if out and match_log is not None and setup.highlights and (result.get("goals") or result.get("shot_events")):
         _write_highlights(out, setup)
     return result
 

@@ -87,6 +87,8 @@ class PlayTracker:
     playing_s: float = 0.0
     idle_s: float = 0.0
     shots: dict[str, int] = field(default_factory=dict)
+    #: Each shot as it was counted: {"t", "team", "robot"} (result.json "shot_events", highlights).
+    shot_events: list[dict] = field(default_factory=list)
     _kicks: list[_Kick] = field(default_factory=list)
     _last_touch_t: float | None = None
     _last_toucher: str | None = None
@@ -122,6 +124,7 @@ class PlayTracker:
             if self._last_toucher == k.robot and path_reaches_goal(
                     ball[0], ball[1], roll[0], roll[1], k.attack_sign, self.spec, self.ball_radius):
                 self.shots[k.team] = self.shots.get(k.team, 0) + 1
+                self.shot_events.append({"t": round(t, 3), "team": k.team, "robot": k.robot})
                 continue
             kept.append(k)
         self._kicks = kept

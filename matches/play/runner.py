@@ -572,6 +572,7 @@ class MatchRunner:
         return {
             "score": dict(self.referee.score),
             "goals": list(self.goals),
+            "shot_events": list(self.play.shot_events),
             "halves": self.half_log.as_list(list(self.goals), dict(self.play.shots), sim),
             "play": play_figures(self.play, dict(self.referee.score), list(robots.values()), teams,
                                  self.fallen_penalties),

@@ -182,6 +182,11 @@ def _highlights(folder: str) -> list[dict]:
     return read_highlights(folder)
 
 
+def _clip_name(clip: dict) -> str:
+    """"goal 2", "shot 1": from the clip's file name (highlights/goal_2.mp4)."""
+    return os.path.splitext(os.path.basename(clip["file"]))[0].replace("_", " ")
+
+
 def _video_section(out_dir: str) -> str:
     parts = []
     has_log = os.path.isfile(os.path.join(out_dir, "match.mlog"))
@@ -196,9 +201,8 @@ def _video_section(out_dir: str) -> str:
     if clips:
         items = "".join(
             f'<figure class="clip"><video controls preload="metadata" src="{esc(c["file"])}"></video>'
-            f'<figcaption>goal {k}: {esc(c.get("team"))} at {fmt(c.get("goal_t"), 4)} s '
-            f'(half {esc(c.get("half"))}, {esc(c.get("scorer") or "?")})</figcaption></figure>'
-            for k, c in enumerate(clips, start=1))
+            f'<figcaption>{esc(_clip_name(c))}: {esc(c.get("team"))} at {fmt(c.get("t"), 4)} s '
+            f'({esc(c.get("scorer") or "?")})</figcaption></figure>' for c in clips)
         parts.append(f"<h3>Highlights</h3>{items}")
     if os.path.isfile(os.path.join(out_dir, "match.rrd")):
         parts.append("<p>The rerun recording is match.rrd in this folder (open it with "
@@ -230,6 +234,5 @@ def match_links(folder: str, rel: str) -> Raw:
     links = [f'<a href="{esc(rel + "/" + name)}">{label}</a>'
              for name, label in (("report.html", "report"), ("result.json", "result.json"), ("match.mp4", "video"))
              if os.path.isfile(os.path.join(folder, name))]
-    links += [f'<a href="{esc(rel + "/" + c["file"])}">goal {k}</a>'
-              for k, c in enumerate(_highlights(folder), start=1)]
+    links += [f'<a href="{esc(rel + "/" + c["file"])}">{esc(_clip_name(c))}</a>' for c in _highlights(folder)]
     return Raw(" ".join(links))

@@ -35,6 +35,7 @@ def test_a_kick_that_sends_the_ball_at_the_goal_counts_one_shot_for_the_kickers_
     tr = PlayTracker(SPEC, R)
     _roll(tr, 0.0, 2.0, (2.5, 0.2), (2.0, 0.0), touching={"home_2"}, kicks=[("home_2", "home", +1.0)])
     assert tr.shots == {"home": 1}
+    assert [(e["team"], e["robot"]) for e in tr.shot_events] == [("home", "home_2")] and 0 <= tr.shot_events[0]["t"] < 2
 
 
 def test_a_kick_sent_wide_or_a_ball_touched_by_another_robot_first_is_no_shot():

@@ -151,9 +151,9 @@ def test_a_match_with_a_goal_cuts_its_clip_and_its_report_shows_it(played):
     from matches.report import write_report
     from matches.report.match_report import match_links
 
-    clips = read_highlights(str(folder))
-    assert [c["goal_t"] for c in clips] == [g["t"] for g in result["goals"]]
-    goal_t, end = clips[0]["goal_t"], open_match_log(str(folder)).end
+    clips = [c for c in read_highlights(str(folder)) if c["kind"] == "goal"]
+    assert [c["t"] for c in clips] == [g["t"] for g in result["goals"]]
+    goal_t, end = clips[0]["t"], open_match_log(str(folder)).end
     seconds = min(goal_t + 3.0, end) - (goal_t - 6.0)  # 6 s before to 3 s after, or the match's end
     assert probe_video(str(folder / clips[0]["file"]))["frames"] == int(seconds * 25 + 1e-6) + 1
     html = open(write_report(str(folder))).read()
@@ -166,10 +166,10 @@ def test_highlights_give_a_clip_of_each_goal_linked_from_an_index(played, tmp_pa
     copy = tmp_path / "match"
     shutil.copytree(folder, copy)
     assert main(["replay", str(copy), "--highlights", "--before", "2", "--after", "1", "--fps", "10"]) == 0
-    index = json.loads((copy / "highlights" / "index.json").read_text())
+    index = [c for c in json.loads((copy / "highlights" / "index.json").read_text()) if c["kind"] == "goal"]
     assert len(index) == len(result["goals"])
     clip = index[0]
-    assert clip["goal_t"] == result["goals"][0]["t"] and clip["team"] == "home"
+    assert clip["t"] == result["goals"][0]["t"] and clip["team"] == "home"
     assert probe_video(str(copy / clip["file"]))["frames"] == clip["frames"] == 31
 
 
@@ -192,3 +192,14 @@ def test_replay_bad_options_are_one_clear_line_and_exit_2(played, tmp_path, caps
 def test_replay_of_a_folder_without_a_log_says_why(tmp_path, capsys):
     assert main(["replay", str(tmp_path)]) == 2
     assert "has no match log" in capsys.readouterr().err
+
+
+def test_highlights_take_goals_and_shots_leaving_a_goals_own_shot_to_its_clip(tmp_path):
+    from matches.recording.highlights import moments_of
+
+    (tmp_path / "result.json").write_text(json.dumps({
+        "goals": [{"t": 20.0, "team": "home", "scorer": "home_2", "half": 1}],
+        "shot_events": [{"t": 17.5, "team": "home", "robot": "home_2"}, {"t": 40.0, "team": "away", "robot": "away_2"},
+                        {"t": 19.0, "team": "away", "robot": "away_3"}]}))
+    moments = moments_of(str(tmp_path), before_s=6.0)
+    assert [(m["kind"], m["t"]) for m in moments] == [("shot", 19.0), ("goal", 20.0), ("shot", 40.0)]
