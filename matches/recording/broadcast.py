@@ -64,7 +64,7 @@ class PendingFrame:
 
     __slots__ = ("ticket", "board", "labels", "marks")
 
-    def __init__(self, ticket, board: Scoreboard | str, labels: list[tuple[str, tuple[int, int], str]],
+    def __init__(self, ticket, board: Scoreboard, labels: list[tuple[str, tuple[int, int], str]],
                  marks: list[tuple[str, str, tuple[int, int], tuple[int, int] | None]] = ()):
         self.ticket, self.board, self.labels = ticket, board, labels
         #: Belief markers in pixels: (robot, "ball" or "pose", point, arrow tip or None).
@@ -142,7 +142,7 @@ class BroadcastView:
         ball = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "ball")
         self._ball_radius = float(model.geom_size[ball][0]) if ball >= 0 else 0.0
 
-    def request(self, data: mujoco.MjData, board: Scoreboard | str, labels: dict[str, str],
+    def request(self, data: mujoco.MjData, board: Scoreboard, labels: dict[str, str],
                 beliefs: dict[str, list] | None = None) -> PendingFrame:
         """Starts a frame of `data` now (everything read from `data` is read here). `beliefs`:
         each robot's [ball x, y, confidence, pose x, y, yaw] (MatchRunner.beliefs), drawn if given."""
@@ -190,12 +190,8 @@ class BroadcastView:
         self._draw_labels(image, pending.labels, top=bug_bottom + 2)
         return image
 
-    def _draw_board(self, image: np.ndarray, board: Scoreboard | str) -> int:
+    def _draw_board(self, image: np.ndarray, board: Scoreboard) -> int:
         """The score bug, top left; returns its bottom edge."""
-        if isinstance(board, str):  # a plain header line
-            cv2.rectangle(image, (0, 0), (self.width, 30), (20, 20, 20), thickness=-1)
-            cv2.putText(image, board, (10, 21), _FONT, 0.6, (255, 255, 255), 1, cv2.LINE_AA)
-            return 30
         x, y = 12, 10
         home, away = board.teams
         cells = [(home.upper(), TEAM_TEXT_RGB.get(home, (230, 230, 230))),
@@ -234,8 +230,8 @@ class BroadcastView:
                 cv2.putText(image, line, (x + 4, y + _LABEL_LINE * (k + 1)), _FONT, _LABEL_SCALE, color, 1,
                             cv2.LINE_AA)
 
-    def frame(self, data: mujoco.MjData, board: Scoreboard | str, labels: dict[str, str]) -> np.ndarray:
-        """An RGB frame with the score bug (or a plain header line) and a label over each robot."""
+    def frame(self, data: mujoco.MjData, board: Scoreboard, labels: dict[str, str]) -> np.ndarray:
+        """An RGB frame with the score bug and a label over each robot."""
         return self.finish(self.request(data, board, labels))
 
     def close(self) -> None:

@@ -62,6 +62,12 @@ class ReplayOptions:
             raise ValueError(f"the video size must be even and at least 64x64, got {self.width}x{self.height}")
 
 
+def _every_frame(start: float, end: float, fps: int) -> np.ndarray:
+    """start, start + 1/fps, ... up to `end` inclusive (to a microsecond); empty if `end` is before `start`."""
+    count = int(np.floor((end - start) * fps + 1e-6)) + 1
+    return start + np.arange(max(count, 0)) / fps
+
+
 def frame_times(log: MatchLog, options: ReplayOptions) -> np.ndarray:
     """The simulated times the video's frames show: every 1/fps from --from to --to inclusive,
     clipped to what the log holds."""
@@ -70,8 +76,7 @@ def frame_times(log: MatchLog, options: ReplayOptions) -> np.ndarray:
     if end < start:
         raise MatchLogError(f"the log holds {log.start:.1f}-{log.end:.1f} s of the match: --from/--to "
                             f"({options.t_from}, {options.t_to}) select nothing in it")
-    count = int(np.floor((end - start) * options.fps + 1e-6)) + 1
-    return start + np.arange(count) / options.fps
+    return _every_frame(start, end, options.fps)
 
 
 def _free_xy(model: mujoco.MjModel, frames: LogFrames, body: str) -> np.ndarray:
@@ -273,9 +278,8 @@ def follow(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(),
                     next_t = log.start
                 # What the moving camera's window needs is in, unless the log is complete.
                 horizon = log.end if log.complete else log.end - options.smoothing_s - 1.0 / log.rate_hz
-                count = int(np.floor((horizon - next_t) * options.fps + 1e-6)) + 1
-                if count > 0 and (log.complete or (horizon - next_t) >= batch_s):
-                    times = next_t + np.arange(count) / options.fps
+                times = _every_frame(next_t, horizon, options.fps)
+                if len(times) and (log.complete or (horizon - next_t) >= batch_s):
                     renderer.render(_window(log, times, options), times)
                     next_t = float(times[-1]) + 1.0 / options.fps
                     continue
@@ -285,7 +289,7 @@ def follow(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(),
             quiet = 0 if grew else quiet + 1
             if parent_gone and quiet >= 3:
                 if log is not None and log.chunks and renderer is not None:
-                    times = next_t + np.arange(int(np.floor((log.end - next_t) * options.fps + 1e-6)) + 1) / options.fps
+                    times = _every_frame(next_t, log.end, options.fps)
                     if len(times) and times[0] <= log.end:
                         renderer.render(_window(log, times, options), times)
                 break
