@@ -54,6 +54,9 @@ def load_team_file(path: str | None) -> TeamFile:
         except tomllib.TOMLDecodeError as exc:
             raise ValueError(f"{path}: not valid TOML: {exc}") from None
     raw = dict(data)
+    stray = sorted(key for key in data if key in {"robots", "brain"})
+    if stray:
+        raise ValueError(f"{path}: {stray[0]!r} belongs in the [lineup] table; write [lineup] above it")
     lineup = dict(data.pop("lineup", {}))
     known = {"robots", "brain"}
     unknown = set(lineup) - known
