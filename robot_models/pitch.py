@@ -2,7 +2,7 @@
 
 The one description of them: the arena builds the world from it, the referee judges by it,
 perception's field model and detectors read it, and matches/ fills the behaviours' field
-dimensions (behaviors.soccer.FieldDims) from it. tests/test_pitch_numbers.py fails if a field or
+dimensions (behaviors.soccer.FieldDims) from it. tests/robot_models/test_pitch_numbers.py fails if a field or
 ball number is written anywhere else.
 """
 

@@ -1,7 +1,7 @@
 """Imports go one way (the README's layout table): each layer imports only the layers below it.
 
 robot_models/ imports none of ours; gait/ and perception/ only robot_models; behaviors/ none of
-ours (and no simulator: tests/behaviors/test_bhv_imports.py); matches/ anything."""
+ours (and no simulator: tests/behaviors/engine/test_bhv_imports.py); matches/ anything."""
 
 import ast
 import pathlib

@@ -15,7 +15,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, NamedTuple
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 
 from .conditions import condition_name
 from .errors import HierarchyError
@@ -196,3 +196,50 @@ class Behavior:
              **kwargs: Any) -> Behavior:
         """A one-state command behavior; the VAs it writes are its policies' keys."""
         return cls(name, [ControlState(state, policies=policies)], writes=tuple(policies), **kwargs)
+
+
+# --- the one traversal of the static hierarchy ----------------------------------------------------
+def definitions(behaviors: Iterable[Behavior]) -> dict[str, Behavior]:
+    """All definitions by name: those given and every one given inline in ``activates`` below
+    them. Two different behaviors may not share a name."""
+    defs: dict[str, Behavior] = {}
+    todo: list[Behavior] = list(behaviors)
+    while todo:
+        b = todo.pop(0)
+        if not isinstance(b, Behavior):
+            raise HierarchyError(f"expected a Behavior, got {b!r}")
+        have = defs.setdefault(b.name, b)
+        if have is not b and have != b:
+            raise HierarchyError(f"two different behaviors are named {b.name!r}")
+        if have is b:
+            todo.extend(sub for st in b.states for sub in st.inline if sub.name not in defs)
+    return defs
+
+
+class Visit(NamedTuple):
+    """One step of `preorder`: `behavior`, reached from `parent`'s state `state` at `depth`;
+    `first` is False where a reused behavior is reached again (it is not expanded twice)."""
+
+    behavior: str
+    depth: int
+    parent: str | None
+    state: str | None
+    first: bool
+
+
+def preorder(behaviors: Mapping[str, Behavior], root: str) -> Iterator[Visit]:
+    """The static hierarchy from `root`, depth first: a behavior, then the sub-behaviors its
+    states activate, state by state in declaration order. What the HSM's flat mode runs, and
+    the order the exporters draw."""
+    seen: set[str] = set()
+    stack = [Visit(root, 0, None, None, True)]
+    while stack:
+        visit = stack.pop()
+        if visit.behavior in seen:
+            yield visit._replace(first=False)
+            continue
+        seen.add(visit.behavior)
+        yield visit
+        below = [Visit(sub, visit.depth + 1, visit.behavior, st.name, True)
+                 for st in behaviors[visit.behavior].states for sub in st.activates]
+        stack.extend(reversed(below))

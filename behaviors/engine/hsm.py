@@ -31,12 +31,13 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 from collections.abc import Callable, Iterable, Mapping, Sequence
 
 from .actuators import ActuatorSet, VirtualActuator
-from .behavior import Behavior, Command, ControlState
+from .behavior import Behavior, Command, ControlState, definitions, preorder
 from .conditions import Condition
 from .context import BehaviorContext
 from .errors import BehaviorError, FusionError, HierarchyError
@@ -84,22 +85,6 @@ def _raw(cond: Callable[..., Any]) -> Callable[..., Any]:
     return cond.fn if type(cond) is Condition else cond
 
 
-def _collect(root: str | Behavior, behaviors: Iterable[Behavior]) -> dict[str, Behavior]:
-    """All definitions by name: those given, the root, and any given inline in ``activates``."""
-    defs: dict[str, Behavior] = {}
-    todo: list[Behavior] = list(behaviors) + ([root] if isinstance(root, Behavior) else [])
-    while todo:
-        b = todo.pop(0)
-        if not isinstance(b, Behavior):
-            raise HierarchyError(f"expected a Behavior, got {b!r}")
-        have = defs.setdefault(b.name, b)
-        if have is not b and have != b:
-            raise HierarchyError(f"two different behaviors are named {b.name!r}")
-        if have is b:
-            todo.extend(sub for st in b.states for sub in st.inline if sub.name not in defs)
-    return defs
-
-
 def _check_cycles(defs: Mapping[str, Behavior], root: str) -> None:
     """Raise on a cycle, naming it as behavior[state] hops (searched from the root first)."""
     grey, black = 1, 2
@@ -125,6 +110,17 @@ def _check_cycles(defs: Mapping[str, Behavior], root: str) -> None:
             visit(name)
 
 
+@dataclass
+class _Walk:
+    """What one tick's arbitration did: the behaviors it visited (with depth and parent), those
+    it activated, the transitions that fired, and the parents of behaviors reached twice."""
+
+    visits: list[tuple[BehaviorContext, int, str | None]] = field(default_factory=list)
+    activated: list[str] = field(default_factory=list)
+    fired: list[TransitionRecord] = field(default_factory=list)
+    extra: dict[str, list[str]] = field(default_factory=dict)
+
+
 class HSM:
     """One robot's behavior engine: a validated hierarchy plus its runtime state.
 
@@ -147,7 +143,7 @@ class HSM:
             self.actuators = ActuatorSet.from_config(actuators)
         else:
             self.actuators = ActuatorSet(actuators)
-        defs = _collect(root, behaviors)
+        defs = definitions([*behaviors, root] if isinstance(root, Behavior) else behaviors)
         self.root: str = root.name if isinstance(root, Behavior) else root
         if self.root not in defs:
             raise HierarchyError(f"root behavior {self.root!r} is not defined; have {sorted(defs)}")
@@ -185,21 +181,7 @@ class HSM:
                     for i, t in enumerate(st.transitions))
         self._nodes = nodes
         self._writes = {n: frozenset(b.writes) for n, b in defs.items()}
-        self._flat_order = self._reachable(nodes[self.root], compiled)
-
-    @staticmethod
-    def _reachable(root: BehaviorContext, compiled: Mapping[str, Mapping[str, _CState]]) -> tuple[BehaviorContext, ...]:
-        """Every behavior any state can activate, from ``root``: pre-order, each once."""
-        seen: dict[str, BehaviorContext] = {}
-        stack = [root]
-        while stack:
-            node = stack.pop()
-            if node.behavior in seen:
-                continue
-            seen[node.behavior] = node
-            for cs in reversed(list(compiled[node.behavior].values())):
-                stack.extend(c for c in cs.children_rev if c.behavior not in seen)
-        return tuple(seen.values())
+        self._flat_order = tuple(nodes[v.behavior] for v in preorder(defs, self.root) if v.first)
 
     @property
     def total_behaviors(self) -> int:
@@ -238,7 +220,9 @@ class HSM:
 
     # --- the tick -----------------------------------------------------------------------------
     def tick(self, sensors: Any, now: float) -> TickResult:
-        """Advance one tick at simulated time ``now`` (seconds) with a read-only sensor snapshot."""
+        """Advance one tick at simulated time ``now`` (seconds) with a read-only sensor snapshot:
+        arbitration picks the active behaviors, flattening collects their requests, and each
+        virtual actuator fuses its own (paper section 3)."""
         now = float(now)
         if not math.isfinite(now) or now < self._now:
             raise ValueError(f"tick time must be finite and non-decreasing: got {now} after {self._now}")
@@ -246,117 +230,77 @@ class HSM:
         self._tick += 1
         stamp = self._tick
         self._now = now
-        fired: list[TransitionRecord] = []
-        activated: list[str] = []
-        visits: list[tuple[BehaviorContext, int, str | None]] = []
-        extra: dict[str, list[str]] = {}
-
-        # 1. arbitration: top-down, depth-first pre-order, one transition per behavior at most
-        stack: list[tuple[BehaviorContext, int, str | None]] = [(self._nodes[self.root], 0, None)]
-        flat = self.hierarchy == "flat"
-        if flat:
-            stack = []
-            self._tick_flat(sensors, now, stamp, fired, activated, visits)
+        walk = _Walk()
+        arbitrate = self._arbitrate_flat if self.hierarchy == "flat" else self._arbitrate_hierarchy
         try:
-            while stack:
-                node, depth, parent = stack.pop()
-                if node.stamp == stamp:  # reused behavior, already ran this tick
-                    extra.setdefault(node.behavior, []).append(parent)  # type: ignore[arg-type]
-                    continue
-                node.stamp = stamp
-                node.now = now
-                if not node.active:
-                    node.active = True
-                    activated.append(node.behavior)
-                    if node.definition.keep_state and node.activated_at > -math.inf:
-                        node.resume(now)
-                    else:
-                        node.restart(now)
-                visits.append((node, depth, parent))
-                if node.latch_steps or node.cstate.transitions:
-                    self._arbitrate(node, sensors, now, fired)
-                if node.cstate.children:
-                    d1, me = depth + 1, node.behavior
-                    stack.extend([(child, d1, me) for child in node.cstate.children_rev])
+            arbitrate(sensors, now, stamp, walk)
         except BaseException:
             # keep the runtime consistent for the next tick: whatever got activated is tracked
-            self._order = list(dict.fromkeys(self._order + [v[0] for v in visits]))
-            self._log.extend(fired)
+            self._order = list(dict.fromkeys(self._order + [v[0] for v in walk.visits]))
+            self._log.extend(walk.fired)
             raise
-
         deactivated = []
         for node in self._order:
             if node.stamp != stamp:
                 node.active = False
                 deactivated.append(node.behavior)
-        self._order = order = [v[0] for v in visits]
-
-        # 2. flattening: every policy on the activation path writes its request
-        reqs: dict[str, list[Request]] = {va.name: [] for va in self._vas}
-        defaults: list[tuple[BehaviorContext, Request]] = []
-        for node in order:
-            cs = node.cstate
-            for va, fn, const, weight, prio, overridable in cs.policies:
-                try:
-                    value = fn if const else fn(sensors, node)
-                except Exception as exc:
-                    raise self._error(node, f"policy for virtual actuator {va!r}", exc) from exc
-                if value.__class__ is Command:
-                    req = self._request(node, va, value, weight, prio)
-                else:
-                    req = _new(Request, (node.behavior, cs.name, va, value, weight, prio))
-                reqs[va].append(req)
-                if overridable and cs.children and req.value is not None and not flat:
-                    defaults.append((node, req))
-            if cs.joint is not None:
-                self._run_joint(node, sensors, reqs)
-        overridden = self._apply_defaults(defaults, reqs) if defaults else {}
-
-        # 3. fusion, one mechanism per VA
-        commands: dict[str, Any] = {}
-        results = {}
-        for va in self._vas:
-            res = self._fuse(va, reqs[va.name])
-            if va.name in overridden:
-                # built directly: dataclasses.replace introspects the fields on every call
-                res = res.__class__(res.va, res.command, res.trace + tuple(overridden[va.name]), res.detail)
-            results[va.name] = res
-            commands[va.name] = res.command
-
+        self._order = order = [v[0] for v in walk.visits]
+        reqs, overridden = self._flatten(order, sensors)
+        commands, results = self._fuse_all(reqs, overridden)
         path = tuple([_new(ActivationRecord, (n.behavior, n.cstate.name, d, p, now - n.entered_at,
                                               now - n.activated_at, n.params, n.cstate.child_names,
-                                              tuple(extra[n.behavior]) if n.behavior in extra else ()))
-                      for n, d, p in visits])
-        self._log.extend(fired)
+                                              tuple(walk.extra[n.behavior]) if n.behavior in walk.extra else ()))
+                      for n, d, p in walk.visits])
+        self._log.extend(walk.fired)
         result = TickResult(stamp, now, MappingProxyType(commands), MappingProxyType(results), path,
-                            tuple(fired), tuple(activated), tuple(deactivated))
+                            tuple(walk.fired), tuple(walk.activated), tuple(deactivated))
         for obs in self.observers:
             obs(result)
         return result
 
-    def _tick_flat(self, sensors: Any, now: float, stamp: int, fired: list[TransitionRecord],
-                   activated: list[str], visits: list[tuple[BehaviorContext, int, str | None]]) -> None:
-        """``hierarchy="flat"``: every behavior runs its own FSA; none selects another."""
-        try:
-            for node in self._flat_order:
-                node.stamp = stamp
-                node.now = now
-                if not node.active:
-                    node.active = True
-                    activated.append(node.behavior)
+    # 1. arbitration -------------------------------------------------------------------------------
+    def _arbitrate_hierarchy(self, sensors: Any, now: float, stamp: int, walk: _Walk) -> None:
+        """Top-down, depth-first pre-order from the root, one transition per behavior at most: a
+        behavior runs only while its parent's state activates it."""
+        stack: list[tuple[BehaviorContext, int, str | None]] = [(self._nodes[self.root], 0, None)]
+        while stack:
+            node, depth, parent = stack.pop()
+            if node.stamp == stamp:  # reused behavior, already ran this tick
+                walk.extra.setdefault(node.behavior, []).append(parent)  # type: ignore[arg-type]
+                continue
+            node.stamp = stamp
+            node.now = now
+            if not node.active:
+                node.active = True
+                walk.activated.append(node.behavior)
+                if node.definition.keep_state and node.activated_at > -math.inf:
+                    node.resume(now)
+                else:
                     node.restart(now)
-                elif node.cstate.final:  # done with its task and nobody to restart it: again
-                    node.restart(now)
-                visits.append((node, 0, None))
-                if node.latch_steps or node.cstate.transitions:
-                    self._arbitrate(node, sensors, now, fired)
-        except BaseException:
-            self._order = list(dict.fromkeys(self._order + [v[0] for v in visits]))
-            self._log.extend(fired)
-            raise
+            walk.visits.append((node, depth, parent))
+            if node.latch_steps or node.cstate.transitions:
+                self._step(node, sensors, now, walk.fired)
+            if node.cstate.children:
+                d1, me = depth + 1, node.behavior
+                stack.extend([(child, d1, me) for child in node.cstate.children_rev])
 
-    def _arbitrate(self, node: BehaviorContext, sensors: Any, now: float,
-                   fired: list[TransitionRecord]) -> None:
+    def _arbitrate_flat(self, sensors: Any, now: float, stamp: int, walk: _Walk) -> None:
+        """``hierarchy="flat"`` (the ablation): every behavior runs its own FSA; none selects another."""
+        for node in self._flat_order:
+            node.stamp = stamp
+            node.now = now
+            if not node.active:
+                node.active = True
+                walk.activated.append(node.behavior)
+                node.restart(now)
+            elif node.cstate.final:  # done with its task and nobody to restart it: again
+                node.restart(now)
+            walk.visits.append((node, 0, None))
+            if node.latch_steps or node.cstate.transitions:
+                self._step(node, sensors, now, walk.fired)
+
+    def _step(self, node: BehaviorContext, sensors: Any, now: float,
+              fired: list[TransitionRecord]) -> None:
         """Step the latches, then fire the first enabled transition of the current state."""
         plain = not self.hysteresis
         for latch, cell in node.latch_steps:
@@ -390,6 +334,49 @@ class HSM:
             fired.append(_new(TransitionRecord, (now, self._tick, node.behavior, cs.name, tr.target.name, tr.name)))
             node.enter(tr.target, now)
             return
+
+    # 2. flattening ----------------------------------------------------------------------------------
+    def _flatten(self, order: Sequence[BehaviorContext], sensors: Any
+                 ) -> tuple[dict[str, list[Request]], dict[str, list[Contribution]]]:
+        """Every policy on the activation path writes its request; an ancestor's overridable
+        default is dropped where its active subtree asks for the same VA (not in the flat mode,
+        where nothing is anyone's subtree)."""
+        flat = self.hierarchy == "flat"
+        reqs: dict[str, list[Request]] = {va.name: [] for va in self._vas}
+        defaults: list[tuple[BehaviorContext, Request]] = []
+        for node in order:
+            cs = node.cstate
+            for va, fn, const, weight, prio, overridable in cs.policies:
+                try:
+                    value = fn if const else fn(sensors, node)
+                except Exception as exc:
+                    raise self._error(node, f"policy for virtual actuator {va!r}", exc) from exc
+                if value.__class__ is Command:
+                    req = self._request(node, va, value, weight, prio)
+                else:
+                    req = _new(Request, (node.behavior, cs.name, va, value, weight, prio))
+                reqs[va].append(req)
+                if overridable and cs.children and req.value is not None and not flat:
+                    defaults.append((node, req))
+            if cs.joint is not None:
+                self._run_joint(node, sensors, reqs)
+        overridden = self._apply_defaults(defaults, reqs) if defaults else {}
+        return reqs, overridden
+
+    # 3. fusion ------------------------------------------------------------------------------------
+    def _fuse_all(self, reqs: Mapping[str, list[Request]], overridden: Mapping[str, list[Contribution]]
+                  ) -> tuple[dict[str, Any], dict[str, Any]]:
+        """One mechanism per VA: each fuses its own requests."""
+        commands: dict[str, Any] = {}
+        results = {}
+        for va in self._vas:
+            res = self._fuse(va, reqs[va.name])
+            if va.name in overridden:
+                # built directly: dataclasses.replace introspects the fields on every call
+                res = res.__class__(res.va, res.command, res.trace + tuple(overridden[va.name]), res.detail)
+            results[va.name] = res
+            commands[va.name] = res.command
+        return commands, results
 
     @staticmethod
     def _request(node: BehaviorContext, va: str, value: Any, weight: float, prio: float) -> Request:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, NamedTuple
 from collections.abc import Mapping
 
+from .behavior import preorder
 from .fusion import FusionResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -126,16 +127,8 @@ def _short(v: Any) -> str:
 
 
 def _ordered(hsm: HSM) -> list[str]:
-    """Behaviors reachable from the root in DFS order, then any others."""
-    out: list[str] = []
-    stack = [hsm.root]
-    while stack:
-        name = stack.pop()
-        if name in out:
-            continue
-        out.append(name)
-        subs = [c for st in hsm.behaviors[name].states for c in st.activates]
-        stack.extend(reversed(subs))
+    """Behaviors reachable from the root in the hierarchy's pre-order, then any others."""
+    out = [v.behavior for v in preorder(hsm.behaviors, hsm.root) if v.first]
     return out + [n for n in hsm.behaviors if n not in out]
 
 

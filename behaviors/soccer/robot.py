@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any
 from collections.abc import Mapping
 
-from behaviors.engine.behavior import Behavior
+from behaviors.engine.behavior import Behavior, definitions
 from behaviors.engine.hsm import HSM
 
 from .actuators import actuator_set
@@ -84,23 +84,8 @@ def build_hierarchy(config: TeamConfig = TeamConfig()) -> Behavior:
     if config.policies:  # [policies]: PolicyBehaviors in place of named sub-behaviors
         roles = apply_policies(roles, config.policies, config.base_dir)
     team = make_team(p, roles, hold=0.0) if plain else make_team(p, roles)
-    track = _find(roles["Attacker"], "TrackBall")
+    track = definitions([roles["Attacker"]])["TrackBall"]  # SET reuses the Attacker's TrackBall
     return make_game(p, team, track)
-
-
-def _find(root: Behavior, name: str) -> Behavior:
-    """A behavior object by name in a definition tree (so SET reuses the same TrackBall)."""
-    seen, stack = set(), [root]
-    while stack:
-        b = stack.pop()
-        if b.name == name:
-            return b
-        if id(b) in seen:
-            continue
-        seen.add(id(b))
-        for st in b.states:
-            stack.extend(st.inline)
-    raise ValueError(f"no behavior {name!r} under {root.name!r}")
 
 
 @dataclass

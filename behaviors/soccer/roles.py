@@ -26,7 +26,7 @@ from .geometry import norm, wrap
 from .sensors import SoccerSensors
 from .team_config import pick
 from .aim import ShotAim
-from .world import ball_field, fresh_teammates, open_aim_robot, own_ball_ok, time_to_ball
+from .world import ball_field, ball_pinned_at_goal, fresh_teammates, open_aim_robot, own_ball_ok, time_to_ball
 
 
 # --- conditions (named: the names label the transitions in logs and graphs) -----------------
@@ -50,8 +50,13 @@ class Conditions:
         def own_distance(s: SoccerSensors, ctx: Any) -> float | None:
             return s.ball.distance if own_ball_ok(s, p["lost_confidence"]) else None
 
+        @condition(name="Ball Pinned At Goal")
+        def ball_pinned(s: SoccerSensors, ctx: Any) -> bool:
+            return ball_pinned_at_goal(s, p)
+
         self.ball_found = ball_found
         self.ball_lost = ball_lost
+        self.ball_pinned = ball_pinned
         self.ball_close = Threshold("Ball Close", own_distance, enter_below=p["close_enter"],
                                     leave_above=p["close_leave"])
 
@@ -234,8 +239,17 @@ def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
     walked toward the goal; an opponent closing in (or the ball lost from the feet) ends it; and
     MarkBall: an opponent already at the ball is not pushed into (two robots lining up at one
     ball fell over each other more than anything else) but marked from the goal side until the
-    ball is free, or for at most ``mark_max_s``."""
+    ball is free, or for at most ``mark_max_s``; and
+    ChallengeBall: marked that long with the ball lying still for ``challenge_still_s`` in the
+    opponents' goal area, the goalie there is not playing it (a stand-still team's goalie with
+    the ball at its feet), so the Attacker plays it as a clearance does: approach, line up
+    goal-ward and kick as soon as the ball is in a kick region, with no marking in between,
+    until one kick is done (or ``challenge_max_s``). Anywhere on the field, or after the 5 s of
+    marking alone, taking the ball on put two robots at one ball in default matches (falls per
+    robot 1.4 -> 2.7, opponent contacts 21 -> 100 per 10 min, 300 s, seeds 0-3)."""
     kick_done = child_finished("KickBall")
+    challenge = make_clear_ball(p, k, c, name="ChallengeBall",
+                                doc="Play a ball an opponent holds but does not play: kick it, contested")
     give_way = Transition("GiveWay", c.their_set_play)
     walk_off = sk.make_walk_to_pose(p, "WalkClearOfSetPlay", targets.give_way_pose, "spacing")
     mark = sk.make_walk_to_pose(p, "WalkToMarkPose", targets.mark_pose, "attacker")
@@ -250,8 +264,15 @@ def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
         ControlState("MarkBall", activates=[mark, k.track_ball, k.avoid],
                      transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
                                   Transition("ApproachBall", ~c.opponent_on_ball, name="Ball Free"),
+                                  Transition("Challenge", after(p["mark_max_s"]) & c.ball_pinned,
+                                             name="Held, Not Played"),
                                   Transition("ApproachBall", after(p["mark_max_s"]), name="Marked Long")],
                      doc="An opponent is at the ball first: stand goal-side of it rather than push into it"),
+        ControlState("Challenge", activates=[challenge],
+                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                                  Transition("ApproachBall", kick_done, name="Challenged"),
+                                  Transition("ApproachBall", after(p["challenge_max_s"]), name="Challenged Long")],
+                     doc="The opponent at the ball has not played it: take it on"),
         ControlState("Dribble", activates=[k.dribble, k.track_ball, k.avoid],
                      transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
                                   Transition("LineUp", ~c.dribble_lane & c.ball_close, name="Lane Closed"),
@@ -275,10 +296,11 @@ def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
     ], initial="SearchBall", params=pick(p, "attacker"), doc="Field Player - Attacker (Hurdus & Hong 2009, Fig. 3)")
 
 
-def make_clear_ball(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
+def make_clear_ball(p: Mapping[str, Any], k: Skills, c: Conditions, name: str = "ClearBall",
+                    doc: str = "Clear the ball upfield") -> Behavior:
     """Approach, line up toward the opponent goal and kick, open shot or not (a clearance)."""
     kick_done = child_finished("KickBall")
-    return Behavior("ClearBall", [
+    return Behavior(name, [
         ControlState("Approach", activates=[k.walk_to_ball, k.track_ball, k.avoid],
                      transitions=[Transition("LineUp", c.ball_close)]),
         ControlState("LineUp", activates=[k.line_up, k.track_ball],
@@ -288,7 +310,7 @@ def make_clear_ball(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
                                              hold=p["contest_kick_after"])]),
         ControlState("Kick", activates=[k.kick, k.track_ball],
                      transitions=[Transition("Approach", kick_done, name="Kick Done")]),
-    ], doc="Clear the ball upfield")
+    ], doc=doc)
 
 
 def make_supporter(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:

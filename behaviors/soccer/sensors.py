@@ -58,6 +58,7 @@ class BallBelief:
     position_field: Vec2 | None = None
     velocity_field: Vec2 = (0.0, 0.0)
     seconds_since_seen: float = math.inf
+    seconds_still: float = 0.0       # how long the ball estimate has stayed at one spot (0: moving or unknown)
 
     @property
     def distance(self) -> float | None:

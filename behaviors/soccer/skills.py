@@ -23,7 +23,7 @@ from .aim import Aim, ShotAim, aim_of, fresh_aim
 from .geometry import Vec2, bearing, clamp, field_to_robot, norm, wrap
 from .sensors import KickRegion, Obstacle, SoccerSensors
 from .team_config import pick
-from .world import ball_robot, goal_target_robot, open_aim_robot, own_ball_ok, robots_around
+from .world import ball_pinned_at_goal, ball_robot, goal_target_robot, open_aim_robot, own_ball_ok, robots_around
 
 HEAD_TRACK_PRIORITY = 2.0
 HEAD_LOOK_PRIORITY = 1.0
@@ -278,12 +278,7 @@ def line_up(s: SoccerSensors, ctx: Any) -> tuple | None:
     if ctx.latch(BALL_BEHIND.name):
         return face_ball_behind(p, ball)
     if opponent_near_ball(s, ball, p["contest_radius"]):
-        # Contested: no time to turn the shot; put the ball in the nearest region of a kick that
-        # does not send it into the robot at the ball.
-        k = nearest_kick(ball, free_kicks(s, ball))
-        if k is None:
-            return (0.0, 0.0, 0.0)
-        return yield_to_robots(s, shuffle_into(p, ball, k), p["touch_gap"], p["stale_s"])
+        return contested_line_up(s, p, ball)
     k = lined_up_kick(s, ctx, ball)
     if k is None:
         return None
@@ -294,6 +289,60 @@ def line_up(s: SoccerSensors, ctx: Any) -> tuple | None:
     vx = wz * by + p["lineup_gain"] * (bx - cx)
     vy = -wz * bx + p["lineup_gain"] * (by - cy)
     return yield_to_robots(s, limit_gait(p, vx, vy, wz), p["touch_gap"], p["stale_s"])
+
+
+#: Share of a shuffle that may be lost to a robot in the way before LineUp turns instead.
+BLOCKED_SHARE = 0.5
+
+
+def contested_line_up(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> tuple:
+    """An opponent at the ball: no time to turn the shot; put the ball in the nearest region of a
+    kick that does not send it into the robot at the ball.
+
+    A ball pinned at the opponents' goal (`world.ball_pinned_at_goal`: lain still there for
+    `challenge_still_s`) where the opponent stands in the way of that shuffle is swung instead: turn to put it before a kick
+    that is free after the turn, stepping only along that kick's bearing. At such a ball, between
+    a standing goalie and the goal line, the shuffle was cancelled step after step and the
+    Attacker stood beside it for 80 s (a stand-still team, seed 2). At a ball an opponent plays,
+    the robot yields and waits: swinging there put two robots into each other (falls 1.0 -> 8.3
+    per robot in 300 s default matches)."""
+    k = nearest_kick(ball, free_kicks(s, ball))
+    if k is not None:
+        wanted = shuffle_into(p, ball, k)
+        allowed = yield_to_robots(s, wanted, p["touch_gap"], p["stale_s"])
+        if not ball_pinned_at_goal(s, p) or math.hypot(allowed[0], allowed[1]) >= BLOCKED_SHARE * math.hypot(wanted[0], wanted[1]):
+            return allowed
+    swing = swing_onto_kick(s, ball)
+    if swing is None:
+        return (0.0, 0.0, 0.0)
+    turn, kick = swing
+    limit = p["face_turn_share"] * p["max_turn"]
+    cx, cy = kick.centre_robot
+    reach = math.hypot(cx, cy)
+    step = p["lineup_gain"] * (norm(ball) - reach) / max(reach, 1e-6)  # along the kick's bearing
+    gait = limit_gait(p, step * cx, step * cy, clamp(p["lineup_turn_gain"] * turn, -limit, limit))
+    return yield_to_robots(s, gait, p["touch_gap"], p["stale_s"])
+
+
+#: m: a ball this much nearer or farther than a kick region's centre can still be swung onto it
+#: (the turn and a step along the kick's bearing at once).
+SWING_REACH = 0.1
+
+
+def swing_onto_kick(s: SoccerSensors, ball: Vec2) -> tuple[float, KickRegion] | None:
+    """The smallest turn (rad, left positive) that puts the ball on the bearing of a kick
+    region's centre, for a kick that the turn leaves free, and that kick; None for none."""
+    best = None
+    for k in s.kicks:
+        cx, cy = k.centre_robot
+        if abs(norm(ball) - math.hypot(cx, cy)) > SWING_REACH:
+            continue
+        turn = wrap(bearing(ball) - bearing(k.centre_robot))
+        if direction_jammed(s, ball, k.direction_robot + turn):
+            continue
+        if best is None or abs(turn) < abs(best[0]):
+            best = (turn, k)
+    return best
 
 
 #: m: a ball behind the robot this near it is at its heels: turning there kicks it, so the robot
@@ -376,9 +425,14 @@ def shuffle_into(p: Mapping[str, Any], ball: Vec2, kick: KickRegion) -> tuple:
 
 def kick_jammed(s: SoccerSensors, ball: Vec2, kick: KickRegion) -> bool:
     """The kick would drive the ball into a robot standing at it."""
+    return direction_jammed(s, ball, kick.direction_robot)
+
+
+def direction_jammed(s: SoccerSensors, ball: Vec2, direction: float) -> bool:
+    """A ball struck this way (robot frame) would be driven into a robot standing at it."""
     for ob in s.obstacles:
         dx, dy = ob.position_robot[0] - ball[0], ob.position_robot[1] - ball[1]
-        if math.hypot(dx, dy) < JAM_RADIUS + ob.radius and abs(wrap(math.atan2(dy, dx) - kick.direction_robot)) < JAM_ANGLE:
+        if math.hypot(dx, dy) < JAM_RADIUS + ob.radius and abs(wrap(math.atan2(dy, dx) - direction)) < JAM_ANGLE:
             return True
     return False
 

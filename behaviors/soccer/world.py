@@ -220,3 +220,19 @@ FALLEN_RADIUS = 0.3
 
 def nearest(points: Sequence[Vec2]) -> Vec2 | None:
     return min(points, key=norm) if points else None
+
+
+#: m: how far outside the opponents' goal area a pinned ball still counts (localization error).
+GOAL_AREA_MARGIN = 0.25
+
+
+def ball_pinned_at_goal(s: SoccerSensors, p: Mapping[str, float]) -> bool:
+    """The ball has lain still for `challenge_still_s` in (or at) the opponents' goal area: the
+    goalie, or whoever stands there, holds it without playing it. Elsewhere a still ball with
+    robots at it is a pile-up, which another robot only makes worse."""
+    if not own_ball_ok(s, p["lost_confidence"]) or s.ball.seconds_still < p["challenge_still_s"]:
+        return False
+    b = ball_field(s, p)
+    f = s.field
+    return (b is not None and b[0] > f.half_length - f.goal_area_length - GOAL_AREA_MARGIN
+            and abs(b[1]) < f.goal_area_half_width + GOAL_AREA_MARGIN)

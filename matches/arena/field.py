@@ -3,7 +3,7 @@
 Dimensions follow the RoboCup Humanoid KidSize rules (2025): a 9 x 6 m field inside a 1 m border,
 2.6 x 1.2 x 0.6 m goals with 10 cm white posts, and a FIFA size-1 ball. Lines are visual only; posts,
 crossbar and net collide. The ball's rolling friction is chosen so a ball rolling at 2 m/s stops in
-about 4 m on the turf (tests/test_field.py measures it; docs/world.md records the values).
+about 4 m on the turf (tests/matches/arena/test_field.py measures it; docs/world.md records the values).
 
 Lights cast no shadows: with software rendering a shadow map costs ~25x a frame.
 """

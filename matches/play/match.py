@@ -279,9 +279,7 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
         if recorder is not None:
             recorder.close()
         for agent in agents.values():
-            close = getattr(getattr(agent.perceiver, "perception", None), "close", None)
-            if close:
-                close()
+            agent.perceiver.close()
         if rig is not None:
             rig.close()
     if out and match_log is not None and setup.highlights and (result.get("goals") or result.get("shot_events")):

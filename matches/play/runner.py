@@ -32,6 +32,7 @@ from behaviors import render_text
 from gait import JOINTS
 from matches.robot.agent import AgentTick, RobotAgent, mirror_pose
 from matches.arena import World
+from matches.arena.truth import WorldTruth, read_truth
 from matches.recording.broadcast import Scoreboard
 from matches.play.halves import HalfLog, HalfStart
 from matches.robot.messages import MessageBus, MessageConfig
@@ -145,6 +146,7 @@ class MatchRunner:
         self.ball_body = self.model.body("ball").id
         self.ball_qpos = self.model.jnt_qposadr[self.model.joint("ball_root").id]
         self.ball_qvel = self.model.jnt_dofadr[self.model.joint("ball_root").id]
+        self._trunk_bodies = {name: slot.trunk_body for name, slot in self.slots.items()}
         self._geom_owner = np.full(self.model.ngeom, -1)
         self._names = list(self.slots)
         for i, slot in enumerate(self.slots.values()):
@@ -187,20 +189,9 @@ class MatchRunner:
             self.recorder.log_event(t, f"{kind}: {fields}", level="WARN" if kind == "fault" else "INFO")
         log.info("t=%.2f %s %s", t, kind, fields)
 
-    def _truth(self) -> dict:
+    def _truth(self) -> WorldTruth:
         """Ground truth for the referee, the stats and (only in oracle mode) the perceivers."""
-        d = self.data
-        robots = {}
-        for name, slot in self.slots.items():
-            pos = d.xpos[slot.trunk_body]
-            R = d.xmat[slot.trunk_body].reshape(3, 3)
-            robots[name] = (float(pos[0]), float(pos[1]), math.atan2(R[1, 0], R[0, 0]), float(R[2, 2]))
-        ball = d.xpos[self.ball_body]
-        vel = d.qvel[self.ball_qvel:self.ball_qvel + 2]
-        spin = d.cvel[self.ball_body][:3]  # angular velocity, world frame (a free joint's qvel has it in the ball's)
-        return {"ball": (float(ball[0]), float(ball[1]), float(ball[2])),
-                "ball_vel": (float(vel[0]), float(vel[1])),
-                "ball_spin": (float(spin[0]), float(spin[1]), float(spin[2])), "robots": robots}
+        return read_truth(self.data, self._trunk_bodies, self.ball_body, self.ball_qvel)
 
     def _fault(self, slot: RobotSlot, t: float, what: str, exc: BaseException | None = None) -> None:
         detail = f"{type(exc).__name__}: {exc}" if exc else ""
@@ -296,19 +287,19 @@ class MatchRunner:
             if other.agent is not None:
                 other.agent.discard_camera_prefetch()
 
-    def _referee_tick(self, t: float, truth: dict) -> tuple[set[str], set[tuple[int, int]]] | None:
+    def _referee_tick(self, t: float, truth: WorldTruth) -> tuple[set[str], set[tuple[int, int]]] | None:
         """Runs the referee on this tick's truth and applies what it decides. Returns the contact
         pass it made (for the stats tick), or None when it moved anything, so that the stats
         see the contacts after the placement."""
         for name, slot in self.slots.items():
-            up = truth["robots"][name][3]
+            up = truth.robots[name].up
             slot.fallen = up < 0.8 if slot.fallen else up < 0.5
         robots = [
-            RobotTruth(name, slot.team, truth["robots"][name][0], truth["robots"][name][1], fallen=slot.fallen)
+            RobotTruth(name, slot.team, truth.robots[name].x, truth.robots[name].y, fallen=slot.fallen)
             for name, slot in self.slots.items() if slot.active
         ]
         contacts = self._contacts()
-        out = self.referee.update(t, truth["ball"], robots, sorted(contacts[0]))
+        out = self.referee.update(t, truth.ball, robots, sorted(contacts[0]))
         for ev in out.events:
             if isinstance(ev, Goal):
                 self.goals.append({"t": round(ev.t, 3), "team": ev.team, "scorer": ev.scorer, "half": ev.half})
@@ -389,7 +380,7 @@ class MatchRunner:
                 touching.add(self._names[a])
         return touching, pairs
 
-    def _stats_tick(self, t: float, dt: float, truth: dict,
+    def _stats_tick(self, t: float, dt: float, truth: WorldTruth,
                     contacts: tuple[set[str], set[tuple[int, int]]] | None = None) -> None:
         touching, pairs = contacts if contacts is not None else self._contacts()
         for a, b in pairs - self._robot_pairs_touching:
@@ -405,7 +396,7 @@ class MatchRunner:
         roles: dict[str, list[str]] = {team: [] for team in self.role_monitors}
         for name, slot in self.slots.items():
             tick = slot.last_tick
-            x, y = truth["robots"][name][:2]
+            x, y = truth.robots[name].x, truth.robots[name].y
             slot.stats.on_tick(t, dt, (x, y), tick.role if tick else None, tick.states if tick else {},
                                name in touching, bool(tick and tick.kick_started))
             if slot.active and not slot.penalized and tick and tick.role:
@@ -416,13 +407,13 @@ class MatchRunner:
                 monitor.on_tick(t, roles[team])
         kicks = [(name, slot.team, self.referee.attacking_sign(slot.team)) for name, slot in self.slots.items()
                  if slot.last_tick is not None and slot.last_tick.kick_started]
-        self.play.on_tick(t, dt, playing, truth["ball"][:2], truth["ball_vel"], touching, kicks,
-                          self._ball_placed, truth["ball_spin"])
+        self.play.on_tick(t, dt, playing, truth.ball_xy, truth.ball_velocity, touching, kicks,
+                          self._ball_placed, truth.ball_spin)
         self._ball_placed = False
         if self.timeline.due(t):
             self._timeline_sample(t, truth)
 
-    def _timeline_sample(self, t: float, truth: dict) -> None:
+    def _timeline_sample(self, t: float, truth: WorldTruth) -> None:
         view = self.referee.view(t)
         game = view.phase.value + (f" {view.set_play.value}" if view.set_play.value != "NONE" else "")
         robots = {}
@@ -432,8 +423,8 @@ class MatchRunner:
                       else "fallen" if slot.fallen else "playing")
             state = tick.label.partition("\n")[2] if tick else ""
             robots[name] = RobotSample(slot.team, (tick.role if tick else None) or "-", state or "-", status,
-                                       truth["robots"][name][:2], slot.stats.distance_walked_m)
-        self.timeline.sample(t, game, truth["ball"][:2], robots)
+                                       (truth.robots[name].x, truth.robots[name].y), slot.stats.distance_walked_m)
+        self.timeline.sample(t, game, truth.ball_xy, robots)
 
     # ---- the loop ---------------------------------------------------------------------------------
 

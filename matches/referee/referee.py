@@ -3,7 +3,7 @@
 The referee is the only code that reads the simulator's truth about the ball and robots on the
 match side; it answers with events (goals, falls, penalties, restarts) and with placements (move
 the ball, remove or return a robot) that the match runner carries out. It imports no MuJoCo, so
-its rules are tested with plain numbers (tests/matches/test_referee.py).
+its rules are tested with plain numbers (tests/matches/referee/test_referee.py).
 
 Rules implemented (RoboCup Humanoid KidSize 2025, virtual-league where they differ):
 - INITIAL -> READY (walk to formation) -> SET (ball on the centre spot) -> PLAYING -> ... -> FINISHED;

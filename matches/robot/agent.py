@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import mujoco
 import numpy as np
@@ -22,6 +22,11 @@ import numpy as np
 from gait import MotionManager, MotionMode
 from matches.play.profiler import NO_TIMER
 from matches.arena.robot_io import RobotIO
+from matches.arena.truth import WorldTruth
+from robot_models.proprioception import Proprioception
+
+if TYPE_CHECKING:  # the perceivers import this module for its frame helpers
+    from matches.robot.perceiver import PerceptionView
 
 
 @dataclass(frozen=True)
@@ -45,6 +50,28 @@ class AgentTick:
     behavior_cpu_s: float = 0.0  # this thread's CPU time in brain.tick (HSM + fusion)
     active_behaviors: int = 0  # behaviors on the activation path this tick
     decided: bool = True  # the brain ran this tick (else the gait used its last commands)
+
+
+class Perceiver(Protocol):
+    """A robot's perception as the agent drives it: `SoccerPerceiver` (camera or oracle), or
+    `BlindPerceiver` for a brain that needs none. Only the oracle modes read `truth`."""
+
+    def update(self, t: float, proprio: Proprioception, odometry: tuple[float, float, float],
+               data: mujoco.MjData, truth: WorldTruth | None, inbox: dict) -> PerceptionView: ...
+
+    def sensors(self, view: PerceptionView, agent: RobotAgent, game: Any, inbox: dict, now: float) -> Any: ...
+
+    def reset(self) -> None: ...
+
+    def change_ends(self, side_sign: float, pose_world: tuple[float, float, float]) -> None: ...
+
+    def use_timer(self, timer: Any) -> None: ...
+
+    def prefetch_camera(self, data: mujoco.MjData, t: float) -> bool: ...
+
+    def discard_camera_prefetch(self) -> None: ...
+
+    def close(self) -> None: ...
 
 
 class Brain(Protocol):
@@ -74,7 +101,7 @@ class RobotAgent:
     """The robot-side pipeline for one robot."""
 
     def __init__(self, name: str, team: str, number: int, io: RobotIO, motion: MotionManager,
-                 brain: Brain, perceiver: Any, side_sign: float, behavior_period_s: float = 0.0):
+                 brain: Brain, perceiver: Perceiver, side_sign: float, behavior_period_s: float = 0.0):
         self.name, self.team, self.number = name, team, number
         # The brain decides at its own rate (like a real robot's cognition loop); the gait runs every
         # control tick on the latest fused commands. 0: every control tick.
@@ -93,23 +120,16 @@ class RobotAgent:
     def use_timer(self, timer: Any) -> None:
         """Stage timing (matches.play.profiler) for this agent and its perception; NO_TIMER turns it off."""
         self.timer = timer
-        perception = getattr(self.perceiver, "perception", None)
-        if perception is not None and hasattr(perception, "timer"):
-            perception.timer = timer if timer.enabled else None
+        self.perceiver.use_timer(timer)
 
     def prefetch_camera(self, data: mujoco.MjData, t: float) -> bool:
         """If this robot's head camera fires at `t`, starts rendering its frame (see CameraRig);
         returns whether a frame is now being drawn."""
-        perception = getattr(self.perceiver, "perception", None)
-        if perception is not None and hasattr(perception, "prefetch"):
-            return bool(perception.prefetch(data, t))
-        return False
+        return self.perceiver.prefetch_camera(data, t)
 
     def discard_camera_prefetch(self) -> None:
         """The world moved after the prefetch (a robot was reset mid-tick): render afresh."""
-        camera = getattr(getattr(self.perceiver, "perception", None), "camera", None)
-        if camera is not None and hasattr(camera, "discard_prefetch"):
-            camera.discard_prefetch()
+        self.perceiver.discard_camera_prefetch()
 
     def reset_after_placement(self) -> None:
         """The referee moved the robot (penalty, re-entry, reset): start motion afresh."""
@@ -126,7 +146,7 @@ class RobotAgent:
         self.perceiver.change_ends(side_sign, pose_world)
         self.reset_after_placement()
 
-    def control_tick(self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: Any = None) -> AgentTick:
+    def control_tick(self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: WorldTruth | None = None) -> AgentTick:
         timer = self.timer
         with timer.stage("gait"):
             proprio = self.io.read(data)

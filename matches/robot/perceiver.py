@@ -36,8 +36,10 @@ from behaviors.soccer.sensors import (
 )
 from gait import JOINTS
 from gait.kicks import KICK_TYPES
+from matches.arena.truth import WorldTruth
 from matches.robot.agent import mirror_pose, mirror_xy
 from robot_models.pitch import BallSpec, FieldSpec
+from perception.ball_rest import BallRest
 from perception.obstacle_memory import ObstacleMemory
 from perception.world_model import Odometry, OracleTruth
 
@@ -128,10 +130,25 @@ class SoccerPerceiver:
         self.mode = perception.mode
         self._frame_shown: Any = None
         self.obstacles = ObstacleMemory()
+        self.ball_rest = BallRest()
+
+    def use_timer(self, timer: Any) -> None:
+        self.perception.timer = timer if timer.enabled else None
+
+    def prefetch_camera(self, data: Any, t: float) -> bool:
+        return bool(self.perception.prefetch(data, t))
+
+    def discard_camera_prefetch(self) -> None:
+        self.perception.camera.discard_prefetch()
+
+    def close(self) -> None:
+        self.perception.close()
 
     def reset(self) -> None:
-        """After the referee placed the robot: forget nearby robots; localization re-converges from posts."""
+        """After the referee placed the robot: forget nearby robots and the ball's rest; localization
+        re-converges from posts."""
         self.obstacles.reset()
+        self.ball_rest.reset()
 
     def change_ends(self, side_sign: float, pose_world: tuple[float, float, float]) -> None:
         """Half time: the team now attacks toward `side_sign`; the robot stands at `pose_world`."""
@@ -140,7 +157,7 @@ class SoccerPerceiver:
         self.reset()
 
     def update(self, t: float, proprio: Any, odometry: tuple[float, float, float], data: Any,
-               truth: dict | None, inbox: dict) -> PerceptionView:
+               truth: WorldTruth | None, inbox: dict) -> PerceptionView:
         oracle = None
         if self.mode != "camera" and self.perception.camera.would_fire(t):  # read only when a frame is due
             oracle = self._oracle_truth(truth)
@@ -170,16 +187,15 @@ class SoccerPerceiver:
             head=(float(proprio.joint_pos[_HEAD_YAW]), float(proprio.joint_pos[_HEAD_PITCH])),
         )
 
-    def _oracle_truth(self, truth: dict | None) -> OracleTruth:
+    def _oracle_truth(self, truth: WorldTruth | None) -> OracleTruth:
         if truth is None:
             raise ValueError(f"perception mode {self.mode!r} needs simulator truth; the runner passes it only "
                              "in the oracle modes")
         me = self.perception.robot
-        x, y, yaw, _ = truth["robots"][me]
-        others = tuple((rx, ry, name.split("_")[0]) for name, (rx, ry, _, _) in truth["robots"].items()
-                       if name != me)
-        return OracleTruth(robot_pose=(x, y, yaw), ball_xy=truth["ball"][:2], ball_velocity=truth["ball_vel"],
-                           obstacles=others)
+        mine = truth.robots[me]
+        others = tuple((r.x, r.y, name.split("_")[0]) for name, r in truth.robots.items() if name != me)
+        return OracleTruth(robot_pose=(mine.x, mine.y, mine.yaw), ball_xy=truth.ball_xy,
+                           ball_velocity=truth.ball_velocity, obstacles=others)
 
     def sensors(self, view: PerceptionView, agent: Any, game: Any, inbox: dict, now: float) -> SoccerSensors:
         snap = view.snapshot
@@ -193,6 +209,7 @@ class SoccerPerceiver:
             position_field=view.ball_field if has_ball else None,
             velocity_field=(s * b.velocity_field[0], s * b.velocity_field[1]),
             seconds_since_seen=float(b.time_since_seen),
+            seconds_still=self.ball_rest.update(view.ball_field if has_ball else None, now),
         )
         pose_std = snap.pose.std_xy
         px, py, pyaw = view.pose_field
@@ -248,6 +265,18 @@ class BlindPerceiver:
 
     def sensors(self, view, agent, game, inbox, now) -> None:
         return None
+
+    def use_timer(self, timer: Any) -> None:
+        """Nothing to time."""
+
+    def prefetch_camera(self, data: Any, t: float) -> bool:
+        return False
+
+    def discard_camera_prefetch(self) -> None:
+        """No camera."""
+
+    def close(self) -> None:
+        """Nothing open."""
 
 
 @dataclass(frozen=True)

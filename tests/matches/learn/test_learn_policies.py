@@ -13,7 +13,7 @@ pytest.importorskip("gymnasium")
 import matches.learn as learn  # noqa: E402
 from matches.learn.policies import RandomPolicy, walk_to_ball  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 
 
 def _touches_the_ball(env, seed: int) -> bool:

@@ -10,7 +10,7 @@ from behaviors.soccer.observation import INDEX, OBSERVATION, observe
 from behaviors.soccer.policy import decode_action
 from behaviors.soccer.sensors import DEFAULT_KICKS
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 EXAMPLE = os.path.join(ROOT, "docs", "examples", "policy_attacker.toml")
 
 

@@ -8,7 +8,7 @@ import pytest
 from behaviors import HierarchyError
 from behaviors.soccer import SoccerSensors, TeamConfig, build_soccer_robot
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 EXAMPLES = os.path.join(ROOT, "docs", "examples")
 
 

@@ -4,7 +4,7 @@ import pathlib
 import subprocess
 import sys
 
-PKG = pathlib.Path(__file__).resolve().parents[2] / "behaviors"
+PKG = pathlib.Path(__file__).resolve().parents[3] / "behaviors"
 FORBIDDEN = {"mujoco", "placo", "cv2", "dm_control", "rerun"}
 
 

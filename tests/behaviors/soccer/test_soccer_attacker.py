@@ -1,4 +1,5 @@
 """The Fig. 3 attacker on fake sensors: its path, parallel sub-behaviors, fusion of gait and kick."""
+import dataclasses
 import math
 
 from behaviors.soccer import (BallBelief, GoalBelief, MotionInfo, Obstacle, PoseBelief, RobotId,
@@ -7,6 +8,7 @@ from behaviors.soccer.sensors import DEFAULT_KICKS
 
 ME = RobotId("home_2", "home", 2)
 POSE = PoseBelief(-1.0, 0.0, 0.0, 0.9)   # facing the opponent goal
+BEFORE_GOAL = PoseBelief(3.3, 0.0, 0.0, 0.9)  # 1.2 m before it: a ball 0.3-0.5 m ahead is in its goal area
 
 
 def ball_at(x, y, seen=True):
@@ -299,6 +301,31 @@ def test_lining_up_never_steps_into_a_touching_robot():
     assert yield_to_robots(apart, (0.1, 0.0, 0.0), 0.03, 2.5) == (0.1, 0.0, 0.0)
 
 
+def test_a_contested_line_up_the_opponent_blocks_turns_a_pinned_ball_into_a_free_kick():
+    """A ball pinned between a standing goalie and the goal line (stand-still team, seed 2): every
+    forward kick needs a side-step into the goalie, which the yield cancels, and the Attacker stood
+    beside the ball for 80 s. Once the ball has lain still that long it turns instead, to bring the
+    ball before a forward kick that the turn leaves clear of the goalie; with room to shuffle, it
+    shuffles; at a ball in play it yields and waits."""
+    from behaviors.soccer.skills import contested_line_up
+    robot = build_soccer_robot()
+    params = robot.hsm.behaviors["LineUpForKick"].params
+    ball = (0.147, -0.114)                                          # front right, at the foot
+    goalie = Obstacle((0.08, -0.32), team_is_mine=False)            # touching, on that side
+    def at_goal(ball_belief, *robots):
+        return dataclasses.replace(snap(0.0, ball_belief, obstacles=robots), pose=BEFORE_GOAL)
+
+    played = contested_line_up(at_goal(ball_at(*ball), goalie), params, ball)
+    assert played[2] == 0.0                                         # a ball in play: yield and wait
+    pinned = dataclasses.replace(ball_at(*ball), seconds_still=20.0)
+    vx, vy, wz = contested_line_up(at_goal(pinned, goalie), params, ball)
+    gx, gy = goalie.position_robot
+    assert wz < -0.1 and vx * gx + vy * gy <= 1e-9                  # turns right, never steps into it
+    beyond = Obstacle((0.45, -0.2), team_is_mine=False)             # at the ball, but not in the way
+    vx, vy, wz = contested_line_up(at_goal(pinned, beyond), params, ball)
+    assert wz == 0.0 and vy < 0.0                                   # shuffles the ball into a region
+
+
 def test_lining_up_yields_to_a_lying_teammate_the_camera_does_not_show():
     """With camera perception an Attacker lined up beside a teammate lying at the ball, which it
     did not see as a robot, and both fell: the yield counts the teammate from its message, with
@@ -348,6 +375,49 @@ def test_an_opponent_first_at_the_ball_is_marked_from_the_goal_side_not_pushed_i
     assert cmd.gait[0] > 0.0                                       # toward the goal side of the ball, 0.6 m off
     away = (Obstacle((2.0, 0.8), team_is_mine=False),)             # the ball is free again
     cmd = robot.tick(snap(t, ball_at(1.0, 0.0), obstacles=away), t)
+    assert cmd.result.state_of("Attacker") == "ApproachBall"
+
+
+def test_an_opponent_that_holds_the_ball_without_playing_it_is_taken_on_after_the_marking():
+    """A stand-still goalie with the ball at its feet was marked for 5 s, approached, marked again
+    from LineUp after 1 s, and so on for two minutes (stand-still team, seeds 2 and 5). Once the
+    ball has lain still for `challenge_still_s` while marked, the Attacker takes it on
+    (ChallengeBall: approach, line up, kick it contested) with no marking in between, and is back
+    to its Fig. 3 path once that kick is done. An opponent that plays the ball is only marked."""
+    def states_over(seconds, rest_of_t, pose=BEFORE_GOAL):
+        robot, t, states = build_soccer_robot(), 0.0, []
+        at_ball = (Obstacle((0.65, 0.05), team_is_mine=False),)   # its feet at the ball, 0.5 m ahead
+        while t < seconds:
+            ball = dataclasses.replace(ball_at(0.5, 0.0), seconds_still=rest_of_t(t))
+            cmd = robot.tick(dataclasses.replace(snap(t, ball, obstacles=at_ball), pose=pose), t)
+            states.append(cmd.result.state_of("Attacker"))
+            t += 0.05
+        return robot, t, states, cmd
+
+    played = states_over(25.0, lambda t: t % 4.0)                  # the opponent moves it every 4 s
+    assert "MarkBall" in played[2] and "Challenge" not in played[2]
+    midfield = states_over(25.0, lambda t: t, pose=POSE)           # a still ball at midfield: a pile-up
+    assert "MarkBall" in midfield[2] and "Challenge" not in midfield[2]
+    robot, t, states, cmd = states_over(16.0, lambda t: t)         # it lies where it is
+    first = states.index("Challenge")
+    assert "MarkBall" in states[:first] and "ApproachBall" in states[states.index("MarkBall"):first]
+    assert first * 0.05 >= 12.0                                    # lain still for challenge_still_s
+    assert "ChallengeBall" in cmd.result.record("Attacker").children
+    on_ball = (Obstacle((0.2, 0.3), team_is_mine=False),)         # beside the ball, not before the kick
+    lined = dataclasses.replace(snap(t, ball_at(0.15, -0.05), obstacles=on_ball), pose=BEFORE_GOAL)       # in the right foot's forward region
+    for _ in range(int(2.0 / 0.05)):
+        cmd = robot.tick(lined, t)
+        t += 0.05
+        if cmd.kick is not None:
+            break
+    assert cmd.result.state_of("Attacker") == "Challenge" and cmd.kick == "forward_right"
+    kicking = dataclasses.replace(lined, motion=MotionInfo(state="kicking", current_kick="forward_right"))
+    done = dataclasses.replace(snap(t, ball_at(1.2, 0.0), motion=MotionInfo(state="standing",
+                                                                           last_kick_done="forward_right")),
+                               pose=BEFORE_GOAL)
+    for s in [kicking] * 6 + [done] * 3:
+        cmd = robot.tick(s, t)
+        t += 0.05
     assert cmd.result.state_of("Attacker") == "ApproachBall"
 
 

@@ -8,7 +8,7 @@ from behaviors.soccer import FieldDims
 from matches.robot.perceiver import field_dims
 from robot_models.pitch import BallSpec, FieldSpec
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LAYERS = ("robot_models", "gait", "perception", "behaviors", "matches")
 #: Names that mean a pitch dimension wherever they are given a number.
 PITCH_NAMES = {

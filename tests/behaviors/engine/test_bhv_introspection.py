@@ -76,3 +76,22 @@ def test_exports_cover_the_definition_not_the_runtime():
     hsm.tick(FakeWorld(ball_seen=True, ball_distance=0.1), 0.0)
     assert (export_dot(hsm), export_mermaid(hsm)) == before
     assert Attacker.state("ApproachBall").activates == ("WalkToBall", "TrackBall", "AvoidObstacle")
+
+
+def test_one_preorder_serves_the_flat_mode_the_exporters_and_the_text_view():
+    """The static hierarchy is walked in one place (behaviors.engine.behavior.preorder): depth
+    first, state by state, a reused behavior expanded once and reported again where reached."""
+    from behaviors.engine.behavior import preorder
+    from behaviors.soccer.graph import hierarchy_text
+    shared = Behavior.leaf("Shared", {"v": 1})
+    inner = Behavior("L", [ControlState("X", activates=[shared])])
+    root = Behavior("Root", [ControlState("S", activates=[inner]), ControlState("T", activates=[shared])])
+    hsm = HSM(root, {"v": {"fusion": "priority"}})
+    visits = [(v.behavior, v.depth, v.parent, v.state, v.first) for v in preorder(hsm.behaviors, "Root")]
+    assert visits == [("Root", 0, None, None, True), ("L", 1, "Root", "S", True),
+                      ("Shared", 2, "L", "X", True), ("Shared", 1, "Root", "T", False)]
+    assert hsm.total_behaviors == 3
+    assert export_dot(hsm).index("cluster_L") < export_dot(hsm).index("cluster_Shared")
+    text = hierarchy_text(hsm)
+    assert "  state S (initial) runs L" in text and "Shared (see above)  [Root.T]" in text
+    assert text.count("Shared  [L.X]") == 1
