@@ -209,7 +209,8 @@ class SoccerPerceiver:
             position_field=view.ball_field if has_ball else None,
             velocity_field=(s * b.velocity_field[0], s * b.velocity_field[1]),
             seconds_since_seen=float(b.time_since_seen),
-            seconds_still=self.ball_rest.update(view.ball_field if has_ball else None, now),
+            seconds_still=self.ball_rest.update(view.ball_field if has_ball else None, now,
+                                                (float(b.velocity_field[0]), float(b.velocity_field[1]))),
         )
         pose_std = snap.pose.std_xy
         px, py, pyaw = view.pose_field
