@@ -300,17 +300,19 @@ def contested_line_up(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> tup
     kick that does not send it into the robot at the ball.
 
     A ball pinned at the opponents' goal (`world.ball_pinned_at_goal`: lain still there for
-    `challenge_still_s`) where the opponent stands in the way of that shuffle is swung instead: turn to put it before a kick
-    that is free after the turn, stepping only along that kick's bearing. At such a ball, between
-    a standing goalie and the goal line, the shuffle was cancelled step after step and the
-    Attacker stood beside it for 80 s (a stand-still team, seed 2). At a ball an opponent plays,
-    the robot yields and waits: swinging there put two robots into each other (falls 1.0 -> 8.3
-    per robot in 300 s default matches)."""
+    `challenge_still_s`) where the opponent stands in the way of that shuffle, or a ball that no
+    kick can take free of the robots at it, is swung instead: turn to put it before a kick that
+    is free after the turn, stepping only along that kick's bearing. At a ball pinned between a
+    standing goalie and the goal line the shuffle was cancelled step after step and the Attacker
+    stood beside it for 80 s (a stand-still team, seed 2). At a ball an opponent plays, the robot
+    yields and waits: swinging there put two robots into each other (falls 1.0 -> 8.3 per robot
+    in 300 s default matches)."""
     k = nearest_kick(ball, free_kicks(s, ball))
     if k is not None:
         wanted = shuffle_into(p, ball, k)
         allowed = yield_to_robots(s, wanted, p["touch_gap"], p["stale_s"])
-        if not ball_pinned_at_goal(s, p) or math.hypot(allowed[0], allowed[1]) >= BLOCKED_SHARE * math.hypot(wanted[0], wanted[1]):
+        blocked = math.hypot(allowed[0], allowed[1]) < BLOCKED_SHARE * math.hypot(wanted[0], wanted[1])
+        if not (blocked and ball_pinned_at_goal(s, p)):
             return allowed
     swing = swing_onto_kick(s, ball)
     if swing is None:
