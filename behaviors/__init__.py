@@ -13,5 +13,6 @@ live beside it in ``behaviors.soccer``.  Quick tour::
 
 See docs/behaviors.md for the tick semantics.
 """
+
 from .engine import *  # noqa: F401,F403
 from .engine import __all__  # noqa: F401

@@ -12,7 +12,19 @@ from .proprioception import JOINTS, Proprioception
 from .walk import WalkConfig, WalkEngine
 
 __all__ = [
-    "FallConfig", "FallDetector", "FallStatus", "Clip", "GaitLimits", "InvalidGaitVector",
-    "ManagerConfig", "MotionManager", "MotionMode", "MotionState", "JOINTS", "Proprioception",
-    "WalkConfig", "WalkEngine", "reset_placo_random",
+    "FallConfig",
+    "FallDetector",
+    "FallStatus",
+    "Clip",
+    "GaitLimits",
+    "InvalidGaitVector",
+    "ManagerConfig",
+    "MotionManager",
+    "MotionMode",
+    "MotionState",
+    "JOINTS",
+    "Proprioception",
+    "WalkConfig",
+    "WalkEngine",
+    "reset_placo_random",
 ]

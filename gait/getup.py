@@ -48,48 +48,194 @@ def _both(pose: dict[str, float]) -> dict[str, float]:
 # Joints not named keep the previous keyframe's value; hip_yaw and the head stay at zero.
 _FRONT = [
     # Flat, arms out sideways so the shoulders can turn without sweeping the ground.
-    (0.35, dict(shoulder_pitch=-0.07, shoulder_roll=1.10, elbow=0.47, hip_pitch=-0.31, knee=0.16,
-                ankle_pitch=-0.04, hip_roll=-0.08, hip_yaw=0.0, head_pitch=0.0, head_yaw=0.0)),
+    (
+        0.35,
+        dict(
+            shoulder_pitch=-0.07,
+            shoulder_roll=1.10,
+            elbow=0.47,
+            hip_pitch=-0.31,
+            knee=0.16,
+            ankle_pitch=-0.04,
+            hip_roll=-0.08,
+            hip_yaw=0.0,
+            head_pitch=0.0,
+            head_yaw=0.0,
+        ),
+    ),
     # Arms turned overhead, then brought in: hands on the ground ahead of the head.
-    (0.65, dict(shoulder_pitch=-2.38, shoulder_roll=1.09, elbow=-0.01, hip_pitch=0.02, knee=-0.10,
-                ankle_pitch=-0.24, hip_roll=-0.30)),
-    (0.93, dict(shoulder_pitch=-2.46, shoulder_roll=0.21, elbow=0.33, hip_pitch=-0.10, knee=-0.09,
-                ankle_pitch=-0.01, hip_roll=-0.05)),
+    (
+        0.65,
+        dict(
+            shoulder_pitch=-2.38,
+            shoulder_roll=1.09,
+            elbow=-0.01,
+            hip_pitch=0.02,
+            knee=-0.10,
+            ankle_pitch=-0.24,
+            hip_roll=-0.30,
+        ),
+    ),
+    (
+        0.93,
+        dict(
+            shoulder_pitch=-2.46,
+            shoulder_roll=0.21,
+            elbow=0.33,
+            hip_pitch=-0.10,
+            knee=-0.09,
+            ankle_pitch=-0.01,
+            hip_roll=-0.05,
+        ),
+    ),
     # Arms push the chest up while the legs fold fully under the hips (hands and toes).
-    (1.59, dict(shoulder_pitch=-1.41, shoulder_roll=-0.03, elbow=0.05, hip_pitch=-1.69, knee=2.11,
-                ankle_pitch=-1.26, hip_roll=-0.16)),
+    (
+        1.59,
+        dict(
+            shoulder_pitch=-1.41,
+            shoulder_roll=-0.03,
+            elbow=0.05,
+            hip_pitch=-1.69,
+            knee=2.11,
+            ankle_pitch=-1.26,
+            hip_roll=-0.16,
+        ),
+    ),
     # Arms back overhead (hands reach further ahead), hips opening a little.
-    (2.33, dict(shoulder_pitch=-2.82, shoulder_roll=-0.13, elbow=-0.13, hip_pitch=-1.29, knee=2.27,
-                ankle_pitch=-0.84, hip_roll=0.18)),
+    (
+        2.33,
+        dict(
+            shoulder_pitch=-2.82,
+            shoulder_roll=-0.13,
+            elbow=-0.13,
+            hip_pitch=-1.29,
+            knee=2.27,
+            ankle_pitch=-0.84,
+            hip_roll=0.18,
+        ),
+    ),
     # The throw: arms swept from overhead down (0.6 s) while the hips close again and the knees
     # spread (hip roll out): the spread legs let the pelvis drop between the knees, so the CoM
     # passes back over the feet, and the arms' swing carries it there.
-    (2.95, dict(shoulder_pitch=-0.44, shoulder_roll=0.05, elbow=0.01, hip_pitch=-1.74, knee=2.27,
-                ankle_pitch=-1.26, hip_roll=0.34)),
+    (
+        2.95,
+        dict(
+            shoulder_pitch=-0.44,
+            shoulder_roll=0.05,
+            elbow=0.01,
+            hip_pitch=-1.74,
+            knee=2.27,
+            ankle_pitch=-1.26,
+            hip_roll=0.34,
+        ),
+    ),
     # Squat with the arms behind (a counterweight), knees apart; then rise into the stand.
-    (3.69, dict(shoulder_pitch=0.26, shoulder_roll=-0.20, elbow=0.01, hip_pitch=-1.00, knee=2.08,
-                ankle_pitch=-1.07, hip_roll=0.43)),
+    (
+        3.69,
+        dict(
+            shoulder_pitch=0.26,
+            shoulder_roll=-0.20,
+            elbow=0.01,
+            hip_pitch=-1.00,
+            knee=2.08,
+            ankle_pitch=-1.07,
+            hip_roll=0.43,
+        ),
+    ),
 ]
 _BACK = [
-    (0.39, dict(shoulder_pitch=0.25, shoulder_roll=1.14, elbow=0.11, hip_pitch=0.21, knee=-0.10,
-                ankle_pitch=0.61, hip_roll=-0.31, hip_yaw=0.0, head_pitch=0.0, head_yaw=0.0)),
+    (
+        0.39,
+        dict(
+            shoulder_pitch=0.25,
+            shoulder_roll=1.14,
+            elbow=0.11,
+            hip_pitch=0.21,
+            knee=-0.10,
+            ankle_pitch=0.61,
+            hip_roll=-0.31,
+            hip_yaw=0.0,
+            head_pitch=0.0,
+            head_yaw=0.0,
+        ),
+    ),
     # Arms turned overhead past the head, then in: hands on the ground behind the shoulders.
-    (0.83, dict(shoulder_pitch=2.92, shoulder_roll=1.31, elbow=-0.01, hip_pitch=-0.31, knee=-0.10,
-                ankle_pitch=-0.06, hip_roll=0.40)),
-    (1.14, dict(shoulder_pitch=2.82, shoulder_roll=-0.05, elbow=-0.03, hip_pitch=-0.46, knee=0.34,
-                ankle_pitch=-0.28, hip_roll=0.05)),
+    (
+        0.83,
+        dict(
+            shoulder_pitch=2.92,
+            shoulder_roll=1.31,
+            elbow=-0.01,
+            hip_pitch=-0.31,
+            knee=-0.10,
+            ankle_pitch=-0.06,
+            hip_roll=0.40,
+        ),
+    ),
+    (
+        1.14,
+        dict(
+            shoulder_pitch=2.82,
+            shoulder_roll=-0.05,
+            elbow=-0.03,
+            hip_pitch=-0.46,
+            knee=0.34,
+            ankle_pitch=-0.28,
+            hip_roll=0.05,
+        ),
+    ),
     # Sit up: the arms push the trunk up from behind while the legs fold (feet by the hips).
-    (1.76, dict(shoulder_pitch=1.54, shoulder_roll=0.07, elbow=-0.24, hip_pitch=-1.74, knee=2.16,
-                ankle_pitch=-1.16, hip_roll=-0.14)),
-    (2.55, dict(shoulder_pitch=2.17, shoulder_roll=-0.09, elbow=-0.13, hip_pitch=-1.48, knee=2.27,
-                ankle_pitch=-1.26, hip_roll=-0.18)),
+    (
+        1.76,
+        dict(
+            shoulder_pitch=1.54,
+            shoulder_roll=0.07,
+            elbow=-0.24,
+            hip_pitch=-1.74,
+            knee=2.16,
+            ankle_pitch=-1.16,
+            hip_roll=-0.14,
+        ),
+    ),
+    (
+        2.55,
+        dict(
+            shoulder_pitch=2.17,
+            shoulder_roll=-0.09,
+            elbow=-0.13,
+            hip_pitch=-1.48,
+            knee=2.27,
+            ankle_pitch=-1.26,
+            hip_roll=-0.18,
+        ),
+    ),
     # The rock forward: arms swung from behind to down (their reaction pitches the trunk forward)
     # with the knees spread wide (hip roll 45 deg, a frog squat): the pelvis passes between the
     # knees onto the feet.
-    (3.17, dict(shoulder_pitch=0.13, shoulder_roll=0.02, elbow=0.28, hip_pitch=-1.74, knee=2.27,
-                ankle_pitch=-0.22, hip_roll=0.78)),
-    (3.93, dict(shoulder_pitch=0.64, shoulder_roll=0.09, elbow=0.19, hip_pitch=-1.74, knee=2.27,
-                ankle_pitch=-0.96, hip_roll=0.62)),
+    (
+        3.17,
+        dict(
+            shoulder_pitch=0.13,
+            shoulder_roll=0.02,
+            elbow=0.28,
+            hip_pitch=-1.74,
+            knee=2.27,
+            ankle_pitch=-0.22,
+            hip_roll=0.78,
+        ),
+    ),
+    (
+        3.93,
+        dict(
+            shoulder_pitch=0.64,
+            shoulder_roll=0.09,
+            elbow=0.19,
+            hip_pitch=-1.74,
+            knee=2.27,
+            ankle_pitch=-0.96,
+            hip_roll=0.62,
+        ),
+    ),
 ]
 
 
@@ -113,9 +259,22 @@ GETUP_SCRIPTS = {
 #: the body tips onto its back, where the manager starts the back get-up. (A short search over
 #: these values in the simulation, pushes from the left and the right; docs/gait.md.)
 ROLL = [
-    (0.4, dict(shoulder_pitch=0.07, shoulder_roll=0.47, elbow=0.37, hip_pitch=0.5, knee=0.61,
-               ankle_pitch=0.0, hip_roll=0.32, ankle_roll=-0.32, hip_yaw=0.0, head_pitch=0.0,
-               head_yaw=0.0)),
+    (
+        0.4,
+        dict(
+            shoulder_pitch=0.07,
+            shoulder_roll=0.47,
+            elbow=0.37,
+            hip_pitch=0.5,
+            knee=0.61,
+            ankle_pitch=0.0,
+            hip_roll=0.32,
+            ankle_roll=-0.32,
+            hip_yaw=0.0,
+            head_pitch=0.0,
+            head_yaw=0.0,
+        ),
+    ),
     (1.0, dict()),
 ]
 _ROLL_UPPER = dict(shoulder_pitch=1.43, shoulder_roll=0.49)

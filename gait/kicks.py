@@ -88,14 +88,19 @@ class KickType:
 
     def mirrored(self, foot: str, name: str) -> KickType:
         """The same kick with the other foot (y flipped)."""
+
         def m(keys):
-            return tuple(Key(k.t, (k.pos[0], -k.pos[1], k.pos[2]), (k.vel[0], -k.vel[1], k.vel[2]))
-                         for k in keys)
+            return tuple(Key(k.t, (k.pos[0], -k.pos[1], k.pos[2]), (k.vel[0], -k.vel[1], k.vel[2])) for k in keys)
+
         r = self.region
         return replace(
-            self, name=name, foot=foot, direction=(self.direction[0], -self.direction[1]),
+            self,
+            name=name,
+            foot=foot,
+            direction=(self.direction[0], -self.direction[1]),
             region=KickRegion(r.x_min, r.x_max, -r.y_max, -r.y_min),
-            foot_keys=m(self.foot_keys), support_keys=m(self.support_keys),
+            foot_keys=m(self.foot_keys),
+            support_keys=m(self.support_keys),
             advance=(self.advance[0], -self.advance[1]),
         )
 
@@ -104,19 +109,34 @@ def _forward_left() -> KickType:
     # Tuned in simulation (docs/gait.md): a lean of the trunk into the shot, or a stronger shot,
     # tips the robot over its support toe; both arms swung back add ~15% ball travel for free.
     return KickType(
-        name="forward_left", foot="left", direction=(1.0, 0.0),
+        name="forward_left",
+        foot="left",
+        direction=(1.0, 0.0),
         region=KickRegion(0.12, 0.15, 0.03, 0.07),
         foot_keys=(
-            Key(0.0, (0.0, 0.0, 0.0)), Key(0.6, (0.0, 0.0, 0.0)),
-            Key(0.85, (-0.02, 0.0, 0.04)), Key(1.1, (-0.08, 0.0, 0.06)),
+            Key(0.0, (0.0, 0.0, 0.0)),
+            Key(0.6, (0.0, 0.0, 0.0)),
+            Key(0.85, (-0.02, 0.0, 0.04)),
+            Key(1.1, (-0.08, 0.0, 0.06)),
             # Shot key velocity 1.5 m/s (was 1.0): +6% ball travel; 1.6 fell 1/20, 1.8 fell 7/20.
             Key(1.25, (0.14, 0.0, 0.05), (1.5, 0.0, 0.0)),
-            Key(1.5, (0.06, 0.0, 0.05)), Key(1.8, (0.0, 0.0, 0.03)), Key(2.0, (0.0, 0.0, 0.0)),
+            Key(1.5, (0.06, 0.0, 0.05)),
+            Key(1.8, (0.0, 0.0, 0.03)),
+            Key(2.0, (0.0, 0.0, 0.0)),
         ),
         support_keys=(Key(0.0, (0.0, 0.0, 0.0)), Key(2.8, (0.0, 0.0, 0.0))),
-        com_keys=((0.0, 0.0, 0.0), (0.6, 0.01, -0.9), (1.1, 0.0, -0.9), (1.6, 0.0, -0.9),
-                  (2.0, 0.0, -0.9), (2.6, 0.0, 0.0), (2.8, 0.0, 0.0)),
-        duration=2.8, arms_back=1.2, shot=(1.1, 1.3),
+        com_keys=(
+            (0.0, 0.0, 0.0),
+            (0.6, 0.01, -0.9),
+            (1.1, 0.0, -0.9),
+            (1.6, 0.0, -0.9),
+            (2.0, 0.0, -0.9),
+            (2.6, 0.0, 0.0),
+            (2.8, 0.0, 0.0),
+        ),
+        duration=2.8,
+        arms_back=1.2,
+        shot=(1.1, 1.3),
     )
 
 
@@ -132,19 +152,34 @@ def _side_right() -> KickType:
     kick drill (docs/gait.md); the kicking-side arm swings forward a little with the shot.
     """
     return KickType(
-        name="side_right", foot="left", direction=(0.0, -1.0),
+        name="side_right",
+        foot="left",
+        direction=(0.0, -1.0),
         region=KickRegion(0.131, 0.161, -0.062, -0.022),
         foot_keys=(
-            Key(0.0, (0.0, 0.0, 0.0)), Key(0.6, (0.0, 0.0, 0.0)),
-            Key(0.85, (0.03, 0.01, 0.04)), Key(1.1, (0.10, 0.047, 0.044)),
+            Key(0.0, (0.0, 0.0, 0.0)),
+            Key(0.6, (0.0, 0.0, 0.0)),
+            Key(0.85, (0.03, 0.01, 0.04)),
+            Key(1.1, (0.10, 0.047, 0.044)),
             Key(1.23, (0.10, -0.057, 0.044), (0.0, -1.57, 0.0)),
-            Key(1.33, (0.10, -0.08, 0.044)), Key(2.14, (0.05, 0.0, 0.04)),
-            Key(2.44, (0.0, 0.0, 0.03)), Key(2.64, (0.0, 0.0, 0.0)),
+            Key(1.33, (0.10, -0.08, 0.044)),
+            Key(2.14, (0.05, 0.0, 0.04)),
+            Key(2.44, (0.0, 0.0, 0.03)),
+            Key(2.64, (0.0, 0.0, 0.0)),
         ),
         support_keys=(Key(0.0, (0.0, 0.0, 0.0)), Key(3.44, (0.0, 0.0, 0.0))),
-        com_keys=((0.0, 0.0, 0.0), (0.6, 0.012, -0.9), (1.1, 0.012, -0.9), (1.73, 0.0025, -0.9),
-                  (2.64, 0.0, -0.9), (3.24, 0.0, 0.0), (3.44, 0.0, 0.0)),
-        duration=3.44, shot=(1.1, 1.23), arm_swing=-0.27,
+        com_keys=(
+            (0.0, 0.0, 0.0),
+            (0.6, 0.012, -0.9),
+            (1.1, 0.012, -0.9),
+            (1.73, 0.0025, -0.9),
+            (2.64, 0.0, -0.9),
+            (3.24, 0.0, 0.0),
+            (3.44, 0.0, 0.0),
+        ),
+        duration=3.44,
+        shot=(1.1, 1.23),
+        arm_swing=-0.27,
     )
 
 
@@ -163,15 +198,25 @@ def _forward_inner_left(forward: KickType) -> KickType:
     room inside the line-up's entry margin.
     """
     turn = INNER_KICK_TURN
-    return replace(forward, name="forward_inner_left", direction=(math.cos(turn), math.sin(turn)),
-                   region=KickRegion(0.133, 0.163, 0.0, 0.03))
+    return replace(
+        forward,
+        name="forward_inner_left",
+        direction=(math.cos(turn), math.sin(turn)),
+        region=KickRegion(0.133, 0.163, 0.0, 0.03),
+    )
 
 
 def _registry() -> dict[str, KickType]:
     fl, sr = _forward_left(), _side_right()
     inner = _forward_inner_left(fl)
-    kinds = (fl, fl.mirrored("right", "forward_right"), inner, inner.mirrored("right", "forward_inner_right"),
-             sr, sr.mirrored("right", "side_left"))
+    kinds = (
+        fl,
+        fl.mirrored("right", "forward_right"),
+        inner,
+        inner.mirrored("right", "forward_inner_right"),
+        sr,
+        sr.mirrored("right", "side_left"),
+    )
     return {k.name: k for k in kinds}
 
 
@@ -246,8 +291,10 @@ class KickMotion(Motion):
         ks.com.configure("com", "soft", 10.0)
         ks.trunk.configure("trunk", "soft", 1.0)
         ks.joints.configure("arms", "soft", 0.5)
-        self._tasks = ((kicking, kick_T, self._spline(k.foot_keys, kick_T[:3, 3]), k.foot_keys[-1].t),
-                       (support, sup_T, self._spline(k.support_keys, sup_T[:3, 3]), k.support_keys[-1].t))
+        self._tasks = (
+            (kicking, kick_T, self._spline(k.foot_keys, kick_T[:3, 3]), k.foot_keys[-1].t),
+            (support, sup_T, self._spline(k.support_keys, sup_T[:3, 3]), k.support_keys[-1].t),
+        )
         com0 = r.com_world()
         mid = (kick_T[:3, 3] + sup_T[:3, 3]) / 2
         half = (kick_T[1, 3] - sup_T[1, 3]) / 2  # signed: towards the kicking foot
@@ -284,6 +331,7 @@ class KickMotion(Motion):
         ks.solver.solve(True)
         ks.robot.update_kinematics()
         return ks.targets()
+
     def _shot_weight(self, t: float) -> float:
         """0 before the back-swing, 1 at the shot, back to 0 by the time the foot is down."""
         a, b = self.kind.shot

@@ -63,11 +63,20 @@ class MotionState:
 
     def as_dict(self) -> dict:
         return {
-            "mode": self.mode.value, "kick": self.kick, "last_kick_done": self.last_kick_done,
-            "refusal": self.refusal, "stable": self.stable, "fall_side": self.fall_side,
-            "falls": self.falls, "getups": self.getups, "gait_requested": list(self.gait_requested),
-            "gait_command": list(self.gait_command), "gait_clipped": self.gait_clipped,
-            "odometry": list(self.odometry), "odometry_discarded": self.odometry_discarded, "time": self.time,
+            "mode": self.mode.value,
+            "kick": self.kick,
+            "last_kick_done": self.last_kick_done,
+            "refusal": self.refusal,
+            "stable": self.stable,
+            "fall_side": self.fall_side,
+            "falls": self.falls,
+            "getups": self.getups,
+            "gait_requested": list(self.gait_requested),
+            "gait_command": list(self.gait_command),
+            "gait_clipped": self.gait_clipped,
+            "odometry": list(self.odometry),
+            "odometry_discarded": self.odometry_discarded,
+            "time": self.time,
         }
 
 
@@ -136,8 +145,9 @@ class MotionManager:
             return "not yet stable: standing still for a moment first"
         return None
 
-    def tick(self, p: Proprioception, gait=(0.0, 0.0, 0.0), kick: str | None = None,
-             head: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+    def tick(
+        self, p: Proprioception, gait=(0.0, 0.0, 0.0), kick: str | None = None, head: tuple[float, float] = (0.0, 0.0)
+    ) -> np.ndarray:
         """One control tick. Raises InvalidGaitVector (a ValueError) for a NaN/inf gait vector."""
         gait = validate(gait)
         head = self._clip_head(head)
@@ -213,8 +223,9 @@ class MotionManager:
             else:  # did not make it: lie still a while, then try again
                 self._failed_getups += 1
                 c = self.config
-                self._retry_at = (p.time + c.getup_retry_pause * self._failed_getups
-                                  + c.getup_retry_jitter * ((p.time * 7.31) % 1.0))
+                self._retry_at = (
+                    p.time + c.getup_retry_pause * self._failed_getups + c.getup_retry_jitter * ((p.time * 7.31) % 1.0)
+                )
                 self.fall.reset()
                 self.fall.status = FallStatus.FALLING
                 self.state.mode = MotionMode.FALLEN
@@ -274,8 +285,12 @@ class MotionManager:
 
     def _update_stable(self, p: Proprioception) -> None:
         c = self.config
-        quiet = (self.state.mode is MotionMode.STANDING and self._motion is None
-                 and math.hypot(*p.imu_gyro) < c.stable_gyro and p.tilt() < c.stable_tilt)
+        quiet = (
+            self.state.mode is MotionMode.STANDING
+            and self._motion is None
+            and math.hypot(*p.imu_gyro) < c.stable_gyro
+            and p.tilt() < c.stable_tilt
+        )
         if not quiet:
             self._stable_since = None
             self.state.stable = False

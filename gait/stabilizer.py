@@ -20,8 +20,10 @@ from .proprioception import JOINTS, Proprioception
 
 _I = {n: i for i, n in enumerate(JOINTS)}
 # (ankle pitch, hip pitch, ankle roll, hip roll) per leg, looked up once: apply() runs every tick
-_LEG_INDICES = tuple(tuple(_I[f"{side}_{j}"] for j in ("ankle_pitch", "hip_pitch", "ankle_roll", "hip_roll"))
-                     for side in ("left", "right"))
+_LEG_INDICES = tuple(
+    tuple(_I[f"{side}_{j}"] for j in ("ankle_pitch", "hip_pitch", "ankle_roll", "hip_roll"))
+    for side in ("left", "right")
+)
 
 
 @dataclass(frozen=True)

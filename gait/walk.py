@@ -68,11 +68,16 @@ class WalkConfig:
     #: What the robot really covers per planned metre forward (slip and compliance): odometry scale.
     odometry_forward_scale: float = 1.0
     limits: GaitLimits = field(default_factory=GaitLimits)
-    arm_pose: dict[str, float] = field(default_factory=lambda: {
-        "left_shoulder_pitch": 0.0, "right_shoulder_pitch": 0.0,
-        "left_shoulder_roll": math.radians(8.0), "right_shoulder_roll": -math.radians(8.0),
-        "left_elbow": -math.radians(30.0), "right_elbow": -math.radians(30.0),
-    })
+    arm_pose: dict[str, float] = field(
+        default_factory=lambda: {
+            "left_shoulder_pitch": 0.0,
+            "right_shoulder_pitch": 0.0,
+            "left_shoulder_roll": math.radians(8.0),
+            "right_shoulder_roll": -math.radians(8.0),
+            "left_elbow": -math.radians(30.0),
+            "right_elbow": -math.radians(30.0),
+        }
+    )
 
     @property
     def step_period(self) -> float:
@@ -92,8 +97,7 @@ def _yaw(T: np.ndarray) -> float:
 class WalkEngine:
     """Turns a gait vector into 20 joint targets each control tick (`step`)."""
 
-    def __init__(self, desc: RobotDescription = DARWIN_OP, config: WalkConfig = WalkConfig(),
-                 dt: float = 0.01):
+    def __init__(self, desc: RobotDescription = DARWIN_OP, config: WalkConfig = WalkConfig(), dt: float = 0.01):
         self.desc = desc
         self.config = config
         self.dt = dt
@@ -159,8 +163,9 @@ class WalkEngine:
         for name, value in self.desc.standing_pose().items():
             self.robot.set_joint(name, value)
         self.robot.update_kinematics()
-        self.tasks.reach_initial_pose(np.eye(4), self.params.feet_spacing, self.config.com_height,
-                                      self.config.trunk_pitch)
+        self.tasks.reach_initial_pose(
+            np.eye(4), self.params.feet_spacing, self.config.com_height, self.config.trunk_pitch
+        )
         self.phase = WalkPhase.STANDING
         self.trajectory = None
         self.command = (0.0, 0.0, 0.0)
@@ -215,8 +220,7 @@ class WalkEngine:
     def _ramp(self, target: tuple[float, float, float]) -> None:
         c = self.config
         lim = (c.accel_v * self.dt, c.accel_v * self.dt, c.accel_wz * self.dt)
-        self.command = tuple(cur + min(max(tgt - cur, -m), m)
-                             for cur, tgt, m in zip(self.command, target, lim))
+        self.command = tuple(cur + min(max(tgt - cur, -m), m) for cur, tgt, m in zip(self.command, target, lim))
 
     def _configure_planner(self, steps: int) -> None:
         T = self.config.step_period
@@ -230,8 +234,7 @@ class WalkEngine:
         T_left = placo.flatten_on_floor(self.robot.get_T_world_left())
         T_right = placo.flatten_on_floor(self.robot.get_T_world_right())
         footsteps = self.planner.plan(placo.HumanoidRobot_Side.left, T_left, T_right)
-        supports = placo.FootstepsPlanner.make_supports(footsteps, self.t, True,
-                                                        self.params.has_double_support(), True)
+        supports = placo.FootstepsPlanner.make_supports(footsteps, self.t, True, self.params.has_double_support(), True)
         self.trajectory = self.pattern.plan(supports, self.robot.com_world(), self.t)
         self._last_replan = self.t
         self.phase = WalkPhase.WALKING
@@ -243,8 +246,7 @@ class WalkEngine:
         since = self.t - self._last_replan
         if since < self.config.replan_period:
             return
-        changed = any(abs(a - b) > self.config.replan_tolerance
-                      for a, b in zip(self.command, self._planned_command))
+        changed = any(abs(a - b) > self.config.replan_tolerance for a, b in zip(self.command, self._planned_command))
         stop_now = not want_move and self.phase is WalkPhase.WALKING
         if not (changed or stop_now or since >= self.config.refresh_period):
             return

@@ -13,7 +13,20 @@ import os
 import sys
 
 #: Modules under matches.commands, in the order `--help` lists them.
-COMMANDS = ["model", "snapshot", "drill", "perception_eval", "hsm_graph", "match", "bench", "tournament", "report", "replay", "view", "ablation"]
+COMMANDS = [
+    "model",
+    "snapshot",
+    "drill",
+    "perception_eval",
+    "hsm_graph",
+    "match",
+    "bench",
+    "tournament",
+    "report",
+    "replay",
+    "view",
+    "ablation",
+]
 
 
 def _prepare_environment() -> None:

@@ -66,8 +66,9 @@ class BallDetection:
     distance: float | None = None  # ground distance from the robot origin (m)
 
 
-def orange_mask(hsv: np.ndarray, cfg: BallDetectorConfig,
-                planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+def orange_mask(
+    hsv: np.ndarray, cfg: BallDetectorConfig, planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+) -> np.ndarray:
     """Ball-coloured pixels. `planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller
     already has them; single-channel tests on them cost half of a three-channel inRange."""
     if planes is None:
@@ -106,7 +107,7 @@ def _fit_circle_lsq(pts: np.ndarray) -> tuple[float, float, float]:
     det = sxx * syy - sxy * sxy
     if abs(det) <= 1e-12 * sxx * syy:  # (nearly) collinear: the general solver's minimum-norm answer
         a = np.column_stack([2 * pts[:, 0], 2 * pts[:, 1], np.ones(len(pts))])
-        (cx, cy, c), *_ = np.linalg.lstsq(a, (pts ** 2).sum(axis=1), rcond=None)
+        (cx, cy, c), *_ = np.linalg.lstsq(a, (pts**2).sum(axis=1), rcond=None)
         return float(cx), float(cy), float(math.sqrt(max(c + cx * cx + cy * cy, 1e-9)))
     ax, ay = (bx * syy - by * sxy) / det, (by * sxx - bx * sxy) / det
     r2 = ax * ax + ay * ay + float(zz.mean())
@@ -126,7 +127,9 @@ def _triples(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return cols[0], cols[1], cols[2]
 
 
-def fit_arc(points: np.ndarray, r_max: float, tol: float = 1.0, rel_tol: float = 0.05) -> tuple[float, float, float, float] | None:
+def fit_arc(
+    points: np.ndarray, r_max: float, tol: float = 1.0, rel_tol: float = 0.05
+) -> tuple[float, float, float, float] | None:
     """Circle through the arc part of a contour: (cx, cy, r, arc fraction supported by inliers)."""
     n = len(points)
     if n < 6:
@@ -158,9 +161,14 @@ class BallDetector:
     def __init__(self, config: BallDetectorConfig = BallDetectorConfig()):
         self.config = config
 
-    def detect(self, image_rgb: np.ndarray, pose: CameraPose | None = None,
-               intrinsics: CameraIntrinsics | None = None, hsv: np.ndarray | None = None,
-               mask: np.ndarray | None = None) -> list[BallDetection]:
+    def detect(
+        self,
+        image_rgb: np.ndarray,
+        pose: CameraPose | None = None,
+        intrinsics: CameraIntrinsics | None = None,
+        hsv: np.ndarray | None = None,
+        mask: np.ndarray | None = None,
+    ) -> list[BallDetection]:
         """`mask`: this frame's `orange_mask` if a caller already made it."""
         cfg = self.config
         if mask is None:
@@ -182,8 +190,9 @@ class BallDetector:
         out.sort(key=lambda d: -d.confidence)
         return out
 
-    def _candidate(self, pts: np.ndarray, area: float, w: int, h: int, pose, intr,
-                   touches_border: bool = True) -> BallDetection | None:
+    def _candidate(
+        self, pts: np.ndarray, area: float, w: int, h: int, pose, intr, touches_border: bool = True
+    ) -> BallDetection | None:
         """`touches_border`: whether the blob's bounding box reaches the image border (False
         spares the per-point border test)."""
         cfg = self.config
@@ -236,5 +245,6 @@ class BallDetector:
                 return None
             confidence *= max(0.0, 1.0 - abs(math.log(ratio)) / math.log(cfg.size_ratio_max) * 0.5)
             position = (px, py, pz)
-        return BallDetection(u=u, v=v, radius_px=r, confidence=float(confidence), fill=float(fill),
-                             position=position, distance=distance)
+        return BallDetection(
+            u=u, v=v, radius_px=r, confidence=float(confidence), fill=float(fill), position=position, distance=distance
+        )

@@ -83,8 +83,8 @@ class BallFilter:
             f = np.eye(4)
             f[0, 2] = f[1, 3] = dt
             f[2, 2] = f[3, 3] = decay
-            q = cfg.accel_noise ** 2
-            qm = np.diag([q * dt ** 3 / 3, q * dt ** 3 / 3, q * dt, q * dt])
+            q = cfg.accel_noise**2
+            qm = np.diag([q * dt**3 / 3, q * dt**3 / 3, q * dt, q * dt])
             self._model = (f, f.T, qm)
             self._model_dt = dt
         return self._model
@@ -115,9 +115,10 @@ class BallFilter:
         d2 = float(innov @ np.linalg.solve(s, innov))
         if d2 > self.config.gate_chi2:
             self._pending.append(z)
-            recent = self._pending[-self.config.restart_count:]
+            recent = self._pending[-self.config.restart_count :]
             if len(recent) == self.config.restart_count and all(
-                    np.linalg.norm(p - recent[-1]) < self.config.restart_radius for p in recent):
+                np.linalg.norm(p - recent[-1]) < self.config.restart_radius for p in recent
+            ):
                 self.restart(z, r, max(self.confidence, gain_conf))
                 self.time_since_seen = 0.0 if seen else self.time_since_seen
                 return True

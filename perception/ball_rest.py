@@ -29,8 +29,9 @@ class BallRest:
     def reset(self) -> None:
         self._spot = None
 
-    def update(self, ball_xy: tuple[float, float] | None, now: float,
-               velocity: tuple[float, float] = (0.0, 0.0)) -> float:
+    def update(
+        self, ball_xy: tuple[float, float] | None, now: float, velocity: tuple[float, float] = (0.0, 0.0)
+    ) -> float:
         """Seconds the ball has rested, given this tick's estimate (None: unknown) and its velocity.
         Off its spot and fast, the ball has moved: the rest starts again; off it and slow, the spot
         follows the estimate and the rest goes on."""

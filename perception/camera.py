@@ -48,11 +48,13 @@ class CameraConfig:
         if self.msaa_samples < 0:
             raise ValueError(f"msaa_samples must not be negative, got {self.msaa_samples}")
         if not (math.isfinite(self.phase_s) and 0.0 <= self.phase_s < 1.0 / self.rate_hz):
-            raise ValueError(f"camera phase_s must be in [0, 1/rate_hz) = [0, {1.0 / self.rate_hz:g}) s, "
-                             f"got {self.phase_s!r}")
+            raise ValueError(
+                f"camera phase_s must be in [0, 1/rate_hz) = [0, {1.0 / self.rate_hz:g}) s, got {self.phase_s!r}"
+            )
         if self.slices < 8 or self.stacks < 6:
-            raise ValueError(f"tessellation below 8 slices / 6 stacks makes the ball a polygon, got "
-                             f"{self.slices}/{self.stacks}")
+            raise ValueError(
+                f"tessellation below 8 slices / 6 stacks makes the ball a polygon, got {self.slices}/{self.stacks}"
+            )
 
 
 @dataclass(frozen=True)
@@ -93,8 +95,14 @@ def resolve_camera(model: mujoco.MjModel, robot: str) -> int:
 class HeadCamera:
     """One robot's head camera: fires at `rate_hz` of simulated time and renders RGB images."""
 
-    def __init__(self, model: mujoco.MjModel, robot: str, config: CameraConfig = CameraConfig(),
-                 renderer: mujoco.Renderer | None = None, rig: CameraRig | None = None):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        robot: str,
+        config: CameraConfig = CameraConfig(),
+        renderer: mujoco.Renderer | None = None,
+        rig: CameraRig | None = None,
+    ):
         self.model = model
         self.config = config
         self.cam_id = resolve_camera(model, robot)
@@ -105,25 +113,31 @@ class HeadCamera:
                 f"camera rate {config.rate_hz} Hz is above the physics rate {physics_rate:.0f} Hz "
                 f"(timestep {model.opt.timestep} s): a camera cannot fire between physics steps"
             )
-        self.intrinsics = CameraIntrinsics.from_fovy(float(model.cam_fovy[self.cam_id]), config.width,
-                                                     config.height)
+        self.intrinsics = CameraIntrinsics.from_fovy(float(model.cam_fovy[self.cam_id]), config.width, config.height)
         self.period = 1.0 / config.rate_hz
         self._renderer = renderer
         #: A shared perception.camera_rig.CameraRig (one GL context for every head camera of a
         #: match, culled, rendered on a background thread); None: this camera's own renderer.
         self.rig = rig
         if rig is not None and (rig.config.width, rig.config.height) != (config.width, config.height):
-            raise ValueError(f"camera rig renders {rig.config.width}x{rig.config.height}, this camera is "
-                             f"{config.width}x{config.height}")
+            raise ValueError(
+                f"camera rig renders {rig.config.width}x{rig.config.height}, this camera is "
+                f"{config.width}x{config.height}"
+            )
         self._ticket = None
         self._next_time: float | None = None
 
     @property
     def renderer(self) -> mujoco.Renderer:
         if self._renderer is None:
-            self._renderer = make_renderer(self.model, self.config.width, self.config.height,
-                                           msaa_samples=self.config.msaa_samples, slices=self.config.slices,
-                                           stacks=self.config.stacks)
+            self._renderer = make_renderer(
+                self.model,
+                self.config.width,
+                self.config.height,
+                msaa_samples=self.config.msaa_samples,
+                slices=self.config.slices,
+                stacks=self.config.stacks,
+            )
         return self._renderer
 
     def due(self, sim_time: float) -> bool:

@@ -59,8 +59,15 @@ class RenderTicket:
 class CameraRig:
     """Renders head-camera frames of one model, all at one resolution, through one GL context."""
 
-    def __init__(self, model: mujoco.MjModel, config: CameraConfig = CameraConfig(), *,
-                 threaded: bool = True, cull: bool = True, max_in_flight: int = 8):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        config: CameraConfig = CameraConfig(),
+        *,
+        threaded: bool = True,
+        cull: bool = True,
+        max_in_flight: int = 8,
+    ):
         if config.width > model.vis.global_.offwidth or config.height > model.vis.global_.offheight:
             raise ValueError(
                 f"image {config.width}x{config.height} exceeds the model's offscreen buffer "
@@ -93,8 +100,9 @@ class CameraRig:
         if threaded:
             started = threading.Event()
             failure: list[BaseException] = []
-            self._thread = threading.Thread(target=self._run, args=(started, failure), daemon=True,
-                                            name="head-camera-render")
+            self._thread = threading.Thread(
+                target=self._run, args=(started, failure), daemon=True, name="head-camera-render"
+            )
             self._thread.start()
             started.wait()
             if failure:
@@ -171,8 +179,9 @@ class CameraRig:
         depth = -p[:, 2]
         r = radius + 0.01  # 1 cm margin
         ka, kb = 1.0 / math.sqrt(1.0 + ta * ta), 1.0 / math.sqrt(1.0 + tb * tb)
-        return ((depth > -r) & (np.abs(p[:, 0]) * ka - depth * ta * ka <= r)
-                & (np.abs(p[:, 1]) * kb - depth * tb * kb <= r))
+        return (
+            (depth > -r) & (np.abs(p[:, 0]) * ka - depth * ta * ka <= r) & (np.abs(p[:, 1]) * kb - depth * tb * kb <= r)
+        )
 
     def request(self, data: mujoco.MjData, cam_id: int) -> RenderTicket:
         """Builds the camera's scene from `data` now and queues it for rendering."""
@@ -185,8 +194,7 @@ class CameraRig:
             model.geom_group[:] = np.where(geoms, self._geom_group, _HIDDEN_GROUP)
             model.site_group[:] = np.where(sites, self._site_group, _HIDDEN_GROUP)
         try:
-            mujoco.mjv_updateScene(model, data, self._option, None, self._camera,
-                                   mujoco.mjtCatBit.mjCAT_ALL, scene)
+            mujoco.mjv_updateScene(model, data, self._option, None, self._camera, mujoco.mjtCatBit.mjCAT_ALL, scene)
         finally:
             if self.cull:
                 model.geom_group[:] = self._geom_group

@@ -64,13 +64,18 @@ class FieldLandmarks:
     def line_segments(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
         """Centre lines of the straight field markings (the centre circle is `center_circle`)."""
         hl, hw, c = self.half_length, self.half_width, self.line_width / 2
-        segs = [((-hl + c, hw - c), (hl - c, hw - c)), ((-hl + c, -hw + c), (hl - c, -hw + c)),
-                ((0.0, -hw + c), (0.0, hw - c))]
+        segs = [
+            ((-hl + c, hw - c), (hl - c, hw - c)),
+            ((-hl + c, -hw + c), (hl - c, -hw + c)),
+            ((0.0, -hw + c), (0.0, hw - c)),
+        ]
         for side in GOAL_SIDES:
             x = side * (hl - c)
             segs.append(((x, -hw + c), (x, hw - c)))
-            for depth, width in ((self.pitch.goal_area_depth, self.pitch.goal_area_width),
-                                 (self.pitch.penalty_area_depth, self.pitch.penalty_area_width)):
+            for depth, width in (
+                (self.pitch.goal_area_depth, self.pitch.goal_area_width),
+                (self.pitch.penalty_area_depth, self.pitch.penalty_area_width),
+            ):
                 xi = side * (hl - depth + c)
                 segs.append(((xi, -width / 2 + c), (xi, width / 2 - c)))
                 for s in (1.0, -1.0):

@@ -99,8 +99,12 @@ class GoalDetection:
         return self.left is not None and self.right is not None
 
 
-def white_mask(hsv: np.ndarray, cfg: GoalDetectorConfig, kernel: np.ndarray | None = None,
-               planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+def white_mask(
+    hsv: np.ndarray,
+    cfg: GoalDetectorConfig,
+    kernel: np.ndarray | None = None,
+    planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
     """Achromatic pixels that are bright, or brighter than their horizontal neighbourhood.
     `planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller already has them."""
     if planes is None:  # contiguous channels: morphology on a strided view would copy
@@ -124,7 +128,7 @@ def blob_mask(mask: np.ndarray, contour: np.ndarray, x: int, y: int, w: int, h: 
     roi = np.zeros((h, w), np.uint8)
     cv2.drawContours(roi, [contour], -1, 1, thickness=-1, offset=(-x, -y))
     # 1 & 255 = 1: a 0/1 byte array, which is a valid boolean array (one OpenCV call, no temporaries).
-    return cv2.bitwise_and(roi, mask[y:y + h, x:x + w]).view(bool)
+    return cv2.bitwise_and(roi, mask[y : y + h, x : x + w]).view(bool)
 
 
 def _column_centre(rows: np.ndarray, x0: int) -> float:
@@ -158,9 +162,15 @@ class GoalDetector:
         self._kernel = np.ones((config.open_rows, 1), np.uint8)
         self._tophat = np.ones((1, config.tophat_width), np.uint8)
 
-    def detect(self, image_rgb: np.ndarray, pose: CameraPose, intrinsics: CameraIntrinsics,
-               hsv: np.ndarray | None = None, exclude: np.ndarray | None = None,
-               white: np.ndarray | None = None) -> GoalDetection:
+    def detect(
+        self,
+        image_rgb: np.ndarray,
+        pose: CameraPose,
+        intrinsics: CameraIntrinsics,
+        hsv: np.ndarray | None = None,
+        exclude: np.ndarray | None = None,
+        white: np.ndarray | None = None,
+    ) -> GoalDetection:
         """`exclude`: an optional mask of pixels known to be something else (e.g. the ball).
         `white`: this frame's `white_mask` if already computed (it is not modified)."""
         cfg = self.config
@@ -185,14 +195,14 @@ class GoalDetector:
             for c0, c1 in _column_runs(tall):
                 post, why = self._check(sub[:, c0:c1], x + c0, y, h_img, pose, intrinsics)
                 if why == "wide" and c1 - c0 >= 4:
-                    post = self._ridge(sub[:, c0:c1], hsv[y:y + h, x + c0:x + c1, 2], x + c0, y, h_img, pose,
-                                       intrinsics)
+                    post = self._ridge(
+                        sub[:, c0:c1], hsv[y : y + h, x + c0 : x + c1, 2], x + c0, y, h_img, pose, intrinsics
+                    )
                 if post is not None:
                     posts.append(post)
         return self._label(posts)
 
-    def _box_cannot_hold_post(self, x: int, y: int, w: int, h: int, pose: CameraPose,
-                              intr: CameraIntrinsics) -> bool:
+    def _box_cannot_hold_post(self, x: int, y: int, w: int, h: int, pose: CameraPose, intr: CameraIntrinsics) -> bool:
         """True when no post candidate inside this bounding box could pass `_check`'s range tests.
 
         Most white blobs are line pieces or far-side clutter, and the per-blob work (mask, column
@@ -229,13 +239,15 @@ class GoalDetector:
                 return True
         return False
 
-    def _candidate(self, cols: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
-                   intr: CameraIntrinsics) -> PostDetection | None:
+    def _candidate(
+        self, cols: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose, intr: CameraIntrinsics
+    ) -> PostDetection | None:
         post, _ = self._check(cols, x0, y0, h_img, pose, intr)
         return post
 
-    def _check(self, cols: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
-               intr: CameraIntrinsics) -> tuple[PostDetection | None, str]:
+    def _check(
+        self, cols: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose, intr: CameraIntrinsics
+    ) -> tuple[PostDetection | None, str]:
         """A post candidate from a run of columns, or None and why ('wide' lets _ridge retry)."""
         cfg = self.config
         # Row and column counts as Python lists: a candidate is small, and after the render each
@@ -287,12 +299,30 @@ class GoalDetector:
         if expected_h <= 0 or (bottom - top) < cfg.min_height_fraction * expected_h:
             return None, "low"
         confidence = min(1.0, (bottom - top) / expected_h) * max(0.0, 1.0 - abs(math.log(max(ratio, 1e-3) / 0.8)))
-        return PostDetection(u=u, v=bottom, width_px=width, position=center,
-                             distance=distance, bearing=float(math.atan2(center[1], center[0])),
-                             label="unknown", confidence=float(max(0.05, confidence))), "post"
+        return PostDetection(
+            u=u,
+            v=bottom,
+            width_px=width,
+            position=center,
+            distance=distance,
+            bearing=float(math.atan2(center[1], center[0])),
+            label="unknown",
+            confidence=float(max(0.05, confidence)),
+        ), "post"
 
-    def _drifts(self, cols: np.ndarray, rows_any: list[int], q: int, x0: int, u: float, bottom: float,
-                center: tuple[float, float], width: float, pose: CameraPose, intr: CameraIntrinsics) -> bool:
+    def _drifts(
+        self,
+        cols: np.ndarray,
+        rows_any: list[int],
+        q: int,
+        x0: int,
+        u: float,
+        bottom: float,
+        center: tuple[float, float],
+        width: float,
+        pose: CameraPose,
+        intr: CameraIntrinsics,
+    ) -> bool:
         """True when the candidate's top leans off the image of the vertical through its base."""
         cfg = self.config
         foot = project_point(pose, intr, center[0], center[1], 0.0)
@@ -309,8 +339,16 @@ class GoalDetector:
         expected = u + slope * (v_top - v_low)
         return abs(u_top - expected) > cfg.max_drift_px + cfg.max_drift_fraction * width
 
-    def _ridge(self, cols: np.ndarray, value: np.ndarray, x0: int, y0: int, h_img: int, pose: CameraPose,
-               intr: CameraIntrinsics) -> PostDetection | None:
+    def _ridge(
+        self,
+        cols: np.ndarray,
+        value: np.ndarray,
+        x0: int,
+        y0: int,
+        h_img: int,
+        pose: CameraPose,
+        intr: CameraIntrinsics,
+    ) -> PostDetection | None:
         """A post merged with a bright net panel beside it: try the brightest post-wide window.
 
         The post is a lit cylinder, a ridge in brightness; the net panel is flat and duller.
@@ -328,7 +366,7 @@ class GoalDetector:
         profile = np.where(cols, value, 0).sum(axis=0) / np.maximum(cols.sum(axis=0), 1)
         scores = np.convolve(profile, np.ones(win) / win, mode="valid")
         k = int(np.argmax(scores))
-        return self._candidate(cols[:, k:k + win], x0 + k, y0, h_img, pose, intr)
+        return self._candidate(cols[:, k : k + win], x0 + k, y0, h_img, pose, intr)
 
     def _label(self, posts: list[PostDetection]) -> GoalDetection:
         cfg = self.config

@@ -100,8 +100,10 @@ class HeadKinematics:
         q_index = {self.model.names[j]: self.model.joints[j].idx_q for j in range(1, self.model.njoints)}
         unknown = sorted(set(q_index) - set(JOINTS))
         if unknown or self.model.nq != len(q_index):
-            raise ValueError(f"head kinematics needs a model of the revolute joints {', '.join(JOINTS)}; "
-                             f"this one has {', '.join(unknown) or 'joints of more than one angle'}")
+            raise ValueError(
+                f"head kinematics needs a model of the revolute joints {', '.join(JOINTS)}; "
+                f"this one has {', '.join(unknown) or 'joints of more than one angle'}"
+            )
         #: q slot -> index into Proprioception.joint_pos (JOINTS order)
         self._from_encoders = np.array([JOINTS.index(n) for n in sorted(q_index, key=q_index.get)])
 
@@ -128,8 +130,9 @@ class HeadKinematics:
             w = x = y = z = math.nan
         norm2 = w * w + x * x + y * y + z * z
         if not (math.isfinite(norm2) and norm2 >= 1e-12):
-            raise ValueError(f"imu_quat must be four finite numbers (w, x, y, z), not all zero; "
-                             f"got {proprio.imu_quat!r}")
+            raise ValueError(
+                f"imu_quat must be four finite numbers (w, x, y, z), not all zero; got {proprio.imu_quat!r}"
+            )
         camera, left, right = self._placements(proprio.joint_pos)
         rows = _tilt_rows(w, x, y, z)
         ux, uy, uz = rows[2]

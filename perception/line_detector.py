@@ -75,7 +75,7 @@ def _runs(*masks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     padded = np.zeros((n, length + 2), np.uint8)
     k = 0
     for m in masks:
-        padded[k:k + m.shape[0], 1:m.shape[1] + 1] = m
+        padded[k : k + m.shape[0], 1 : m.shape[1] + 1] = m
         k += m.shape[0]
     # uint8 differences wrap (0 - 255 = 1) but stay nonzero exactly at run starts and ends.
     edges = np.flatnonzero(np.diff(padded, axis=1).ravel())  # starts and ends alternate per line
@@ -91,8 +91,9 @@ def _ground_top_row(pose: CameraPose, intr: CameraIntrinsics, height: int) -> in
     r = pose.rotation
     if r[2, 2] <= 1e-6:  # looking straight down or rolled past 90 deg: no simple cut
         return 0
-    v_min = min(intr.cy + intr.fy * (r[2, 0] - r[2, 1] * (u - intr.cx) / intr.fx) / r[2, 2]
-                for u in (0.0, float(intr.width)))
+    v_min = min(
+        intr.cy + intr.fy * (r[2, 0] - r[2, 1] * (u - intr.cx) / intr.fx) / r[2, 2] for u in (0.0, float(intr.width))
+    )
     return int(min(max(0.0, math.floor(v_min) - 1), height))
 
 
@@ -100,8 +101,14 @@ class LineDetector:
     def __init__(self, config: LineDetectorConfig = LineDetectorConfig()):
         self.config = config
 
-    def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics,
-               exclude: np.ndarray | None = None, white: np.ndarray | None = None) -> LinePoints:
+    def detect(
+        self,
+        hsv: np.ndarray,
+        pose: CameraPose,
+        intr: CameraIntrinsics,
+        exclude: np.ndarray | None = None,
+        white: np.ndarray | None = None,
+    ) -> LinePoints:
         """`white`: a white mask already computed for this frame (the goal detector's), else one is
         made from `hsv` with this config's thresholds."""
         cfg = self.config
@@ -118,11 +125,11 @@ class LineDetector:
         r0 = cfg.row_step // 2
         r0 += max(0, -(-(top - r0) // cfg.row_step)) * cfg.row_step
         c0 = cfg.col_step // 2
-        rows = white[r0::cfg.row_step]
-        cols = white[c_top:, c0::cfg.col_step].T
+        rows = white[r0 :: cfg.row_step]
+        cols = white[c_top:, c0 :: cfg.col_step].T
         if exclude is not None:
-            rows = (rows > 0) & (exclude[r0::cfg.row_step] == 0)
-            cols = (cols > 0) & (exclude[c_top:, c0::cfg.col_step].T == 0)
+            rows = (rows > 0) & (exclude[r0 :: cfg.row_step] == 0)
+            cols = (cols > 0) & (exclude[c_top:, c0 :: cfg.col_step].T == 0)
         # Row and column scans in one run search: line i < n_rows is sampled row i, the others
         # are sampled columns (transposed), each with its own centre, coordinate and length.
         n_rows = rows.shape[0]
@@ -142,7 +149,7 @@ class LineDetector:
         ground = pixel_to_ground(pose, intr, u, v)
         ok = np.isfinite(ground[:, 0])
         rel = ground[:, :2] - pose.translation[:2]
-        cam_range = np.sqrt((rel ** 2).sum(axis=1) + pose.translation[2] ** 2)
+        cam_range = np.sqrt((rel**2).sum(axis=1) + pose.translation[2] ** 2)
         expected = intr.fx * cfg.line_width / np.where(ok, cam_range, 1.0)
         ranges = np.hypot(ground[:, 0], ground[:, 1])
         ok &= length <= cfg.width_slack * expected + cfg.width_slack_px

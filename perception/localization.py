@@ -153,9 +153,14 @@ def _moves_particles(method):
 
 
 class ParticleFilter:
-    def __init__(self, landmarks: FieldLandmarks, initial: tuple[float, float, float],
-                 rng: np.random.Generator, config: LocalizationConfig = LocalizationConfig(),
-                 initial_std: tuple[float, float, float] = (0.05, 0.05, 0.03)):
+    def __init__(
+        self,
+        landmarks: FieldLandmarks,
+        initial: tuple[float, float, float],
+        rng: np.random.Generator,
+        config: LocalizationConfig = LocalizationConfig(),
+        initial_std: tuple[float, float, float] = (0.05, 0.05, 0.03),
+    ):
         self.config = config
         self.landmarks = landmarks
         self.rng = rng
@@ -172,8 +177,12 @@ class ParticleFilter:
         posts = landmarks.all_posts()
         self._posts = np.array([xy for _, _, xy in posts])  # (4, 2)
         # Pairs (left, right) as seen from the field, one per goal.
-        self._pairs = [(i, j) for i, (s, lab, _) in enumerate(posts) for j, (s2, lab2, _) in enumerate(posts)
-                       if s == s2 and lab == "left" and lab2 == "right"]
+        self._pairs = [
+            (i, j)
+            for i, (s, lab, _) in enumerate(posts)
+            for j, (s2, lab2, _) in enumerate(posts)
+            if s == s2 and lab == "left" and lab2 == "right"
+        ]
 
     @_moves_particles
     def reset(self, pose: tuple[float, float, float], std: tuple[float, float, float]) -> None:
@@ -284,7 +293,7 @@ class ParticleFilter:
             self.last_gate = GateResult(0, 0, 0.0, False)
             return self.last_gate
         mean, cov = self._moments()
-        cov = cov + np.diag([cfg.min_std_xy ** 2, cfg.min_std_xy ** 2, cfg.min_std_theta ** 2])
+        cov = cov + np.diag([cfg.min_std_xy**2, cfg.min_std_xy**2, cfg.min_std_theta**2])
         eps = cfg.outlier_probability
         like = np.ones(len(self.w))
         accepted = rejected = 0
@@ -382,7 +391,7 @@ class ParticleFilter:
         if alpha < 1.0:
             self.w = old + alpha * (new - old)
             self.w /= self.w.sum()
-        if 1.0 / np.sum(self.w ** 2) < cfg.resample_ratio * len(self.w):
+        if 1.0 / np.sum(self.w**2) < cfg.resample_ratio * len(self.w):
             self._resample()
         moved = min(dxy, alpha * dxy)
         self.step_budget = max(0.0, self.step_budget - moved)
@@ -421,7 +430,11 @@ class ParticleFilter:
             return self._estimate
         cfg = self.config
         mean, cov = self._moments()
-        cov = cov + np.diag([cfg.min_std_xy ** 2 / 2, cfg.min_std_xy ** 2 / 2, cfg.min_std_theta ** 2])
-        self._estimate = PoseEstimate(x=float(mean[0]), y=float(mean[1]), theta=float(mean[2]),
-                                      covariance=tuple(tuple(float(v) for v in row) for row in cov))
+        cov = cov + np.diag([cfg.min_std_xy**2 / 2, cfg.min_std_xy**2 / 2, cfg.min_std_theta**2])
+        self._estimate = PoseEstimate(
+            x=float(mean[0]),
+            y=float(mean[1]),
+            theta=float(mean[2]),
+            covariance=tuple(tuple(float(v) for v in row) for row in cov),
+        )
         return self._estimate

@@ -61,8 +61,9 @@ class ObstacleMemory:
         merged: list[list] = []
         for x, y, team, truncated in detections:
             for m in merged:
-                same_bearing = abs(math.remainder(math.atan2(m[1], m[0]) - math.atan2(y, x), math.tau)) \
-                    < self.config.merge_bearing
+                same_bearing = (
+                    abs(math.remainder(math.atan2(m[1], m[0]) - math.atan2(y, x), math.tau)) < self.config.merge_bearing
+                )
                 close = math.hypot(m[0] - x, m[1] - y) < self.config.merge_radius
                 if m[2] == team and (close or same_bearing):
                     if math.hypot(x, y) < math.hypot(m[0], m[1]):  # keep the nearer estimate

@@ -79,8 +79,13 @@ class ObstacleDetector:
                 lut[h % 180] = i + 1
         return lut
 
-    def detect(self, hsv: np.ndarray, pose: CameraPose, intr: CameraIntrinsics,
-               planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> list[ObstacleDetection]:
+    def detect(
+        self,
+        hsv: np.ndarray,
+        pose: CameraPose,
+        intr: CameraIntrinsics,
+        planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    ) -> list[ObstacleDetection]:
         """`planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller already has them."""
         cfg = self.config
         out: list[ObstacleDetection] = []
@@ -113,7 +118,7 @@ class ObstacleDetector:
                 # row; the columns that hold a pixel in the lowest four rows give the base's centre.
                 _, oy, _, oh = cv2.boundingRect(own)
                 bottom_row = oy + oh - 1
-                cols = np.flatnonzero(own[max(0, bottom_row - 3):bottom_row + 1].max(axis=0))
+                cols = np.flatnonzero(own[max(0, bottom_row - 3) : bottom_row + 1].max(axis=0))
                 u = (x + float(cols.sum()) / len(cols) + 0.5) * k
                 v = (y + bottom_row + 1.0) * k
                 p = ground_point(pose, intr, u, v, cfg.shin_height)
@@ -122,8 +127,16 @@ class ObstacleDetector:
                 dist = float(math.hypot(p[0], p[1]))
                 if dist < cfg.min_distance:
                     continue
-                out.append(ObstacleDetection(team=team, position=(p[0], p[1]), distance=dist,
-                                             bearing=float(math.atan2(p[1], p[0])),
-                                             truncated=bool(v >= h_img - k), u=u, v=v))
+                out.append(
+                    ObstacleDetection(
+                        team=team,
+                        position=(p[0], p[1]),
+                        distance=dist,
+                        bearing=float(math.atan2(p[1], p[0])),
+                        truncated=bool(v >= h_img - k),
+                        u=u,
+                        v=v,
+                    )
+                )
         out.sort(key=lambda o: o.distance)
         return out

@@ -82,8 +82,9 @@ class FramePerception:
     def process(self, image_rgb: np.ndarray, pose: CameraPose, time: float = 0.0) -> FrameObservation:
         h, w = image_rgb.shape[:2]
         if (w, h) != (self.intrinsics.width, self.intrinsics.height):
-            raise ValueError(f"image is {w}x{h} but the intrinsics are for "
-                             f"{self.intrinsics.width}x{self.intrinsics.height}")
+            raise ValueError(
+                f"image is {w}x{h} but the intrinsics are for {self.intrinsics.width}x{self.intrinsics.height}"
+            )
         clock = perf_counter if self.profile else _no_clock
         marks = [clock()]
         hsv = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2HSV)
@@ -97,13 +98,16 @@ class FramePerception:
             cv2.circle(white, (int(b.u), int(b.v)), int(b.radius_px + 2), 0, -1)
         goal = self.goal_detector.detect(image_rgb, pose, self.intrinsics, hsv=hsv, white=white)
         marks.append(clock())
-        obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics, planes) if self.obstacle_detector \
-            else []
+        obstacles = self.obstacle_detector.detect(hsv, pose, self.intrinsics, planes) if self.obstacle_detector else []
         marks.append(clock())
-        lines = self.line_detector.detect(hsv, pose, self.intrinsics, white=white) if self.line_detector \
+        lines = (
+            self.line_detector.detect(hsv, pose, self.intrinsics, white=white)
+            if self.line_detector
             else LinePoints.empty()
+        )
         marks.append(clock())
         if self.profile:
             self.last_marks = marks
-        return FrameObservation(time=time, balls=tuple(balls), goal=goal, obstacles=tuple(obstacles),
-                                camera_pose=pose, lines=lines)
+        return FrameObservation(
+            time=time, balls=tuple(balls), goal=goal, obstacles=tuple(obstacles), camera_pose=pose, lines=lines
+        )

@@ -38,8 +38,9 @@ def pixel_to_ground(pose: CameraPose, intr: CameraIntrinsics, u, v, plane_z: flo
     return intersect_plane(pose, r[:, 0] + a[:, None] * r[:, 1] + b[:, None] * r[:, 2], plane_z)
 
 
-def _ray_to_plane(pose: CameraPose, x: float, y: float, z: float,
-                  plane_z: float) -> tuple[tuple[float, float, float], float | None]:
+def _ray_to_plane(
+    pose: CameraPose, x: float, y: float, z: float, plane_z: float
+) -> tuple[tuple[float, float, float], float | None]:
     """A camera-frame direction (x, y, z) in the robot frame, in plain floats, and the scale s > 0
     at which it reaches the plane z = plane_z from the camera (None: at or above that plane's
     horizon). The one-ray form of `intersect_plane`."""
@@ -51,8 +52,9 @@ def _ray_to_plane(pose: CameraPose, x: float, y: float, z: float,
     return (bx, by, bz), (s if s > 0 else None)
 
 
-def ground_point(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float,
-                 plane_z: float = 0.0) -> tuple[float, float, float] | None:
+def ground_point(
+    pose: CameraPose, intr: CameraIntrinsics, u: float, v: float, plane_z: float = 0.0
+) -> tuple[float, float, float] | None:
     """`pixel_to_ground` for one pixel in plain floats (a detector calls it per blob, where numpy's
     per-call overhead is most of the cost); None at or above the horizon of the plane."""
     (bx, by, _), s = _ray_to_plane(pose, 1.0, -(u - intr.cx) / intr.fx, -(v - intr.cy) / intr.fy, plane_z)
@@ -74,16 +76,17 @@ def project_points(pose: CameraPose, intr: CameraIntrinsics, points_robot: np.nd
     return out
 
 
-def project_point(pose: CameraPose, intr: CameraIntrinsics, x: float, y: float,
-                  z: float) -> tuple[float, float] | None:
+def project_point(pose: CameraPose, intr: CameraIntrinsics, x: float, y: float, z: float) -> tuple[float, float] | None:
     """`project_points` for one point in plain floats; None behind the camera."""
     r, t = pose.floats
     dx, dy, dz = x - t[0], y - t[1], z - t[2]
     depth = dx * r[0][0] + dy * r[1][0] + dz * r[2][0]
     if depth <= 1e-6:
         return None
-    return (intr.cx - intr.fx * (dx * r[0][1] + dy * r[1][1] + dz * r[2][1]) / depth,
-            intr.cy - intr.fy * (dx * r[0][2] + dy * r[1][2] + dz * r[2][2]) / depth)
+    return (
+        intr.cx - intr.fx * (dx * r[0][1] + dy * r[1][1] + dz * r[2][1]) / depth,
+        intr.cy - intr.fy * (dx * r[0][2] + dy * r[1][2] + dz * r[2][2]) / depth,
+    )
 
 
 @functools.lru_cache(maxsize=8)
@@ -93,8 +96,9 @@ def _rim(samples: int) -> tuple[tuple[float, float], ...]:
     return tuple(zip(np.cos(a).tolist(), np.sin(a).tolist()))
 
 
-def sphere_from_circle(pose: CameraPose, intr: CameraIntrinsics, u: float, v: float, r_px: float,
-                       radius: float, samples: int = 16) -> tuple[np.ndarray, np.ndarray, float]:
+def sphere_from_circle(
+    pose: CameraPose, intr: CameraIntrinsics, u: float, v: float, r_px: float, radius: float, samples: int = 16
+) -> tuple[np.ndarray, np.ndarray, float]:
     """The ball centre from its image circle.
 
     The rays through the circle's rim are tangent to the sphere; their mean is the cone axis (the

@@ -18,12 +18,22 @@ os.environ.setdefault("LP_NUM_THREADS", "0")
 
 import mujoco  # noqa: E402  (MUJOCO_GL must be set first)
 
-CHEAP_FLAGS_OFF = (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
-                   mujoco.mjtRndFlag.mjRND_SKYBOX, mujoco.mjtRndFlag.mjRND_HAZE)
+CHEAP_FLAGS_OFF = (
+    mujoco.mjtRndFlag.mjRND_SHADOW,
+    mujoco.mjtRndFlag.mjRND_REFLECTION,
+    mujoco.mjtRndFlag.mjRND_SKYBOX,
+    mujoco.mjtRndFlag.mjRND_HAZE,
+)
 
 
-def make_renderer(model: mujoco.MjModel, width: int, height: int, msaa_samples: int | None = None,
-                  slices: int | None = None, stacks: int | None = None) -> mujoco.Renderer:
+def make_renderer(
+    model: mujoco.MjModel,
+    width: int,
+    height: int,
+    msaa_samples: int | None = None,
+    slices: int | None = None,
+    stacks: int | None = None,
+) -> mujoco.Renderer:
     """A renderer of the given size with the expensive effects switched off.
 
     `msaa_samples` overrides the model's offscreen multisampling for this renderer only (0 halves

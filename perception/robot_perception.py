@@ -31,11 +31,21 @@ _NULL = contextlib.nullcontext()
 
 
 class RobotPerception:
-    def __init__(self, model: mujoco.MjModel, robot: str, landmarks: FieldLandmarks,
-                 initial_pose: tuple[float, float, float], *, camera: CameraConfig = CameraConfig(),
-                 frame: FrameConfig = FrameConfig(), world: WorldModelConfig = WorldModelConfig(),
-                 description: RobotDescription = DARWIN_OP, rng: np.random.Generator | None = None,
-                 renderer: mujoco.Renderer | None = None, rig: CameraRig | None = None):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        robot: str,
+        landmarks: FieldLandmarks,
+        initial_pose: tuple[float, float, float],
+        *,
+        camera: CameraConfig = CameraConfig(),
+        frame: FrameConfig = FrameConfig(),
+        world: WorldModelConfig = WorldModelConfig(),
+        description: RobotDescription = DARWIN_OP,
+        rng: np.random.Generator | None = None,
+        renderer: mujoco.Renderer | None = None,
+        rig: CameraRig | None = None,
+    ):
         self.robot = robot.rstrip("/")
         self.camera = HeadCamera(model, self.robot, camera, renderer=renderer, rig=rig)
         self.sensors = SensorReader(model, self.robot)
@@ -69,8 +79,14 @@ class RobotPerception:
             return True
         return False
 
-    def step(self, data: mujoco.MjData, sim_time: float, odometry: Odometry | None = None,
-             oracle: OracleTruth | None = None, proprio: Proprioception | None = None) -> WorldSnapshot:
+    def step(
+        self,
+        data: mujoco.MjData,
+        sim_time: float,
+        odometry: Odometry | None = None,
+        oracle: OracleTruth | None = None,
+        proprio: Proprioception | None = None,
+    ) -> WorldSnapshot:
         """`proprio`: this tick's sensor reading if the caller has already taken it from `data`
         (the match agent reads it for the gait every tick); None: read here."""
         if self.mode == "camera" and self.gyro_heading:
@@ -126,8 +142,9 @@ class FallGuard:
     is used: a gyro gives it over a few seconds, the absolute yaw of an IMU drifts).
     """
 
-    def __init__(self, down_deg: float = 45.0, up_deg: float = 20.0, settle_frames: int = 8,
-                 unsteady_deg: float = 15.0):
+    def __init__(
+        self, down_deg: float = 45.0, up_deg: float = 20.0, settle_frames: int = 8, unsteady_deg: float = 15.0
+    ):
         self.down = math.radians(down_deg)
         self.unsteady = math.radians(unsteady_deg)  # walking tilts < 5 deg; beyond this it is falling
         self.tilt = 0.0

@@ -124,9 +124,14 @@ def _rot(theta: float) -> np.ndarray:
 
 
 class WorldModel:
-    def __init__(self, landmarks: FieldLandmarks, initial_pose: tuple[float, float, float],
-                 config: WorldModelConfig = WorldModelConfig(), rng: np.random.Generator | None = None,
-                 intrinsics: CameraIntrinsics | None = None):
+    def __init__(
+        self,
+        landmarks: FieldLandmarks,
+        initial_pose: tuple[float, float, float],
+        config: WorldModelConfig = WorldModelConfig(),
+        rng: np.random.Generator | None = None,
+        intrinsics: CameraIntrinsics | None = None,
+    ):
         self.config = config
         self.mode = config.mode
         self.landmarks = landmarks
@@ -147,8 +152,9 @@ class WorldModel:
         self._frame = False
         self._oracle_pose: PoseEstimate | None = None
 
-    def relocalize(self, pose: tuple[float, float, float],
-                   std: tuple[float, float, float] = (0.05, 0.05, 0.03)) -> None:
+    def relocalize(
+        self, pose: tuple[float, float, float], std: tuple[float, float, float] = (0.05, 0.05, 0.03)
+    ) -> None:
         """The robot was carried to a known pose (field frame), as handlers do at half time: the
         filter restarts there (the field is symmetric, so a tracker left alone could lock onto the
         mirrored pose) and what was seen from the old pose (the ball, in the robot frame) is dropped."""
@@ -193,15 +199,28 @@ class WorldModel:
             else:
                 dist = max(posts, key=lambda p: p.confidence).distance
             self._goal = GoalObservation(
-                seen=True, time_since_seen=0.0, bearing=g.bearing, distance=dist,
-                left_post=g.left.position if g.left else None, right_post=g.right.position if g.right else None,
-                posts=tuple((p.position[0], p.position[1], p.label) for p in posts))
+                seen=True,
+                time_since_seen=0.0,
+                bearing=g.bearing,
+                distance=dist,
+                left_post=g.left.position if g.left else None,
+                right_post=g.right.position if g.right else None,
+                posts=tuple((p.position[0], p.position[1], p.label) for p in posts),
+            )
             self._goal_time = self.time
         else:
-            self._goal = GoalObservation(False, self.time - self._goal_time, self._goal.bearing, self._goal.distance,
-                                         self._goal.left_post, self._goal.right_post, self._goal.posts)
-        self._obstacles = tuple(Obstacle(o.position, o.team, o.distance, o.bearing, o.truncated)
-                                for o in frame.obstacles)
+            self._goal = GoalObservation(
+                False,
+                self.time - self._goal_time,
+                self._goal.bearing,
+                self._goal.distance,
+                self._goal.left_post,
+                self._goal.right_post,
+                self._goal.posts,
+            )
+        self._obstacles = tuple(
+            Obstacle(o.position, o.team, o.distance, o.bearing, o.truncated) for o in frame.obstacles
+        )
         if len(frame.lines):
             self.localization.update_lines(frame.lines.points, frame.lines.ranges)
 
@@ -220,8 +239,9 @@ class WorldModel:
     def observe_oracle(self, truth: OracleTruth) -> None:
         """Simulator truth: exact in mode 'oracle', corrupted in mode 'noisy-oracle'."""
         if self.mode not in ("oracle", "noisy-oracle"):
-            raise ValueError("simulator truth is only accepted in the 'oracle' and 'noisy-oracle' modes, "
-                             f"not in {self.mode!r}")
+            raise ValueError(
+                f"simulator truth is only accepted in the 'oracle' and 'noisy-oracle' modes, not in {self.mode!r}"
+            )
         self._frame = True
         noisy = self.mode == "noisy-oracle"
         nc = self.config.noisy_oracle
@@ -230,11 +250,12 @@ class WorldModel:
             x += self.rng.normal(0, nc.pose_sigma_xy)
             y += self.rng.normal(0, nc.pose_sigma_xy)
             th += self.rng.normal(0, nc.pose_sigma_theta)
-            cov = np.diag([nc.pose_sigma_xy ** 2, nc.pose_sigma_xy ** 2, nc.pose_sigma_theta ** 2])
+            cov = np.diag([nc.pose_sigma_xy**2, nc.pose_sigma_xy**2, nc.pose_sigma_theta**2])
         else:
             cov = np.zeros((3, 3))
-        self._oracle_pose = PoseEstimate(x, y, float(math.remainder(th, 2 * math.pi)),
-                                         tuple(tuple(float(v) for v in row) for row in cov))
+        self._oracle_pose = PoseEstimate(
+            x, y, float(math.remainder(th, 2 * math.pi)), tuple(tuple(float(v) for v in row) for row in cov)
+        )
         tx, ty, tth = truth.robot_pose
         rel = _rot(-tth) @ (np.array(truth.ball_xy) - (tx, ty))
         vel = _rot(-tth) @ np.array(truth.ball_velocity)
@@ -258,11 +279,11 @@ class WorldModel:
     @staticmethod
     def _oracle_obstacle(o: tuple[float, float, str], pose) -> Obstacle:
         rel = _rot(-pose[2]) @ (np.array(o[:2]) - pose[:2])
-        return Obstacle((float(rel[0]), float(rel[1])), o[2], float(np.hypot(*rel)),
-                        float(math.atan2(rel[1], rel[0])))
+        return Obstacle((float(rel[0]), float(rel[1])), o[2], float(np.hypot(*rel)), float(math.atan2(rel[1], rel[0])))
 
-    def fuse_teammate_ball(self, position_field: tuple[float, float], confidence: float, age: float = 0.0,
-                           sigma: float = 0.2) -> bool:
+    def fuse_teammate_ball(
+        self, position_field: tuple[float, float], confidence: float, age: float = 0.0, sigma: float = 0.2
+    ) -> bool:
         """A teammate's shared ball (field frame). Used when ours is weaker; returns True if fused.
 
         Its uncertainty is the teammate's, plus our own pose uncertainty (to bring it into our
@@ -303,20 +324,33 @@ class WorldModel:
         vf = rot @ v
         cov = self.ball.P[:2, :2]
         ball = BallEstimate(
-            position_robot=(float(p[0]), float(p[1])), velocity_robot=(float(v[0]), float(v[1])),
-            position_field=(float(pf[0]), float(pf[1])), velocity_field=(float(vf[0]), float(vf[1])),
+            position_robot=(float(p[0]), float(p[1])),
+            velocity_robot=(float(v[0]), float(v[1])),
+            position_field=(float(pf[0]), float(pf[1])),
+            velocity_field=(float(vf[0]), float(vf[1])),
             covariance_robot=((float(cov[0, 0]), float(cov[0, 1])), (float(cov[1, 0]), float(cov[1, 1]))),
             confidence=float(self.ball.confidence) if self.ball.initialised else 0.0,
-            seen=self._ball_seen, time_since_seen=float(self.ball.time_since_seen), source=self._ball_source)
+            seen=self._ball_seen,
+            time_since_seen=float(self.ball.time_since_seen),
+            source=self._ball_source,
+        )
         goal = self._goal
         if not goal.seen:
             age = self.time - self._goal_time
             if age > self.config.goal_memory:  # too old to act on: odometry has moved us since
                 goal = GoalObservation(False, age, None, None, None, None, ())
             else:
-                goal = GoalObservation(False, age, goal.bearing, goal.distance, goal.left_post, goal.right_post,
-                                       goal.posts)
-        snap = WorldSnapshot(time=self.time, mode=self.mode, ball=ball, pose=pose, goal=goal,
-                             obstacles=self._obstacles, frame_processed=self._frame)
+                goal = GoalObservation(
+                    False, age, goal.bearing, goal.distance, goal.left_post, goal.right_post, goal.posts
+                )
+        snap = WorldSnapshot(
+            time=self.time,
+            mode=self.mode,
+            ball=ball,
+            pose=pose,
+            goal=goal,
+            obstacles=self._obstacles,
+            frame_processed=self._frame,
+        )
         self._frame = False
         return snap

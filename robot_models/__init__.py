@@ -11,10 +11,23 @@ import importlib
 
 #: Each public name and the module that defines it.
 _WHERE = {
-    **dict.fromkeys(("DARWIN_OP", "ActuatorSpec", "CameraSpec", "LinkMass", "RobotDescription", "joint_names"),
-                    "description"),
-    **dict.fromkeys(("HEAD_CAMERA", "IMU_SITE", "REQUIRED_FRAMES", "RobotLook", "add_robot", "configure_options",
-                     "robot_spec", "standing_qpos", "write_robot_files"), "mjcf"),
+    **dict.fromkeys(
+        ("DARWIN_OP", "ActuatorSpec", "CameraSpec", "LinkMass", "RobotDescription", "joint_names"), "description"
+    ),
+    **dict.fromkeys(
+        (
+            "HEAD_CAMERA",
+            "IMU_SITE",
+            "REQUIRED_FRAMES",
+            "RobotLook",
+            "add_robot",
+            "configure_options",
+            "robot_spec",
+            "standing_qpos",
+            "write_robot_files",
+        ),
+        "mjcf",
+    ),
     **dict.fromkeys(("SHELL_INERTIA_RATIO", "BallSpec", "FieldSpec"), "pitch"),
     **dict.fromkeys(("JOINTS", "Proprioception", "SensorReader"), "proprioception"),
 }

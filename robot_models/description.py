@@ -174,12 +174,8 @@ class RobotDescription:
     sole_thickness: float = 0.012
     limb_radius: float = 0.016
     masses: dict[str, LinkMass] = field(default_factory=_default_masses)
-    right_limits_deg: dict[str, tuple[float, float]] = field(
-        default_factory=lambda: dict(DARWIN_RIGHT_LIMITS_DEG)
-    )
-    head_limits_deg: dict[str, tuple[float, float]] = field(
-        default_factory=lambda: dict(DARWIN_HEAD_LIMITS_DEG)
-    )
+    right_limits_deg: dict[str, tuple[float, float]] = field(default_factory=lambda: dict(DARWIN_RIGHT_LIMITS_DEG))
+    head_limits_deg: dict[str, tuple[float, float]] = field(default_factory=lambda: dict(DARWIN_HEAD_LIMITS_DEG))
     actuator: ActuatorSpec = field(default_factory=ActuatorSpec)
     camera: CameraSpec = field(default_factory=CameraSpec)
     sole_friction: float = 1.0
@@ -201,14 +197,10 @@ class RobotDescription:
                     )
             elif isinstance(value, tuple) and all(isinstance(v, (int, float)) for v in value):
                 if any(v <= 0 for v in value):
-                    raise ValueError(
-                        f"RobotDescription.{f.name} must have positive extents, got {value!r}"
-                    )
+                    raise ValueError(f"RobotDescription.{f.name} must have positive extents, got {value!r}")
         for name, link in self.masses.items():
             if link.mass <= 0 or any(b <= 0 for b in link.box):
-                raise ValueError(
-                    f"RobotDescription.masses[{name!r}] needs a positive mass and box, got {link!r}"
-                )
+                raise ValueError(f"RobotDescription.masses[{name!r}] needs a positive mass and box, got {link!r}")
         for name, (lo, hi) in {**self.right_limits_deg, **self.head_limits_deg}.items():
             if lo >= hi:
                 raise ValueError(f"joint limit for {name!r} is empty: {lo} >= {hi} degrees")

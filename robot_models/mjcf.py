@@ -112,15 +112,29 @@ class _RobotBuilder:
         if floating:
             trunk.add_freejoint(name=self.n("root"))
         tx, ty, tz = d.trunk_size
-        self._collider(trunk, name=self.n("trunk_shell"), type=mujoco.mjtGeom.mjGEOM_BOX,
-                       size=[tx / 2, ty / 2, tz / 2], pos=[0, 0, (-d.trunk_center_drop)], rgba=self.team_rgba)
+        self._collider(
+            trunk,
+            name=self.n("trunk_shell"),
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[tx / 2, ty / 2, tz / 2],
+            pos=[0, 0, (-d.trunk_center_drop)],
+            rgba=self.team_rgba,
+        )
         # A grey chest plate over the jersey so the number stands out.
-        self._visual(trunk, type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.002, ty / 2 - 0.012, tz / 2 - 0.025],
-                     pos=[tx / 2 + 0.001, 0, (-d.trunk_center_drop) + 0.005], rgba=list(BODY_GREY))
+        self._visual(
+            trunk,
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[0.002, ty / 2 - 0.012, tz / 2 - 0.025],
+            pos=[tx / 2 + 0.001, 0, (-d.trunk_center_drop) + 0.005],
+            rgba=list(BODY_GREY),
+        )
         for face in (1.0, -1.0):
             add_number_geoms(
-                trunk, self.look.number, prefix=self.n(f"number_{'front' if face > 0 else 'back'}_"),
-                center=(face * (tx / 2 + 0.003), 0.0, (-d.trunk_center_drop) + 0.005), facing=face,
+                trunk,
+                self.look.number,
+                prefix=self.n(f"number_{'front' if face > 0 else 'back'}_"),
+                center=(face * (tx / 2 + 0.003), 0.0, (-d.trunk_center_drop) + 0.005),
+                facing=face,
                 height=0.06,
             )
         trunk.add_site(name=self.n(IMU_SITE), pos=[0, 0, 0], size=[0.005, 0, 0])
@@ -134,19 +148,36 @@ class _RobotBuilder:
         neck = self._body(trunk, "neck", (0, 0, d.neck_offset_z), "neck")
         self._joint(neck, "head_yaw")
         neck.add_site(name=self.n("head_base"), size=[0.004, 0, 0])  # placo's camera_look_at frame
-        self._visual(neck, type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.012, 0.01], pos=[0, 0, 0.01],
-                     rgba=list(BODY_GREY))
+        self._visual(
+            neck, type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.012, 0.01], pos=[0, 0, 0.01], rgba=list(BODY_GREY)
+        )
         head = self._body(neck, "head", (0, 0, 0.02), "head")
         self._joint(head, "head_pitch")
         hx, hy, hz = d.head_size
-        self._collider(head, name=self.n("head_shell"), type=mujoco.mjtGeom.mjGEOM_BOX,
-                       size=[hx / 2, hy / 2, hz / 2], pos=[0.005, 0, hz / 2], rgba=list(LIGHT_GREY))
+        self._collider(
+            head,
+            name=self.n("head_shell"),
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[hx / 2, hy / 2, hz / 2],
+            pos=[0.005, 0, hz / 2],
+            rgba=list(LIGHT_GREY),
+        )
         # A team-coloured cap so robots are told apart from any side, cameras included.
-        self._visual(head, type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx / 2 + 0.002, hy / 2 + 0.002, 0.008],
-                     pos=[0.005, 0, hz - 0.004], rgba=self.team_rgba)
+        self._visual(
+            head,
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[hx / 2 + 0.002, hy / 2 + 0.002, 0.008],
+            pos=[0.005, 0, hz - 0.004],
+            rgba=self.team_rgba,
+        )
         for y in (0.02, -0.02):
-            self._visual(head, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.008, 0, 0],
-                         pos=[hx / 2 + 0.003, y, 0.05], rgba=[0.1, 0.1, 0.1, 1])
+            self._visual(
+                head,
+                type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                size=[0.008, 0, 0],
+                pos=[hx / 2 + 0.003, y, 0.05],
+                rgba=[0.1, 0.1, 0.1, 1],
+            )
         cam = d.camera
         lens = _quat_pitch(math.radians(cam.pitch_deg))
         head.add_site(name=self.n("camera"), pos=list(cam.pos), quat=lens, size=[0.004, 0, 0])
@@ -154,56 +185,86 @@ class _RobotBuilder:
         to_mujoco = np.array([0.5, 0.5, -0.5, -0.5])
         quat = np.zeros(4)
         mujoco.mju_mulQuat(quat, np.array(lens), to_mujoco)
-        head.add_camera(name=self.n(HEAD_CAMERA), pos=list(cam.pos), fovy=cam.vertical_fov_deg,
-                        quat=quat.tolist())
+        head.add_camera(name=self.n(HEAD_CAMERA), pos=list(cam.pos), fovy=cam.vertical_fov_deg, quat=quat.tolist())
 
     def _arm(self, trunk, side: str) -> None:
         d = self.d
         s = 1.0 if side == "left" else -1.0
         r = d.limb_radius
-        shoulder = self._body(trunk, f"{side}_shoulder", (0, s * d.shoulder_offset_y, d.shoulder_offset_z),
-                              "shoulder", mirror=s)
+        shoulder = self._body(
+            trunk, f"{side}_shoulder", (0, s * d.shoulder_offset_y, d.shoulder_offset_z), "shoulder", mirror=s
+        )
         self._joint(shoulder, f"{side}_shoulder_pitch")
         upper = self._body(shoulder, f"{side}_upper_arm", (0, 0, 0), "upper_arm", mirror=s)
         self._joint(upper, f"{side}_shoulder_roll")
-        self._visual(upper, type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0, 0],
-                     fromto=[0, 0, 0, 0, 0, -d.upper_arm_length], rgba=self.team_rgba)
+        self._visual(
+            upper,
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            size=[r, 0, 0],
+            fromto=[0, 0, 0, 0, 0, -d.upper_arm_length],
+            rgba=self.team_rgba,
+        )
         lower = self._body(upper, f"{side}_lower_arm", (0, 0, -d.upper_arm_length), "lower_arm", mirror=s)
         self._joint(lower, f"{side}_elbow")
-        self._collider(lower, name=self.n(f"{side}_forearm"), type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-                       size=[r * 0.9, 0, 0], fromto=[0, 0, -0.01, 0, 0, -d.lower_arm_length + r],
-                       rgba=list(BODY_GREY))
+        self._collider(
+            lower,
+            name=self.n(f"{side}_forearm"),
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            size=[r * 0.9, 0, 0],
+            fromto=[0, 0, -0.01, 0, 0, -d.lower_arm_length + r],
+            rgba=list(BODY_GREY),
+        )
 
     def _leg(self, trunk, side: str) -> None:
         d = self.d
         s = 1.0 if side == "left" else -1.0
         r = d.limb_radius
-        yaw = self._body(trunk, f"{side}_hip_yaw_link", (0, s * d.hip_offset_y, -d.hip_offset_z),
-                         "hip_yaw_link", mirror=s)
+        yaw = self._body(
+            trunk, f"{side}_hip_yaw_link", (0, s * d.hip_offset_y, -d.hip_offset_z), "hip_yaw_link", mirror=s
+        )
         self._joint(yaw, f"{side}_hip_yaw")
         roll = self._body(yaw, f"{side}_hip_roll_link", (0, 0, 0), "hip_roll_link", mirror=s)
         self._joint(roll, f"{side}_hip_roll")
         thigh = self._body(roll, f"{side}_thigh", (0, 0, 0), "thigh", mirror=s)
         self._joint(thigh, f"{side}_hip_pitch")
-        self._visual(thigh, type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0, 0],
-                     fromto=[0, 0, -0.005, 0, 0, -d.thigh_length + 0.005], rgba=list(BODY_GREY))
+        self._visual(
+            thigh,
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            size=[r, 0, 0],
+            fromto=[0, 0, -0.005, 0, 0, -d.thigh_length + 0.005],
+            rgba=list(BODY_GREY),
+        )
         shin = self._body(thigh, f"{side}_shin", (0, 0, -d.thigh_length), "shin", mirror=s)
         self._joint(shin, f"{side}_knee")
-        self._collider(shin, name=self.n(f"{side}_shin_shell"), type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-                       size=[r, 0, 0], fromto=[0, 0, -0.01, 0, 0, -d.calf_length + 0.012],
-                       rgba=self.team_rgba)
+        self._collider(
+            shin,
+            name=self.n(f"{side}_shin_shell"),
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            size=[r, 0, 0],
+            fromto=[0, 0, -0.01, 0, 0, -d.calf_length + 0.012],
+            rgba=self.team_rgba,
+        )
         ankle = self._body(shin, f"{side}_ankle_link", (0, 0, -d.calf_length), "ankle_link", mirror=s)
         self._joint(ankle, f"{side}_ankle_pitch")
         foot = self._body(ankle, f"{side}_foot_link", (0, 0, 0), "foot_link", mirror=s)
         self._joint(foot, f"{side}_ankle_roll")
         t = d.sole_thickness
-        self._collider(foot, name=self.n(f"{side}_sole"), type=mujoco.mjtGeom.mjGEOM_BOX,
-                       size=[d.foot_length / 2, d.foot_width / 2, t / 2],
-                       pos=[0, 0, -d.ankle_height + t / 2], rgba=list(SOLE_GREY),
-                       friction=[d.sole_friction, 0.005, 0.0001])
-        foot.add_site(name=self.n(f"{side}_sole_touch"), type=mujoco.mjtGeom.mjGEOM_BOX,
-                      size=[d.foot_length / 2 + 0.002, d.foot_width / 2 + 0.002, 0.006],
-                      pos=[0, 0, -d.ankle_height], rgba=[0, 0, 0, 0])
+        self._collider(
+            foot,
+            name=self.n(f"{side}_sole"),
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[d.foot_length / 2, d.foot_width / 2, t / 2],
+            pos=[0, 0, -d.ankle_height + t / 2],
+            rgba=list(SOLE_GREY),
+            friction=[d.sole_friction, 0.005, 0.0001],
+        )
+        foot.add_site(
+            name=self.n(f"{side}_sole_touch"),
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[d.foot_length / 2 + 0.002, d.foot_width / 2 + 0.002, 0.006],
+            pos=[0, 0, -d.ankle_height],
+            rgba=[0, 0, 0, 0],
+        )
         foot.add_site(name=self.n(f"{side}_foot"), pos=[0, 0, -d.ankle_height], size=[0.004, 0, 0])
 
     # ---- actuators, sensors, contact filters -------------------------------------------------------
@@ -212,25 +273,33 @@ class _RobotBuilder:
         act = self.d.actuator
         for name in joint_names():
             lo, hi = self.limits[name]
-            a = self.spec.add_actuator(name=self.n(name), target=self.n(name),
-                                       trntype=mujoco.mjtTrn.mjTRN_JOINT)
+            a = self.spec.add_actuator(name=self.n(name), target=self.n(name), trntype=mujoco.mjtTrn.mjTRN_JOINT)
             a.set_to_position(kp=act.kp)
             a.ctrlrange = [lo, hi]
             a.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
             a.forcerange = [-act.torque_limit, act.torque_limit]
             a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
         for name in joint_names():
-            self.spec.add_sensor(name=self.n(f"{name}_pos"), type=mujoco.mjtSensor.mjSENS_JOINTPOS,
-                                 objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=self.n(name))
+            self.spec.add_sensor(
+                name=self.n(f"{name}_pos"),
+                type=mujoco.mjtSensor.mjSENS_JOINTPOS,
+                objtype=mujoco.mjtObj.mjOBJ_JOINT,
+                objname=self.n(name),
+            )
         site = self.n(IMU_SITE)
-        for suffix, kind in (("imu_quat", mujoco.mjtSensor.mjSENS_FRAMEQUAT),
-                             ("imu_gyro", mujoco.mjtSensor.mjSENS_GYRO),
-                             ("imu_accel", mujoco.mjtSensor.mjSENS_ACCELEROMETER)):
-            self.spec.add_sensor(name=self.n(suffix), type=kind, objtype=mujoco.mjtObj.mjOBJ_SITE,
-                                 objname=site)
+        for suffix, kind in (
+            ("imu_quat", mujoco.mjtSensor.mjSENS_FRAMEQUAT),
+            ("imu_gyro", mujoco.mjtSensor.mjSENS_GYRO),
+            ("imu_accel", mujoco.mjtSensor.mjSENS_ACCELEROMETER),
+        ):
+            self.spec.add_sensor(name=self.n(suffix), type=kind, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site)
         for side in SIDES:
-            self.spec.add_sensor(name=self.n(f"{side}_foot_touch"), type=mujoco.mjtSensor.mjSENS_TOUCH,
-                                 objtype=mujoco.mjtObj.mjOBJ_SITE, objname=self.n(f"{side}_sole_touch"))
+            self.spec.add_sensor(
+                name=self.n(f"{side}_foot_touch"),
+                type=mujoco.mjtSensor.mjSENS_TOUCH,
+                objtype=mujoco.mjtObj.mjOBJ_SITE,
+                objname=self.n(f"{side}_sole_touch"),
+            )
         # Arms hang close to the trunk and the head sits on it: contacts there are modelling
         # artefacts, not events.
         for a, b in (("trunk", "left_lower_arm"), ("trunk", "right_lower_arm"), ("trunk", "head")):
@@ -266,10 +335,17 @@ def add_robot(
 
 
 def add_floor(spec: mujoco.MjSpec, half_size: float = 3.0) -> None:
-    spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[half_size, half_size, 0.1],
-                            rgba=[0.2, 0.55, 0.2, 1])
-    spec.worldbody.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], castshadow=0,
-                             type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=[0.8, 0.8, 0.8])
+    spec.worldbody.add_geom(
+        name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[half_size, half_size, 0.1], rgba=[0.2, 0.55, 0.2, 1]
+    )
+    spec.worldbody.add_light(
+        name="sun",
+        pos=[0, 0, 4],
+        dir=[0, 0, -1],
+        castshadow=0,
+        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
+        diffuse=[0.8, 0.8, 0.8],
+    )
 
 
 def robot_spec(desc: RobotDescription, *, for_placo: bool = False, look: RobotLook = RobotLook()) -> mujoco.MjSpec:
@@ -279,8 +355,7 @@ def robot_spec(desc: RobotDescription, *, for_placo: bool = False, look: RobotLo
     configure_options(spec)
     if not for_placo:
         add_floor(spec)
-    add_robot(spec, desc, look=look, floating=not for_placo,
-              pos=(0.0, 0.0, 0.0) if for_placo else None)
+    add_robot(spec, desc, look=look, floating=not for_placo, pos=(0.0, 0.0, 0.0) if for_placo else None)
     if not for_placo:
         add_standing_keyframe(spec, desc)
     return spec

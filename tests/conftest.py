@@ -31,11 +31,15 @@ def goal_hook():
     def make(done: list, half: int = 1, playing_s: float = 10.5):
         def hook(runner) -> bool:
             ref, t = runner.referee, runner.data.time
-            if not done and ref.half == half and ref.phase.value == "PLAYING" and \
-                    ref.view(t).seconds_remaining <= ref.config.half_seconds - playing_s:
+            if (
+                not done
+                and ref.half == half
+                and ref.phase.value == "PLAYING"
+                and ref.view(t).seconds_remaining <= ref.config.half_seconds - playing_s
+            ):
                 d, q, v = runner.data, runner.ball_qpos, runner.ball_qvel
-                d.qpos[q:q + 3] = (4.5 + 0.2, 0.3, 0.0725)
-                d.qvel[v:v + 6] = 0
+                d.qpos[q : q + 3] = (4.5 + 0.2, 0.3, 0.0725)
+                d.qvel[v : v + 6] = 0
                 done.append(t)
             return False
 
@@ -44,8 +48,15 @@ def goal_hook():
     return make
 
 
-CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-sync",
-                  "--disable-background-networking", "--disable-component-update"]
+CHROMIUM_FLAGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-sync",
+    "--disable-background-networking",
+    "--disable-component-update",
+]
 
 
 @pytest.fixture(scope="session")
@@ -59,8 +70,13 @@ def browser():
         from playwright.sync_api import sync_playwright
     except ImportError:
         sync_playwright = None
-    missing = ("chromium is not installed (apt-get install chromium)" if executable is None else
-               "playwright is not installed (pip install -e '.[test]')" if sync_playwright is None else None)
+    missing = (
+        "chromium is not installed (apt-get install chromium)"
+        if executable is None
+        else "playwright is not installed (pip install -e '.[test]')"
+        if sync_playwright is None
+        else None
+    )
     if missing:
         if os.environ.get("CI"):
             pytest.fail(f"browser test under CI: {missing}")

@@ -1,5 +1,6 @@
-"""The code passes the linter configured in pyproject.toml ([tool.ruff]): one style, no unused
-imports or names, no Python idioms the project left behind (`Optional`, `typing.Tuple`)."""
+"""The code passes the checks configured in pyproject.toml: the linter and the formatter
+([tool.ruff]: one style, no unused imports or names, no Python idioms the project left behind such
+as `Optional`) and the type checker ([tool.mypy])."""
 
 import os
 import pathlib
@@ -10,15 +11,29 @@ import sys
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+PACKAGES = ["robot_models", "gait", "perception", "behaviors", "matches"]
+
+
+def _tool(name: str) -> str:
+    """The tool installed beside this Python (the test extra pins it), else the one on PATH."""
+    path = os.path.join(os.path.dirname(sys.executable), name)
+    path = path if os.path.isfile(path) else shutil.which(name)
+    if path is None:
+        if os.environ.get("CI"):
+            pytest.fail(f"{name} is not installed: pip install -e '.[test]'")
+        pytest.skip(f"{name} is not installed (pip install -e '.[test]')")
+    return path
+
+
+def _run(*argv: str) -> subprocess.CompletedProcess:
+    return subprocess.run(list(argv), cwd=ROOT, capture_output=True, text=True)
 
 
 def test_ruff_check_is_clean():
-    ruff = os.path.join(os.path.dirname(sys.executable), "ruff")
-    ruff = ruff if os.path.isfile(ruff) else shutil.which("ruff")
-    if ruff is None:
-        if os.environ.get("CI"):
-            pytest.fail("ruff is not installed: pip install -e '.[test]'")
-        pytest.skip("ruff is not installed (pip install -e '.[test]')")
-    done = subprocess.run([ruff, "check", "--no-cache", "robot_models", "gait", "perception", "behaviors", "matches",
-                           "tests"], cwd=ROOT, capture_output=True, text=True)
+    done = _run(_tool("ruff"), "check", "--no-cache", *PACKAGES, "tests")
     assert done.returncode == 0, done.stdout[-4000:] + done.stderr[-2000:]
+
+
+def test_the_code_is_laid_out_by_ruff_format():
+    done = _run(_tool("ruff"), "format", "--check", "--no-cache", *PACKAGES, "tests")
+    assert done.returncode == 0, "run `ruff format` on these:\n" + done.stdout[-4000:] + done.stderr[-2000:]

@@ -4,6 +4,7 @@ A VA is a named command channel (gait vector, kick type, head target, ...) with 
 mechanism.  The set is configured per robot, not per behavior: the same hierarchy can run on robot X
 fusing the gait by superposition and on robot Y by priority (the paper's Fig. 4).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -52,8 +53,8 @@ class ActuatorSet(Mapping[str, VirtualActuator]):
     def from_config(cls, config: Mapping[str, Mapping[str, Any]]) -> ActuatorSet:
         """From plain data, e.g. a robot file::
 
-            {"gait": {"fusion": {"type": "superposition", "max_norm": 0.3}, "default": (0, 0, 0)},
-             "kick": {"fusion": {"type": "voting", "options": ["left", "right"]}}}
+        {"gait": {"fusion": {"type": "superposition", "max_norm": 0.3}, "default": (0, 0, 0)},
+         "kick": {"fusion": {"type": "voting", "options": ["left", "right"]}}}
         """
         vas = []
         for name, spec in config.items():
@@ -70,8 +71,7 @@ class ActuatorSet(Mapping[str, VirtualActuator]):
         """A copy with one VA changed, e.g. ``replace("gait", fusion=Priority())``."""
         if name not in self._vas:
             raise HierarchyError(f"no virtual actuator {name!r}; have {list(self._vas)}")
-        return ActuatorSet(dataclasses.replace(va, **changes) if n == name else va
-                           for n, va in self._vas.items())
+        return ActuatorSet(dataclasses.replace(va, **changes) if n == name else va for n, va in self._vas.items())
 
     def __getitem__(self, name: str) -> VirtualActuator:
         return self._vas[name]

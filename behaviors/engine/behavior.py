@@ -9,6 +9,7 @@ engine (``HSM``) owns everything that changes while ticking.
 Everything that can be checked without knowing the rest of the hierarchy is checked here, at
 construction, and raises ``HierarchyError`` naming the behavior and state.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -152,8 +153,9 @@ class Behavior:
             raise HierarchyError(f"behavior {name!r}: initial state {initial!r} is not one of its states")
         object.__setattr__(self, "initial", initial)
         latches = {}
-        for lt in tuple(self.latches) + tuple(latch for st in states for t in st.transitions
-                                               for latch in getattr(t.condition, "latches", ())):
+        for lt in tuple(self.latches) + tuple(
+            latch for st in states for t in st.transitions for latch in getattr(t.condition, "latches", ())
+        ):
             if latches.setdefault(lt.name, lt) is not lt:
                 raise HierarchyError(f"behavior {name!r} uses two different latches named {lt.name!r}")
         object.__setattr__(self, "latches", tuple(latches.values()))
@@ -166,19 +168,23 @@ class Behavior:
             raise HierarchyError(f"{where} activates the same behavior twice: {list(st.activates)}")
         for va in st.policies:
             if va not in writes:
-                raise HierarchyError(f"{where} has a policy for virtual actuator {va!r} that behavior "
-                                     f"{self.name!r} does not declare (writes={list(writes)})")
+                raise HierarchyError(
+                    f"{where} has a policy for virtual actuator {va!r} that behavior "
+                    f"{self.name!r} does not declare (writes={list(writes)})"
+                )
         if st.final and (st.activates or st.policies or st.joint_policy):
-            raise HierarchyError(f"{where} is final: a finished behavior idles, so it may not "
-                                 "activate sub-behaviors or hold policies")
+            raise HierarchyError(
+                f"{where} is final: a finished behavior idles, so it may not activate sub-behaviors or hold policies"
+            )
         for tr in st.transitions:
             if not isinstance(tr, Transition):
                 raise HierarchyError(f"{where}: transitions must be Transition, got {tr!r}")
             if tr.target not in state_names:
                 raise HierarchyError(f"{where}: transition {tr.name!r} targets unknown state {tr.target!r}")
             if tr.name is None:
-                raise HierarchyError(f"{where}: the transition to {tr.target!r} needs a name "
-                                     "(pass name=... or use a named Condition)")
+                raise HierarchyError(
+                    f"{where}: the transition to {tr.target!r} needs a name (pass name=... or use a named Condition)"
+                )
 
     def state(self, name: str) -> ControlState:
         """The control state called ``name``."""
@@ -192,8 +198,7 @@ class Behavior:
         return dataclasses.replace(self, name=name, params={**self.params, **params})
 
     @classmethod
-    def leaf(cls, name: str, policies: Mapping[str, Any], *, state: str = "Active",
-             **kwargs: Any) -> Behavior:
+    def leaf(cls, name: str, policies: Mapping[str, Any], *, state: str = "Active", **kwargs: Any) -> Behavior:
         """A one-state command behavior; the VAs it writes are its policies' keys."""
         return cls(name, [ControlState(state, policies=policies)], writes=tuple(policies), **kwargs)
 
@@ -240,6 +245,9 @@ def preorder(behaviors: Mapping[str, Behavior], root: str) -> Iterator[Visit]:
             continue
         seen.add(visit.behavior)
         yield visit
-        below = [Visit(sub, visit.depth + 1, visit.behavior, st.name, True)
-                 for st in behaviors[visit.behavior].states for sub in st.activates]
+        below = [
+            Visit(sub, visit.depth + 1, visit.behavior, st.name, True)
+            for st in behaviors[visit.behavior].states
+            for sub in st.activates
+        ]
         stack.extend(reversed(below))

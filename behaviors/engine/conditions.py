@@ -6,6 +6,7 @@ A transition fires on a *named* condition so the transition log can say why a st
 Conditions hold no state: per-instance state (hysteresis latches, hold timers) lives in the engine's
 runtime context, so one behavior definition can be shared by many robots.
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
@@ -38,13 +39,11 @@ class Condition:
 
     def __and__(self, other: Condition) -> Condition:
         a, b = self, as_condition(other)
-        return Condition(f"({a.name} & {b.name})", lambda s, c: a(s, c) and b(s, c),
-                         a.latches + b.latches)
+        return Condition(f"({a.name} & {b.name})", lambda s, c: a(s, c) and b(s, c), a.latches + b.latches)
 
     def __or__(self, other: Condition) -> Condition:
         a, b = self, as_condition(other)
-        return Condition(f"({a.name} | {b.name})", lambda s, c: a(s, c) or b(s, c),
-                         a.latches + b.latches)
+        return Condition(f"({a.name} | {b.name})", lambda s, c: a(s, c) or b(s, c), a.latches + b.latches)
 
     def __invert__(self) -> Condition:
         a = self

@@ -4,6 +4,7 @@ One ``BehaviorContext`` exists per behavior per engine (robot).  It is the behav
 current control state, its timers, its hysteresis latches and its scratch ``memory``.  The engine
 mutates it; user code should only read it (``memory`` excepted).
 """
+
 from __future__ import annotations
 
 import math
@@ -25,18 +26,32 @@ class BehaviorContext:
     ``finished(name)``: whether behavior ``name`` is active and idling in a final state.
     """
 
-    __slots__ = ("behavior", "definition", "params", "memory", "now", "entered_at", "activated_at",
-                 "cstate", "active", "stamp", "_nodes", "_latches", "latch_steps", "hold_since",
-                 "_compiled")
+    __slots__ = (
+        "behavior",
+        "definition",
+        "params",
+        "memory",
+        "now",
+        "entered_at",
+        "activated_at",
+        "cstate",
+        "active",
+        "stamp",
+        "_nodes",
+        "_latches",
+        "latch_steps",
+        "hold_since",
+        "_compiled",
+    )
 
     def __init__(self, definition: Behavior, compiled: Mapping[str, Any], nodes: Mapping[str, BehaviorContext]) -> None:
         self.behavior: str = definition.name
         self.definition = definition
         self.params = definition.params
-        self._compiled = compiled          # state name -> compiled state
-        self._nodes = nodes                # every context of the engine, by behavior name
+        self._compiled = compiled  # state name -> compiled state
+        self._nodes = nodes  # every context of the engine, by behavior name
         self.active = False
-        self.stamp = 0                     # tick number of the last tick that ran this behavior
+        self.stamp = 0  # tick number of the last tick that ran this behavior
         self.now = -math.inf
         self.memory: dict[str, Any] = {}
         self._latches: dict[str, list[Any]] = {}

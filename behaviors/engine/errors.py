@@ -5,6 +5,7 @@ behavior engine is constructed, not minutes into a match.  Failures inside user 
 are wrapped in ``BehaviorError`` naming the behavior, state and the condition/policy that raised,
 so the match runner can isolate and report the robot.
 """
+
 from __future__ import annotations
 
 

@@ -15,6 +15,7 @@ Adding another: subclass ``FusionMechanism`` (a frozen dataclass is the house st
 so per-robot configs can name it (``{"type": "name", ...}``).  ``fuse`` must be deterministic and
 must report every request in the trace with an outcome.
 """
+
 from __future__ import annotations
 
 import math
@@ -28,9 +29,9 @@ from collections.abc import Callable, Mapping, Sequence
 from .errors import FusionError, HierarchyError
 
 # Outcomes of a request, as recorded in the trace.
-USED = "used"              # contributed to the command
-LOST = "lost"              # outvoted / lower priority
-ABSTAINED = "abstained"    # the policy returned None
+USED = "used"  # contributed to the command
+LOST = "lost"  # outvoted / lower priority
+ABSTAINED = "abstained"  # the policy returned None
 OVERRIDDEN = "overridden"  # an ancestor's default, replaced by a request from its active subtree
 
 
@@ -109,6 +110,7 @@ FUSION_MECHANISMS: Mapping[str, type[FusionMechanism]] = MappingProxyType(_REGIS
 
 def register_fusion(kind: str) -> Callable[[type[FusionMechanism]], type[FusionMechanism]]:
     """Class decorator: make a mechanism nameable in configs as ``kind``."""
+
     def deco(cls: type[FusionMechanism]) -> type[FusionMechanism]:
         if not (isinstance(cls, type) and issubclass(cls, FusionMechanism)):
             raise TypeError(f"{cls!r} is not a FusionMechanism subclass")
@@ -118,6 +120,7 @@ def register_fusion(kind: str) -> Callable[[type[FusionMechanism]], type[FusionM
         if not cls.__dict__.get("kind"):
             cls.kind = kind
         return cls
+
     return deco
 
 
@@ -128,8 +131,9 @@ def make_fusion(spec: Any, va: str = "?") -> FusionMechanism:
     if isinstance(spec, str):
         spec = {"type": spec}
     if not isinstance(spec, Mapping) or "type" not in spec:
-        raise HierarchyError(f"virtual actuator {va!r}: fusion must be a FusionMechanism, a name or "
-                             f"a mapping with 'type'; got {spec!r}")
+        raise HierarchyError(
+            f"virtual actuator {va!r}: fusion must be a FusionMechanism, a name or a mapping with 'type'; got {spec!r}"
+        )
     options = dict(spec)
     kind = options.pop("type")
     cls = _REGISTRY.get(kind)
@@ -194,8 +198,9 @@ class Superposition(FusionMechanism):
         for r in live:
             v = r.value
             if len(v) != n:
-                raise FusionError(f"virtual actuator {va!r}: {r.behavior!r} requested a {len(v)}-vector, "
-                                  f"expected {n} ({v!r})")
+                raise FusionError(
+                    f"virtual actuator {va!r}: {r.behavior!r} requested a {len(v)}-vector, expected {n} ({v!r})"
+                )
             w = r.weight
             total_w += w
             sq = 0.0
@@ -260,8 +265,10 @@ class Voting(FusionMechanism):
             ballot = {}
             for opt, score in votes:
                 if rank and opt not in rank:
-                    raise FusionError(f"virtual actuator {va!r}: {r.behavior!r} voted for unknown option "
-                                      f"{opt!r}; options: {list(self.options)}")
+                    raise FusionError(
+                        f"virtual actuator {va!r}: {r.behavior!r} voted for unknown option "
+                        f"{opt!r}; options: {list(self.options)}"
+                    )
                 ballot[opt] = r.weight * score
                 tally[opt] = tally.get(opt, 0.0) + r.weight * score
             ballots.append((r, ballot))
@@ -277,8 +284,9 @@ class Voting(FusionMechanism):
             got = ballot.get(winner, 0.0) if winner is not None else 0.0
             trace.append(_contrib(r, got / win_total if got > 0 else 0.0, USED if got > 0 else LOST))
         command = default if winner is None else winner
-        return FusionResult(va, command, tuple(trace),
-                            MappingProxyType({"tally": MappingProxyType(tally), "tie_broken": tie}))
+        return FusionResult(
+            va, command, tuple(trace), MappingProxyType({"tally": MappingProxyType(tally), "tie_broken": tie})
+        )
 
 
 @register_fusion("priority")

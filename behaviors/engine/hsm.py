@@ -27,6 +27,7 @@ Two ablation switches (docs/ablation.md) take the paper's design apart:
   ``Hysteresis.step_plain``).  Transition ``hold``/``min_dwell`` stay: the engine cannot tell a
   debounce from a timer.
 """
+
 from __future__ import annotations
 
 import math
@@ -54,8 +55,9 @@ HIERARCHY_MODES = ("hsm", "flat")
 class _CTransition:
     __slots__ = ("target", "fn", "name", "min_dwell", "hold", "index")
 
-    def __init__(self, target: _CState, fn: Callable[..., Any], name: str,
-                 min_dwell: float, hold: float, index: int) -> None:
+    def __init__(
+        self, target: _CState, fn: Callable[..., Any], name: str, min_dwell: float, hold: float, index: int
+    ) -> None:
         self.target, self.fn, self.name = target, fn, name
         self.min_dwell, self.hold, self.index = min_dwell, hold, index
 
@@ -63,8 +65,17 @@ class _CTransition:
 class _CState:
     """A control state compiled for the tick loop (names resolved to objects)."""
 
-    __slots__ = ("name", "final", "children", "children_rev", "child_names", "transitions", "has_hold",
-                 "policies", "joint")
+    __slots__ = (
+        "name",
+        "final",
+        "children",
+        "children_rev",
+        "child_names",
+        "transitions",
+        "has_hold",
+        "policies",
+        "joint",
+    )
 
     def __init__(self, st: ControlState) -> None:
         self.name = st.name
@@ -75,8 +86,10 @@ class _CState:
         self.transitions: tuple[_CTransition, ...] = ()
         self.has_hold = any(t.hold > 0 for t in st.transitions)
         # (va, fn, is_constant, weight, priority, overridable)
-        self.policies = tuple((va, p.fn, not callable(p.fn), float(p.weight), float(p.priority), p.overridable)
-                              for va, p in st.policies.items())
+        self.policies = tuple(
+            (va, p.fn, not callable(p.fn), float(p.weight), float(p.priority), p.overridable)
+            for va, p in st.policies.items()
+        )
         self.joint = st.joint_policy
 
 
@@ -130,11 +143,18 @@ class HSM:
     Definitions are shared data: build one HSM per robot from the same definitions.
     """
 
-    def __init__(self, root: str | Behavior, actuators: Any, behaviors: Iterable[Behavior] = (),
-                 *, log_size: int = 1024, hierarchy: str = "hsm", hysteresis: bool = True) -> None:
+    def __init__(
+        self,
+        root: str | Behavior,
+        actuators: Any,
+        behaviors: Iterable[Behavior] = (),
+        *,
+        log_size: int = 1024,
+        hierarchy: str = "hsm",
+        hysteresis: bool = True,
+    ) -> None:
         if hierarchy not in HIERARCHY_MODES:
-            raise HierarchyError(f"hierarchy must be one of {', '.join(map(repr, HIERARCHY_MODES))}, "
-                                 f"got {hierarchy!r}")
+            raise HierarchyError(f"hierarchy must be one of {', '.join(map(repr, HIERARCHY_MODES))}, got {hierarchy!r}")
         self.hierarchy = hierarchy
         self.hysteresis = bool(hysteresis)
         if isinstance(actuators, ActuatorSet):
@@ -151,12 +171,15 @@ class HSM:
             for st in b.states:
                 for sub in st.activates:
                     if sub not in defs:
-                        raise HierarchyError(f"behavior {b.name!r}, state {st.name!r} activates "
-                                             f"unknown behavior {sub!r}")
+                        raise HierarchyError(
+                            f"behavior {b.name!r}, state {st.name!r} activates unknown behavior {sub!r}"
+                        )
             for va in b.writes:
                 if va not in self.actuators:
-                    raise HierarchyError(f"behavior {b.name!r} writes unknown virtual actuator {va!r}; "
-                                         f"this robot has {list(self.actuators)}")
+                    raise HierarchyError(
+                        f"behavior {b.name!r} writes unknown virtual actuator {va!r}; "
+                        f"this robot has {list(self.actuators)}"
+                    )
         _check_cycles(defs, self.root)
         self.behaviors: Mapping[str, Behavior] = MappingProxyType(defs)
         self._compile(defs)
@@ -167,8 +190,9 @@ class HSM:
 
     def _compile(self, defs: Mapping[str, Behavior]) -> None:
         nodes: dict[str, BehaviorContext] = {}
-        compiled: dict[str, dict[str, _CState]] = {n: {st.name: _CState(st) for st in b.states}
-                                                   for n, b in defs.items()}
+        compiled: dict[str, dict[str, _CState]] = {
+            n: {st.name: _CState(st) for st in b.states} for n, b in defs.items()
+        }
         for name, b in defs.items():
             nodes[name] = BehaviorContext(b, compiled[name], nodes)
         for name, b in defs.items():
@@ -178,7 +202,8 @@ class HSM:
                 cs.children_rev = cs.children[::-1]
                 cs.transitions = tuple(
                     _CTransition(compiled[name][t.target], _raw(t.condition), t.name, t.min_dwell, t.hold, i)
-                    for i, t in enumerate(st.transitions))
+                    for i, t in enumerate(st.transitions)
+                )
         self._nodes = nodes
         self._writes = {n: frozenset(b.writes) for n, b in defs.items()}
         self._flat_order = tuple(nodes[v.behavior] for v in preorder(defs, self.root) if v.first)
@@ -247,13 +272,36 @@ class HSM:
         self._order = order = [v[0] for v in walk.visits]
         reqs, overridden = self._flatten(order, sensors)
         commands, results = self._fuse_all(reqs, overridden)
-        path = tuple([_new(ActivationRecord, (n.behavior, n.cstate.name, d, p, now - n.entered_at,
-                                              now - n.activated_at, n.params, n.cstate.child_names,
-                                              tuple(walk.extra[n.behavior]) if n.behavior in walk.extra else ()))
-                      for n, d, p in walk.visits])
+        path = tuple(
+            [
+                _new(
+                    ActivationRecord,
+                    (
+                        n.behavior,
+                        n.cstate.name,
+                        d,
+                        p,
+                        now - n.entered_at,
+                        now - n.activated_at,
+                        n.params,
+                        n.cstate.child_names,
+                        tuple(walk.extra[n.behavior]) if n.behavior in walk.extra else (),
+                    ),
+                )
+                for n, d, p in walk.visits
+            ]
+        )
         self._log.extend(walk.fired)
-        result = TickResult(stamp, now, MappingProxyType(commands), MappingProxyType(results), path,
-                            tuple(walk.fired), tuple(walk.activated), tuple(deactivated))
+        result = TickResult(
+            stamp,
+            now,
+            MappingProxyType(commands),
+            MappingProxyType(results),
+            path,
+            tuple(walk.fired),
+            tuple(walk.activated),
+            tuple(deactivated),
+        )
         for obs in self.observers:
             obs(result)
         return result
@@ -299,8 +347,7 @@ class HSM:
             if node.latch_steps or node.cstate.transitions:
                 self._step(node, sensors, now, walk.fired)
 
-    def _step(self, node: BehaviorContext, sensors: Any, now: float,
-              fired: list[TransitionRecord]) -> None:
+    def _step(self, node: BehaviorContext, sensors: Any, now: float, fired: list[TransitionRecord]) -> None:
         """Step the latches, then fire the first enabled transition of the current state."""
         plain = not self.hysteresis
         for latch, cell in node.latch_steps:
@@ -336,8 +383,9 @@ class HSM:
             return
 
     # 2. flattening ----------------------------------------------------------------------------------
-    def _flatten(self, order: Sequence[BehaviorContext], sensors: Any
-                 ) -> tuple[dict[str, list[Request]], dict[str, list[Contribution]]]:
+    def _flatten(
+        self, order: Sequence[BehaviorContext], sensors: Any
+    ) -> tuple[dict[str, list[Request]], dict[str, list[Contribution]]]:
         """Every policy on the activation path writes its request; an ancestor's overridable
         default is dropped where its active subtree asks for the same VA (not in the flat mode,
         where nothing is anyone's subtree)."""
@@ -364,8 +412,9 @@ class HSM:
         return reqs, overridden
 
     # 3. fusion ------------------------------------------------------------------------------------
-    def _fuse_all(self, reqs: Mapping[str, list[Request]], overridden: Mapping[str, list[Contribution]]
-                  ) -> tuple[dict[str, Any], dict[str, Any]]:
+    def _fuse_all(
+        self, reqs: Mapping[str, list[Request]], overridden: Mapping[str, list[Contribution]]
+    ) -> tuple[dict[str, Any], dict[str, Any]]:
         """One mechanism per VA: each fuses its own requests."""
         commands: dict[str, Any] = {}
         results = {}
@@ -381,9 +430,14 @@ class HSM:
     @staticmethod
     def _request(node: BehaviorContext, va: str, value: Any, weight: float, prio: float) -> Request:
         if value.__class__ is Command:
-            return Request(node.behavior, node.cstate.name, va, value.value,
-                           weight if value.weight is None else float(value.weight),
-                           prio if value.priority is None else float(value.priority))
+            return Request(
+                node.behavior,
+                node.cstate.name,
+                va,
+                value.value,
+                weight if value.weight is None else float(value.weight),
+                prio if value.priority is None else float(value.priority),
+            )
         return Request(node.behavior, node.cstate.name, va, value, weight, prio)
 
     def _run_joint(self, node: BehaviorContext, sensors: Any, reqs: dict[str, list[Request]]) -> None:
@@ -396,14 +450,18 @@ class HSM:
         writes = self._writes[node.behavior]
         for va, value in out.items():
             if va not in writes:
-                raise BehaviorError(node.behavior, node.cstate.name, "joint policy",
-                                    f"writes virtual actuator {va!r} that it does not declare "
-                                    f"(writes={sorted(writes)})")
+                raise BehaviorError(
+                    node.behavior,
+                    node.cstate.name,
+                    "joint policy",
+                    f"writes virtual actuator {va!r} that it does not declare (writes={sorted(writes)})",
+                )
             reqs[va].append(self._request(node, va, value, 1.0, 0.0))
 
     @staticmethod
-    def _apply_defaults(defaults: list[tuple[BehaviorContext, Request]],
-                        reqs: dict[str, list[Request]]) -> dict[str, list[Contribution]]:
+    def _apply_defaults(
+        defaults: list[tuple[BehaviorContext, Request]], reqs: dict[str, list[Request]]
+    ) -> dict[str, list[Contribution]]:
         """Drop an ancestor's default request when its active subtree requests the same VA."""
         own: dict[str, set] = {}
         for va, lst in reqs.items():
@@ -427,7 +485,8 @@ class HSM:
             if req.va in below(node):
                 reqs[req.va] = [r for r in reqs[req.va] if r is not req]
                 overridden.setdefault(req.va, []).append(
-                    Contribution(req.behavior, req.state, req.value, req.weight, req.priority, 0.0, OVERRIDDEN))
+                    Contribution(req.behavior, req.state, req.value, req.weight, req.priority, 0.0, OVERRIDDEN)
+                )
         return overridden
 
     @staticmethod
@@ -438,8 +497,10 @@ class HSM:
             raise
         except Exception as exc:
             who = sorted({r.behavior for r in requests})
-            raise FusionError(f"virtual actuator {va.name!r}: {va.fusion.kind} fusion failed on requests "
-                              f"from {who}: {type(exc).__name__}: {exc}") from exc
+            raise FusionError(
+                f"virtual actuator {va.name!r}: {va.fusion.kind} fusion failed on requests "
+                f"from {who}: {type(exc).__name__}: {exc}"
+            ) from exc
 
     @staticmethod
     def _error(node: BehaviorContext, where: str, exc: Exception) -> BehaviorError:

@@ -11,6 +11,7 @@ it once per tick while the behavior is active (before its transitions are evalua
 when the behavior restarts.  Use the latch directly as a transition condition (``ball_close``,
 ``~ball_close``) or read it in a policy with ``ctx.latch("ball_close")``.
 """
+
 from __future__ import annotations
 
 import math
@@ -34,8 +35,9 @@ class Hysteresis(Condition):
 
     __slots__ = ("enter", "leave", "min_dwell", "initial")
 
-    def __init__(self, name: str, enter: Predicate, leave: Predicate, *,
-                 min_dwell: float = 0.0, initial: bool = False) -> None:
+    def __init__(
+        self, name: str, enter: Predicate, leave: Predicate, *, min_dwell: float = 0.0, initial: bool = False
+    ) -> None:
         if not (callable(enter) and callable(leave)):
             raise HierarchyError(f"hysteresis {name!r}: enter and leave must be callables")
         if not (min_dwell >= 0.0 and math.isfinite(min_dwell)):
@@ -89,36 +91,54 @@ class Threshold(Hysteresis):
 
     __slots__ = ("signal", "thresholds", "_mid", "_high")
 
-    def __init__(self, name: str, signal: Callable[[Any, BehaviorContext], float | None], *,
-                 enter_above: float | None = None, leave_below: float | None = None,
-                 enter_below: float | None = None, leave_above: float | None = None,
-                 min_dwell: float = 0.0, initial: bool = False) -> None:
+    def __init__(
+        self,
+        name: str,
+        signal: Callable[[Any, BehaviorContext], float | None],
+        *,
+        enter_above: float | None = None,
+        leave_below: float | None = None,
+        enter_below: float | None = None,
+        leave_above: float | None = None,
+        min_dwell: float = 0.0,
+        initial: bool = False,
+    ) -> None:
         if not callable(signal):
             raise HierarchyError(f"threshold {name!r}: signal must be callable")
         high = enter_above is not None and leave_below is not None
         low = enter_below is not None and leave_above is not None
         extra = (enter_below, leave_above) if high else (enter_above, leave_below)
         if high == low or any(x is not None for x in extra):
-            raise HierarchyError(f"threshold {name!r}: give exactly one pair, enter_above+leave_below "
-                                 "or enter_below+leave_above")
+            raise HierarchyError(
+                f"threshold {name!r}: give exactly one pair, enter_above+leave_below or enter_below+leave_above"
+            )
         if high:
             on, off = float(enter_above), float(leave_below)
             if off > on:
                 raise HierarchyError(f"threshold {name!r}: leave_below ({off:g}) must be <= enter_above ({on:g})")
-            enter = lambda s, c: _gt(signal(s, c), on)   # noqa: E731
+            enter = lambda s, c: _gt(signal(s, c), on)  # noqa: E731
             leave = lambda s, c: _lt(signal(s, c), off)  # noqa: E731
         else:
             on, off = float(enter_below), float(leave_above)
             if off < on:
                 raise HierarchyError(f"threshold {name!r}: leave_above ({off:g}) must be >= enter_below ({on:g})")
-            enter = lambda s, c: _lt(signal(s, c), on)   # noqa: E731
+            enter = lambda s, c: _lt(signal(s, c), on)  # noqa: E731
             leave = lambda s, c: _gt(signal(s, c), off)  # noqa: E731
         super().__init__(name, enter, leave, min_dwell=min_dwell, initial=initial)
         self.signal = signal
         self._mid, self._high = 0.5 * (on + off), high
-        self.thresholds = MappingProxyType({k: v for k, v in (("enter_above", enter_above), ("leave_below", leave_below),
-                                                              ("enter_below", enter_below), ("leave_above", leave_above))
-                                            if v is not None})
+        self.thresholds = MappingProxyType(
+            {
+                k: v
+                for k, v in (
+                    ("enter_above", enter_above),
+                    ("leave_below", leave_below),
+                    ("enter_below", enter_below),
+                    ("leave_above", leave_above),
+                )
+                if v is not None
+            }
+        )
 
     def step_plain(self, cell: list[Any], sensors: Any, ctx: BehaviorContext, now: float) -> None:
         """Without hysteresis: one threshold at the midpoint of the pair, no dwell; ``None`` keeps it."""
@@ -137,4 +157,3 @@ def _gt(x: float | None, t: float) -> bool:
 
 def _lt(x: float | None, t: float) -> bool:
     return x is not None and x < t
-

@@ -5,6 +5,7 @@ parameters), the transitions that fired (with the condition's name) and each VA'
 Loggers, recorders and video labels read these records; nothing re-derives them.  Renderers here
 are plain functions over the records (visitor style), so the engine core stays small.
 """
+
 from __future__ import annotations
 
 import re
@@ -25,11 +26,11 @@ class ActivationRecord(NamedTuple):
     behavior: str
     state: str
     depth: int
-    parent: str | None            # the parent that reached it first (None for the root)
+    parent: str | None  # the parent that reached it first (None for the root)
     time_in_state: float
     time_since_activation: float
     params: Mapping[str, Any]
-    children: tuple[str, ...]        # sub-behaviors its state activates
+    children: tuple[str, ...]  # sub-behaviors its state activates
     also_under: tuple[str, ...] = ()  # other parents that activated it this tick (it ran once)
 
 
@@ -77,16 +78,15 @@ class TickResult:
 
     def requests_of(self, behavior: str) -> dict[str, Any]:
         """``{va: (value, outcome)}`` for every request ``behavior`` made this tick."""
-        return {va: (c.value, c.outcome) for va, fr in self.fusion.items()
-                for c in fr.trace if c.behavior == behavior}
+        return {va: (c.value, c.outcome) for va, fr in self.fusion.items() for c in fr.trace if c.behavior == behavior}
 
 
 def render_text(result: TickResult, show_requests: bool = True) -> str:
     """The active tree as indented text, e.g.::
 
-        Attacker: ApproachBall (1.20s)
-          WalkToBall: Walk (1.20s)  gait=(0.3, 0.0, 0.0) used
-          TrackBall: Track (1.20s)  head=... used
+    Attacker: ApproachBall (1.20s)
+      WalkToBall: Walk (1.20s)  gait=(0.3, 0.0, 0.0) used
+      TrackBall: Track (1.20s)  head=... used
     """
     by_name = {r.behavior: r for r in result.path}
     reqs: dict[str, list[str]] = {}
@@ -155,11 +155,15 @@ def export_dot(hsm: HSM) -> str:
                 attrs.append("shape=box, style=filled, fillcolor=lightgrey")
             lines.append(f"    {_dq(name + '.' + st.name)} [{', '.join(attrs)}];")
             for tr in st.transitions:
-                lines.append(f"    {_dq(name + '.' + st.name)} -> {_dq(name + '.' + tr.target)} [label={_dq(tr.name)}];")
+                lines.append(
+                    f"    {_dq(name + '.' + st.name)} -> {_dq(name + '.' + tr.target)} [label={_dq(tr.name)}];"
+                )
             for sub in st.activates:
                 tgt = sub + "." + hsm.behaviors[sub].initial
-                edges.append(f"  {_dq(name + '.' + st.name)} -> {_dq(tgt)} "
-                             f"[style=dashed, arrowhead=empty, lhead={_dq('cluster_' + sub)}];")
+                edges.append(
+                    f"  {_dq(name + '.' + st.name)} -> {_dq(tgt)} "
+                    f"[style=dashed, arrowhead=empty, lhead={_dq('cluster_' + sub)}];"
+                )
         lines.append("  }")
     return "\n".join(lines + edges + ["}"]) + "\n"
 

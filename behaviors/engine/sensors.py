@@ -6,6 +6,7 @@ frozen dataclasses (subclass ``VirtualSensors``), NamedTuples/tuples and Mapping
 read-only proxy, O(1)); anything else is refused, so no behavior can change what its siblings see.
 Keep nested fields immutable too (tuples, frozen dataclasses): the engine does not deep-copy.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -38,5 +39,4 @@ def read_only(sensors: Any) -> Any:
         _READ_ONLY_TYPES.add(t)
         return sensors
     kind = "a non-frozen dataclass" if dataclasses.is_dataclass(sensors) else t.__name__
-    raise TypeError(f"virtual sensors must be read-only (a frozen dataclass, a NamedTuple or a "
-                    f"Mapping); got {kind}")
+    raise TypeError(f"virtual sensors must be read-only (a frozen dataclass, a NamedTuple or a Mapping); got {kind}")

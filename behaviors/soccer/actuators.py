@@ -14,6 +14,7 @@ Kick names are data from the motion layer, so the kick vote declares no fixed op
 TOML can replace any VA's fusion (``[actuators.gait] fusion = {type = "priority"}``);
 ``actuator_set(config)`` merges such overrides over the defaults.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -32,10 +33,18 @@ VA_NAMES = ("gait", "head", "kick", "message", "role")
 def default_spec(gait: GaitSection = GaitSection()) -> dict[str, dict[str, Any]]:
     """The default VA configuration as plain data (what a TOML override is merged into)."""
     return {
-        "gait": {"fusion": {"type": "superposition", "dims": 3,
-                            "limits": [(-gait.max_backward, gait.max_forward),
-                                       (-gait.max_side, gait.max_side), (-gait.max_turn, gait.max_turn)]},
-                 "default": (0.0, 0.0, 0.0)},
+        "gait": {
+            "fusion": {
+                "type": "superposition",
+                "dims": 3,
+                "limits": [
+                    (-gait.max_backward, gait.max_forward),
+                    (-gait.max_side, gait.max_side),
+                    (-gait.max_turn, gait.max_turn),
+                ],
+            },
+            "default": (0.0, 0.0, 0.0),
+        },
         "head": {"fusion": {"type": "priority"}, "default": HeadTarget(0.0, 0.3)},
         "kick": {"fusion": {"type": "voting"}, "default": None},
         "message": {"fusion": {"type": "priority"}, "default": None},
@@ -43,8 +52,9 @@ def default_spec(gait: GaitSection = GaitSection()) -> dict[str, dict[str, Any]]
     }
 
 
-def actuator_set(config: TeamConfig = TeamConfig(),
-                 overrides: Mapping[str, Mapping[str, Any]] | None = None) -> ActuatorSet:
+def actuator_set(
+    config: TeamConfig = TeamConfig(), overrides: Mapping[str, Mapping[str, Any]] | None = None
+) -> ActuatorSet:
     """The robot's ActuatorSet: defaults, then ``config.actuators``, then ``overrides``."""
     spec = default_spec(config.gait)
     for source in (config.actuators, overrides or {}):

@@ -12,6 +12,7 @@ aim while it is free of the robots seen now, for up to ``aim_memory_s`` after a 
 seen. LineUp, the Attacker's transitions and the kick vote all ask the same object, once per tick,
 so they agree. A decision unused for ``aim_memory_s`` (the robot went back to approaching) lapses.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,9 +31,9 @@ PASS_CHECK_M = 1.5
 
 @dataclass
 class _Decision:
-    offset: float          # rad, pass direction minus the goal's direction (from the ball)
-    blocked_seen: float    # when the shot at the goal was last seen blocked
-    used: float            # when the decision was last asked for
+    offset: float  # rad, pass direction minus the goal's direction (from the ball)
+    blocked_seen: float  # when the shot at the goal was last seen blocked
+    used: float  # when the decision was last asked for
 
 
 @dataclass(frozen=True)
@@ -92,8 +93,9 @@ class ShotAim:
         goal = goal_target_robot(s)
         now = s.now
         kept = self._decisions.get(key)
-        if goal is None or (kept is not None and (now - kept.used > self.memory_s
-                                                  or now - kept.blocked_seen > self.memory_s)):
+        if goal is None or (
+            kept is not None and (now - kept.used > self.memory_s or now - kept.blocked_seen > self.memory_s)
+        ):
             kept = None
         if kept is not None:
             a = bearing((goal[0] - ball[0], goal[1] - ball[1])) + kept.offset

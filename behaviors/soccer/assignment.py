@@ -18,6 +18,7 @@ messages), so with consistent messages every robot computes the same assignment.
 Two attackers can exist only while claims cross in flight (message latency), and rule 3
 resolves that on the next message.
 """
+
 from __future__ import annotations
 
 import math
@@ -33,8 +34,8 @@ class Candidate:
 
     number: int
     position_field: Vec2
-    time_to_ball_s: float | None     # None: does not know where the ball is
-    claim: str | None                # the role it currently claims
+    time_to_ball_s: float | None  # None: does not know where the ball is
+    claim: str | None  # the role it currently claims
     is_me: bool = False
 
     @property
@@ -42,15 +43,17 @@ class Candidate:
         return math.inf if self.time_to_ball_s is None else self.time_to_ball_s
 
 
-def assign_roles(cands: Sequence[Candidate], p: Mapping[str, float], defend_spot: Vec2,
-                 own_goal: Vec2) -> dict[int, str]:
+def assign_roles(
+    cands: Sequence[Candidate], p: Mapping[str, float], defend_spot: Vec2, own_goal: Vec2
+) -> dict[int, str]:
     """player number -> role for every candidate (see the module docstring for the rules)."""
     pool = sorted(cands, key=lambda c: c.number)
     roles: dict[int, str] = {}
     goalie = next((c for c in pool if c.number == p["goalie_number"]), None)
     if goalie is None and len(pool) >= 3:
-        goalie = min(pool, key=lambda c: (_dist(c.position_field, own_goal)
-                                          - (1.0 if c.claim == "Goalie" else 0.0), c.number))
+        goalie = min(
+            pool, key=lambda c: (_dist(c.position_field, own_goal) - (1.0 if c.claim == "Goalie" else 0.0), c.number)
+        )
     if goalie is not None:
         roles[goalie.number] = "Goalie"
     field = [c for c in pool if c.number not in roles]
@@ -61,8 +64,10 @@ def assign_roles(cands: Sequence[Candidate], p: Mapping[str, float], defend_spot
     rest = [c for c in field if c.number != attacker.number]
     if rest:
         bonus = p["defender_bonus_m"]
-        defender = min(rest, key=lambda c: (_dist(c.position_field, defend_spot)
-                                            - (bonus if c.claim == "Defender" else 0.0), c.number))
+        defender = min(
+            rest,
+            key=lambda c: (_dist(c.position_field, defend_spot) - (bonus if c.claim == "Defender" else 0.0), c.number),
+        )
         roles[defender.number] = "Defender"
         for c in rest:
             roles.setdefault(c.number, "Supporter")
@@ -74,11 +79,11 @@ def _attacker(field: Sequence[Candidate], p: Mapping[str, float]) -> Candidate:
     claimants = [c for c in field if c.claim == "Attacker"]
     if not claimants:
         return fastest
-    holder = claimants[0]                       # lowest number (field is sorted)
+    holder = claimants[0]  # lowest number (field is sorted)
     if fastest is holder or not holder.is_me:
-        return holder                           # only the holder hands over
+        return holder  # only the holder hands over
     if fastest.ttb < holder.ttb - p["attacker_bonus_s"]:
-        return fastest                          # I hold it and someone is clearly faster: yield
+        return fastest  # I hold it and someone is clearly faster: yield
     return holder
 
 

@@ -12,6 +12,7 @@ VAs (configured in ``behaviors.soccer.actuators``; each has its own fusion, pape
 * ``role``    the role this robot plays this tick (one of ``sensors.ROLES``) or None.  **Priority**;
   written by the team layer and copied into the message.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -52,7 +53,7 @@ class SoccerCommands:
     kick: str | None
     message: TeamMessageOut | None
     role: str | None
-    result: Any = None          # behaviors.TickResult (path, transitions, fusion traces)
+    result: Any = None  # behaviors.TickResult (path, transitions, fusion traces)
 
     @property
     def path(self) -> tuple[str, ...]:

@@ -2,6 +2,7 @@
 add a transition or a state.  Definitions are immutable, so each helper returns a new Behavior
 (the researcher's way to extend a role from a team plugin; see docs/researcher-guide.md).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -35,8 +36,7 @@ def _replace_state(behavior: Behavior, state: str, **changes: Any) -> Behavior:
     return dataclasses.replace(behavior, states=states)
 
 
-def add_to_state(behavior: Behavior, state: str, *subs: Any,
-                 policies: Mapping[str, Any] | None = None) -> Behavior:
+def add_to_state(behavior: Behavior, state: str, *subs: Any, policies: Mapping[str, Any] | None = None) -> Behavior:
     """``behavior`` with ``subs`` also activated in ``state`` (and optional extra policies)."""
     st = behavior.state(state)
     changes: dict = {"activates": [*activations(st), *subs]}

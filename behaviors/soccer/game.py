@@ -10,6 +10,7 @@ default for the whole subtree and are overridden whenever a behavior below reque
 the head sweep (``skills.head_scan``: whenever nobody tracks the ball, the head searches) and the
 team message without a role (the Team behavior sends one with its role).
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -35,7 +36,7 @@ def in_phase(phase: str) -> Condition:
 
 def make_game(p: Mapping[str, Any], team: Behavior, track_ball: Behavior) -> Behavior:
     """The game-state root above ``team``; ``track_ball`` is reused (one definition) in SET."""
-    scan = Policy(sk.head_scan, priority=sk.HEAD_SCAN_PRIORITY)   # the common head policy
+    scan = Policy(sk.head_scan, priority=sk.HEAD_SCAN_PRIORITY)  # the common head policy
     message = Policy(lambda s, ctx: team_message(s, ctx, None), priority=0.0)
     stand = sk.make_stand(name="Stand")
     wait = sk.make_stand(name="Wait")
@@ -57,23 +58,45 @@ def make_game(p: Mapping[str, Any], team: Behavior, track_ball: Behavior) -> Beh
         return out
 
     states = [
-        ControlState("Initial", activates=[stand], policies={"message": message},
-                     transitions=to_phase("Initial", True)),
-        ControlState("Ready", activates=[formation], policies={"head": scan, "message": message},
-                     transitions=to_phase("Ready", True)),
-        ControlState("Set", activates=[stand, track_ball], policies={"head": scan, "message": message},
-                     transitions=to_phase("Set", True)),
-        ControlState("Playing", activates=[team], policies={"head": scan, "message": message},
-                     transitions=to_phase("Playing", True)),
-        ControlState("Penalized", activates=[wait], policies={"message": message},
-                     transitions=to_phase("Penalized", False)),
-        ControlState("Fallen", policies={"message": message},
-                     transitions=[Transition("Penalized", penalized)] + [
-                         Transition(st, in_phase(ph) & ~fallen, name=f"Got Up ({ph})")
-                         for ph, st in PHASE_STATES.items()]),
-        ControlState("Finished", activates=[stand], policies={"message": message},
-                     transitions=to_phase("Finished", False)),
+        ControlState(
+            "Initial", activates=[stand], policies={"message": message}, transitions=to_phase("Initial", True)
+        ),
+        ControlState(
+            "Ready",
+            activates=[formation],
+            policies={"head": scan, "message": message},
+            transitions=to_phase("Ready", True),
+        ),
+        ControlState(
+            "Set",
+            activates=[stand, track_ball],
+            policies={"head": scan, "message": message},
+            transitions=to_phase("Set", True),
+        ),
+        ControlState(
+            "Playing",
+            activates=[team],
+            policies={"head": scan, "message": message},
+            transitions=to_phase("Playing", True),
+        ),
+        ControlState(
+            "Penalized", activates=[wait], policies={"message": message}, transitions=to_phase("Penalized", False)
+        ),
+        ControlState(
+            "Fallen",
+            policies={"message": message},
+            transitions=[Transition("Penalized", penalized)]
+            + [Transition(st, in_phase(ph) & ~fallen, name=f"Got Up ({ph})") for ph, st in PHASE_STATES.items()],
+        ),
+        ControlState(
+            "Finished", activates=[stand], policies={"message": message}, transitions=to_phase("Finished", False)
+        ),
     ]
-    return Behavior("Game", states, initial="Initial", writes=("head", "message"),
-                    params=pick(p, "head", "ball", "roles"),
-                    doc="Follow the game controller; common head sweep and message")
+    return Behavior(
+        "Game",
+        states,
+        initial="Initial",
+        writes=("head", "message"),
+        params=pick(p, "head", "ball", "roles"),
+        doc="Follow the game controller; common head sweep and message",
+    )

@@ -1,4 +1,5 @@
 """Plane geometry between the field frame and a robot frame (pure functions, no state)."""
+
 from __future__ import annotations
 
 import math

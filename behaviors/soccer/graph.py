@@ -4,6 +4,7 @@ Each behavior is expanded once, in the engine's pre-order from the root (`preord
 the state that runs it; a behavior reached again (reuse, paper §5.1) is shown as
 ``Name (see above)``.
 """
+
 from __future__ import annotations
 
 
@@ -13,8 +14,9 @@ from behaviors.engine.introspection import export_dot, export_mermaid
 
 
 def hierarchy_text(hsm: HSM) -> str:
-    lines: list[str] = ["virtual actuators: " + ", ".join(
-        f"{n} ({hsm.actuators[n].fusion.kind})" for n in hsm.actuators.names)]
+    lines: list[str] = [
+        "virtual actuators: " + ", ".join(f"{n} ({hsm.actuators[n].fusion.kind})" for n in hsm.actuators.names)
+    ]
     for visit in preorder(hsm.behaviors, hsm.root):
         pad = "  " * (2 * visit.depth)
         under = f"  [{visit.parent}.{visit.state}]" if visit.parent else ""

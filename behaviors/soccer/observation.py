@@ -9,6 +9,7 @@ Every entry has a name and bounds (``OBSERVATION``); values are clipped into the
 always lies in the environment's Box.  Absent things (no ball estimate, no fourth teammate) are
 zeros with their ``*_present`` / ``*_known`` flag at 0.
 """
+
 from __future__ import annotations
 
 import math
@@ -51,26 +52,55 @@ def _pos(name: str) -> Entry:
 
 def _layout() -> tuple[Entry, ...]:
     out: list[Entry] = [
-        _pos("pose_x_field"), _pos("pose_y_field"), _unit("pose_cos_yaw"), _unit("pose_sin_yaw"),
+        _pos("pose_x_field"),
+        _pos("pose_y_field"),
+        _unit("pose_cos_yaw"),
+        _unit("pose_sin_yaw"),
         _flag("pose_confidence"),
-        _flag("ball_seen_recently"), _flag("ball_confidence"), _flag("ball_known"),
-        _pos("ball_x_robot"), _pos("ball_y_robot"), _pos("ball_x_field"), _pos("ball_y_field"),
-        Entry("ball_vx_field", -MAX_SPEED, MAX_SPEED), Entry("ball_vy_field", -MAX_SPEED, MAX_SPEED),
+        _flag("ball_seen_recently"),
+        _flag("ball_confidence"),
+        _flag("ball_known"),
+        _pos("ball_x_robot"),
+        _pos("ball_y_robot"),
+        _pos("ball_x_field"),
+        _pos("ball_y_field"),
+        Entry("ball_vx_field", -MAX_SPEED, MAX_SPEED),
+        Entry("ball_vy_field", -MAX_SPEED, MAX_SPEED),
         Entry("ball_seconds_since_seen", 0.0, MAX_AGE_S),
-        _flag("goal_known"), _flag("goal_from_posts"), _unit("goal_cos_bearing"), _unit("goal_sin_bearing"),
+        _flag("goal_known"),
+        _flag("goal_from_posts"),
+        _unit("goal_cos_bearing"),
+        _unit("goal_sin_bearing"),
         Entry("goal_distance", 0.0, MAX_RANGE_M),
     ]
     out += [_flag(f"phase_{p.lower()}") for p in PHASES]
-    out += [_flag("set_play"), _unit("set_play_ours"), _flag("penalized"),
-            Entry("seconds_remaining", 0.0, MAX_SECONDS), Entry("secondary_seconds_remaining", 0.0, MAX_SECONDS),
-            Entry("score_us", 0.0, MAX_SCORE), Entry("score_them", 0.0, MAX_SCORE)]
+    out += [
+        _flag("set_play"),
+        _unit("set_play_ours"),
+        _flag("penalized"),
+        Entry("seconds_remaining", 0.0, MAX_SECONDS),
+        Entry("secondary_seconds_remaining", 0.0, MAX_SECONDS),
+        Entry("score_us", 0.0, MAX_SCORE),
+        Entry("score_them", 0.0, MAX_SCORE),
+    ]
     out += [_flag(f"motion_{m}") for m in MOTION_STATES]
-    out += [_flag("kick_in_progress"), _flag("motion_can_kick"),
-            Entry("head_yaw", -2.0, 2.0), Entry("head_pitch", -2.0, 2.0)]
+    out += [
+        _flag("kick_in_progress"),
+        _flag("motion_can_kick"),
+        Entry("head_yaw", -2.0, 2.0),
+        Entry("head_pitch", -2.0, 2.0),
+    ]
     for i in range(MAX_TEAMMATES):
         t = f"teammate{i}_"
-        out += [_flag(t + "present"), _pos(t + "x_field"), _pos(t + "y_field"), _unit(t + "cos_yaw"),
-                _unit(t + "sin_yaw"), Entry(t + "age_s", 0.0, MAX_AGE_S), _flag(t + "fallen")]
+        out += [
+            _flag(t + "present"),
+            _pos(t + "x_field"),
+            _pos(t + "y_field"),
+            _unit(t + "cos_yaw"),
+            _unit(t + "sin_yaw"),
+            Entry(t + "age_s", 0.0, MAX_AGE_S),
+            _flag(t + "fallen"),
+        ]
     for i in range(MAX_OBSTACLES):
         o = f"obstacle{i}_"
         out += [_flag(o + "present"), _pos(o + "x_robot"), _pos(o + "y_robot"), _unit(o + "team")]
@@ -105,21 +135,39 @@ def observe(s: SoccerSensors) -> tuple[float, ...]:
     values.append(min(b.seconds_since_seen, MAX_AGE_S))
     bearing = g.bearing_robot if g.bearing_robot is not None else 0.0
     known = g.source != "none" and g.bearing_robot is not None
-    values += [float(known), float(g.source == "posts"), math.cos(bearing) if known else 0.0,
-               math.sin(bearing) if known else 0.0, float(g.distance or 0.0)]
+    values += [
+        float(known),
+        float(g.source == "posts"),
+        math.cos(bearing) if known else 0.0,
+        math.sin(bearing) if known else 0.0,
+        float(g.distance or 0.0),
+    ]
     values += _one_hot(game.phase, PHASES)
     ours = game.kicking_team_is_us
-    values += [float(game.set_play != "NONE"), 0.0 if ours is None else (1.0 if ours else -1.0),
-               float(game.penalized), game.seconds_remaining, game.secondary_seconds_remaining,
-               float(game.score_us), float(game.score_them)]
+    values += [
+        float(game.set_play != "NONE"),
+        0.0 if ours is None else (1.0 if ours else -1.0),
+        float(game.penalized),
+        game.seconds_remaining,
+        game.secondary_seconds_remaining,
+        float(game.score_us),
+        float(game.score_them),
+    ]
     values += _one_hot(m.state, MOTION_STATES)
     values += [float(m.current_kick is not None), float(m.can_kick), m.head_yaw, m.head_pitch]
     mates = sorted((t for t in s.team if t.number != s.me.number), key=lambda t: t.number)[:MAX_TEAMMATES]
     for i in range(MAX_TEAMMATES):
         if i < len(mates):
             t = mates[i]
-            values += [1.0, t.pose_field[0], t.pose_field[1], math.cos(t.pose_field[2]),
-                       math.sin(t.pose_field[2]), min(t.age_s, MAX_AGE_S), float(t.fallen)]
+            values += [
+                1.0,
+                t.pose_field[0],
+                t.pose_field[1],
+                math.cos(t.pose_field[2]),
+                math.sin(t.pose_field[2]),
+                min(t.age_s, MAX_AGE_S),
+                float(t.fallen),
+            ]
         else:
             values += [0.0] * 7
     seen = sorted(s.obstacles, key=lambda o: o.distance)[:MAX_OBSTACLES]

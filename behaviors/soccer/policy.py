@@ -15,6 +15,7 @@ An action is a mapping (what ``matches.learn``'s Dict action space samples)::
 A missing key abstains for that VA.  ``load_callable("module:attr")`` finds a policy by name
 (team TOMLs name policies this way: ``[policies]`` in ``team_config.py``).
 """
+
 from __future__ import annotations
 
 import importlib
@@ -88,9 +89,14 @@ def decode_action(action: Mapping[str, Any], kicks: Sequence[KickRegion]) -> Pol
     )
 
 
-def PolicyBehavior(policy: Callable[[Any], Mapping[str, Any]], name: str = "Policy", *,
-                   observation: Callable[[SoccerSensors], Any] = observe,
-                   head_priority: float = POLICY_HEAD_PRIORITY, doc: str = "") -> Behavior:
+def PolicyBehavior(
+    policy: Callable[[Any], Mapping[str, Any]],
+    name: str = "Policy",
+    *,
+    observation: Callable[[SoccerSensors], Any] = observe,
+    head_priority: float = POLICY_HEAD_PRIORITY,
+    doc: str = "",
+) -> Behavior:
     """A leaf behavior that asks ``policy(observation(sensors))`` for its gait, kick and head.
 
     ``observation``: what the policy is given (default: the learning environments' vector, as a
@@ -105,8 +111,13 @@ def PolicyBehavior(policy: Callable[[Any], Mapping[str, Any]], name: str = "Poli
         return {"gait": act.gait, "kick": act.kick, "head": head}
 
     label = getattr(policy, "__qualname__", type(policy).__name__)
-    return Behavior(name, [ControlState("Act", joint_policy=requests)], writes=("gait", "kick", "head"),
-                    params={"policy": label}, doc=doc or f"VAs requested by the policy {label}")
+    return Behavior(
+        name,
+        [ControlState("Act", joint_policy=requests)],
+        writes=("gait", "kick", "head"),
+        params={"policy": label},
+        doc=doc or f"VAs requested by the policy {label}",
+    )
 
 
 def load_callable(ref: str, base_dir: str = ".") -> Callable[..., Any]:

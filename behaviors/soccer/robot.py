@@ -9,6 +9,7 @@ The runner calls it once per robot, then each control tick::
 The fused commands are sanitised for the motion layer here (gait and head clipped to the limits,
 a kick name not in ``sensors.kicks`` dropped), whatever fusion a team configured.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -101,17 +102,21 @@ class SoccerRobot:
         c = result.commands
         g = self.config.gait
         vx, vy, wz = (tuple(float(x) for x in c["gait"]) + (0.0, 0.0, 0.0))[:3]
-        gait = (clamp(vx, -g.max_backward, g.max_forward), clamp(vy, -g.max_side, g.max_side),
-                clamp(wz, -g.max_turn, g.max_turn))
+        gait = (
+            clamp(vx, -g.max_backward, g.max_forward),
+            clamp(vy, -g.max_side, g.max_side),
+            clamp(wz, -g.max_turn, g.max_turn),
+        )
         h = self.config.head
         yaw, pitch = c["head"] if c["head"] is not None else (0.0, 0.3)
         head = HeadTarget(clamp(float(yaw), -h.max_yaw, h.max_yaw), clamp(float(pitch), h.min_pitch, h.max_pitch))
         if isinstance(c["kick"], Mapping):
-            raise ValueError("the kick VA's fusion returned a ballot (a {kick: score} vote), not a kick: "
-                             "use fusion = {type = \"voting\"} or {type = \"priority\", ballots = true}")
+            raise ValueError(
+                "the kick VA's fusion returned a ballot (a {kick: score} vote), not a kick: "
+                'use fusion = {type = "voting"} or {type = "priority", ballots = true}'
+            )
         kick = c["kick"] if c["kick"] in {k.name for k in sensors.kicks} else None
-        return SoccerCommands(gait=gait, head=head, kick=kick, message=c["message"], role=c["role"],
-                              result=result)
+        return SoccerCommands(gait=gait, head=head, kick=kick, message=c["message"], role=c["role"], result=result)
 
     @property
     def total_behaviors(self) -> int:
@@ -122,8 +127,12 @@ class SoccerRobot:
         self.hsm.reset()
 
 
-def build_soccer_robot(config: TeamConfig | str | None = None, *, role: str | None = None,
-                       actuators: Mapping[str, Mapping[str, Any]] | None = None) -> SoccerRobot:
+def build_soccer_robot(
+    config: TeamConfig | str | None = None,
+    *,
+    role: str | None = None,
+    actuators: Mapping[str, Mapping[str, Any]] | None = None,
+) -> SoccerRobot:
     """One robot's behavior stack from a TeamConfig or a team TOML path (None: the default team).
 
     ``role`` fixes the role (drills: ``role="Attacker"`` for ``drill score`` / ``drill avoid``);
@@ -136,6 +145,10 @@ def build_soccer_robot(config: TeamConfig | str | None = None, *, role: str | No
     if role is not None:
         config = config.replace("roles", fixed_role=role)
     root = build_hierarchy(config)
-    hsm = HSM(root, actuator_set(config, actuators), hierarchy=config.engine.hierarchy,
-              hysteresis=config.engine.hysteresis == "on")
+    hsm = HSM(
+        root,
+        actuator_set(config, actuators),
+        hierarchy=config.engine.hierarchy,
+        hysteresis=config.engine.hysteresis == "on",
+    )
     return SoccerRobot(hsm, config)

@@ -9,6 +9,7 @@ and leaves beyond ``align_leave_deg``.
 ``make_roles(params)`` returns ``{"Attacker": ..., "Supporter": ..., "Defender": ..., "Goalie": ...}``;
 a team plugin may replace or edit any of them (see docs/researcher-guide.md).
 """
+
 from __future__ import annotations
 
 import math
@@ -57,19 +58,20 @@ class Conditions:
         self.ball_found = ball_found
         self.ball_lost = ball_lost
         self.ball_pinned = ball_pinned
-        self.ball_close = Threshold("Ball Close", own_distance, enter_below=p["close_enter"],
-                                    leave_above=p["close_leave"])
+        self.ball_close = Threshold(
+            "Ball Close", own_distance, enter_below=p["close_enter"], leave_above=p["close_leave"]
+        )
 
         def in_region(margin: float):
             def test(s: SoccerSensors, ctx: Any) -> bool:
                 if not own_ball_ok(s, p["lost_confidence"]):
                     return False
                 return any(k.contains(s.ball.position_robot, margin) for k in s.kicks)
+
             return test
 
         enter_in, stay_in = in_region(p["kick_margin"]), in_region(p["kick_stay_margin"])
-        self.ball_in_region = Hysteresis("Ball In Kick Region", enter=enter_in,
-                                         leave=lambda s, c: not stay_in(s, c))
+        self.ball_in_region = Hysteresis("Ball In Kick Region", enter=enter_in, leave=lambda s, c: not stay_in(s, c))
 
         def aim_error(s: SoccerSensors, ctx: Any) -> float | None:
             """Degrees between the wanted shot direction and the best kick holding the ball."""
@@ -80,8 +82,9 @@ class Conditions:
             errs = [abs(wrap(want - k.direction_robot)) for k in s.kicks if k.contains(ball, p["kick_stay_margin"])]
             return math.degrees(min(errs)) if errs else None
 
-        self.goal_in_front = Threshold("Goal In Front", aim_error, enter_below=p["align_enter_deg"],
-                                       leave_above=p["align_leave_deg"])
+        self.goal_in_front = Threshold(
+            "Goal In Front", aim_error, enter_below=p["align_enter_deg"], leave_above=p["align_leave_deg"]
+        )
 
         @condition(name="Robot In Way")
         def robot_in_way(s: SoccerSensors, ctx: Any) -> bool:
@@ -103,8 +106,9 @@ class Conditions:
                 return math.inf
             return s.ball.distance
 
-        self.goalie_clear = Threshold("Ball In Box", box_ball_distance, enter_below=p["clear_enter"],
-                                      leave_above=p["clear_leave"])
+        self.goalie_clear = Threshold(
+            "Ball In Box", box_ball_distance, enter_below=p["clear_enter"], leave_above=p["clear_leave"]
+        )
 
         def goalie_lead(s: SoccerSensors, ctx: Any) -> float | None:
             """Seconds by which this robot reaches the ball before every field teammate (from their
@@ -118,8 +122,9 @@ class Conditions:
         # A goalie and an Attacker running at the same ball in the box met there and fell over each
         # other (the most teammate contacts in 600 s matches): the goalie clears only when it is
         # clearly first, and leaves the ball to a teammate that gets there first.
-        self.goalie_first = Threshold("Goalie First", goalie_lead, enter_above=p["first_enter_s"],
-                                      leave_below=p["first_leave_s"])
+        self.goalie_first = Threshold(
+            "Goalie First", goalie_lead, enter_above=p["first_enter_s"], leave_below=p["first_leave_s"]
+        )
         self.goalie_may_clear = self.goalie_clear & self.goalie_first
 
         @condition(name="Shot On Goal")
@@ -133,7 +138,8 @@ class Conditions:
         def contested(s: SoccerSensors, ctx: Any) -> bool:
             """An opponent at the ball: whoever kicks first has it, so no time to line up."""
             return own_ball_ok(s, p["lost_confidence"]) and sk.opponent_near_ball(
-                s, s.ball.position_robot, p["contest_radius"])
+                s, s.ball.position_robot, p["contest_radius"]
+            )
 
         self.contested = contested
 
@@ -152,6 +158,7 @@ class Conditions:
                 if geo is None or abs(geo[0]) > math.radians(max_deg) or abs(geo[1]) > math.radians(max_goal_deg):
                     return False
                 return not sk.opponent_near_ball(s, s.ball.position_robot, clear, ahead_only=True)
+
             return test
 
         def opponent_on_ball(near_m: float, margin_m: float):
@@ -167,19 +174,24 @@ class Conditions:
                     if d < near_m and d < mine - margin_m:
                         return True
                 return False
+
             return test
 
-        enter_on, stay_on = (opponent_on_ball(p["mark_enter_m"], p["mark_margin_m"]),
-                             opponent_on_ball(p["mark_leave_m"], 0.0))
+        enter_on, stay_on = (
+            opponent_on_ball(p["mark_enter_m"], p["mark_margin_m"]),
+            opponent_on_ball(p["mark_leave_m"], 0.0),
+        )
         self.opponent_on_ball = Hysteresis("Opponent On Ball", enter=enter_on, leave=lambda s, c: not stay_on(s, c))
 
-        enter_lane = dribble_lane(p["dribble_enter_deg"], p["dribble_enter_deg"], p["dribble_enter_m"],
-                                  p["dribble_clear_enter"])
+        enter_lane = dribble_lane(
+            p["dribble_enter_deg"], p["dribble_enter_deg"], p["dribble_enter_m"], p["dribble_clear_enter"]
+        )
         # Leaving, the goal's direction has its own, wider limit: near the goal the goalie blocks the
         # middle and the aim moves to the far post, 50 deg and more off the line. Dropping the dribble
         # there kicked a 1 m ball at the goalie from 1.6 m out; the dribble turns to the open side.
-        stay_lane = dribble_lane(p["dribble_leave_deg"], p["dribble_leave_goal_deg"], p["dribble_leave_m"],
-                                 p["dribble_clear_leave"])
+        stay_lane = dribble_lane(
+            p["dribble_leave_deg"], p["dribble_leave_goal_deg"], p["dribble_leave_m"], p["dribble_clear_leave"]
+        )
 
         @condition(name="In Shot Range")
         def in_shot_range(s: SoccerSensors, ctx: Any) -> bool:
@@ -220,17 +232,23 @@ class Skills:
     kick: Behavior
     dribble: Behavior
     stand: Behavior
-    aim: ShotAim      # the committed shot direction LineUp, KickBall and the transitions share
+    aim: ShotAim  # the committed shot direction LineUp, KickBall and the transitions share
 
 
 def make_skills(p: Mapping[str, Any]) -> Skills:
     avoid = sk.make_avoid_obstacle(p)
     aim = ShotAim(p)
-    return Skills(search=sk.make_search_ball(p, avoid), walk_to_ball=sk.make_walk_to_ball(p),
-                  track_ball=sk.make_track_ball(p), avoid=avoid,
-                  line_up=sk.make_line_up(p, aim), kick=sk.make_kick_ball(p, aim),
-                  dribble=sk.make_dribble(p), stand=sk.make_stand(),
-                  aim=aim)
+    return Skills(
+        search=sk.make_search_ball(p, avoid),
+        walk_to_ball=sk.make_walk_to_ball(p),
+        track_ball=sk.make_track_ball(p),
+        avoid=avoid,
+        line_up=sk.make_line_up(p, aim),
+        kick=sk.make_kick_ball(p, aim),
+        dribble=sk.make_dribble(p),
+        stand=sk.make_stand(),
+        aim=aim,
+    )
 
 
 def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
@@ -248,101 +266,186 @@ def make_attacker(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
     marking alone, taking the ball on put two robots at one ball in default matches (falls per
     robot 1.4 -> 2.7, opponent contacts 21 -> 100 per 10 min, 300 s, seeds 0-3)."""
     kick_done = child_finished("KickBall")
-    challenge = make_clear_ball(p, k, c, name="ChallengeBall",
-                                doc="Play a ball an opponent holds but does not play: kick it, contested")
+    challenge = make_clear_ball(
+        p, k, c, name="ChallengeBall", doc="Play a ball an opponent holds but does not play: kick it, contested"
+    )
     give_way = Transition("GiveWay", c.their_set_play)
     walk_off = sk.make_walk_to_pose(p, "WalkClearOfSetPlay", targets.give_way_pose, "spacing")
     mark = sk.make_walk_to_pose(p, "WalkToMarkPose", targets.mark_pose, "attacker")
-    return Behavior("Attacker", [
-        ControlState("SearchBall", activates=[k.search],
-                     transitions=[Transition("ApproachBall", c.ball_found)]),
-        ControlState("ApproachBall", activates=[k.walk_to_ball, k.track_ball, k.avoid],
-                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
-                                  Transition("MarkBall", c.opponent_on_ball, min_dwell=p["mark_again_after"]),
-                                  Transition("Dribble", c.dribble_lane),
-                                  Transition("LineUp", c.ball_close)]),
-        ControlState("MarkBall", activates=[mark, k.track_ball, k.avoid],
-                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
-                                  Transition("ApproachBall", ~c.opponent_on_ball, name="Ball Free"),
-                                  Transition("Challenge", after(p["mark_max_s"]) & c.ball_pinned,
-                                             name="Held, Not Played"),
-                                  Transition("ApproachBall", after(p["mark_max_s"]), name="Marked Long")],
-                     doc="An opponent is at the ball first: stand goal-side of it rather than push into it"),
-        ControlState("Challenge", activates=[challenge],
-                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
-                                  Transition("ApproachBall", kick_done, name="Challenged"),
-                                  Transition("ApproachBall", after(p["challenge_max_s"]), name="Challenged Long")],
-                     doc="The opponent at the ball has not played it: take it on"),
-        ControlState("Dribble", activates=[k.dribble, k.track_ball, k.avoid],
-                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
-                                  Transition("LineUp", ~c.dribble_lane & c.ball_close, name="Lane Closed"),
-                                  Transition("LineUp", c.in_shot_range & c.ball_close, name="Shot Range"),
-                                  Transition("ApproachBall", ~c.dribble_lane, name="Lane Lost")]),
-        ControlState("LineUp", activates=[k.line_up, k.track_ball],
-                     transitions=[give_way, Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
-                                  Transition("ApproachBall", ~c.ball_close, name="Ball Far"),
-                                  Transition("Kick", c.ball_in_region & c.open_shot, name="Open Shot"),
-                                  Transition("Kick", c.ball_in_region & c.goal_in_front, name="Blocked Too Long",
-                                             hold=p["blocked_kick_after"]),
-                                  Transition("Kick", c.ball_in_region & c.contested, name="Contested",
-                                             hold=p["contest_kick_after"]),
-                                  Transition("MarkBall", c.opponent_on_ball, hold=p["mark_lineup_hold"])]),
-        ControlState("Kick", activates=[k.kick, k.track_ball],
-                     transitions=[Transition("ApproachBall", kick_done & c.ball_found, name="Kick Done"),
-                                  Transition("SearchBall", kick_done, name="Kick Done, Ball Lost")]),
-        ControlState("GiveWay", activates=[walk_off, k.track_ball, k.avoid],
-                     transitions=[Transition("ApproachBall", ~c.their_set_play, name="Set Play Over")],
-                     doc="The opponents' set play: stand clear of the ball until it is over"),
-    ], initial="SearchBall", params=pick(p, "attacker"), doc="Field Player - Attacker (Hurdus & Hong 2009, Fig. 3)")
+    return Behavior(
+        "Attacker",
+        [
+            ControlState("SearchBall", activates=[k.search], transitions=[Transition("ApproachBall", c.ball_found)]),
+            ControlState(
+                "ApproachBall",
+                activates=[k.walk_to_ball, k.track_ball, k.avoid],
+                transitions=[
+                    give_way,
+                    Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                    Transition("MarkBall", c.opponent_on_ball, min_dwell=p["mark_again_after"]),
+                    Transition("Dribble", c.dribble_lane),
+                    Transition("LineUp", c.ball_close),
+                ],
+            ),
+            ControlState(
+                "MarkBall",
+                activates=[mark, k.track_ball, k.avoid],
+                transitions=[
+                    give_way,
+                    Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                    Transition("ApproachBall", ~c.opponent_on_ball, name="Ball Free"),
+                    Transition("Challenge", after(p["mark_max_s"]) & c.ball_pinned, name="Held, Not Played"),
+                    Transition("ApproachBall", after(p["mark_max_s"]), name="Marked Long"),
+                ],
+                doc="An opponent is at the ball first: stand goal-side of it rather than push into it",
+            ),
+            ControlState(
+                "Challenge",
+                activates=[challenge],
+                transitions=[
+                    give_way,
+                    Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                    Transition("ApproachBall", kick_done, name="Challenged"),
+                    Transition("ApproachBall", after(p["challenge_max_s"]), name="Challenged Long"),
+                ],
+                doc="The opponent at the ball has not played it: take it on",
+            ),
+            ControlState(
+                "Dribble",
+                activates=[k.dribble, k.track_ball, k.avoid],
+                transitions=[
+                    give_way,
+                    Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                    Transition("LineUp", ~c.dribble_lane & c.ball_close, name="Lane Closed"),
+                    Transition("LineUp", c.in_shot_range & c.ball_close, name="Shot Range"),
+                    Transition("ApproachBall", ~c.dribble_lane, name="Lane Lost"),
+                ],
+            ),
+            ControlState(
+                "LineUp",
+                activates=[k.line_up, k.track_ball],
+                transitions=[
+                    give_way,
+                    Transition("SearchBall", c.ball_lost, hold=p["lost_hold"]),
+                    Transition("ApproachBall", ~c.ball_close, name="Ball Far"),
+                    Transition("Kick", c.ball_in_region & c.open_shot, name="Open Shot"),
+                    Transition(
+                        "Kick",
+                        c.ball_in_region & c.goal_in_front,
+                        name="Blocked Too Long",
+                        hold=p["blocked_kick_after"],
+                    ),
+                    Transition("Kick", c.ball_in_region & c.contested, name="Contested", hold=p["contest_kick_after"]),
+                    Transition("MarkBall", c.opponent_on_ball, hold=p["mark_lineup_hold"]),
+                ],
+            ),
+            ControlState(
+                "Kick",
+                activates=[k.kick, k.track_ball],
+                transitions=[
+                    Transition("ApproachBall", kick_done & c.ball_found, name="Kick Done"),
+                    Transition("SearchBall", kick_done, name="Kick Done, Ball Lost"),
+                ],
+            ),
+            ControlState(
+                "GiveWay",
+                activates=[walk_off, k.track_ball, k.avoid],
+                transitions=[Transition("ApproachBall", ~c.their_set_play, name="Set Play Over")],
+                doc="The opponents' set play: stand clear of the ball until it is over",
+            ),
+        ],
+        initial="SearchBall",
+        params=pick(p, "attacker"),
+        doc="Field Player - Attacker (Hurdus & Hong 2009, Fig. 3)",
+    )
 
 
-def make_clear_ball(p: Mapping[str, Any], k: Skills, c: Conditions, name: str = "ClearBall",
-                    doc: str = "Clear the ball upfield") -> Behavior:
+def make_clear_ball(
+    p: Mapping[str, Any], k: Skills, c: Conditions, name: str = "ClearBall", doc: str = "Clear the ball upfield"
+) -> Behavior:
     """Approach, line up toward the opponent goal and kick, open shot or not (a clearance)."""
     kick_done = child_finished("KickBall")
-    return Behavior(name, [
-        ControlState("Approach", activates=[k.walk_to_ball, k.track_ball, k.avoid],
-                     transitions=[Transition("LineUp", c.ball_close)]),
-        ControlState("LineUp", activates=[k.line_up, k.track_ball],
-                     transitions=[Transition("Approach", ~c.ball_close, name="Ball Far"),
-                                  Transition("Kick", c.ball_in_region & c.goal_in_front, name="Lined Up"),
-                                  Transition("Kick", c.ball_in_region & c.contested, name="Contested",
-                                             hold=p["contest_kick_after"])]),
-        ControlState("Kick", activates=[k.kick, k.track_ball],
-                     transitions=[Transition("Approach", kick_done, name="Kick Done")]),
-    ], doc=doc)
+    return Behavior(
+        name,
+        [
+            ControlState(
+                "Approach",
+                activates=[k.walk_to_ball, k.track_ball, k.avoid],
+                transitions=[Transition("LineUp", c.ball_close)],
+            ),
+            ControlState(
+                "LineUp",
+                activates=[k.line_up, k.track_ball],
+                transitions=[
+                    Transition("Approach", ~c.ball_close, name="Ball Far"),
+                    Transition("Kick", c.ball_in_region & c.goal_in_front, name="Lined Up"),
+                    Transition("Kick", c.ball_in_region & c.contested, name="Contested", hold=p["contest_kick_after"]),
+                ],
+            ),
+            ControlState(
+                "Kick",
+                activates=[k.kick, k.track_ball],
+                transitions=[Transition("Approach", kick_done, name="Kick Done")],
+            ),
+        ],
+        doc=doc,
+    )
 
 
 def make_supporter(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
     walk = sk.make_walk_to_pose(p, "WalkToSupportPose", targets.support_pose, "supporter", "spacing", "roles")
-    return Behavior("Supporter", [
-        ControlState("Support", activates=[walk, k.track_ball, k.avoid]),
-    ], params=pick(p, "supporter"), doc="Stay behind and beside the ball for a rebound")
+    return Behavior(
+        "Supporter",
+        [
+            ControlState("Support", activates=[walk, k.track_ball, k.avoid]),
+        ],
+        params=pick(p, "supporter"),
+        doc="Stay behind and beside the ball for a rebound",
+    )
 
 
 def make_defender(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
     """Holds the line from the ball to our goal; never goes for the ball (that is the Attacker's,
     and the role assignment makes the defender the Attacker when it is the nearest)."""
     walk = sk.make_walk_to_pose(p, "WalkToDefendPose", targets.defend_pose, "defender", "spacing", "roles")
-    return Behavior("Defender", [
-        ControlState("Guard", activates=[walk, k.track_ball, k.avoid]),
-    ], params=pick(p, "defender"), doc="Block the line from the ball to our goal, clear of the Attacker")
+    return Behavior(
+        "Defender",
+        [
+            ControlState("Guard", activates=[walk, k.track_ball, k.avoid]),
+        ],
+        params=pick(p, "defender"),
+        doc="Block the line from the ball to our goal, clear of the Attacker",
+    )
 
 
 def make_goalie(p: Mapping[str, Any], k: Skills, c: Conditions, clear: Behavior) -> Behavior:
     guard = sk.make_walk_to_pose(p, "WalkToGuardPose", targets.guard_pose, "goalie")
-    block = sk.make_walk_to_pose({**p, "tolerance": 0.03}, "SideStepToBlock",
-                                 targets.block_pose, "goalie")
-    return Behavior("Goalie", [
-        ControlState("Guard", activates=[guard, k.track_ball],
-                     transitions=[Transition("Block", c.shot_on_goal),
-                                  Transition("Clear", c.goalie_may_clear)]),
-        ControlState("Block", activates=[block, k.track_ball],
-                     transitions=[Transition("Guard", ~c.shot_on_goal, name="Shot Over", hold=0.5)]),
-        ControlState("Clear", activates=[clear],
-                     transitions=[Transition("Guard", ~c.goalie_clear, name="Ball Out Of Box"),
-                                  Transition("Guard", ~c.goalie_first, name="Teammate First")]),
-    ], params=pick(p, "goalie"), doc="Stay between ball and goal; block shots; clear balls in the box")
+    block = sk.make_walk_to_pose({**p, "tolerance": 0.03}, "SideStepToBlock", targets.block_pose, "goalie")
+    return Behavior(
+        "Goalie",
+        [
+            ControlState(
+                "Guard",
+                activates=[guard, k.track_ball],
+                transitions=[Transition("Block", c.shot_on_goal), Transition("Clear", c.goalie_may_clear)],
+            ),
+            ControlState(
+                "Block",
+                activates=[block, k.track_ball],
+                transitions=[Transition("Guard", ~c.shot_on_goal, name="Shot Over", hold=0.5)],
+            ),
+            ControlState(
+                "Clear",
+                activates=[clear],
+                transitions=[
+                    Transition("Guard", ~c.goalie_clear, name="Ball Out Of Box"),
+                    Transition("Guard", ~c.goalie_first, name="Teammate First"),
+                ],
+            ),
+        ],
+        params=pick(p, "goalie"),
+        doc="Stay between ball and goal; block shots; clear balls in the box",
+    )
 
 
 def make_roles(p: Mapping[str, Any]) -> dict[str, Behavior]:
@@ -350,5 +453,9 @@ def make_roles(p: Mapping[str, Any]) -> dict[str, Behavior]:
     k = make_skills(p)
     c = Conditions(p, k.aim)
     clear = make_clear_ball(p, k, c)
-    return {"Attacker": make_attacker(p, k, c), "Supporter": make_supporter(p, k, c),
-            "Defender": make_defender(p, k, c), "Goalie": make_goalie(p, k, c, clear)}
+    return {
+        "Attacker": make_attacker(p, k, c),
+        "Supporter": make_supporter(p, k, c),
+        "Defender": make_defender(p, k, c),
+        "Goalie": make_goalie(p, k, c, clear),
+    }

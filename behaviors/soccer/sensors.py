@@ -19,6 +19,7 @@ build a snapshot with just what they need (``SoccerSensors(ball=BallBelief(...))
 The outgoing side (``TeamMessageOut``, ``HeadTarget``, ``SoccerCommands``) lives in
 ``behaviors.soccer.commands``.
 """
+
 from __future__ import annotations
 
 import math
@@ -58,7 +59,7 @@ class BallBelief:
     position_field: Vec2 | None = None
     velocity_field: Vec2 = (0.0, 0.0)
     seconds_since_seen: float = math.inf
-    seconds_still: float = 0.0       # how long the ball estimate has stayed at one spot (0: moving or unknown)
+    seconds_still: float = 0.0  # how long the ball estimate has stayed at one spot (0: moving or unknown)
 
     @property
     def distance(self) -> float | None:
@@ -99,12 +100,12 @@ class GoalBelief:
     """
 
     source: str = "none"
-    bearing_robot: float | None = None   # to the goal centre, rad
-    distance: float | None = None        # to the goal centre, m
+    bearing_robot: float | None = None  # to the goal centre, rad
+    distance: float | None = None  # to the goal centre, m
     posts_visible: int = 0
     left_post_robot: Vec2 | None = None
     right_post_robot: Vec2 | None = None
-    seconds_since_seen: float = math.inf    # since a post was last seen
+    seconds_since_seen: float = math.inf  # since a post was last seen
 
 
 @dataclass(frozen=True)
@@ -113,7 +114,7 @@ class Obstacle:
 
     position_robot: Vec2
     team_is_mine: bool | None = None
-    radius: float = 0.15                     # footprint radius, m
+    radius: float = 0.15  # footprint radius, m
 
     @property
     def distance(self) -> float:
@@ -124,12 +125,12 @@ class Obstacle:
 class GameInfo:
     """The game controller's state as this robot received it."""
 
-    phase: str = "PLAYING"                  # one of PHASES
-    set_play: str = "NONE"                  # "NONE", "KICK_OFF", "FREE_KICK", "CORNER_KICK", ...
+    phase: str = "PLAYING"  # one of PHASES
+    set_play: str = "NONE"  # "NONE", "KICK_OFF", "FREE_KICK", "CORNER_KICK", ...
     kicking_team_is_us: bool | None = None  # who has the kick-off / set play; None: nobody/unknown
-    penalized: bool = False                 # this robot is penalized (removed / must not move)
+    penalized: bool = False  # this robot is penalized (removed / must not move)
     penalty_seconds_remaining: float = 0.0
-    seconds_remaining: float = 600.0        # in the half
+    seconds_remaining: float = 600.0  # in the half
     secondary_seconds_remaining: float = 0.0  # e.g. READY countdown, ball-free delay after kick-off
     first_half: bool = True
     score_us: int = 0
@@ -152,7 +153,7 @@ class TeammateInfo:
     ball_field: Vec2 | None = None
     ball_confidence: float = 0.0
     time_to_ball_s: float | None = None
-    role: str | None = None              # the role it claims (one of ROLES) or None
+    role: str | None = None  # the role it claims (one of ROLES) or None
     fallen: bool = False
     penalized: bool = False
     age_s: float = 0.0
@@ -162,12 +163,12 @@ class TeammateInfo:
 class MotionInfo:
     """What the motion layer is doing (read-only mirror of its state)."""
 
-    state: str = "standing"                 # one of MOTION_STATES
-    current_kick: str | None = None      # the kick being executed, if any
-    last_kick_done: str | None = None    # the name of a kick that finished this tick
-    can_kick: bool = True                   # stable enough to start a kick now
-    head_yaw: float = 0.0                   # measured head pan, rad (left positive)
-    head_pitch: float = 0.0                 # measured head tilt, rad (positive looks down)
+    state: str = "standing"  # one of MOTION_STATES
+    current_kick: str | None = None  # the kick being executed, if any
+    last_kick_done: str | None = None  # the name of a kick that finished this tick
+    can_kick: bool = True  # stable enough to start a kick now
+    head_yaw: float = 0.0  # measured head pan, rad (left positive)
+    head_pitch: float = 0.0  # measured head tilt, rad (positive looks down)
 
     @property
     def kick_done(self) -> bool:
@@ -198,8 +199,7 @@ class KickRegion:
     def contains(self, ball_robot: Vec2, margin: float = 0.0) -> bool:
         """Whether a robot-frame ball position lies in the region shrunk by ``margin`` on each side."""
         x, y = ball_robot
-        return (self.x_min + margin <= x <= self.x_max - margin
-                and self.y_min + margin <= y <= self.y_max - margin)
+        return self.x_min + margin <= x <= self.x_max - margin and self.y_min + margin <= y <= self.y_max - margin
 
     @property
     def centre_robot(self) -> Vec2:
@@ -220,7 +220,7 @@ class FieldDims:
     goal_area_half_width: float = 1.5
     penalty_area_length: float = 2.0
     penalty_area_half_width: float = 2.5
-    penalty_mark_distance: float = 1.5       # from the goal line
+    penalty_mark_distance: float = 1.5  # from the goal line
     centre_circle_radius: float = 0.75
     ball_radius: float = 0.0725
 
@@ -254,7 +254,7 @@ class SoccerSensors(VirtualSensors):
     goal: GoalBelief = field(default_factory=GoalBelief)
     obstacles: tuple[Obstacle, ...] = ()
     game: GameInfo = field(default_factory=GameInfo)
-    team: tuple[TeammateInfo, ...] = ()     # teammates only, not this robot
+    team: tuple[TeammateInfo, ...] = ()  # teammates only, not this robot
     motion: MotionInfo = field(default_factory=MotionInfo)
     kicks: tuple[KickRegion, ...] = DEFAULT_KICKS
     field: FieldDims = field(default_factory=FieldDims)

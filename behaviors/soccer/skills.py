@@ -8,6 +8,7 @@ Gait requests are robot-frame (vx, vy, wz); the gait VA superposes them, so Walk
 AvoidObstacle running side by side produce a detour.  Head requests carry a priority: TrackBall
 (2) beats the common sweep (0) defined once at the top of the tree (``game.py``).
 """
+
 from __future__ import annotations
 
 import math
@@ -38,8 +39,11 @@ def limit_gait(p: Mapping[str, float], vx: float, vy: float, wz: float) -> tuple
     vx = clamp(vx, -p["max_backward"], p["max_forward"])
     vy = clamp(vy, -p["max_side"], p["max_side"])
     wz = clamp(wz, -p["max_turn"], p["max_turn"])
-    n = math.sqrt((vx / (p["max_forward"] if vx >= 0 else p["max_backward"])) ** 2
-                  + (vy / p["max_side"]) ** 2 + (wz / p["max_turn"]) ** 2)
+    n = math.sqrt(
+        (vx / (p["max_forward"] if vx >= 0 else p["max_backward"])) ** 2
+        + (vy / p["max_side"]) ** 2
+        + (wz / p["max_turn"]) ** 2
+    )
     if n > 1.0:
         vx, vy, wz = vx / n, vy / n, wz / n
     return (vx, vy, wz)
@@ -157,7 +161,7 @@ def avoid_obstacle(s: SoccerSensors, ctx: Any) -> tuple | None:
             continue
         k = p["gain"] * (1.0 / d - 1.0 / p["radius"]) * 0.4
         ux, uy = x / centre, y / centre
-        side = -1.0 if y >= 0 else 1.0     # go around on the far side of the obstacle
+        side = -1.0 if y >= 0 else 1.0  # go around on the far side of the obstacle
         t = p["tangential"] * (1.0 - d / p["radius"])
         # A robot beside the lane ahead only pushes sideways: two of them either side of the way
         # to the ball held an Attacker 0.5 m short of them for 35 s, their pushes back adding up.
@@ -238,8 +242,11 @@ def choose_kick(s: SoccerSensors, ball: Vec2, aim_dir: float) -> KickRegion | No
     best, best_cost = None, math.inf
     for k in s.kicks:
         cx, cy = k.centre_robot
-        cost = (0.6 * abs(wrap(aim_dir - k.direction_robot)) + math.hypot(ball[0] - cx, ball[1] - cy)
-                + WEAK_KICK_COST / max(k.distance, 0.1))
+        cost = (
+            0.6 * abs(wrap(aim_dir - k.direction_robot))
+            + math.hypot(ball[0] - cx, ball[1] - cy)
+            + WEAK_KICK_COST / max(k.distance, 0.1)
+        )
         if cost < best_cost:
             best, best_cost = k, cost
     return best
@@ -415,8 +422,7 @@ def free_kicks(s: SoccerSensors, ball: Vec2) -> list:
 
 def nearest_kick(ball: Vec2, kicks) -> KickRegion | None:
     """The kick whose region centre is nearest the ball (None for no kicks)."""
-    return min(kicks, key=lambda k: math.hypot(ball[0] - k.centre_robot[0], ball[1] - k.centre_robot[1]),
-               default=None)
+    return min(kicks, key=lambda k: math.hypot(ball[0] - k.centre_robot[0], ball[1] - k.centre_robot[1]), default=None)
 
 
 def shuffle_into(p: Mapping[str, Any], ball: Vec2, kick: KickRegion) -> tuple:
@@ -520,25 +526,39 @@ def walk_to_pose(s: SoccerSensors, ctx: Any) -> tuple | None:
 
 # --- factories -------------------------------------------------------------------------------
 def make_track_ball(params: Mapping[str, Any]) -> Behavior:
-    return Behavior.leaf("TrackBall", {"head": track_ball}, params=pick(params, "head", "ball"),
-                         doc="Keep the ball in the camera image (priority 2)")
+    return Behavior.leaf(
+        "TrackBall",
+        {"head": track_ball},
+        params=pick(params, "head", "ball"),
+        doc="Keep the ball in the camera image (priority 2)",
+    )
 
 
 def make_walk_to_ball(params: Mapping[str, Any], name: str = "WalkToBall") -> Behavior:
-    return Behavior.leaf(name, {"gait": walk_to_ball}, params=pick(params, "gait", "ball", "attacker"),
-                         doc="Walk to a point behind the ball, facing it")
+    return Behavior.leaf(
+        name,
+        {"gait": walk_to_ball},
+        params=pick(params, "gait", "ball", "attacker"),
+        doc="Walk to a point behind the ball, facing it",
+    )
 
 
 def make_dribble(params: Mapping[str, Any]) -> Behavior:
-    return Behavior.leaf("DribbleBall", {"gait": dribble}, params=pick(params, "gait", "ball", "attacker"),
-                         doc="Walk the ball toward the goal, turning it there")
+    return Behavior.leaf(
+        "DribbleBall",
+        {"gait": dribble},
+        params=pick(params, "gait", "ball", "attacker"),
+        doc="Walk the ball toward the goal, turning it there",
+    )
 
 
 def make_avoid_obstacle(params: Mapping[str, Any]) -> Behavior:
-    return Behavior.leaf("AvoidObstacle", {"gait": Policy(avoid_obstacle, priority=1.0)},
-                         params={**pick(params, "avoid", "ball", "roles", "gait"),
-                                 "contest_radius": params["contest_radius"]},
-                         doc="Potential field away from and around seen robots")
+    return Behavior.leaf(
+        "AvoidObstacle",
+        {"gait": Policy(avoid_obstacle, priority=1.0)},
+        params={**pick(params, "avoid", "ball", "roles", "gait"), "contest_radius": params["contest_radius"]},
+        doc="Potential field away from and around seen robots",
+    )
 
 
 def _with_aim(params: dict[str, Any], aim: ShotAim | None) -> dict[str, Any]:
@@ -548,21 +568,40 @@ def _with_aim(params: dict[str, Any], aim: ShotAim | None) -> dict[str, Any]:
 def make_line_up(params: Mapping[str, Any], aim: ShotAim | None = None) -> Behavior:
     """``aim``: the robot's committed shot direction, shared with the kick vote and the role's
     transitions (None: each decides afresh every tick)."""
-    return Behavior.leaf("LineUpForKick", {"gait": line_up}, latches=(BALL_BEHIND,),
-                         params=_with_aim(pick(params, "gait", "ball", "attacker", "roles"), aim),
-                         doc="Orbit the ball to aim a kick; put the ball in its region")
+    return Behavior.leaf(
+        "LineUpForKick",
+        {"gait": line_up},
+        latches=(BALL_BEHIND,),
+        params=_with_aim(pick(params, "gait", "ball", "attacker", "roles"), aim),
+        doc="Orbit the ball to aim a kick; put the ball in its region",
+    )
 
 
 def make_kick_ball(params: Mapping[str, Any], aim: ShotAim | None = None) -> Behavior:
-    return Behavior("KickBall", [
-        ControlState("Request", policies={"kick": kick_votes, "gait": settle_ball},
-                     transitions=[Transition("Kicking", kick_started),
-                                  Transition("Done", after(params["kick_timeout"]), name="Kick Timeout")]),
-        ControlState("Kicking", transitions=[Transition("Done", kick_over, min_dwell=0.2),
-                                             Transition("Done", after(params["kick_timeout"]), name="Kick Timeout")]),
-        ControlState("Done", final=True),
-    ], writes=("kick", "gait"), params=_with_aim(pick(params, "gait", "ball", "attacker", "roles"), aim),
-        doc="Vote for the kicks whose region holds the ball")
+    return Behavior(
+        "KickBall",
+        [
+            ControlState(
+                "Request",
+                policies={"kick": kick_votes, "gait": settle_ball},
+                transitions=[
+                    Transition("Kicking", kick_started),
+                    Transition("Done", after(params["kick_timeout"]), name="Kick Timeout"),
+                ],
+            ),
+            ControlState(
+                "Kicking",
+                transitions=[
+                    Transition("Done", kick_over, min_dwell=0.2),
+                    Transition("Done", after(params["kick_timeout"]), name="Kick Timeout"),
+                ],
+            ),
+            ControlState("Done", final=True),
+        ],
+        writes=("kick", "gait"),
+        params=_with_aim(pick(params, "gait", "ball", "attacker", "roles"), aim),
+        doc="Vote for the kicks whose region holds the ball",
+    )
 
 
 def make_stand(params: Mapping[str, Any] = None, name: str = "Stand") -> Behavior:
@@ -609,30 +648,59 @@ def make_search_ball(params: Mapping[str, Any], avoid: Behavior | None = None) -
     applies whenever nothing below asks for the head (paper §5.1, behavior commonalities).
     """
     walk = make_walk_to_ball(params, name="WalkToTeamBall")
-    wander_leaf = Behavior.leaf("WalkToVantagePoint", {"gait": wander},
-                                params=pick(params, "gait", "attacker"),
-                                doc="Walk somewhere else to look for the ball")
-    return Behavior("SearchBall", [
-        ControlState("Look", policies={"gait": (0.0, 0.0, 0.0)},
-                     transitions=[Transition("GoToTeamBall", team_ball_known, hold=0.5),
-                                  Transition("Turn", after(params["search_look_s"]), name="Looked Around")]),
-        ControlState("Turn", policies={"gait": turn_in_place},
-                     transitions=[Transition("GoToTeamBall", team_ball_known, hold=0.5),
-                                  Transition("Wander", after(params["search_turn_s"]) & searched_long,
-                                             name="Turned, Still Nothing"),
-                                  Transition("Look", after(params["search_turn_s"]), name="Turned")]),
-        ControlState("Wander", activates=[wander_leaf] + ([avoid] if avoid is not None else []),
-                     transitions=[Transition("GoToTeamBall", team_ball_known, hold=0.5),
-                                  Transition("Look", after(params["search_wander_s"]), name="Moved")]),
-        ControlState("GoToTeamBall", activates=[walk],
-                     transitions=[Transition("Look", ~team_ball_known, name="Team Ball Gone", hold=1.0)]),
-    ], writes=("gait",), params=pick(params, "gait", "ball", "attacker"), doc="Find the ball: look, turn, move, or go where the team saw it")
+    wander_leaf = Behavior.leaf(
+        "WalkToVantagePoint",
+        {"gait": wander},
+        params=pick(params, "gait", "attacker"),
+        doc="Walk somewhere else to look for the ball",
+    )
+    return Behavior(
+        "SearchBall",
+        [
+            ControlState(
+                "Look",
+                policies={"gait": (0.0, 0.0, 0.0)},
+                transitions=[
+                    Transition("GoToTeamBall", team_ball_known, hold=0.5),
+                    Transition("Turn", after(params["search_look_s"]), name="Looked Around"),
+                ],
+            ),
+            ControlState(
+                "Turn",
+                policies={"gait": turn_in_place},
+                transitions=[
+                    Transition("GoToTeamBall", team_ball_known, hold=0.5),
+                    Transition("Wander", after(params["search_turn_s"]) & searched_long, name="Turned, Still Nothing"),
+                    Transition("Look", after(params["search_turn_s"]), name="Turned"),
+                ],
+            ),
+            ControlState(
+                "Wander",
+                activates=[wander_leaf] + ([avoid] if avoid is not None else []),
+                transitions=[
+                    Transition("GoToTeamBall", team_ball_known, hold=0.5),
+                    Transition("Look", after(params["search_wander_s"]), name="Moved"),
+                ],
+            ),
+            ControlState(
+                "GoToTeamBall",
+                activates=[walk],
+                transitions=[Transition("Look", ~team_ball_known, name="Team Ball Gone", hold=1.0)],
+            ),
+        ],
+        writes=("gait",),
+        params=pick(params, "gait", "ball", "attacker"),
+        doc="Find the ball: look, turn, move, or go where the team saw it",
+    )
 
 
-def make_walk_to_pose(params: Mapping[str, Any], name: str, target: Callable[[SoccerSensors, Any], Any],
-                      *sections: str) -> Behavior:
+def make_walk_to_pose(
+    params: Mapping[str, Any], name: str, target: Callable[[SoccerSensors, Any], Any], *sections: str
+) -> Behavior:
     """Walk to ``target(s, ctx)``; ``sections``: the config sections the target function reads."""
-    return Behavior.leaf(name, {"gait": walk_to_pose},
-                         params={**pick(params, "gait", "ball", *sections), "tolerance": params["tolerance"],
-                                 "target": target},
-                         doc="Walk to a field pose")
+    return Behavior.leaf(
+        name,
+        {"gait": walk_to_pose},
+        params={**pick(params, "gait", "ball", *sections), "tolerance": params["tolerance"], "target": target},
+        doc="Walk to a field pose",
+    )

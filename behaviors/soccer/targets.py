@@ -3,6 +3,7 @@
 Each ``*_pose(s, ctx)`` returns (x, y, yaw) or None; ``ctx.params`` holds the team parameters.
 Every pose faces the ball when the ball is known.
 """
+
 from __future__ import annotations
 
 import math
@@ -22,8 +23,10 @@ def _facing(s: SoccerSensors, x: float, y: float, ball) -> Pose2:
 
 def _inside(s: SoccerSensors, x: float, y: float, margin: float = 0.3) -> tuple[float, float]:
     f = s.field
-    return (clamp(x, -f.half_length + margin, f.half_length - margin),
-            clamp(y, -f.half_width + margin, f.half_width - margin))
+    return (
+        clamp(x, -f.half_length + margin, f.half_length - margin),
+        clamp(y, -f.half_width + margin, f.half_width - margin),
+    )
 
 
 def formation_pose(s: SoccerSensors, ctx: Any) -> Pose2:
@@ -95,7 +98,7 @@ def support_pose(s: SoccerSensors, ctx: Any) -> Pose2:
     if b is None:
         return (-1.0, 0.0, 0.0)
     if abs(b[1]) > 0.5:
-        side = -1.0 if b[1] > 0 else 1.0      # toward the middle
+        side = -1.0 if b[1] > 0 else 1.0  # toward the middle
     else:
         side = 1.0 if s.pose.y_field >= b[1] else -1.0  # stay on the side it is on: never cross the ball
     x = min(b[0] - p["offset_back"], p["max_x_support"])
@@ -113,8 +116,9 @@ def defend_pose(s: SoccerSensors, ctx: Any) -> Pose2:
         return (gx + p["distance_from_goal"], 0.0, 0.0)
     dx, dy = b[0] - gx, b[1] - gy
     L = math.hypot(dx, dy)
-    r = clamp(min(p["distance_from_goal"], L - p["ball_clearance"]), p["min_distance_from_goal"],
-              p["distance_from_goal"])
+    r = clamp(
+        min(p["distance_from_goal"], L - p["ball_clearance"]), p["min_distance_from_goal"], p["distance_from_goal"]
+    )
     ux, uy = (dx / L, dy / L) if L > 1e-6 else (1.0, 0.0)
     x, y = gx + ux * r, gy + uy * r
     x, y = keep_clear(s, ctx, min(x, p["max_x"]), y, b)

@@ -8,6 +8,7 @@ carries the role claim the assignment's switching cost relies on).  A role chang
 ``ROLE_HOLD`` seconds, so a one-tick glitch in a message does not switch roles; giving up the
 Attacker role is immediate, so two claimants resolve within one message round.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -65,11 +66,17 @@ def team_message(s: SoccerSensors, ctx: Any, role: str | None) -> TeamMessageOut
     p = ctx.params
     b = ball_field(s, p) if s.ball.seen_recently else None
     return TeamMessageOut(
-        name=s.me.name, number=s.me.number, pose_field=s.pose.pose_field,
-        pose_confidence=s.pose.confidence, ball_field=b,
+        name=s.me.name,
+        number=s.me.number,
+        pose_field=s.pose.pose_field,
+        pose_confidence=s.pose.confidence,
+        ball_field=b,
         ball_confidence=s.ball.confidence if b is not None else 0.0,
-        time_to_ball_s=time_to_ball(s, p), role=role, fallen=s.motion.fallen,
-        penalized=s.game.penalized)
+        time_to_ball_s=time_to_ball(s, p),
+        role=role,
+        fallen=s.motion.fallen,
+        penalized=s.game.penalized,
+    )
 
 
 def _message_policy(role: str | None, priority: float) -> Policy:
@@ -90,11 +97,23 @@ def make_team(p: Mapping[str, Any], roles: Mapping[str, Any], hold: float = ROLE
         h = 0.0 if current in (None, "Attacker") else hold
         return [Transition(r, assigned(r), hold=h) for r in ROLES if r != current]
 
-    states = [ControlState("Assign", transitions=to_roles(None),
-                           doc="Not yet assigned (just activated): decide this tick")]
+    states = [
+        ControlState("Assign", transitions=to_roles(None), doc="Not yet assigned (just activated): decide this tick")
+    ]
     for r in ROLES:
-        states.append(ControlState(r, activates=[roles[r]], policies={
-            "role": r, "message": _message_policy(r, 1.0)}, transitions=to_roles(r)))
-    return Behavior("Team", states, initial="Assign", writes=("role", "message"),
-                    params=pick(p, "roles", "ball", "defender", "spacing"),
-                    doc="Assign roles from shared information; broadcast the claim")
+        states.append(
+            ControlState(
+                r,
+                activates=[roles[r]],
+                policies={"role": r, "message": _message_policy(r, 1.0)},
+                transitions=to_roles(r),
+            )
+        )
+    return Behavior(
+        "Team",
+        states,
+        initial="Assign",
+        writes=("role", "message"),
+        params=pick(p, "roles", "ball", "defender", "spacing"),
+        doc="Assign roles from shared information; broadcast the claim",
+    )

@@ -11,6 +11,7 @@ ClearBall).  The replacement is named ``<sub-behavior>Policy`` (``WalkToBallPoli
 activation path and the video labels show where a policy acts.  The form of each entry is
 checked when the file is read; the names and the import when the team's robots are built.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -22,8 +23,10 @@ from behaviors.engine.behavior import Behavior
 from .edit import activations
 from .policy import PolicyBehavior, load_callable
 
-_FORM = ("[policies] keys are 'Behavior.State.SubBehavior' (quoted, or as nested tables) and values "
-         "'module:callable' or 'file.py:callable'")
+_FORM = (
+    "[policies] keys are 'Behavior.State.SubBehavior' (quoted, or as nested tables) and values "
+    "'module:callable' or 'file.py:callable'"
+)
 
 
 def _flatten(values: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -86,25 +89,33 @@ def with_policy(roles: Mapping[str, Behavior], path: str, policy: Any) -> dict[s
     defs = _definitions(roles)
     owner = defs.get(owner_name)
     if owner is None:
-        raise ValueError(f"[policies] {path!r}: no behavior {owner_name!r} in the team's roles "
-                         f"(`hsm-soccer hsm-graph` lists them)")
+        raise ValueError(
+            f"[policies] {path!r}: no behavior {owner_name!r} in the team's roles (`hsm-soccer hsm-graph` lists them)"
+        )
     try:
         state = owner.state(state_name)
     except KeyError:
-        raise ValueError(f"[policies] {path!r}: {owner_name} has no state {state_name!r}; its states: "
-                         f"{', '.join(st.name for st in owner.states)}") from None
+        raise ValueError(
+            f"[policies] {path!r}: {owner_name} has no state {state_name!r}; its states: "
+            f"{', '.join(st.name for st in owner.states)}"
+        ) from None
     if sub not in state.activates:
-        raise ValueError(f"[policies] {path!r}: {owner_name}.{state_name} does not activate {sub!r}; it "
-                         f"activates {', '.join(state.activates) or 'nothing'}")
+        raise ValueError(
+            f"[policies] {path!r}: {owner_name}.{state_name} does not activate {sub!r}; it "
+            f"activates {', '.join(state.activates) or 'nothing'}"
+        )
     replacement = PolicyBehavior(policy, name=f"{sub}Policy", doc=f"A policy in place of {sub}")
     subs = [replacement if (b.name if isinstance(b, Behavior) else b) == sub else b for b in activations(state)]
-    edited = dataclasses.replace(owner, states=[dataclasses.replace(st, activates=subs) if st.name == state_name
-                                                else st for st in owner.states])
+    edited = dataclasses.replace(
+        owner, states=[dataclasses.replace(st, activates=subs) if st.name == state_name else st for st in owner.states]
+    )
     memo: dict[int, Behavior] = {}
     return {role: _substitute(b, edited, memo) for role, b in roles.items()}
 
 
-def apply_policies(roles: Mapping[str, Behavior], policies: Mapping[str, str], base_dir: str = ".") -> dict[str, Behavior]:
+def apply_policies(
+    roles: Mapping[str, Behavior], policies: Mapping[str, str], base_dir: str = "."
+) -> dict[str, Behavior]:
     """Every ``[policies]`` entry applied in turn (each callable loaded by ``load_callable``)."""
     out = dict(roles)
     for path, ref in policies.items():

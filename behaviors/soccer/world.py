@@ -3,6 +3,7 @@
 Pure functions of ``SoccerSensors`` (and parameters), shared by skills, roles and the team layer
 so that every behavior interprets the snapshot the same way.  Nothing here reads ground truth.
 """
+
 from __future__ import annotations
 
 import math
@@ -88,7 +89,7 @@ def goal_aim_points_robot(s: SoccerSensors, inset: float = 0.35) -> tuple[Vec2, 
         return ()
     (ux, uy), half = _goal_line_robot(s, c)
     d = 0.5 * s.field.goal_depth
-    bx, by = c[0] + d * uy, c[1] - d * ux          # the line's normal, into the goal
+    bx, by = c[0] + d * uy, c[1] - d * ux  # the line's normal, into the goal
     h = max(0.0, half - inset)
     return ((bx, by), (bx + h * ux, by + h * uy), (bx - h * ux, by - h * uy))
 
@@ -140,8 +141,9 @@ def open_aim_robot(s: SoccerSensors, ball: Vec2, corridor: float, check_range: f
 ESCAPE_ANGLES = tuple(sign * math.radians(a) for a in (25, 50, 75, 100) for sign in (1.0, -1.0))
 
 
-def escape_aim_robot(s: SoccerSensors, ball: Vec2, corridor: float, check_range: float,
-                     margin: float = 0.3) -> Vec2 | None:
+def escape_aim_robot(
+    s: SoccerSensors, ball: Vec2, corridor: float, check_range: float, margin: float = 0.3
+) -> Vec2 | None:
     """With the goal blocked: the free direction nearest the goal's, as an aim point 1.5 m out.
 
     Kicking into the robot that blocks the shot only jams the ball against its feet; a ball passed
@@ -204,9 +206,15 @@ def robots_around(s: SoccerSensors, stale_s: float = 2.5) -> tuple[Obstacle, ...
     for m in fresh_teammates(s, stale_s):
         rel = field_to_robot(s.pose.pose_field, (m.pose_field[0], m.pose_field[1]))
         radius = FALLEN_RADIUS if m.fallen else Obstacle.radius
-        seen = next((i for i, o in enumerate(s.obstacles) if o.team_is_mine is not False
-                     and math.hypot(rel[0] - o.position_robot[0], rel[1] - o.position_robot[1]) < SAME_ROBOT_M),
-                    None)
+        seen = next(
+            (
+                i
+                for i, o in enumerate(s.obstacles)
+                if o.team_is_mine is not False
+                and math.hypot(rel[0] - o.position_robot[0], rel[1] - o.position_robot[1]) < SAME_ROBOT_M
+            ),
+            None,
+        )
         if seen is None:
             out.append(Obstacle(rel, team_is_mine=True, radius=radius))
         elif m.fallen:
@@ -234,5 +242,8 @@ def ball_pinned_at_goal(s: SoccerSensors, p: Mapping[str, float]) -> bool:
         return False
     b = ball_field(s, p)
     f = s.field
-    return (b is not None and b[0] > f.half_length - f.goal_area_length - GOAL_AREA_MARGIN
-            and abs(b[1]) < f.goal_area_half_width + GOAL_AREA_MARGIN)
+    return (
+        b is not None
+        and b[0] > f.half_length - f.goal_area_length - GOAL_AREA_MARGIN
+        and abs(b[1]) < f.goal_area_half_width + GOAL_AREA_MARGIN
+    )

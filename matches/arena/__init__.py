@@ -14,6 +14,17 @@ from .world import (
 )
 
 __all__ = [
-    "BallSpec", "FieldSpec", "add_ball", "add_field", "MAX_ROBOTS_PER_TEAM", "RobotPlacement",
-    "TeamSetup", "World", "WorldConfig", "build_world", "default_3v3", "kickoff_formation", "robot_prefix",
+    "BallSpec",
+    "FieldSpec",
+    "add_ball",
+    "add_field",
+    "MAX_ROBOTS_PER_TEAM",
+    "RobotPlacement",
+    "TeamSetup",
+    "World",
+    "WorldConfig",
+    "build_world",
+    "default_3v3",
+    "kickoff_formation",
+    "robot_prefix",
 ]

@@ -27,11 +27,15 @@ def _line(body, name: str, x0: float, y0: float, x1: float, y1: float, width: fl
     length = math.hypot(x1 - x0, y1 - y0)
     yaw = math.atan2(y1 - y0, x1 - x0)
     body.add_geom(
-        name=name, type=mujoco.mjtGeom.mjGEOM_BOX,
+        name=name,
+        type=mujoco.mjtGeom.mjGEOM_BOX,
         size=[length / 2 + width / 2, width / 2, 0.0005],
         pos=[(x0 + x1) / 2, (y0 + y1) / 2, 0.001],
         quat=[math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)],
-        rgba=WHITE, contype=0, conaffinity=0, group=1,
+        rgba=WHITE,
+        contype=0,
+        conaffinity=0,
+        group=1,
     )
 
 
@@ -40,8 +44,10 @@ def add_field(spec: mujoco.MjSpec, field: FieldSpec = FieldSpec()) -> None:
     world = spec.worldbody
     hl, hw, w = field.half_length, field.half_width, field.line_width
     world.add_geom(
-        name="turf", type=mujoco.mjtGeom.mjGEOM_PLANE,
-        size=[hl + field.border, hw + field.border, 0.1], rgba=TURF,
+        name="turf",
+        type=mujoco.mjtGeom.mjGEOM_PLANE,
+        size=[hl + field.border, hw + field.border, 0.1],
+        rgba=TURF,
         friction=[1.0, 0.005, 0.0001],
     )
     c = w / 2  # line centres sit half a width inside the outer edge
@@ -50,8 +56,10 @@ def add_field(spec: mujoco.MjSpec, field: FieldSpec = FieldSpec()) -> None:
     for side, tag in ((1.0, "away"), (-1.0, "home")):
         x = side * (hl - c)
         _line(world, f"line_goal_{tag}", x, -hw + c, x, hw - c, w)
-        for prefix, depth, width in (("goal_area", field.goal_area_depth, field.goal_area_width),
-                                     ("penalty_area", field.penalty_area_depth, field.penalty_area_width)):
+        for prefix, depth, width in (
+            ("goal_area", field.goal_area_depth, field.goal_area_width),
+            ("penalty_area", field.penalty_area_depth, field.penalty_area_width),
+        ):
             xi = side * (hl - depth + c)
             _line(world, f"line_{prefix}_{tag}_front", xi, -width / 2 + c, xi, width / 2 - c, w)
             for s, label in ((1.0, "l"), (-1.0, "r")):
@@ -65,8 +73,15 @@ def add_field(spec: mujoco.MjSpec, field: FieldSpec = FieldSpec()) -> None:
     segments = 32
     for i in range(segments):
         a0, a1 = 2 * math.pi * i / segments, 2 * math.pi * (i + 1) / segments
-        _line(world, f"line_center_circle_{i}", radius * math.cos(a0), radius * math.sin(a0),
-              radius * math.cos(a1), radius * math.sin(a1), w)
+        _line(
+            world,
+            f"line_center_circle_{i}",
+            radius * math.cos(a0),
+            radius * math.sin(a0),
+            radius * math.cos(a1),
+            radius * math.sin(a1),
+            w,
+        )
     _add_lights_and_cameras(spec, field)
 
 
@@ -76,11 +91,21 @@ def _add_goal(spec: mujoco.MjSpec, field: FieldSpec, side: float, tag: str) -> N
     (xp, yl), (_, yr) = field.goal_post_centers(side)
     top = field.goal_height + r
     for y, label in ((yl, "left"), (yr, "right")):
-        world.add_geom(name=f"goal_{tag}_post_{label}", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                       size=[r, top / 2, 0], pos=[xp, y, top / 2], rgba=WHITE)
-    world.add_geom(name=f"goal_{tag}_crossbar", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                   size=[r, yl, 0], pos=[xp, 0, top], quat=[math.sqrt(0.5), math.sqrt(0.5), 0, 0],
-                   rgba=WHITE)
+        world.add_geom(
+            name=f"goal_{tag}_post_{label}",
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            size=[r, top / 2, 0],
+            pos=[xp, y, top / 2],
+            rgba=WHITE,
+        )
+    world.add_geom(
+        name=f"goal_{tag}_crossbar",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[r, yl, 0],
+        pos=[xp, 0, top],
+        quat=[math.sqrt(0.5), math.sqrt(0.5), 0, 0],
+        rgba=WHITE,
+    )
     back = side * (field.half_length + field.goal_depth)
     t = 0.01
     mid = (xp + back) / 2
@@ -92,14 +117,19 @@ def _add_goal(spec: mujoco.MjSpec, field: FieldSpec, side: float, tag: str) -> N
         "right": ([half_depth, t, field.goal_height / 2], [mid, yr, field.goal_height / 2]),
     }
     for label, (size, pos) in panels.items():
-        world.add_geom(name=f"goal_{tag}_net_{label}", type=mujoco.mjtGeom.mjGEOM_BOX, size=size, pos=pos,
-                       rgba=NET)
+        world.add_geom(name=f"goal_{tag}_net_{label}", type=mujoco.mjtGeom.mjGEOM_BOX, size=size, pos=pos, rgba=NET)
 
 
 def _add_lights_and_cameras(spec: mujoco.MjSpec, field: FieldSpec) -> None:
     world = spec.worldbody
-    world.add_light(name="sun", pos=[0, 0, 8], dir=[0.2, 0.1, -1], castshadow=0,
-                    type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=[0.7, 0.7, 0.7])
+    world.add_light(
+        name="sun",
+        pos=[0, 0, 8],
+        dir=[0.2, 0.1, -1],
+        castshadow=0,
+        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
+        diffuse=[0.7, 0.7, 0.7],
+    )
     spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
     spec.visual.headlight.diffuse = [0.3, 0.3, 0.3]
     spec.visual.quality.shadowsize = 0
@@ -107,8 +137,9 @@ def _add_lights_and_cameras(spec: mujoco.MjSpec, field: FieldSpec) -> None:
     spec.visual.global_.offheight = 720
     # A broadcast view from the side of the field, and one from above.
     # Looks at the centre spot from 8 m behind the touch line, 4.2 m up (27.7 deg down).
-    world.add_camera(name="broadcast", pos=[0, -(field.half_width + 5.0), 4.2],
-                     xyaxes=[1, 0, 0, 0, 0.465, 0.885], fovy=42)
+    world.add_camera(
+        name="broadcast", pos=[0, -(field.half_width + 5.0), 4.2], xyaxes=[1, 0, 0, 0, 0.465, 0.885], fovy=42
+    )
     world.add_camera(name="top", pos=[0, 0, 10.5], xyaxes=[1, 0, 0, 0, 1, 0], fovy=50)
 
 
@@ -123,7 +154,11 @@ def add_ball(spec: mujoco.MjSpec, ball: BallSpec = BallSpec(), pos=(0.0, 0.0)) -
     i = ball.shell_inertia()
     body.inertia = [i, i, i]
     body.add_geom(
-        name="ball", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[ball.radius, 0, 0], rgba=BALL_ORANGE,
-        friction=[ball.sliding_friction, ball.torsional_friction, ball.rolling_friction], condim=6,
+        name="ball",
+        type=mujoco.mjtGeom.mjGEOM_SPHERE,
+        size=[ball.radius, 0, 0],
+        rgba=BALL_ORANGE,
+        friction=[ball.sliding_friction, ball.torsional_friction, ball.rolling_friction],
+        condim=6,
         priority=1,
     )

@@ -55,12 +55,20 @@ def all_sane(data: mujoco.MjData) -> bool:
     return bool(np.isfinite(data.qpos).all() and np.abs(data.qvel).max() < MAX_SANE_QVEL)
 
 
-def place_standing(model: mujoco.MjModel, data: mujoco.MjData, s: RobotSlices, standing_qpos: np.ndarray,
-                   x: float, y: float, yaw: float, sole_height: float) -> None:
+def place_standing(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    s: RobotSlices,
+    standing_qpos: np.ndarray,
+    x: float,
+    y: float,
+    yaw: float,
+    sole_height: float,
+) -> None:
     """Puts a robot upright at (x, y, yaw), joints in the standing pose, at rest."""
     data.qpos[s.qpos] = standing_qpos[s.qpos]
-    data.qpos[s.free_qpos:s.free_qpos + 3] = [x, y, sole_height]
-    data.qpos[s.free_qpos + 3:s.free_qpos + 7] = [np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]
+    data.qpos[s.free_qpos : s.free_qpos + 3] = [x, y, sole_height]
+    data.qpos[s.free_qpos + 3 : s.free_qpos + 7] = [np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]
     data.qvel[s.qvel] = 0.0
     data.qacc_warmstart[s.qvel] = 0.0
 

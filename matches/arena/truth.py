@@ -45,8 +45,11 @@ def read_truth(data: mujoco.MjData, trunk_bodies: Mapping[str, int], ball_body: 
         R = data.xmat[body].reshape(3, 3)
         robots[name] = RobotPose(float(pos[0]), float(pos[1]), math.atan2(R[1, 0], R[0, 0]), float(R[2, 2]))
     ball = data.xpos[ball_body]
-    vel = data.qvel[ball_qvel:ball_qvel + 2]
+    vel = data.qvel[ball_qvel : ball_qvel + 2]
     spin = data.cvel[ball_body][:3]  # a free joint's qvel holds it in the ball's own frame
-    return WorldTruth(ball=(float(ball[0]), float(ball[1]), float(ball[2])),
-                      ball_velocity=(float(vel[0]), float(vel[1])),
-                      ball_spin=(float(spin[0]), float(spin[1]), float(spin[2])), robots=robots)
+    return WorldTruth(
+        ball=(float(ball[0]), float(ball[1]), float(ball[2])),
+        ball_velocity=(float(vel[0]), float(vel[1])),
+        ball_spin=(float(spin[0]), float(spin[1]), float(spin[2])),
+        robots=robots,
+    )

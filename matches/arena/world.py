@@ -54,9 +54,7 @@ class TeamSetup:
             raise ValueError(f"team name {self.name!r} must be a plain identifier such as 'home'")
         n = len(self.robots)
         if not 1 <= n <= MAX_ROBOTS_PER_TEAM:
-            raise ValueError(
-                f"team {self.name!r} has {n} robots; the KidSize rules allow 1 to {MAX_ROBOTS_PER_TEAM}"
-            )
+            raise ValueError(f"team {self.name!r} has {n} robots; the KidSize rules allow 1 to {MAX_ROBOTS_PER_TEAM}")
         numbers = [r.number for r in self.robots]
         if len(set(numbers)) != len(numbers):
             raise ValueError(f"team {self.name!r} uses a player number twice: {sorted(numbers)}")
@@ -121,8 +119,7 @@ def kickoff_formation(team: str, count: int = 3) -> tuple[RobotPlacement, ...]:
     yaw = 0.0 if team == "home" else math.pi
     slots = [(-4.0, 0.0), (-1.0, 0.0), (-2.5, 1.2), (-2.5, -1.2)]
     return tuple(
-        RobotPlacement(number=i + 1, x=mirror * x, y=mirror * y, yaw=yaw)
-        for i, (x, y) in enumerate(slots[:count])
+        RobotPlacement(number=i + 1, x=mirror * x, y=mirror * y, yaw=yaw) for i, (x, y) in enumerate(slots[:count])
     )
 
 
@@ -186,8 +183,11 @@ def build_world(config: WorldConfig) -> World:
         for r in team.robots:
             desc = team.description
             add_robot(
-                spec, desc, prefix=robot_prefix(team.name, r.number),
+                spec,
+                desc,
+                prefix=robot_prefix(team.name, r.number),
                 look=RobotLook(team_color=team.rgb(), number=r.number),
-                pos=(r.x, r.y, desc.standing_sole_height()), yaw=r.yaw,
+                pos=(r.x, r.y, desc.standing_sole_height()),
+                yaw=r.yaw,
             )
     return World(config=config, spec=spec, model=spec.compile())

@@ -13,8 +13,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per configuration (default 20)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--json", help="also write the report as JSON to this file")
-    p.add_argument("--configs", default=None,
-                   help="comma-separated subset of physics,oracle,camera,camera+outputs (default: all)")
+    p.add_argument(
+        "--configs", default=None, help="comma-separated subset of physics,oracle,camera,camera+outputs (default: all)"
+    )
     p.set_defaults(func=run)
 
 

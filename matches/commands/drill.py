@@ -10,8 +10,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("drill", help="run one skill drill (walk, turn, kick, getup, ...) and print metrics")
     p.add_argument("name", help="drill name; `hsm-soccer drill list` lists them")
     p.add_argument("--seed", type=int, default=0, help="random seed (same seed, same JSON)")
-    p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a drill parameter (repeatable)")
+    p.add_argument(
+        "--param", action="append", default=[], metavar="KEY=VALUE", help="override a drill parameter (repeatable)"
+    )
     p.add_argument("--json", metavar="FILE", help="also write the metrics to FILE (atomically)")
     p.set_defaults(func=run)
 

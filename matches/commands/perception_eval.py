@@ -19,8 +19,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", help="write the results to this JSON file")
     p.add_argument("--width", type=int, default=320, help="camera width in pixels (default 320)")
     p.add_argument("--height", type=int, default=240, help="camera height in pixels (default 240)")
-    p.add_argument("--localization", type=float, default=0.0, metavar="SECONDS",
-                   help="also run the localization check for this many simulated seconds (e.g. 60)")
+    p.add_argument(
+        "--localization",
+        type=float,
+        default=0.0,
+        metavar="SECONDS",
+        help="also run the localization check for this many simulated seconds (e.g. 60)",
+    )
     p.add_argument("--dump", help="folder for annotated PNGs of every scene (for looking at failures)")
     p.set_defaults(func=run)
 

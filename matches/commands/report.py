@@ -6,8 +6,10 @@ import argparse
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("report", help="write DIR/report.html (self-contained HTML with plots) for a match, "
-                                      "tournament or ablation output folder")
+    p = sub.add_parser(
+        "report",
+        help="write DIR/report.html (self-contained HTML with plots) for a match, tournament or ablation output folder",
+    )
     p.add_argument("dir", metavar="DIR", help="the --out folder of `hsm-soccer match`, `tournament` or `ablation`")
     p.set_defaults(func=run)
 

@@ -35,8 +35,9 @@ def run(args: argparse.Namespace) -> int:
     wide = render_camera(make_renderer(model, 960, 540), data, "broadcast")
     head = render_camera(make_renderer(model, 320, 240), data, f"{args.robot}/{HEAD_CAMERA}")
     head = cv2.resize(head, (720, 540), interpolation=cv2.INTER_NEAREST)
-    cv2.putText(head, f"{args.robot} head camera (320x240)", (10, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.8,
-                (255, 255, 255), 2)
+    cv2.putText(
+        head, f"{args.robot} head camera (320x240)", (10, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.8, (255, 255, 255), 2
+    )
     image = np.concatenate([wide, head], axis=1)
     folder = os.path.dirname(os.path.abspath(args.out))
     os.makedirs(folder, exist_ok=True)

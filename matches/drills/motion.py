@@ -45,8 +45,7 @@ def _timing(r: DrillRunner, on: bool) -> dict[str, Any]:
     return {"gait_cpu_ms_per_tick": round(r.cpu_ms_per_tick(), 4)} if on else {}
 
 
-def _locomotion(r: DrillRunner, commands, duration: float, settle: float = 1.0,
-                timing: bool = False) -> dict[str, Any]:
+def _locomotion(r: DrillRunner, commands, duration: float, settle: float = 1.0, timing: bool = False) -> dict[str, Any]:
     """Runs gait commands (a function of time since start) and scores the walking window."""
     r.settle(settle)
     r.manager.read_odometry()
@@ -75,20 +74,22 @@ def _locomotion(r: DrillRunner, commands, duration: float, settle: float = 1.0,
         "left_m": round(true_local[1], 4),
         "yaw_change_rad": round(dyaw, 4),
         "yaw_rate_rps": round(dyaw / duration, 4),
-        "odometry": {"forward_m": round(odo[0], 4), "left_m": round(odo[1], 4), "yaw_rad": round(odo[2], 4),
-                     "error_m": round(math.hypot(odo[0] - true_local[0], odo[1] - true_local[1]), 4)},
+        "odometry": {
+            "forward_m": round(odo[0], 4),
+            "left_m": round(odo[1], 4),
+            "yaw_rad": round(odo[2], 4),
+            "error_m": round(math.hypot(odo[0] - true_local[0], odo[1] - true_local[1]), 4),
+        },
         "max_tilt_deg": round(math.degrees(r.track.max_tilt), 2),
         "clipped_ticks": int(clipped),
     } | _timing(r, timing)
 
 
-@drill("walk", "walk forward for `duration` s at `vx` m/s", vx=0.20, duration=30.0, feedback=True,
-       timing=False)
+@drill("walk", "walk forward for `duration` s at `vx` m/s", vx=0.20, duration=30.0, feedback=True, timing=False)
 def walk(seed: int, params: dict[str, Any]) -> dict[str, Any]:
     rng = np.random.default_rng(seed)
     r = _runner(rng, params)
-    return _locomotion(r, lambda t: (params["vx"], 0.0, 0.0), params["duration"],
-                       timing=params["timing"])
+    return _locomotion(r, lambda t: (params["vx"], 0.0, 0.0), params["duration"], timing=params["timing"])
 
 
 @drill("turn", "turn on the spot at `wz` rad/s", wz=1.0, duration=20.0, feedback=True)
@@ -112,8 +113,7 @@ def sidestep(seed: int, params: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-@drill("omni", "a new random gait vector every `period` s", duration=60.0, period=2.0, feedback=True,
-       timing=False)
+@drill("omni", "a new random gait vector every `period` s", duration=60.0, period=2.0, feedback=True, timing=False)
 def omni(seed: int, params: dict[str, Any]) -> dict[str, Any]:
     rng = np.random.default_rng(seed)
     r = _runner(rng, params)
@@ -123,11 +123,9 @@ def omni(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         if rng.random() < 0.1:
             cmds.append((0.0, 0.0, 0.0))
         else:
-            cmds.append((float(rng.uniform(-0.1, 0.2)), float(rng.uniform(-0.1, 0.1)),
-                         float(rng.uniform(-1.0, 1.0))))
+            cmds.append((float(rng.uniform(-0.1, 0.2)), float(rng.uniform(-0.1, 0.1)), float(rng.uniform(-1.0, 1.0))))
     period = params["period"]
-    out = _locomotion(r, lambda t: cmds[min(int(t / period), n - 1)], params["duration"],
-                      timing=params["timing"])
+    out = _locomotion(r, lambda t: cmds[min(int(t / period), n - 1)], params["duration"], timing=params["timing"])
     out["commands"] = [[round(v, 4) for v in c] for c in cmds]
     return out
 
@@ -175,13 +173,21 @@ def kick(seed: int, params: dict[str, Any]) -> dict[str, Any]:
     err = math.degrees(math.atan2(math.sin(got - want), math.cos(got - want))) if dist > 0.02 else 180.0
     local = (c * travel[0] + s * travel[1], -s * travel[0] + c * travel[1])
     return {
-        "kick": name, "accepted": refusal is None, "refusal": refusal, "stable_before": stable,
-        "fell": r.track.falls > 0, "falls": r.track.falls,
+        "kick": name,
+        "accepted": refusal is None,
+        "refusal": refusal,
+        "stable_before": stable,
+        "fell": r.track.falls > 0,
+        "falls": r.track.falls,
         "ball_offset_m": [round(bx, 4), round(by, 4)],
-        "ball_distance_m": round(dist, 4), "ball_forward_m": round(local[0], 4),
+        "ball_distance_m": round(dist, 4),
+        "ball_forward_m": round(local[0], 4),
         "ball_left_m": round(local[1], 4),
-        "ball_direction_error_deg": round(err, 2), "kick_duration_s": round(kick_time, 3),
-        "distance_m": 0.0, "speed_mps": 0.0, "yaw_rate_rps": 0.0,
+        "ball_direction_error_deg": round(err, 2),
+        "kick_duration_s": round(kick_time, 3),
+        "distance_m": 0.0,
+        "speed_mps": 0.0,
+        "yaw_rate_rps": 0.0,
         "max_tilt_deg": round(math.degrees(r.track.max_tilt), 2),
     }
 
@@ -210,15 +216,30 @@ def getup(seed: int, params: dict[str, Any]) -> dict[str, Any]:
     duration = (up_at - t0) if up_at is not None else None
     success = bool(upright and duration is not None and duration <= 8.0)
     return {
-        "side": side, "success": success, "duration_s": round(duration, 3) if duration else None,
-        "detected_side": r.manager.state.fall_side, "getups": r.manager.state.getups,
-        "fell": not upright, "falls": r.track.falls, "distance_m": 0.0, "speed_mps": 0.0, "yaw_rate_rps": 0.0,
-        "final_height_m": round(pose.z, 4), "final_tilt_deg": round(math.degrees(pose.tilt), 2),
+        "side": side,
+        "success": success,
+        "duration_s": round(duration, 3) if duration else None,
+        "detected_side": r.manager.state.fall_side,
+        "getups": r.manager.state.getups,
+        "fell": not upright,
+        "falls": r.track.falls,
+        "distance_m": 0.0,
+        "speed_mps": 0.0,
+        "yaw_rate_rps": 0.0,
+        "final_height_m": round(pose.z, 4),
+        "final_tilt_deg": round(math.degrees(pose.tilt), 2),
     }
 
 
-@drill("push", "walk at `vx` and take a push of `impulse` N*s on the trunk", vx=0.1, impulse=1.0,
-       direction="side", push_time=0.05, feedback=True)
+@drill(
+    "push",
+    "walk at `vx` and take a push of `impulse` N*s on the trunk",
+    vx=0.1,
+    impulse=1.0,
+    direction="side",
+    push_time=0.05,
+    feedback=True,
+)
 def push(seed: int, params: dict[str, Any]) -> dict[str, Any]:
     rng = np.random.default_rng(seed)
     r = _runner(rng, params)
@@ -238,9 +259,14 @@ def push(seed: int, params: dict[str, Any]) -> dict[str, Any]:
     r.force = None
     r.run(4.0, (params["vx"], 0.0, 0.0))
     return {
-        "fell": r.track.falls > 0, "falls": r.track.falls, "impulse_Ns": params["impulse"],
-        "push_angle_rad": round(base, 4), "feedback": params["feedback"],
+        "fell": r.track.falls > 0,
+        "falls": r.track.falls,
+        "impulse_Ns": params["impulse"],
+        "push_angle_rad": round(base, 4),
+        "feedback": params["feedback"],
         "detected_falls": r.manager.state.falls,
-        "distance_m": 0.0, "speed_mps": 0.0, "yaw_rate_rps": 0.0,
+        "distance_m": 0.0,
+        "speed_mps": 0.0,
+        "yaw_rate_rps": 0.0,
         "max_tilt_deg": round(math.degrees(r.track.max_tilt), 2),
     }

@@ -30,10 +30,10 @@ class TruePose:
 class DrillSim:
     """One robot (home_1) and the ball on the KidSize field."""
 
-    def __init__(self, x: float = 0.0, y: float = 0.0, yaw: float = 0.0,
-                 ball_xy: tuple[float, float] = (3.0, 2.5)):
-        self.world = build_world(WorldConfig(
-            teams=(TeamSetup("home", (RobotPlacement(1, x, y, yaw),)),), ball_xy=ball_xy))
+    def __init__(self, x: float = 0.0, y: float = 0.0, yaw: float = 0.0, ball_xy: tuple[float, float] = (3.0, 2.5)):
+        self.world = build_world(
+            WorldConfig(teams=(TeamSetup("home", (RobotPlacement(1, x, y, yaw),)),), ball_xy=ball_xy)
+        )
         self.model = self.world.model
         self.data = self.world.make_data()
         self.prefix = robot_prefix("home", 1)
@@ -67,19 +67,20 @@ class DrillSim:
     def trunk(self) -> TruePose:
         p = self.data.xpos[self.trunk_id]
         R = self.data.xmat[self.trunk_id].reshape(3, 3)
-        return TruePose(float(p[0]), float(p[1]), float(p[2]), math.atan2(R[1, 0], R[0, 0]),
-                        math.acos(max(-1.0, min(1.0, R[2, 2]))))
+        return TruePose(
+            float(p[0]), float(p[1]), float(p[2]), math.atan2(R[1, 0], R[0, 0]), math.acos(max(-1.0, min(1.0, R[2, 2])))
+        )
 
     def ball_xy(self) -> np.ndarray:
         return self.data.xpos[self.ball_id, :2].copy()
 
     def ball_speed(self) -> float:
-        return float(np.linalg.norm(self.data.qvel[self.ball_vadr:self.ball_vadr + 3]))
+        return float(np.linalg.norm(self.data.qvel[self.ball_vadr : self.ball_vadr + 3]))
 
     def place_ball(self, x: float, y: float) -> None:
         r = self.model.geom("ball").size[0]
-        self.data.qpos[self.ball_qadr:self.ball_qadr + 7] = [x, y, r, 1, 0, 0, 0]
-        self.data.qvel[self.ball_vadr:self.ball_vadr + 6] = 0.0
+        self.data.qpos[self.ball_qadr : self.ball_qadr + 7] = [x, y, r, 1, 0, 0, 0]
+        self.data.qvel[self.ball_vadr : self.ball_vadr + 6] = 0.0
         mujoco.mj_forward(self.model, self.data)
 
     def lay_down(self, face: str) -> None:
@@ -92,6 +93,6 @@ class DrillSim:
         quat = np.zeros(4)
         mujoco.mju_mulQuat(quat, qy, qp)
         q[self.root_qadr + 2] = 0.08
-        q[self.root_qadr + 3:self.root_qadr + 7] = quat
-        self.data.qvel[self.root_vadr:self.root_vadr + 6] = 0.0
+        q[self.root_qadr + 3 : self.root_qadr + 7] = quat
+        self.data.qvel[self.root_vadr : self.root_vadr + 6] = 0.0
         mujoco.mj_forward(self.model, self.data)

@@ -59,10 +59,13 @@ VARIANTS: tuple[Variant, ...] = (
 DEFAULT_SECONDS = 60.0
 
 #: Per-match figures of the variant (home) team: ablation.json key -> the key in result.json's teams.home.
-TEAM_FIGURES = {"robot_contacts": "robot_contacts", "flip_flops_per_min": "flip_flops_per_minute",
-                "role_changes_per_min": "role_changes_per_minute",
-                "behavior_cpu_ms_per_tick": "behavior_cpu_ms_per_tick",
-                "active_behaviors_per_tick": "active_behaviors_per_tick"}
+TEAM_FIGURES = {
+    "robot_contacts": "robot_contacts",
+    "flip_flops_per_min": "flip_flops_per_minute",
+    "role_changes_per_min": "role_changes_per_minute",
+    "behavior_cpu_ms_per_tick": "behavior_cpu_ms_per_tick",
+    "active_behaviors_per_tick": "active_behaviors_per_tick",
+}
 
 
 @dataclass(frozen=True)
@@ -79,9 +82,17 @@ class AblationConfig:
 
     def tournament(self) -> TournamentConfig:
         """The play settings (checked there: counts, seconds, perception, backend)."""
-        return TournamentConfig(matches=self.matches, workers=self.workers, backend=self.backend,
-                                seconds=self.seconds, perception=self.perception, seed=self.seed,
-                                out_dir=self.out_dir, retries=self.retries, ray_address=self.ray_address)
+        return TournamentConfig(
+            matches=self.matches,
+            workers=self.workers,
+            backend=self.backend,
+            seconds=self.seconds,
+            perception=self.perception,
+            seed=self.seed,
+            out_dir=self.out_dir,
+            retries=self.retries,
+            ray_address=self.ray_address,
+        )
 
     @property
     def seeds(self) -> list[int]:
@@ -89,13 +100,26 @@ class AblationConfig:
 
 
 def jobs_of(config: AblationConfig, variant: Variant) -> list[MatchJob]:
-    return [MatchJob(seed=seed, out_dir=match_dir(os.path.join(config.out_dir, variant.name), seed),
-                     home=variant.path(), away=None, seconds=config.seconds, perception=config.perception,
-                     rerun=False, video=False) for seed in config.seeds]
+    return [
+        MatchJob(
+            seed=seed,
+            out_dir=match_dir(os.path.join(config.out_dir, variant.name), seed),
+            home=variant.path(),
+            away=None,
+            seconds=config.seconds,
+            perception=config.perception,
+            rerun=False,
+            video=False,
+        )
+        for seed in config.seeds
+    ]
 
 
-def run_ablation(config: AblationConfig, match_fn: Callable[[MatchJob], dict] = play_match,
-                 log: Callable[[str], None] = lambda line: None) -> dict:
+def run_ablation(
+    config: AblationConfig,
+    match_fn: Callable[[MatchJob], dict] = play_match,
+    log: Callable[[str], None] = lambda line: None,
+) -> dict:
     """Plays (or resumes) every variant's matches; writes and returns ablation.json's content."""
     play = config.tournament()  # checks the settings
     t0 = time.perf_counter()
@@ -108,9 +132,14 @@ def run_ablation(config: AblationConfig, match_fn: Callable[[MatchJob], dict] = 
         records = [played.records[job] for job in jobs[v.name] if job in played.records]
         variants.append(variant_summary(v, records, sum(job in failed for job in jobs[v.name])))
     doc = {
-        "kind": "ablation", "opponent": "default", "perception": config.perception,
-        "match_seconds": float(config.seconds), "seeds": config.seeds, "workers": config.workers,
-        "wall_seconds": round(time.perf_counter() - t0, 1), "variants": variants,
+        "kind": "ablation",
+        "opponent": "default",
+        "perception": config.perception,
+        "match_seconds": float(config.seconds),
+        "seeds": config.seeds,
+        "workers": config.workers,
+        "wall_seconds": round(time.perf_counter() - t0, 1),
+        "variants": variants,
     }
     write_json_atomic(os.path.join(config.out_dir, "ablation.json"), doc)
     write_text_atomic(os.path.join(config.out_dir, "ablation.md"), render_markdown(doc))
@@ -132,9 +161,17 @@ def variant_summary(variant: Variant, records: list[dict], failed: int) -> dict:
     wins, draws, losses = outcomes(records)
     home = [(r.get("teams") or {}).get("home", {}) for r in records]
     out = {
-        "name": variant.name, "description": variant.description, "team_file": variant.team_file,
-        "matches": n, "failed": failed, "wins": wins, "draws": draws, "losses": losses,
-        "win_rate": _rate(wins, n), "draw_rate": _rate(draws, n), "loss_rate": _rate(losses, n),
+        "name": variant.name,
+        "description": variant.description,
+        "team_file": variant.team_file,
+        "matches": n,
+        "failed": failed,
+        "wins": wins,
+        "draws": draws,
+        "losses": losses,
+        "win_rate": _rate(wins, n),
+        "draw_rate": _rate(draws, n),
+        "loss_rate": _rate(losses, n),
         "goals_for": _figure([r["home_goals"] for r in records]),
         "goals_against": _figure([r["away_goals"] for r in records]),
         "falls": _figure([r["home_falls"] for r in records]),
@@ -193,13 +230,21 @@ def render_markdown(doc: dict) -> str:
             f"| {_pct(v['loss_rate'])} | {_fmt(v['falls'])} | {_fmt(v['robot_contacts'])} "
             f"| {_fmt(v['flip_flops_per_min'])} | {_fmt(v['role_changes_per_min'])} "
             f"| {_fmt(v['behavior_cpu_ms_per_tick'], 3)} | {_fmt(v['active_behaviors_per_tick'], 1)} "
-            f"of {v['total_behaviors']} |")
-    lines += ["", "Play of the whole match (both teams), per 10 minutes of PLAYING:", "",
-              "| variant | 0:0 matches | " + " | ".join(SUMMARY_FIGURES.values()) + " |",
-              "|---|---|" + "---|" * len(SUMMARY_FIGURES)]
+            f"of {v['total_behaviors']} |"
+        )
+    lines += [
+        "",
+        "Play of the whole match (both teams), per 10 minutes of PLAYING:",
+        "",
+        "| variant | 0:0 matches | " + " | ".join(SUMMARY_FIGURES.values()) + " |",
+        "|---|---|" + "---|" * len(SUMMARY_FIGURES),
+    ]
     for v in doc["variants"]:
-        lines.append(f"| {v['name']} | {v.get('goalless_matches', '-')} of {v['matches']} | "
-                     + " | ".join(_fmt(v.get(key) or {}) for key in SUMMARY_FIGURES) + " |")
+        lines.append(
+            f"| {v['name']} | {v.get('goalless_matches', '-')} of {v['matches']} | "
+            + " | ".join(_fmt(v.get(key) or {}) for key in SUMMARY_FIGURES)
+            + " |"
+        )
     lines += ["", "## What it found", "", findings(doc), ""]
     return "\n".join(lines)
 
@@ -227,15 +272,23 @@ def findings(doc: dict) -> str:
     base = by_name.get("hsm_fusion")
     if base is None or base["matches"] == 0:
         return "No finished hsm_fusion matches: nothing to compare."
-    out = [f"hsm_fusion (the paper's design) against the default team is the control: it won "
-           f"{base['wins']}, drew {base['draws']} and lost {base['losses']} of {base['matches']} "
-           f"(the same team on both sides, so any imbalance is the seeds and the side)."]
-    labels = [("goals_for", "goals for"), ("goals_against", "goals against"), ("falls", "falls"),
-              ("shots_per_10min", "shots per 10 min"), ("idle_ball_share", "idle-ball share"),
-              ("robot_contacts", "robot contacts"), ("flip_flops_per_min", "flip-flops per minute"),
-              ("role_changes_per_min", "role changes per minute"),
-              ("behavior_cpu_ms_per_tick", "behaviour CPU per tick"),
-              ("active_behaviors_per_tick", "active behaviours per tick")]
+    out = [
+        f"hsm_fusion (the paper's design) against the default team is the control: it won "
+        f"{base['wins']}, drew {base['draws']} and lost {base['losses']} of {base['matches']} "
+        f"(the same team on both sides, so any imbalance is the seeds and the side)."
+    ]
+    labels = [
+        ("goals_for", "goals for"),
+        ("goals_against", "goals against"),
+        ("falls", "falls"),
+        ("shots_per_10min", "shots per 10 min"),
+        ("idle_ball_share", "idle-ball share"),
+        ("robot_contacts", "robot contacts"),
+        ("flip_flops_per_min", "flip-flops per minute"),
+        ("role_changes_per_min", "role changes per minute"),
+        ("behavior_cpu_ms_per_tick", "behaviour CPU per tick"),
+        ("active_behaviors_per_tick", "active behaviours per tick"),
+    ]
     for v in doc["variants"]:
         if v["name"] == "hsm_fusion":
             continue
@@ -248,16 +301,20 @@ def findings(doc: dict) -> str:
             if d is None:
                 same.append(label)
             else:
-                ratio = _ratio(v[key], base[key]) if key in ("behavior_cpu_ms_per_tick",
-                                                            "active_behaviors_per_tick") else ""
+                ratio = (
+                    _ratio(v[key], base[key])
+                    if key in ("behavior_cpu_ms_per_tick", "active_behaviors_per_tick")
+                    else ""
+                )
                 diffs.append(f"{d} {label} ({_fmt(v[key])} vs {_fmt(base[key])}){ratio}")
         text = f"{v['name']} ({v['description']}) won {v['wins']}, drew {v['draws']}, lost {v['losses']}"
         text += ("; at 95 % it had " + "; ".join(diffs)) if diffs else "; at 95 % no figure differs"
         if diffs and same:
             text += f"; its {', '.join(same)} are not distinguishable from hsm_fusion's"
         out.append(text + ".")
-    out.append("\"Differs\" means the two 95 % intervals do not overlap (a conservative test); with "
-               f"{base['matches']} matches per variant, overlapping intervals show no difference, not "
-               "equality.")
+    out.append(
+        '"Differs" means the two 95 % intervals do not overlap (a conservative test); with '
+        f"{base['matches']} matches per variant, overlapping intervals show no difference, not "
+        "equality."
+    )
     return " ".join(out[:1]) + "\n\n" + "\n\n".join(out[1:])
-

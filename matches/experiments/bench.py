@@ -58,12 +58,23 @@ def _match(name: str, seconds: float, seed: int) -> dict:
     perception = "oracle" if name == "oracle" else "camera"
     timer = StageTimer()
     with tempfile.TemporaryDirectory(prefix="hsm-bench-") as out:
-        setup = MatchSetup(seconds=seconds, seed=seed, perception=perception, video=outputs, rerun=outputs,
-                           out_dir=out if outputs else None)
+        setup = MatchSetup(
+            seconds=seconds,
+            seed=seed,
+            perception=perception,
+            video=outputs,
+            rerun=outputs,
+            out_dir=out if outputs else None,
+        )
         result = run_match(setup, timer=timer)
         sizes = {f: os.path.getsize(os.path.join(out, f)) for f in os.listdir(out)} if outputs else {}
-    return {"sim_seconds": result["sim_seconds"], "wall_seconds": result["wall_seconds"],
-            "score": result["score"], "stages": timer.report(), "output_bytes": sizes}
+    return {
+        "sim_seconds": result["sim_seconds"],
+        "wall_seconds": result["wall_seconds"],
+        "score": result["score"],
+        "stages": timer.report(),
+        "output_bytes": sizes,
+    }
 
 
 def run_child(name: str, seconds: float, seed: int) -> dict:
@@ -72,14 +83,16 @@ def run_child(name: str, seconds: float, seed: int) -> dict:
     t0 = time.perf_counter()
     out = _physics_only(seconds) if name == "physics" else _match(name, seconds, seed)
     wall = out["wall_seconds"]
-    out.update(config=name, real_time_factor=round(out["sim_seconds"] / wall, 3) if wall > 0 else None,
-               process_seconds=round(time.perf_counter() - t0, 3),
-               peak_rss_mb=round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1))
+    out.update(
+        config=name,
+        real_time_factor=round(out["sim_seconds"] / wall, 3) if wall > 0 else None,
+        process_seconds=round(time.perf_counter() - t0, 3),
+        peak_rss_mb=round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1),
+    )
     return out
 
 
-def run_bench(seconds: float, seed: int = 1, configs: tuple[str, ...] = CONFIGS,
-              log=lambda line: None) -> dict:
+def run_bench(seconds: float, seed: int = 1, configs: tuple[str, ...] = CONFIGS, log=lambda line: None) -> dict:
     """Runs each configuration in a child process; returns the report (see `format_report`)."""
     for name in configs:
         if name not in CONFIGS:
@@ -87,8 +100,11 @@ def run_bench(seconds: float, seed: int = 1, configs: tuple[str, ...] = CONFIGS,
     rows = {}
     for name in configs:
         log(f"running {name} ({seconds:g} s simulated) ...")
-        proc = subprocess.run([sys.executable, "-m", "matches.experiments.bench", name, repr(float(seconds)), str(seed)],
-                              capture_output=True, text=True)
+        proc = subprocess.run(
+            [sys.executable, "-m", "matches.experiments.bench", name, repr(float(seconds)), str(seed)],
+            capture_output=True,
+            text=True,
+        )
         lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
         if proc.returncode != 0 or not lines:
             raise RuntimeError(f"bench configuration {name} failed (exit {proc.returncode}):\n{proc.stderr[-3000:]}")
@@ -98,19 +114,24 @@ def run_bench(seconds: float, seed: int = 1, configs: tuple[str, ...] = CONFIGS,
         row["wall_vs_physics"] = round(row["wall_seconds"] / base, 2) if base else None
     report = {"seconds": seconds, "seed": seed, "cpus": os.cpu_count(), "configs": rows}
     if "camera" in rows and "camera+outputs" in rows:
-        report["outputs_overhead"] = round(rows["camera+outputs"]["wall_seconds"] / rows["camera"]["wall_seconds"]
-                                           - 1.0, 3)
+        report["outputs_overhead"] = round(
+            rows["camera+outputs"]["wall_seconds"] / rows["camera"]["wall_seconds"] - 1.0, 3
+        )
     return report
 
 
 def format_report(report: dict) -> str:
     rows = report["configs"]
-    lines = [f"{report['seconds']:g} s simulated per configuration, seed {report['seed']}, "
-             f"{report['cpus']} CPUs; each configuration in its own process",
-             f"{'configuration':16s} {'wall s':>8s} {'x real time':>12s} {'x physics':>10s} {'peak MB':>8s}"]
+    lines = [
+        f"{report['seconds']:g} s simulated per configuration, seed {report['seed']}, "
+        f"{report['cpus']} CPUs; each configuration in its own process",
+        f"{'configuration':16s} {'wall s':>8s} {'x real time':>12s} {'x physics':>10s} {'peak MB':>8s}",
+    ]
     for name, r in rows.items():
-        lines.append(f"{name:16s} {r['wall_seconds']:8.2f} {r['real_time_factor']:12.2f} "
-                     f"{(r['wall_vs_physics'] or 0):10.2f} {r['peak_rss_mb']:8.0f}")
+        lines.append(
+            f"{name:16s} {r['wall_seconds']:8.2f} {r['real_time_factor']:12.2f} "
+            f"{(r['wall_vs_physics'] or 0):10.2f} {r['peak_rss_mb']:8.0f}"
+        )
     if "outputs_overhead" in report:
         lines.append(f"video + rerun add {100 * report['outputs_overhead']:.0f} % to the camera match")
     stages: list[str] = []
@@ -128,8 +149,10 @@ def format_report(report: dict) -> str:
                 sec = r["stages"].get(s, {}).get("seconds")
             cells.append(f"{'-':>22s}" if sec is None else f"{sec:13.2f} {100 * sec / r['wall_seconds']:6.1f} %")
         lines.append(f"{s:24s}" + "".join(cells))
-    lines.append("perception.render: the match thread's share (scene building, waiting for a frame); the "
-                 "rasterising runs on the render thread, on the other core")
+    lines.append(
+        "perception.render: the match thread's share (scene building, waiting for a frame); the "
+        "rasterising runs on the render thread, on the other core"
+    )
     return "\n".join(lines)
 
 

@@ -75,19 +75,20 @@ class Stage:
         self._joint_adr = {n: m.jnt_qposadr[m.joint(f"{OBSERVER}/{n}").id] for n in joint_names()}
         self._qpos0 = self.data.qpos.copy()
 
-    def set_robot(self, prefix: str, x: float, y: float, yaw: float, roll: float = 0.0, pitch: float = 0.0,
-                  z: float | None = None) -> None:
+    def set_robot(
+        self, prefix: str, x: float, y: float, yaw: float, roll: float = 0.0, pitch: float = 0.0, z: float | None = None
+    ) -> None:
         a = self._root[prefix]
-        self.data.qpos[a:a + 3] = (x, y, self._qpos0[a + 2] if z is None else z)
-        self.data.qpos[a + 3:a + 7] = yaw_quat(yaw, roll, pitch)
+        self.data.qpos[a : a + 3] = (x, y, self._qpos0[a + 2] if z is None else z)
+        self.data.qpos[a + 3 : a + 7] = yaw_quat(yaw, roll, pitch)
 
     def set_joints(self, values: dict[str, float]) -> None:
         for n, v in values.items():
             self.data.qpos[self._joint_adr[n]] = v
 
     def set_ball(self, x: float, y: float) -> None:
-        self.data.qpos[self._ball:self._ball + 3] = (x, y, self.ball_radius)
-        self.data.qpos[self._ball + 3:self._ball + 7] = (1, 0, 0, 0)
+        self.data.qpos[self._ball : self._ball + 3] = (x, y, self.ball_radius)
+        self.data.qpos[self._ball + 3 : self._ball + 7] = (1, 0, 0, 0)
 
     def settle_observer_on_ground(self) -> None:
         """Shift the observer vertically so its lower sole touches z = 0 (tilt moves the soles)."""
@@ -181,7 +182,9 @@ class SceneGenerator:
             side = 1.0 if x > 0 else -1.0
             post = np.array(f.goal_post_centers(side)[rng.integers(2)])
             a = rng.uniform(0, 2 * math.pi)
-            p = post + (f.post_diameter / 2 + st.ball_radius + rng.uniform(0.0, 0.25)) * np.array([math.cos(a), math.sin(a)])
+            p = post + (f.post_diameter / 2 + st.ball_radius + rng.uniform(0.0, 0.25)) * np.array(
+                [math.cos(a), math.sin(a)]
+            )
             return float(p[0]), float(p[1])
         # Aim at a random pixel (a margin outside the image too, for balls cut by the border).
         for _ in range(20):
@@ -266,16 +269,29 @@ class SceneGenerator:
                         if not (1 <= pu < intr.width - 1 and 1 <= pv < intr.height - 1):
                             seen = False
                             break
-                        patch = seg[int(pv) - 1:int(pv) + 2, int(pu) - 1:int(pu) + 2]
+                        patch = seg[int(pv) - 1 : int(pv) + 2, int(pu) - 1 : int(pu) + 2]
                         if not ((patch[..., 1] == _GEOM) & (patch[..., 0] == g)).any():
                             seen = False
                             break
-                    posts.append(dict(robot=rob, distance=dist, seen=seen, u=u,
-                                      width_px=intr.fx * st.field.post_diameter / max(np.linalg.norm(base), 0.1)))
+                    posts.append(
+                        dict(
+                            robot=rob,
+                            distance=dist,
+                            seen=seen,
+                            u=u,
+                            width_px=intr.fx * st.field.post_diameter / max(np.linalg.norm(base), 0.1),
+                        )
+                    )
                 else:
                     posts.append(dict(robot=rob, distance=dist, seen=False, u=None, width_px=0.0))
-        return SceneTruth(ball_robot=ball_robot, ball_visible_fraction=frac, ball_full_px=full, ball_uv=uv,
-                          ball_r_px=r_px, posts=posts)
+        return SceneTruth(
+            ball_robot=ball_robot,
+            ball_visible_fraction=frac,
+            ball_full_px=full,
+            ball_uv=uv,
+            ball_r_px=r_px,
+            posts=posts,
+        )
 
 
 def motion_blur(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -289,8 +305,14 @@ def motion_blur(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     return cv2.filter2D(image, -1, k)
 
 
-def evaluate(frames: int, seed: int, config: CameraConfig = CameraConfig(), blur_fraction: float = 0.15,
-             dump_dir: str | None = None, debug: bool = False) -> dict:
+def evaluate(
+    frames: int,
+    seed: int,
+    config: CameraConfig = CameraConfig(),
+    blur_fraction: float = 0.15,
+    dump_dir: str | None = None,
+    debug: bool = False,
+) -> dict:
     """Render `frames` random scenes and score the detectors. Same seed, same numbers (timings aside)."""
     if frames <= 0:
         raise ValueError(f"--frames must be positive, got {frames}")
@@ -342,14 +364,19 @@ def evaluate(frames: int, seed: int, config: CameraConfig = CameraConfig(), blur
         matched = False
         if det is not None:
             # A ball seen through the goal net is rightly found although the segmentation shows the net.
-            if truth.ball_uv is not None and math.hypot(
-                    det.u - truth.ball_uv[0], det.v - truth.ball_uv[1]) <= max(truth.ball_r_px, 2.0) + 1.0:
+            if (
+                truth.ball_uv is not None
+                and math.hypot(det.u - truth.ball_uv[0], det.v - truth.ball_uv[1]) <= max(truth.ball_r_px, 2.0) + 1.0
+            ):
                 ball_tp += 1
                 matched = True
             else:
                 ball_fp += 1
                 if debug:
-                    print(f"frame {i}: ball false positive {det} truth {truth.ball_uv} vis {truth.ball_visible_fraction:.2f}")
+                    print(
+                        f"frame {i}: ball false positive {det} truth {truth.ball_uv}"
+                        f" vis {truth.ball_visible_fraction:.2f}"
+                    )
         if truth.ball_visible_fraction >= 0.5 and true_range <= 4.0:
             eligible += 1
             if matched:
@@ -362,7 +389,10 @@ def evaluate(frames: int, seed: int, config: CameraConfig = CameraConfig(), blur
             else:
                 ball_fn += 1
                 if debug:
-                    print(f"frame {i}: ball missed, vis {truth.ball_visible_fraction:.2f} range {true_range:.2f} det {det}")
+                    print(
+                        f"frame {i}: ball missed, vis {truth.ball_visible_fraction:.2f}"
+                        f" range {true_range:.2f} det {det}"
+                    )
         # Posts.
         seen_posts = [p for p in truth.posts if p["seen"] and p["distance"] <= 5.0]
         for p in seen_posts:
@@ -431,8 +461,9 @@ def _dump(folder: str, i: int, image: np.ndarray, obs, truth: SceneTruth) -> Non
         cv2.drawMarker(img, (int(o.u), int(o.v)), (0, 255, 255), cv2.MARKER_TILTED_CROSS, 6)
     text = f"vis {truth.ball_visible_fraction:.2f} r {np.hypot(*truth.ball_robot):.2f}"
     cv2.putText(img, text, (2, 10), cv2.FONT_HERSHEY_SIMPLEX, 0.3, (255, 255, 255), 1)
-    cv2.imwrite(os.path.join(folder, f"{i:04d}.png"), cv2.resize(img, None, fx=2, fy=2,
-                                                                    interpolation=cv2.INTER_NEAREST))
+    cv2.imwrite(
+        os.path.join(folder, f"{i:04d}.png"), cv2.resize(img, None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
+    )
 
 
 # ---- the localization check -------------------------------------------------------------------
@@ -462,8 +493,9 @@ def scripted_path(t: float, period: float = 60.0) -> tuple[float, float, float]:
     return x, y, yaw
 
 
-def localization_check(seconds: float = 60.0, seed: int = 0, rate_hz: float = 15.0,
-                       noise: OdometryNoise = OdometryNoise()) -> dict:
+def localization_check(
+    seconds: float = 60.0, seed: int = 0, rate_hz: float = 15.0, noise: OdometryNoise = OdometryNoise()
+) -> dict:
     """Drive the observer kinematically along `scripted_path` with a scanning head, render its real
     camera, and let its world model localise from noisy odometry + goal posts."""
     from perception.robot_perception import RobotPerception
@@ -475,8 +507,14 @@ def localization_check(seconds: float = 60.0, seed: int = 0, rate_hz: float = 15
     stage = Stage()
     standing = stage.world.config.teams[0].description.standing_pose()
     start = scripted_path(0.0)
-    perception = RobotPerception(stage.model, OBSERVER, FieldLandmarks(stage.field), start,
-                                 camera=CameraConfig(rate_hz=rate_hz), rng=np.random.default_rng(seed + 1))
+    perception = RobotPerception(
+        stage.model,
+        OBSERVER,
+        FieldLandmarks(stage.field),
+        start,
+        camera=CameraConfig(rate_hz=rate_hz),
+        rng=np.random.default_rng(seed + 1),
+    )
     dt = 1.0 / rate_hz
     steps = int(round(seconds * rate_hz))
     prev = start

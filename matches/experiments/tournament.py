@@ -35,9 +35,38 @@ from matches.play.results import write_json_atomic
 BACKENDS = ("local", "ray")
 
 #: Two-sided 97.5 % quantiles of Student's t for 1..30 degrees of freedom (then 40, 60, 120, inf).
-_T975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
-         2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
-         2.045, 2.042)
+_T975 = (
+    12.706,
+    4.303,
+    3.182,
+    2.776,
+    2.571,
+    2.447,
+    2.365,
+    2.306,
+    2.262,
+    2.228,
+    2.201,
+    2.179,
+    2.160,
+    2.145,
+    2.131,
+    2.120,
+    2.110,
+    2.101,
+    2.093,
+    2.086,
+    2.080,
+    2.074,
+    2.069,
+    2.064,
+    2.060,
+    2.056,
+    2.052,
+    2.048,
+    2.045,
+    2.042,
+)
 _T975_TAIL = ((40, 2.021), (60, 2.000), (120, 1.980), (math.inf, 1.960))
 
 
@@ -101,9 +130,16 @@ def play_match(job: MatchJob) -> dict:
     from matches.play.match import MatchSetup, run_match
     from matches.play.team_file import load_team_file
 
-    setup = MatchSetup(seconds=job.seconds, seed=job.seed, out_dir=job.out_dir, perception=job.perception,
-                       video=job.video, rerun=job.rerun, home=load_team_file(job.home),
-                       away=load_team_file(job.away))
+    setup = MatchSetup(
+        seconds=job.seconds,
+        seed=job.seed,
+        out_dir=job.out_dir,
+        perception=job.perception,
+        video=job.video,
+        rerun=job.rerun,
+        home=load_team_file(job.home),
+        away=load_team_file(job.away),
+    )
     result = run_match(setup)
     if result.get("partial"):
         raise RuntimeError(f"match seed {job.seed} stopped early: {result.get('interrupted')}")
@@ -115,8 +151,12 @@ def _safe_call(fn: Callable[[MatchJob], dict], job: MatchJob) -> dict:
     try:
         return {"ok": True, **fn(job)}
     except BaseException as exc:  # noqa: BLE001 - the match's error is data for the summary
-        return {"ok": False, "seed": job.seed, "error": f"{type(exc).__name__}: {exc}",
-                "traceback": traceback.format_exc(limit=20)}
+        return {
+            "ok": False,
+            "seed": job.seed,
+            "error": f"{type(exc).__name__}: {exc}",
+            "traceback": traceback.format_exc(limit=20),
+        }
 
 
 def record_of(result: dict) -> dict:
@@ -127,11 +167,18 @@ def record_of(result: dict) -> dict:
         team = "home" if name.startswith("home") else "away"
         falls[team] += int(r.get("falls", 0))
     score = result.get("score", {})
-    return {"seed": result.get("seed"), "home_goals": int(score.get("home", 0)),
-            "away_goals": int(score.get("away", 0)), "home_falls": falls["home"], "away_falls": falls["away"],
-            "real_time_factor": result.get("real_time_factor"), "sim_seconds": result.get("sim_seconds"),
-            "wall_seconds": result.get("wall_seconds"), "teams": result.get("teams", {}),
-            "play": {key: (result.get("play") or {}).get(key) for key in SUMMARY_FIGURES}}
+    return {
+        "seed": result.get("seed"),
+        "home_goals": int(score.get("home", 0)),
+        "away_goals": int(score.get("away", 0)),
+        "home_falls": falls["home"],
+        "away_falls": falls["away"],
+        "real_time_factor": result.get("real_time_factor"),
+        "sim_seconds": result.get("sim_seconds"),
+        "wall_seconds": result.get("wall_seconds"),
+        "teams": result.get("teams", {}),
+        "play": {key: (result.get("play") or {}).get(key) for key in SUMMARY_FIGURES},
+    }
 
 
 def play_summary(records: list[dict]) -> dict:
@@ -162,9 +209,13 @@ def resume_state(job: MatchJob) -> tuple[dict | None, str]:
     away = config.get("away") if isinstance(config, dict) else None
     if not (isinstance(config, dict) and isinstance(home, dict) and isinstance(away, dict)):
         return None, "result.json has no readable config"
-    same = (result.get("seed") == job.seed and config.get("seconds") == job.seconds
-            and config.get("perception") == job.perception
-            and home.get("source") == (job.home or "default") and away.get("source") == (job.away or "default"))
+    same = (
+        result.get("seed") == job.seed
+        and config.get("seconds") == job.seconds
+        and config.get("perception") == job.perception
+        and home.get("source") == (job.home or "default")
+        and away.get("source") == (job.away or "default")
+    )
     if not same:
         return None, "result.json is of other settings"
     try:
@@ -176,8 +227,7 @@ def resume_state(job: MatchJob) -> tuple[dict | None, str]:
 
 
 def _is_figure(value: Any) -> bool:
-    return value is None or (isinstance(value, (int, float)) and not isinstance(value, bool)
-                             and math.isfinite(value))
+    return value is None or (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value))
 
 
 def _unreadable_figure(record: dict) -> str | None:
@@ -247,15 +297,21 @@ def outcomes(records: list[dict]) -> tuple[int, int, int]:
     return wins, draws, len(records) - wins - draws
 
 
-def summarize(records: list[dict], failed: list[dict], config: TournamentConfig, wall_seconds: float,
-              skipped: list[int]) -> dict:
+def summarize(
+    records: list[dict], failed: list[dict], config: TournamentConfig, wall_seconds: float, skipped: list[int]
+) -> dict:
     n = len(records)
     wins, draws, losses = outcomes(records)
     rtf = [r["real_time_factor"] for r in records if r.get("real_time_factor")]
     return {
-        "home": config.home or "default", "away": config.away or "default",
-        "matches_requested": config.matches, "matches_finished": n, "matches_failed": len(failed),
-        "wins": wins, "draws": draws, "losses": losses,
+        "home": config.home or "default",
+        "away": config.away or "default",
+        "matches_requested": config.matches,
+        "matches_finished": n,
+        "matches_failed": len(failed),
+        "wins": wins,
+        "draws": draws,
+        "losses": losses,
         "win_rate": round(wins / n, 4) if n else None,
         "win_rate_ci95": wilson_interval(wins, n),
         "draw_rate_ci95": wilson_interval(draws, n),
@@ -264,9 +320,12 @@ def summarize(records: list[dict], failed: list[dict], config: TournamentConfig,
         "goal_difference": mean_interval([float(r["home_goals"] - r["away_goals"]) for r in records]),
         "home_goals_per_match": mean_interval([float(r["home_goals"]) for r in records]),
         "away_goals_per_match": mean_interval([float(r["away_goals"]) for r in records]),
-        "falls": {"home": sum(r["home_falls"] for r in records), "away": sum(r["away_falls"] for r in records),
-                  "home_per_match": mean_interval([float(r["home_falls"]) for r in records]),
-                  "away_per_match": mean_interval([float(r["away_falls"]) for r in records])},
+        "falls": {
+            "home": sum(r["home_falls"] for r in records),
+            "away": sum(r["away_falls"] for r in records),
+            "home_per_match": mean_interval([float(r["home_falls"]) for r in records]),
+            "away_per_match": mean_interval([float(r["away_falls"]) for r in records]),
+        },
         "play": play_summary(records),
         "real_time_factor_mean": round(sum(rtf) / len(rtf), 3) if rtf else None,
         "intervals": "95 %: Wilson score for the rates; Student t for the means (goal difference, goals, falls)",
@@ -283,12 +342,14 @@ def summarize(records: list[dict], failed: list[dict], config: TournamentConfig,
 
 def _local_pool(workers: int) -> cf.ProcessPoolExecutor:
     # spawn: a fresh interpreter per match (no GL or placo state inherited from this process).
-    return cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                                  max_tasks_per_child=1)
+    return cf.ProcessPoolExecutor(
+        max_workers=workers, mp_context=multiprocessing.get_context("spawn"), max_tasks_per_child=1
+    )
 
 
-def _run_local(jobs: list[MatchJob], workers: int, fn: Callable[[MatchJob], dict],
-               on_done: Callable[[MatchJob, dict], None]) -> None:
+def _run_local(
+    jobs: list[MatchJob], workers: int, fn: Callable[[MatchJob], dict], on_done: Callable[[MatchJob, dict], None]
+) -> None:
     # A worker that dies (segfault, OOM kill) breaks the pool: every match still in it then
     # counts as one failed attempt, and run_tournament's retry round plays them in a new pool.
     pool = _local_pool(min(workers, len(jobs)))
@@ -299,15 +360,24 @@ def _run_local(jobs: list[MatchJob], workers: int, fn: Callable[[MatchJob], dict
             try:
                 record = future.result()
             except BaseException as exc:  # noqa: BLE001 - BrokenProcessPool and the like
-                record = {"ok": False, "seed": job.seed, "error": f"worker process failed: {type(exc).__name__}: "
-                          f"{exc}", "traceback": ""}
+                record = {
+                    "ok": False,
+                    "seed": job.seed,
+                    "error": f"worker process failed: {type(exc).__name__}: {exc}",
+                    "traceback": "",
+                }
             on_done(job, record)
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _run_ray(jobs: list[MatchJob], workers: int, fn: Callable[[MatchJob], dict],
-             on_done: Callable[[MatchJob, dict], None], address: str | None) -> None:
+def _run_ray(
+    jobs: list[MatchJob],
+    workers: int,
+    fn: Callable[[MatchJob], dict],
+    on_done: Callable[[MatchJob, dict], None],
+    address: str | None,
+) -> None:
     try:
         import ray
     except ImportError:
@@ -329,16 +399,18 @@ def _run_ray(jobs: list[MatchJob], workers: int, fn: Callable[[MatchJob], dict],
                 try:
                     record = ray.get(ref)
                 except Exception as exc:  # noqa: BLE001 - a worker crash is one failed attempt
-                    record = {"ok": False, "seed": job.seed, "error": f"{type(exc).__name__}: {exc}",
-                              "traceback": ""}
+                    record = {"ok": False, "seed": job.seed, "error": f"{type(exc).__name__}: {exc}", "traceback": ""}
                 on_done(job, record)
     finally:
         if started_here:
             ray.shutdown()
 
 
-def run_tournament(config: TournamentConfig, match_fn: Callable[[MatchJob], dict] = play_match,
-                   log: Callable[[str], None] = lambda line: None) -> dict:
+def run_tournament(
+    config: TournamentConfig,
+    match_fn: Callable[[MatchJob], dict] = play_match,
+    log: Callable[[str], None] = lambda line: None,
+) -> dict:
     """Plays (or resumes) the tournament; writes and returns DIR/summary.json's content.
 
     `match_fn` plays one match and returns its record (`record_of`); it must be a module-level
@@ -346,10 +418,19 @@ def run_tournament(config: TournamentConfig, match_fn: Callable[[MatchJob], dict
     """
     t0 = time.perf_counter()
     os.makedirs(config.out_dir, exist_ok=True)
-    jobs_all = [MatchJob(seed=config.seed + k, out_dir=match_dir(config.out_dir, config.seed + k),
-                         home=config.home, away=config.away, seconds=config.seconds,
-                         perception=config.perception, rerun=config.rerun, video=config.video)
-                for k in range(config.matches)]
+    jobs_all = [
+        MatchJob(
+            seed=config.seed + k,
+            out_dir=match_dir(config.out_dir, config.seed + k),
+            home=config.home,
+            away=config.away,
+            seconds=config.seconds,
+            perception=config.perception,
+            rerun=config.rerun,
+            video=config.video,
+        )
+        for k in range(config.matches)
+    ]
     played = play_jobs(jobs_all, config, match_fn, log)
     records = list(played.records.values())
     skipped = [job.seed for job in played.skipped]
@@ -370,8 +451,12 @@ class PlayedJobs:
     retried: list[MatchJob]  # failed once, then finished
 
 
-def play_jobs(jobs: list[MatchJob], config: TournamentConfig, match_fn: Callable[[MatchJob], dict] = play_match,
-              log: Callable[[str], None] = lambda line: None) -> PlayedJobs:
+def play_jobs(
+    jobs: list[MatchJob],
+    config: TournamentConfig,
+    match_fn: Callable[[MatchJob], dict] = play_match,
+    log: Callable[[str], None] = lambda line: None,
+) -> PlayedJobs:
     """Plays the jobs on `config`'s backend and workers: a job whose out_dir already holds a
     finished result.json for the same settings is skipped; a failed one is retried
     `config.retries` times (its error.json records each attempt)."""
@@ -402,13 +487,21 @@ def play_jobs(jobs: list[MatchJob], config: TournamentConfig, match_fn: Callable
         if record.get("ok"):
             record = {k: v for k, v in record.items() if k != "ok"}
             records[job] = record
-            log(f"{label(job)}: home {record['home_goals']} : {record['away_goals']} away "
-                f"({record['real_time_factor']}x real time)")
+            log(
+                f"{label(job)}: home {record['home_goals']} : {record['away_goals']} away "
+                f"({record['real_time_factor']}x real time)"
+            )
             return
         attempts.setdefault(job, []).append(record["error"])
-        write_json_atomic(os.path.join(job.out_dir, "error.json"),
-                          {"seed": job.seed, "attempt": len(attempts[job]), "error": record["error"],
-                           "traceback": record.get("traceback", "")})
+        write_json_atomic(
+            os.path.join(job.out_dir, "error.json"),
+            {
+                "seed": job.seed,
+                "attempt": len(attempts[job]),
+                "error": record["error"],
+                "traceback": record.get("traceback", ""),
+            },
+        )
         log(f"{label(job)}: FAILED (attempt {len(attempts[job])}): {record['error']}")
 
     round_jobs = todo
@@ -422,6 +515,9 @@ def play_jobs(jobs: list[MatchJob], config: TournamentConfig, match_fn: Callable
         round_jobs = [job for job in round_jobs if job not in records]
         if round_jobs and round_no < config.retries:
             log(f"retrying {len(round_jobs)} failed match(es)")
-    return PlayedJobs(records=records, skipped=skipped,
-                      failed=[(job, attempts.get(job, [])) for job in round_jobs],
-                      retried=[job for job in attempts if job in records])
+    return PlayedJobs(
+        records=records,
+        skipped=skipped,
+        failed=[(job, attempts.get(job, [])) for job in round_jobs],
+        retried=[job for job in attempts if job in records],
+    )

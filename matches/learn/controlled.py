@@ -36,9 +36,13 @@ class ActionLimits:
     def default(cls) -> ActionLimits:
         g = ManagerConfig().walk.limits
         h = TeamConfig().head
-        return cls(gait_low=(-g.max_vx_backward, -g.max_vy, -g.max_wz), gait_high=(g.max_vx_forward, g.max_vy, g.max_wz),
-                   head_low=(-h.max_yaw, h.min_pitch), head_high=(h.max_yaw, h.max_pitch),
-                   kicks=tuple(k.name for k in KICKS))
+        return cls(
+            gait_low=(-g.max_vx_backward, -g.max_vy, -g.max_wz),
+            gait_high=(g.max_vx_forward, g.max_vy, g.max_wz),
+            head_low=(-h.max_yaw, h.min_pitch),
+            head_high=(h.max_yaw, h.max_pitch),
+            kicks=tuple(k.name for k in KICKS),
+        )
 
     def clip(self, action: PolicyAction) -> PolicyAction:
         """The action with its gait and head clipped into the limits (a missing one: stand, look ahead)."""
@@ -84,5 +88,10 @@ class ControlledBrain:
         if not self.in_control:
             return self.hsm.tick(sensors, now)
         a = self.action
-        return SoccerCommands(gait=a.gait, head=a.head, kick=a.kick,  # type: ignore[arg-type]
-                              message=team_message(sensors, self._message_ctx, None), role=None)
+        return SoccerCommands(
+            gait=a.gait,
+            head=a.head,
+            kick=a.kick,  # type: ignore[arg-type]
+            message=team_message(sensors, self._message_ctx, None),
+            role=None,
+        )

@@ -39,8 +39,13 @@ class MatchEpisodes:
 
     def reset(self, seed: int) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
         self.close()
-        self.session = MatchSession(self.options.match_setup(seed), self.robots, self.decision_hz,
-                                    self._brain, pause_on_goal=self.options.end_on_goal)
+        self.session = MatchSession(
+            self.options.match_setup(seed),
+            self.robots,
+            self.decision_hz,
+            self._brain,
+            pause_on_goal=self.options.end_on_goal,
+        )
         pause = self.session.start()
         self.live = self.robots if pause.kind == "decision" else ()
         self._remember()
@@ -51,8 +56,10 @@ class MatchEpisodes:
             raise RuntimeError("the episode is over (or never started): call reset() first")
         for name in actions:
             if name not in self.live:
-                raise ValueError(f"action for {name!r}, which this environment does not control now; "
-                                 f"live agents: {', '.join(self.live)}")
+                raise ValueError(
+                    f"action for {name!r}, which this environment does not control now; "
+                    f"live agents: {', '.join(self.live)}"
+                )
         brains = self.session.brains
         checked = {name: brains[name].check(action) for name, action in actions.items()}  # all, then play
         for name, action in checked.items():
@@ -106,20 +113,28 @@ class MatchEpisodes:
     def _remember(self) -> None:
         runner = self._runner()
         ball = runner.data.xpos[runner.ball_body]
-        self._before = {"t": float(runner.data.time), "ball": (float(ball[0]), float(ball[1])),
-                        "goals": len(runner.goals), "events": len(runner.events),
-                        "touches": {n: runner.slots[n].stats.ball_touches for n in self.robots}}
+        self._before = {
+            "t": float(runner.data.time),
+            "ball": (float(ball[0]), float(ball[1])),
+            "goals": len(runner.goals),
+            "events": len(runner.events),
+            "touches": {n: runner.slots[n].stats.ball_touches for n in self.robots},
+        }
 
     def _outcome(self, name: str) -> StepOutcome:
         runner, before = self._runner(), self._before
         team = runner.slots[name].team
-        new_goals = runner.goals[before["goals"]:]
-        new_events = runner.events[before["events"]:]
+        new_goals = runner.goals[before["goals"] :]
+        new_events = runner.events[before["events"] :]
         ball = runner.data.xpos[runner.ball_body]
         return StepOutcome(
-            agent=name, team=team, attack_sign=runner.referee.attacking_sign(team),
-            goals_for=sum(g["team"] == team for g in new_goals), goals_against=sum(g["team"] != team for g in new_goals),
-            ball_before=before["ball"], ball_after=(float(ball[0]), float(ball[1])),
+            agent=name,
+            team=team,
+            attack_sign=runner.referee.attacking_sign(team),
+            goals_for=sum(g["team"] == team for g in new_goals),
+            goals_against=sum(g["team"] != team for g in new_goals),
+            ball_before=before["ball"],
+            ball_after=(float(ball[0]), float(ball[1])),
             ball_placed=any(e["kind"] in ("restart", "phase") for e in new_events),
             touches=runner.slots[name].stats.ball_touches - before["touches"][name],
             dt=float(runner.data.time) - before["t"],
@@ -128,6 +143,11 @@ class MatchEpisodes:
     def _info(self, name: str) -> dict:
         runner = self._runner()
         brain = self.session.brains[name]  # type: ignore[union-attr]
-        return {"sim_time": round(float(runner.data.time), 6), "phase": runner.referee.phase.value,
-                "score": dict(runner.referee.score), "ball_touches": runner.slots[name].stats.ball_touches,
-                "in_control": brain.in_control, "team": runner.slots[name].team}
+        return {
+            "sim_time": round(float(runner.data.time), 6),
+            "phase": runner.referee.phase.value,
+            "score": dict(runner.referee.score),
+            "ball_touches": runner.slots[name].stats.ball_touches,
+            "in_control": brain.in_control,
+            "team": runner.slots[name].team,
+        }

@@ -54,24 +54,37 @@ class LearnOptions:
 
     def __post_init__(self) -> None:
         if self.perception not in PERCEPTION_MODES:
-            raise ValueError(f"unknown perception mode {self.perception!r}: pass perception= one of "
-                             f"{', '.join(map(repr, PERCEPTION_MODES))}")
-        if isinstance(self.seconds, bool) or not isinstance(self.seconds, (int, float)) \
-                or not (math.isfinite(self.seconds) and self.seconds > 0):
-            raise ValueError(f"seconds is the match length in simulated seconds and must be a positive number "
-                             f"(e.g. seconds=60), got {self.seconds!r}")
+            raise ValueError(
+                f"unknown perception mode {self.perception!r}: pass perception= one of "
+                f"{', '.join(map(repr, PERCEPTION_MODES))}"
+            )
+        if (
+            isinstance(self.seconds, bool)
+            or not isinstance(self.seconds, (int, float))
+            or not (math.isfinite(self.seconds) and self.seconds > 0)
+        ):
+            raise ValueError(
+                f"seconds is the match length in simulated seconds and must be a positive number "
+                f"(e.g. seconds=60), got {self.seconds!r}"
+            )
         if self.seconds <= self.ready_seconds + self.set_seconds:
-            raise ValueError(f"seconds={self.seconds} leaves no play after READY ({self.ready_seconds} s) and SET "
-                             f"({self.set_seconds} s): pass a longer match or shorter ready_seconds/set_seconds")
+            raise ValueError(
+                f"seconds={self.seconds} leaves no play after READY ({self.ready_seconds} s) and SET "
+                f"({self.set_seconds} s): pass a longer match or shorter ready_seconds/set_seconds"
+            )
         if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
             raise ValueError(f"seed must be a non-negative integer, got {self.seed!r}")
         control_hz = RunnerConfig().control_hz
-        if self.decision_hz is not None and not (math.isfinite(self.decision_hz) and 0 < self.decision_hz <= control_hz):
+        if self.decision_hz is not None and not (
+            math.isfinite(self.decision_hz) and 0 < self.decision_hz <= control_hz
+        ):
             raise ValueError(f"decision_hz must be in (0, {control_hz:g}] (the control rate), got {self.decision_hz!r}")
         if not math.isfinite(self.ball_progress):
             raise ValueError(f"ball_progress must be a finite weight, got {self.ball_progress!r}")
         if self.reward is not None and not callable(self.reward):
-            raise ValueError(f"reward must be a callable StepOutcome -> float (matches.learn.rewards), got {self.reward!r}")
+            raise ValueError(
+                f"reward must be a callable StepOutcome -> float (matches.learn.rewards), got {self.reward!r}"
+            )
         w, h = self.render_size
         if not (isinstance(w, int) and isinstance(h, int) and 16 <= w <= 4096 and 16 <= h <= 4096):
             raise ValueError(f"render_size must be (width, height) in pixels, got {self.render_size!r}")
@@ -81,8 +94,10 @@ class LearnOptions:
         if self.controlled is not None:
             names = (self.controlled,) if isinstance(self.controlled, str) else tuple(self.controlled)
             if not names:
-                raise ValueError(f"controlled names no robot: pass robot names such as ('home_2',) or None for all "
-                                 f"of {', '.join(robots)}")
+                raise ValueError(
+                    f"controlled names no robot: pass robot names such as ('home_2',) or None for all "
+                    f"of {', '.join(robots)}"
+                )
             for name in names:
                 if name not in robots:
                     raise ValueError(f"unknown robot {name!r} in controlled: this match has {', '.join(robots)}")
@@ -92,8 +107,10 @@ class LearnOptions:
         for name in self.controlled_robots:
             team = self.home if name.startswith("home_") else self.away
             if team.brain != "soccer":  # type: ignore[union-attr]
-                raise ValueError(f"robot {name!r} is on a team with brain = {team.brain!r}: a controlled robot "  # type: ignore[union-attr]
-                                 "needs the soccer brain's perception (use another robot or team file)")
+                raise ValueError(
+                    f"robot {name!r} is on a team with brain = {team.brain!r}: a controlled robot "  # type: ignore[union-attr]
+                    "needs the soccer brain's perception (use another robot or team file)"
+                )
 
     @classmethod
     def from_kwargs(cls, defaults: dict[str, Any] | None = None, **options: Any) -> LearnOptions:
@@ -107,8 +124,11 @@ class LearnOptions:
     @property
     def robots(self) -> tuple[str, ...]:
         """Every robot of the match, home first."""
-        return tuple(f"{side}_{n}" for side, team in (("home", self.home), ("away", self.away))
-                     for n in range(1, team.robots + 1))  # type: ignore[union-attr]
+        return tuple(
+            f"{side}_{n}"
+            for side, team in (("home", self.home), ("away", self.away))
+            for n in range(1, team.robots + 1)
+        )  # type: ignore[union-attr]
 
     @property
     def controlled_robots(self) -> tuple[str, ...]:
@@ -116,9 +136,16 @@ class LearnOptions:
 
     def match_setup(self, seed: int) -> MatchSetup:
         """The match one episode plays (no outputs written: the environment is the output)."""
-        return MatchSetup(seconds=float(self.seconds), seed=seed, perception=self.perception, rerun=False,
-                          home=self.home, away=self.away, ready_seconds=self.ready_seconds,  # type: ignore[arg-type]
-                          set_seconds=self.set_seconds)
+        return MatchSetup(
+            seconds=float(self.seconds),
+            seed=seed,
+            perception=self.perception,
+            rerun=False,
+            home=self.home,
+            away=self.away,
+            ready_seconds=self.ready_seconds,  # type: ignore[arg-type]
+            set_seconds=self.set_seconds,
+        )
 
 
 def _team(team: str | TeamFile | None, side: str) -> TeamFile:

@@ -17,8 +17,7 @@ from .spaces import action_space, observation_space
 
 
 class SoccerParallelEnv(ParallelEnv):
-    metadata = {"name": "hsm_soccer_3v3_v0", "render_modes": ["rgb_array"], "render_fps": 10,
-                "is_parallelizable": True}
+    metadata = {"name": "hsm_soccer_3v3_v0", "render_modes": ["rgb_array"], "render_fps": 10, "is_parallelizable": True}
 
     def __init__(self, options: LearnOptions, render_mode: str | None = "rgb_array"):
         if render_mode not in (None, "rgb_array"):

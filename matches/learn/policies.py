@@ -39,7 +39,11 @@ class WalkToBallPolicy:
         bearing = math.atan2(y, x)
         wz = max(-self.max_turn, min(self.max_turn, self.turn_gain * bearing))
         ahead = abs(bearing) < math.radians(self.walk_within_deg)
-        vx = max(self.min_forward, min(self.max_forward, self.speed_gain * distance)) * math.cos(bearing) if ahead else 0.0
+        vx = (
+            max(self.min_forward, min(self.max_forward, self.speed_gain * distance)) * math.cos(bearing)
+            if ahead
+            else 0.0
+        )
         pitch = math.atan2(self.camera_height - self.ball_radius, max(distance, 0.05))
         return {"gait": (vx, 0.0, wz), "kick": 0, "head": (bearing, pitch)}
 

@@ -35,8 +35,14 @@ class Pause:
 class MatchSession:
     """A match on a worker thread that waits for `resume()` at each decision of its controlled robots."""
 
-    def __init__(self, setup: MatchSetup, controlled: tuple[str, ...], decision_hz: float,
-                 make_brain: Callable[[RobotAgent], ControlledBrain], pause_on_goal: bool = True):
+    def __init__(
+        self,
+        setup: MatchSetup,
+        controlled: tuple[str, ...],
+        decision_hz: float,
+        make_brain: Callable[[RobotAgent], ControlledBrain],
+        pause_on_goal: bool = True,
+    ):
         self.setup = setup
         self.controlled = controlled
         self.decision_hz = decision_hz

@@ -1,7 +1,7 @@
 """The Gymnasium env: one controlled robot (default home_2), every other robot plays its HSM.
 
-    env = matches.learn.gym_env(perception="oracle", seconds=60)
-    env = gymnasium.make("hsm-soccer/OneRobot-v0", perception="oracle")   # after import matches.learn
+env = matches.learn.gym_env(perception="oracle", seconds=60)
+env = gymnasium.make("hsm-soccer/OneRobot-v0", perception="oracle")   # after import matches.learn
 """
 
 from __future__ import annotations
@@ -26,8 +26,10 @@ class SoccerGymEnv(gymnasium.Env):
             raise ValueError(f"render_mode must be 'rgb_array' or None, got {render_mode!r}")
         opts = LearnOptions.from_kwargs({"controlled": (DEFAULT_ROBOT,)}, **options)
         if len(opts.controlled_robots) != 1:
-            raise ValueError(f"the Gymnasium env controls one robot, got controlled={opts.controlled_robots}: "
-                             "pass one name (controlled='home_2') or use matches.learn.parallel_env")
+            raise ValueError(
+                f"the Gymnasium env controls one robot, got controlled={opts.controlled_robots}: "
+                "pass one name (controlled='home_2') or use matches.learn.parallel_env"
+            )
         self.render_mode = render_mode
         self.core = MatchEpisodes(opts)
         self.robot = opts.controlled_robots[0]

@@ -23,8 +23,14 @@ def observation_space() -> spaces.Box:
 
 
 def action_space(limits: ActionLimits) -> spaces.Dict:
-    return spaces.Dict({
-        "gait": spaces.Box(np.array(limits.gait_low, np.float32), np.array(limits.gait_high, np.float32), dtype=np.float32),
-        "kick": spaces.Discrete(1 + len(limits.kicks)),
-        "head": spaces.Box(np.array(limits.head_low, np.float32), np.array(limits.head_high, np.float32), dtype=np.float32),
-    })
+    return spaces.Dict(
+        {
+            "gait": spaces.Box(
+                np.array(limits.gait_low, np.float32), np.array(limits.gait_high, np.float32), dtype=np.float32
+            ),
+            "kick": spaces.Discrete(1 + len(limits.kicks)),
+            "head": spaces.Box(
+                np.array(limits.head_low, np.float32), np.array(limits.head_high, np.float32), dtype=np.float32
+            ),
+        }
+    )

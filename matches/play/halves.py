@@ -44,14 +44,16 @@ class HalfLog:
             following = self.starts[k + 1] if k + 1 < len(self.starts) else None
             end_shots = following.shots_before if following else shots
             mine = [g for g in goals if g.get("half", 1) == start.half]
-            out.append({
-                "half": start.half,
-                "start_t": round(start.t, 3),
-                "end_t": round(following.t if following else t_end, 3),
-                "attacks": {team: direction(start.attack_signs[team]) for team in self.teams},
-                "kick_off": start.kick_off,
-                "score": {team: sum(1 for g in mine if g["team"] == team) for team in self.teams},
-                "goals": mine,
-                "shots": {team: end_shots.get(team, 0) - start.shots_before.get(team, 0) for team in self.teams},
-            })
+            out.append(
+                {
+                    "half": start.half,
+                    "start_t": round(start.t, 3),
+                    "end_t": round(following.t if following else t_end, 3),
+                    "attacks": {team: direction(start.attack_signs[team]) for team in self.teams},
+                    "kick_off": start.kick_off,
+                    "score": {team: sum(1 for g in mine if g["team"] == team) for team in self.teams},
+                    "goals": mine,
+                    "shots": {team: end_shots.get(team, 0) - start.shots_before.get(team, 0) for team in self.teams},
+                }
+            )
         return out

@@ -101,8 +101,9 @@ class MatchSetup:
 
             ReplayOptions(fps=self.video_fps, camera=self.video_camera)  # their errors name the flags
         if self.perception not in PERCEPTION_MODES:
-            raise ValueError(f"unknown perception mode {self.perception!r}; choose one of "
-                             f"{', '.join(PERCEPTION_MODES)}")
+            raise ValueError(
+                f"unknown perception mode {self.perception!r}; choose one of {', '.join(PERCEPTION_MODES)}"
+            )
         if not (math.isfinite(self.seconds) and self.seconds > 0):
             raise ValueError(f"--seconds must be positive, got {self.seconds}")
         if self.half_seconds is not None and not (math.isfinite(self.half_seconds) and self.half_seconds > 0):
@@ -114,8 +115,9 @@ class MatchSetup:
         if not (math.isfinite(self.behavior_hz) and 0 < self.behavior_hz <= control_hz):
             raise ValueError(f"behavior_hz must be in (0, {control_hz:g}] (the control rate), got {self.behavior_hz}")
         if not (math.isfinite(self.start_jitter_m) and 0 <= self.start_jitter_m <= 0.3):
-            raise ValueError(f"start_jitter_m must be in [0, 0.3] m (robots must stay in their slots), "
-                             f"got {self.start_jitter_m}")
+            raise ValueError(
+                f"start_jitter_m must be in [0, 0.3] m (robots must stay in their slots), got {self.start_jitter_m}"
+            )
         if not (math.isfinite(self.start_jitter_deg) and 0 <= self.start_jitter_deg <= 45):
             raise ValueError(f"start_jitter_deg must be in [0, 45], got {self.start_jitter_deg}")
 
@@ -127,9 +129,16 @@ class MatchSetup:
             return self.referee
         play = self.half_seconds
         if play is None:
-            play = max(1.0, (self.seconds - self._breaks_seconds()) / self.halves - self.ready_seconds - self.set_seconds)
-        return RefereeConfig(half_seconds=play, halves=self.halves, ready_seconds=self.ready_seconds,
-                             set_seconds=self.set_seconds, half_time_seconds=self.half_time_seconds)
+            play = max(
+                1.0, (self.seconds - self._breaks_seconds()) / self.halves - self.ready_seconds - self.set_seconds
+            )
+        return RefereeConfig(
+            half_seconds=play,
+            halves=self.halves,
+            ready_seconds=self.ready_seconds,
+            set_seconds=self.set_seconds,
+            half_time_seconds=self.half_time_seconds,
+        )
 
     def planned_seconds(self) -> float:
         """Simulated seconds of the match without stoppages: `seconds`, or with `half_seconds` each
@@ -148,13 +157,23 @@ class MatchSetup:
 
     def describe(self) -> dict:
         return {
-            "seconds": self.sim_seconds(), "seed": self.seed, "perception": self.perception, "video": self.video,
-            "match_log": self.match_log, "rerun": self.rerun, "rerun_cameras": self.rerun_cameras, "halves": self.halves,
-            "ready_seconds": self.ready_seconds, "half_seconds": self.referee_config().half_seconds,
+            "seconds": self.sim_seconds(),
+            "seed": self.seed,
+            "perception": self.perception,
+            "video": self.video,
+            "match_log": self.match_log,
+            "rerun": self.rerun,
+            "rerun_cameras": self.rerun_cameras,
+            "halves": self.halves,
+            "ready_seconds": self.ready_seconds,
+            "half_seconds": self.referee_config().half_seconds,
             "half_time_seconds": self.half_time_seconds,
-            "home": self.home.describe(), "away": self.away.describe(),
-            "messages": vars(self.messages), "behavior_hz": self.behavior_hz,
-            "start_jitter_m": self.start_jitter_m, "start_jitter_deg": self.start_jitter_deg,
+            "home": self.home.describe(),
+            "away": self.away.describe(),
+            "messages": vars(self.messages),
+            "behavior_hz": self.behavior_hz,
+            "start_jitter_m": self.start_jitter_m,
+            "start_jitter_deg": self.start_jitter_deg,
         }
 
 
@@ -165,8 +184,15 @@ def _jittered(slots: tuple[RobotPlacement, ...], setup: MatchSetup, team: str) -
         return slots
     rng = np.random.default_rng([setup.seed, 0 if team == "home" else 1, 7919])
     jm, jr = setup.start_jitter_m, math.radians(setup.start_jitter_deg)
-    return tuple(replace(p, x=p.x + float(rng.uniform(-jm, jm)), y=p.y + float(rng.uniform(-jm, jm)),
-                         yaw=p.yaw + float(rng.uniform(-jr, jr))) for p in slots)
+    return tuple(
+        replace(
+            p,
+            x=p.x + float(rng.uniform(-jm, jm)),
+            y=p.y + float(rng.uniform(-jm, jm)),
+            yaw=p.yaw + float(rng.uniform(-jr, jr)),
+        )
+        for p in slots
+    )
 
 
 def _world(setup: MatchSetup) -> World:
@@ -205,18 +231,28 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
                 brain = build_soccer_robot(team_file.behavior, role=role)
                 rng = np.random.default_rng([setup.seed, k, r.number])
                 perception = RobotPerception(
-                    world.model, name, landmarks, initial_pose=(r.x, r.y, r.yaw),
-                    world=WorldModelConfig(mode=setup.perception), description=team.description, rng=rng,
+                    world.model,
+                    name,
+                    landmarks,
+                    initial_pose=(r.x, r.y, r.yaw),
+                    world=WorldModelConfig(mode=setup.perception),
+                    description=team.description,
+                    rng=rng,
                     rig=rig,
                 )
                 perceiver = SoccerPerceiver(perception, side, field_dims(world.config.field, world.config.ball))
-            agents[name] = RobotAgent(name, team.name, r.number, io, motion, brain, perceiver, side,
-                                      behavior_period_s=1.0 / setup.behavior_hz)
+            agents[name] = RobotAgent(
+                name, team.name, r.number, io, motion, brain, perceiver, side, behavior_period_s=1.0 / setup.behavior_hz
+            )
     return agents
 
 
-def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None = None,
-              stop_when: Callable[[MatchRunner], bool] | None = None, timer: Any = None) -> dict:
+def run_match(
+    setup: MatchSetup,
+    on_runner: Callable[[MatchRunner], None] | None = None,
+    stop_when: Callable[[MatchRunner], bool] | None = None,
+    timer: Any = None,
+) -> dict:
     """Runs the match; writes result.json (and match.mp4, match.rrd) into setup.out_dir if given.
 
     `timer` (a matches.play.profiler.StageTimer) collects where the wall time goes; None: not timed.
@@ -242,23 +278,39 @@ def run_match(setup: MatchSetup, on_runner: Callable[[MatchRunner], None] | None
     if (out and setup.rerun) or live is not None:
         from matches.recording.rerun_log import MatchRecorder
 
-        recorder = MatchRecorder(os.path.join(out, "match.rrd") if out and setup.rerun else None, robots,
-                                 recording_id=f"match-seed-{setup.seed}", cameras=camera_policy(setup.rerun_cameras),
-                                 live=live)
+        recorder = MatchRecorder(
+            os.path.join(out, "match.rrd") if out and setup.rerun else None,
+            robots,
+            recording_id=f"match-seed-{setup.seed}",
+            cameras=camera_policy(setup.rerun_cameras),
+            live=live,
+        )
         if live is not None:
             live.start_viewer(say=lambda line: print(line, file=sys.stderr, flush=True))
-    config = RunnerConfig(seconds=setup.sim_seconds(), seed=setup.seed, referee=setup.referee_config(),
-                          messages=setup.messages, progress=setup.progress)
+    config = RunnerConfig(
+        seconds=setup.sim_seconds(),
+        seed=setup.seed,
+        referee=setup.referee_config(),
+        messages=setup.messages,
+        progress=setup.progress,
+    )
     match_log = _open_match_log(out, world, robots, setup) if out and (setup.match_log or setup.video) else None
     if out and setup.video:
         from matches.recording.video_worker import VideoWorker
 
         # Rendered from the log by a process of its own (the other core), not on the match thread.
         video = VideoWorker(out, os.path.join(out, "match.mp4"), fps=setup.video_fps, camera=setup.video_camera)
-    runner = MatchRunner(world, agents, config, extra_result={"config": setup.describe()},
-                         recorder=recorder,
-                         truth_for_oracle=setup.perception != "camera", stop_when=stop_when,
-                         timer=timer if timer is not None else NO_TIMER, match_log=match_log)
+    runner = MatchRunner(
+        world,
+        agents,
+        config,
+        extra_result={"config": setup.describe()},
+        recorder=recorder,
+        truth_for_oracle=setup.perception != "camera",
+        stop_when=stop_when,
+        timer=timer if timer is not None else NO_TIMER,
+        match_log=match_log,
+    )
     if on_runner is not None:
         on_runner(runner)
     switch = sys.getswitchinterval()
@@ -302,5 +354,6 @@ def _open_match_log(out: str, world: World, robots: list[str], setup: MatchSetup
     """DIR/match.mlog, started with the world and the match's config (for `hsm-soccer replay`)."""
     from matches.recording.match_log import LOG_NAME, MatchLogWriter
 
-    return MatchLogWriter(os.path.join(out, LOG_NAME), world.model, robots,
-                          meta={"seed": setup.seed, "config": setup.describe()})
+    return MatchLogWriter(
+        os.path.join(out, LOG_NAME), world.model, robots, meta={"seed": setup.seed, "config": setup.describe()}
+    )

@@ -60,8 +60,9 @@ def rolling_velocity(vel: tuple[float, float], spin: tuple[float, float, float],
     return ((vel[0] + k * radius * spin[1]) / (1.0 + k), (vel[1] - k * radius * spin[0]) / (1.0 + k))
 
 
-def path_reaches_goal(x: float, y: float, vx: float, vy: float, attack_sign: float, spec: FieldSpec,
-                      ball_radius: float) -> bool:
+def path_reaches_goal(
+    x: float, y: float, vx: float, vy: float, attack_sign: float, spec: FieldSpec, ball_radius: float
+) -> bool:
     """The ball at (x, y) rolling (not sliding) at (vx, vy) crosses the goal line at
     x = attack_sign * half_length between the posts before it stops."""
     line = attack_sign * spec.half_length
@@ -93,9 +94,18 @@ class PlayTracker:
     _last_touch_t: float | None = None
     _last_toucher: str | None = None
 
-    def on_tick(self, t: float, dt: float, playing: bool, ball: tuple[float, float], ball_vel: tuple[float, float],
-                touching: set[str], kicks_started: list[tuple[str, str, float]], restarted: bool,
-                ball_spin: tuple[float, float, float] | None = None) -> None:
+    def on_tick(
+        self,
+        t: float,
+        dt: float,
+        playing: bool,
+        ball: tuple[float, float],
+        ball_vel: tuple[float, float],
+        touching: set[str],
+        kicks_started: list[tuple[str, str, float]],
+        restarted: bool,
+        ball_spin: tuple[float, float, float] | None = None,
+    ) -> None:
         """`kicks_started`: (robot, team, attack sign) of each kick that began this tick;
         `restarted`: the referee placed the ball this tick (a goal, an out, a dropped ball);
         `ball_spin`: the ball's angular velocity (world frame), None for a ball known to roll."""
@@ -122,7 +132,8 @@ class PlayTracker:
             if t > k.until or (touching and k.robot not in touching):
                 continue  # its time is up, or another robot touched the ball
             if self._last_toucher == k.robot and path_reaches_goal(
-                    ball[0], ball[1], roll[0], roll[1], k.attack_sign, self.spec, self.ball_radius):
+                ball[0], ball[1], roll[0], roll[1], k.attack_sign, self.spec, self.ball_radius
+            ):
                 self.shots[k.team] = self.shots.get(k.team, 0) + 1
                 self.shot_events.append({"t": round(t, 3), "team": k.team, "robot": k.robot})
                 continue
@@ -130,8 +141,13 @@ class PlayTracker:
         self._kicks = kept
 
 
-def play_figures(tracker: PlayTracker, goals: dict[str, int], robots: list[dict], teams: dict[str, dict],
-                 fallen_penalties: dict[str, int]) -> dict:
+def play_figures(
+    tracker: PlayTracker,
+    goals: dict[str, int],
+    robots: list[dict],
+    teams: dict[str, dict],
+    fallen_penalties: dict[str, int],
+) -> dict:
     """result.json's `play`: counts and rates per 10 minutes of PLAYING.
 
     `robots`: per-robot dicts with `team`, `falls`, `kicks`; `teams`: per-team dicts with
@@ -151,7 +167,8 @@ def play_figures(tracker: PlayTracker, goals: dict[str, int], robots: list[dict]
         members = [r for r in robots if r["team"] == team]
         m = max(1, len(members))
         per_team[team] = {
-            "goals": goals.get(team, 0), "shots": tracker.shots.get(team, 0),
+            "goals": goals.get(team, 0),
+            "shots": tracker.shots.get(team, 0),
             "goals_per_10min": per_ten_minutes(goals.get(team, 0), p),
             "shots_per_10min": per_ten_minutes(tracker.shots.get(team, 0), p),
             "kicks_per_robot_per_10min": per_ten_minutes(sum(r["kicks"] for r in members) / m, p),

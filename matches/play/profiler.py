@@ -21,16 +21,16 @@ from typing import Any
 #: The stages a match is cut into (matches/play/runner.py, matches/robot/agent.py, matches/robot/perceiver.py,
 #: perception/robot_perception.py), in report order.
 STAGES = (
-    "physics",               # mj_step
-    "gait",                  # motion manager tick, odometry, joint I/O
-    "perception.render",     # head-camera rendering (llvmpipe) and read-back
-    "perception.detect",     # frame pipeline: ball, goal posts, lines, obstacles
+    "physics",  # mj_step
+    "gait",  # motion manager tick, odometry, joint I/O
+    "perception.render",  # head-camera rendering (llvmpipe) and read-back
+    "perception.detect",  # frame pipeline: ball, goal posts, lines, obstacles
     "perception.world_model",  # predict, correct, snapshot, teammate ball, obstacle memory
-    "behaviors",             # virtual sensors + the HSM tick and fusion
-    "referee/stats",         # ground truth, referee, statistics, messages
-    "logging",               # rerun recording
-    "match log",             # match.mlog: qpos and overlay text at 25 Hz (matches/recording/match_log.py)
-    "results",               # result.json checkpoints
+    "behaviors",  # virtual sensors + the HSM tick and fusion
+    "referee/stats",  # ground truth, referee, statistics, messages
+    "logging",  # rerun recording
+    "match log",  # match.mlog: qpos and overlay text at 25 Hz (matches/recording/match_log.py)
+    "results",  # result.json checkpoints
 )
 
 _NULL = contextlib.nullcontext()

@@ -103,11 +103,18 @@ class RobotSlot:
 class MatchRunner:
     """Runs one match on a built world with one agent per robot."""
 
-    def __init__(self, world: World, agents: dict[str, RobotAgent], config: RunnerConfig,
-                 extra_result: dict | None = None,
-                 recorder: Any = None, truth_for_oracle: bool = False,
-                 stop_when: Callable[[MatchRunner], bool] | None = None, timer: Any = NO_TIMER,
-                 match_log: Any = None):
+    def __init__(
+        self,
+        world: World,
+        agents: dict[str, RobotAgent],
+        config: RunnerConfig,
+        extra_result: dict | None = None,
+        recorder: Any = None,
+        truth_for_oracle: bool = False,
+        stop_when: Callable[[MatchRunner], bool] | None = None,
+        timer: Any = NO_TIMER,
+        match_log: Any = None,
+    ):
         self.world = world
         #: matches.recording.match_log.MatchLogWriter: positions and overlay text at its own rate.
         self.match_log = match_log
@@ -137,9 +144,13 @@ class MatchRunner:
                 prefix = name + "/"
                 geoms = np.array([g for g, b in enumerate(geom_body_names) if b.startswith(prefix)])
                 self.slots[name] = RobotSlot(
-                    name=name, team=team.name, number=r.number, agent=agents.get(name),
+                    name=name,
+                    team=team.name,
+                    number=r.number,
+                    agent=agents.get(name),
                     slices=robot_slices(self.model, prefix),
-                    trunk_body=self.model.body(prefix + "trunk").id, geoms=geoms,
+                    trunk_body=self.model.body(prefix + "trunk").id,
+                    geoms=geoms,
                     stats=RobotStats(name, team.name),
                 )
         self.ball_geom = self.model.geom("ball").id
@@ -152,8 +163,9 @@ class MatchRunner:
         for i, slot in enumerate(self.slots.values()):
             self._geom_owner[slot.geoms] = i
         self.buses = {
-            t.name: MessageBus(tuple(f"{t.name}_{r.number}" for r in t.robots), config.messages,
-                               seed=config.seed * 1000 + k)
+            t.name: MessageBus(
+                tuple(f"{t.name}_{r.number}" for r in t.robots), config.messages, seed=config.seed * 1000 + k
+            )
             for k, t in enumerate(world.config.teams)
         }
         self.role_monitors = {t.name: TeamRoleMonitor(t.name) for t in world.config.teams}
@@ -166,8 +178,11 @@ class MatchRunner:
         self.timeline = MatchTimeline()  # role/state/possession over time, for the HTML report
         #: Where each robot started, in its team's own frame (x toward the goal it attacks): at half
         #: time it is carried to the same pose on its new side.
-        self.start_poses = {f"{t.name}_{r.number}": mirror_pose((r.x, r.y, r.yaw), self.referee.attacking_sign(t.name))
-                            for t in world.config.teams for r in t.robots}
+        self.start_poses = {
+            f"{t.name}_{r.number}": mirror_pose((r.x, r.y, r.yaw), self.referee.attacking_sign(t.name))
+            for t in world.config.teams
+            for r in t.robots
+        }
         self.half_log = HalfLog(self.referee.teams)
         self._begin_half(0.0)
         self.checkpoint = StateCheckpoint(self.model)
@@ -206,8 +221,16 @@ class MatchRunner:
         slot.stats.removed = True
         k = self._names.index(slot.name)
         x = -4.0 + 0.6 * k
-        place_standing(self.model, self.data, slot.slices, self.standing_qpos, x, -(3.0 + 0.8), math.pi / 2,
-                       self.sole_height[slot.team])
+        place_standing(
+            self.model,
+            self.data,
+            slot.slices,
+            self.standing_qpos,
+            x,
+            -(3.0 + 0.8),
+            math.pi / 2,
+            self.sole_height[slot.team],
+        )
         self._hold_standing(slot)
 
     def _hold_standing(self, slot: RobotSlot) -> None:
@@ -246,7 +269,10 @@ class MatchRunner:
                 continue
             try:
                 tick = slot.agent.control_tick(
-                    self.data, t, view, self.buses[slot.team].latest(name),
+                    self.data,
+                    t,
+                    view,
+                    self.buses[slot.team].latest(name),
                     truth if self.truth_for_oracle else None,
                 )
                 with timer.stage("gait"):
@@ -257,9 +283,13 @@ class MatchRunner:
                 continue
             slot.last_tick = tick
             if tick.decided:
-                slot.stats.on_behavior_tick(t, tick.behavior_cpu_s, tick.active_behaviors,
-                                            slot.agent.total_behaviors,
-                                            tick.hsm_result.transitions if tick.hsm_result is not None else ())
+                slot.stats.on_behavior_tick(
+                    t,
+                    tick.behavior_cpu_s,
+                    tick.active_behaviors,
+                    slot.agent.total_behaviors,
+                    tick.hsm_result.transitions if tick.hsm_result is not None else (),
+                )
             if self.recorder is not None and tick.transitions:
                 slot.unrecorded_transitions.extend(f"t={t:.2f} {line}" for line in tick.transitions)
             if self.recorder is not None and tick.camera_frame is not None:
@@ -278,8 +308,16 @@ class MatchRunner:
         # On the touch line of its own half, where a reset robot re-enters.
         x = -self.referee.attacking_sign(slot.team) * self.world.config.field.half_length * 2 / 3
         y = self.world.config.field.half_width * (1.0 if slot.number % 2 else -1.0)
-        place_standing(self.model, self.data, slot.slices, self.standing_qpos, x, y,
-                       -math.copysign(math.pi / 2, y), self.sole_height[slot.team])
+        place_standing(
+            self.model,
+            self.data,
+            slot.slices,
+            self.standing_qpos,
+            x,
+            y,
+            -math.copysign(math.pi / 2, y),
+            self.sole_height[slot.team],
+        )
         if slot.agent is not None:
             slot.agent.reset_after_placement()
         mujoco.mj_forward(self.model, self.data)
@@ -296,7 +334,8 @@ class MatchRunner:
             slot.fallen = up < 0.8 if slot.fallen else up < 0.5
         robots = [
             RobotTruth(name, slot.team, truth.robots[name].x, truth.robots[name].y, fallen=slot.fallen)
-            for name, slot in self.slots.items() if slot.active
+            for name, slot in self.slots.items()
+            if slot.active
         ]
         contacts = self._contacts()
         out = self.referee.update(t, truth.ball, robots, sorted(contacts[0]))
@@ -323,13 +362,14 @@ class MatchRunner:
         for p in out.placements:
             if isinstance(p, PlaceBall):
                 self._ball_placed = True
-                self.data.qpos[self.ball_qpos:self.ball_qpos + 3] = [p.x, p.y, self.world.config.ball.radius]
-                self.data.qpos[self.ball_qpos + 3:self.ball_qpos + 7] = [1, 0, 0, 0]
-                self.data.qvel[self.ball_qvel:self.ball_qvel + 6] = 0
+                self.data.qpos[self.ball_qpos : self.ball_qpos + 3] = [p.x, p.y, self.world.config.ball.radius]
+                self.data.qpos[self.ball_qpos + 3 : self.ball_qpos + 7] = [1, 0, 0, 0]
+                self.data.qvel[self.ball_qvel : self.ball_qvel + 6] = 0
             elif isinstance(p, PlaceRobot):
                 slot = self.slots[p.robot]
-                place_standing(self.model, self.data, slot.slices, self.standing_qpos, p.x, p.y, p.yaw,
-                               self.sole_height[slot.team])
+                place_standing(
+                    self.model, self.data, slot.slices, self.standing_qpos, p.x, p.y, p.yaw, self.sole_height[slot.team]
+                )
                 slot.penalized = p.penalized
                 if slot.agent is not None:
                     slot.agent.reset_after_placement()
@@ -340,8 +380,15 @@ class MatchRunner:
 
     def _begin_half(self, t: float) -> None:
         ref = self.referee
-        self.half_log.begin(HalfStart(ref.half, t, {team: ref.attacking_sign(team) for team in ref.teams},
-                                      ref.kicking_team, dict(self.play.shots)))
+        self.half_log.begin(
+            HalfStart(
+                ref.half,
+                t,
+                {team: ref.attacking_sign(team) for team in ref.teams},
+                ref.kicking_team,
+                dict(self.play.shots),
+            )
+        )
 
     def _change_ends(self, t: float) -> None:
         """Half time: every robot still in the match is carried to its slot on its new side, and
@@ -380,8 +427,9 @@ class MatchRunner:
                 touching.add(self._names[a])
         return touching, pairs
 
-    def _stats_tick(self, t: float, dt: float, truth: WorldTruth,
-                    contacts: tuple[set[str], set[tuple[int, int]]] | None = None) -> None:
+    def _stats_tick(
+        self, t: float, dt: float, truth: WorldTruth, contacts: tuple[set[str], set[tuple[int, int]]] | None = None
+    ) -> None:
         touching, pairs = contacts if contacts is not None else self._contacts()
         for a, b in pairs - self._robot_pairs_touching:
             for k in (a, b):
@@ -397,18 +445,29 @@ class MatchRunner:
         for name, slot in self.slots.items():
             tick = slot.last_tick
             x, y = truth.robots[name].x, truth.robots[name].y
-            slot.stats.on_tick(t, dt, (x, y), tick.role if tick else None, tick.states if tick else {},
-                               name in touching, bool(tick and tick.kick_started))
+            slot.stats.on_tick(
+                t,
+                dt,
+                (x, y),
+                tick.role if tick else None,
+                tick.states if tick else {},
+                name in touching,
+                bool(tick and tick.kick_started),
+            )
             if slot.active and not slot.penalized and tick and tick.role:
                 roles[slot.team].append(tick.role)
         playing = self.referee.phase == GamePhase.PLAYING
         if playing:
             for team, monitor in self.role_monitors.items():
                 monitor.on_tick(t, roles[team])
-        kicks = [(name, slot.team, self.referee.attacking_sign(slot.team)) for name, slot in self.slots.items()
-                 if slot.last_tick is not None and slot.last_tick.kick_started]
-        self.play.on_tick(t, dt, playing, truth.ball_xy, truth.ball_velocity, touching, kicks,
-                          self._ball_placed, truth.ball_spin)
+        kicks = [
+            (name, slot.team, self.referee.attacking_sign(slot.team))
+            for name, slot in self.slots.items()
+            if slot.last_tick is not None and slot.last_tick.kick_started
+        ]
+        self.play.on_tick(
+            t, dt, playing, truth.ball_xy, truth.ball_velocity, touching, kicks, self._ball_placed, truth.ball_spin
+        )
         self._ball_placed = False
         if self.timeline.due(t):
             self._timeline_sample(t, truth)
@@ -419,11 +478,24 @@ class MatchRunner:
         robots = {}
         for name, slot in self.slots.items():
             tick = slot.last_tick
-            status = ("removed" if not slot.active else "penalized" if slot.penalized
-                      else "fallen" if slot.fallen else "playing")
+            status = (
+                "removed"
+                if not slot.active
+                else "penalized"
+                if slot.penalized
+                else "fallen"
+                if slot.fallen
+                else "playing"
+            )
             state = tick.label.partition("\n")[2] if tick else ""
-            robots[name] = RobotSample(slot.team, (tick.role if tick else None) or "-", state or "-", status,
-                                       (truth.robots[name].x, truth.robots[name].y), slot.stats.distance_walked_m)
+            robots[name] = RobotSample(
+                slot.team,
+                (tick.role if tick else None) or "-",
+                state or "-",
+                status,
+                (truth.robots[name].x, truth.robots[name].y),
+                slot.stats.distance_walked_m,
+            )
         self.timeline.sample(t, game, truth.ball_xy, robots)
 
     # ---- the loop ---------------------------------------------------------------------------------
@@ -448,10 +520,15 @@ class MatchRunner:
             if tick is None or not slot.active:
                 continue
             ball, pose = tick.belief_ball_world, tick.belief_pose_world
-            out[name] = ([round(float(ball[0]), 3), round(float(ball[1]), 3), round(float(tick.belief_ball_confidence), 2)]
-                         if ball is not None else [None, None, None]) + \
-                        ([round(float(pose[0]), 3), round(float(pose[1]), 3), round(float(pose[2]), 3)]
-                         if pose is not None else [None, None, None])
+            out[name] = (
+                [round(float(ball[0]), 3), round(float(ball[1]), 3), round(float(tick.belief_ball_confidence), 2)]
+                if ball is not None
+                else [None, None, None]
+            ) + (
+                [round(float(pose[0]), 3), round(float(pose[1]), 3), round(float(pose[2]), 3)]
+                if pose is not None
+                else [None, None, None]
+            )
         return out
 
     def scoreboard(self, t: float) -> Scoreboard:
@@ -459,10 +536,15 @@ class MatchRunner:
         view = self.referee.view(t)
         first = self.referee.teams[0]
         return Scoreboard(
-            teams=tuple(team for team, _ in view.score), score=tuple(goals for _, goals in view.score),
-            phase=view.phase.value, set_play=view.set_play.value if view.set_play.value != "NONE" else "",
-            half=view.half, clock_s=view.seconds_remaining, sim_t=t,
-            first_attacks="+x" if self.referee.attacking_sign(first) > 0 else "-x")
+            teams=tuple(team for team, _ in view.score),
+            score=tuple(goals for _, goals in view.score),
+            phase=view.phase.value,
+            set_play=view.set_play.value if view.set_play.value != "NONE" else "",
+            half=view.half,
+            clock_s=view.seconds_remaining,
+            sim_t=t,
+            first_attacks="+x" if self.referee.attacking_sign(first) > 0 else "-x",
+        )
 
     def header(self, t: float) -> str:
         return self.scoreboard(t).text()
@@ -529,9 +611,11 @@ class MatchRunner:
 
     def _recover_from_reset(self, t: float) -> None:
         self.checkpoint.restore(self.data)
-        worst = max((s for s in self.slots.values() if s.active),
-                    key=lambda s: float(np.max(np.abs(np.nan_to_num(self.data.qvel[s.slices.qvel], nan=1e9)))),
-                    default=None)
+        worst = max(
+            (s for s in self.slots.values() if s.active),
+            key=lambda s: float(np.max(np.abs(np.nan_to_num(self.data.qvel[s.slices.qvel], nan=1e9)))),
+            default=None,
+        )
         if worst is not None:
             self._fault(worst, t, "physics instability: MuJoCo reset undone, robot reset on its feet")
             self._reset_robot(worst)
@@ -556,17 +640,23 @@ class MatchRunner:
         wall = time.perf_counter() - self.wall_start
         minutes = sim / 60.0
         robots = {name: slot.stats.as_dict(minutes) for name, slot in self.slots.items()}
-        teams = {team: {"longest_double_attacker_s": round(m.longest_double_attacker_s, 3),
-                        **team_summary([s.stats for s in self.slots.values() if s.team == team],
-                                       self.team_contacts[team], minutes)}
-                 for team, m in self.role_monitors.items()}
+        teams = {
+            team: {
+                "longest_double_attacker_s": round(m.longest_double_attacker_s, 3),
+                **team_summary(
+                    [s.stats for s in self.slots.values() if s.team == team], self.team_contacts[team], minutes
+                ),
+            }
+            for team, m in self.role_monitors.items()
+        }
         return {
             "score": dict(self.referee.score),
             "goals": list(self.goals),
             "shot_events": list(self.play.shot_events),
             "halves": self.half_log.as_list(list(self.goals), dict(self.play.shots), sim),
-            "play": play_figures(self.play, dict(self.referee.score), list(robots.values()), teams,
-                                 self.fallen_penalties),
+            "play": play_figures(
+                self.play, dict(self.referee.score), list(robots.values()), teams, self.fallen_penalties
+            ),
             "robots": robots,
             "teams": teams,
             "events": list(self.events),

@@ -66,13 +66,25 @@ class RobotStats:
         for tr in fired:
             self.transitions[tr.behavior] += 1
             last = self._last_fired.get(tr.behavior)
-            if (last is not None and last.source == tr.target and last.target == tr.source
-                    and t - last.t <= FLIP_FLOP_WINDOW_S):
+            if (
+                last is not None
+                and last.source == tr.target
+                and last.target == tr.source
+                and t - last.t <= FLIP_FLOP_WINDOW_S
+            ):
                 self.flip_flops[tr.behavior] += 1
             self._last_fired[tr.behavior] = _LastTransition(tr.source, tr.target, t)
 
-    def on_tick(self, t: float, dt: float, xy: tuple[float, float], role: str | None,
-                states: dict[str, str], touching_ball: bool, kick_started: bool) -> None:
+    def on_tick(
+        self,
+        t: float,
+        dt: float,
+        xy: tuple[float, float],
+        role: str | None,
+        states: dict[str, str],
+        touching_ball: bool,
+        kick_started: bool,
+    ) -> None:
         """`states` maps each active behavior to its control state this tick."""
         if self._last_xy is not None:
             step = math.hypot(xy[0] - self._last_xy[0], xy[1] - self._last_xy[1])
@@ -109,9 +121,11 @@ class RobotStats:
             "flip_flops_per_minute": per_minute(sum(self.flip_flops.values()), minutes),
             "behavior_ticks": self.behavior_ticks,
             "behavior_cpu_ms_per_tick": round(1000.0 * self.behavior_cpu_s / self.behavior_ticks, 4)
-            if self.behavior_ticks else None,
+            if self.behavior_ticks
+            else None,
             "active_behaviors_per_tick": round(self.active_behaviors_sum / self.behavior_ticks, 3)
-            if self.behavior_ticks else None,
+            if self.behavior_ticks
+            else None,
             "total_behaviors": self.total_behaviors,
             "faults": list(self.faults),
             "removed": self.removed,
@@ -154,9 +168,7 @@ def team_summary(robots: list[RobotStats], contacts: TeamContacts, minutes: floa
         "flip_flops_per_minute": per_minute(sum(sum(r.flip_flops.values()) for r in robots), minutes),
         "role_changes_per_minute": per_minute(sum(r.role_changes for r in robots), minutes),
         # means over every tick of every robot of the team: per robot per tick
-        "behavior_cpu_ms_per_tick": round(1000.0 * sum(r.behavior_cpu_s for r in robots) / ticks, 4)
-        if ticks else None,
-        "active_behaviors_per_tick": round(sum(r.active_behaviors_sum for r in robots) / ticks, 3)
-        if ticks else None,
+        "behavior_cpu_ms_per_tick": round(1000.0 * sum(r.behavior_cpu_s for r in robots) / ticks, 4) if ticks else None,
+        "active_behaviors_per_tick": round(sum(r.active_behaviors_sum for r in robots) / ticks, 3) if ticks else None,
         "total_behaviors": max((r.total_behaviors for r in robots), default=0),
     }

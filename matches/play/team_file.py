@@ -63,5 +63,6 @@ def load_team_file(path: str | None) -> TeamFile:
     if unknown:
         raise ValueError(f"{path}: unknown key {sorted(unknown)[0]!r} in [lineup]; known keys: brain, robots")
     behavior = TeamConfig.from_dict(data, base_dir=os.path.dirname(os.path.abspath(path)), source=path)
-    return TeamFile(robots=lineup.get("robots", 3), brain=lineup.get("brain", "soccer"), behavior=behavior,
-                    source=path, raw=raw)
+    return TeamFile(
+        robots=lineup.get("robots", 3), brain=lineup.get("brain", "soccer"), behavior=behavior, source=path, raw=raw
+    )

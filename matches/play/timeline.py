@@ -65,8 +65,9 @@ def _cm(xy: tuple[float, float]) -> list[float]:
     return [round(float(xy[0]), 2), round(float(xy[1]), 2)]
 
 
-def possession(ball_xy: tuple[float, float], robots: dict[str, RobotSample],
-               radius: float = POSSESSION_RADIUS_M) -> str:
+def possession(
+    ball_xy: tuple[float, float], robots: dict[str, RobotSample], radius: float = POSSESSION_RADIUS_M
+) -> str:
     """The team of the robot on the field nearest to the ball, if within `radius`; else "none"."""
     best, team = radius, NO_POSSESSION
     for name in sorted(robots):  # sorted: ties go the same way every run
@@ -127,8 +128,15 @@ class MatchTimeline:
             "game": list(self.game.runs),
             "possession": list(self.possession.runs),
             "ball_xy": list(self.ball_xy),
-            "robots": {name: {"team": tr.team, "role": list(tr.role.runs), "state": list(tr.state.runs),
-                              "status": list(tr.status.runs), "distance_m": list(tr.distance_m),
-                              "xy": list(tr.xy)}
-                       for name, tr in self.robots.items()},
+            "robots": {
+                name: {
+                    "team": tr.team,
+                    "role": list(tr.role.runs),
+                    "state": list(tr.state.runs),
+                    "status": list(tr.status.runs),
+                    "distance_m": list(tr.distance_m),
+                    "xy": list(tr.xy),
+                }
+                for name, tr in self.robots.items()
+            },
         }

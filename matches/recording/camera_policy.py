@@ -47,7 +47,8 @@ class CameraPolicy:
 #: (~41 kB/s) ~112 MB for a full match, measured (docs/matches.md); 3 Hz at quality 75 (~4.9 kB)
 #: would be ~155 MB. `full` is every frame at the quality used before (75).
 CAMERA_POLICIES: dict[str, CameraPolicy] = {
-    p.name: p for p in (
+    p.name: p
+    for p in (
         CameraPolicy("none", rate_hz=0.0),
         CameraPolicy("low", rate_hz=2.0, jpeg_quality=60),
         CameraPolicy("full", rate_hz=None, jpeg_quality=75),
@@ -61,8 +62,7 @@ def camera_policy(name: str) -> CameraPolicy:
     try:
         return CAMERA_POLICIES[name]
     except KeyError:
-        raise ValueError(f"unknown rerun camera policy {name!r}; choose one of "
-                         f"{', '.join(CAMERA_POLICIES)}") from None
+        raise ValueError(f"unknown rerun camera policy {name!r}; choose one of {', '.join(CAMERA_POLICIES)}") from None
 
 
 class CameraSampler:

@@ -35,10 +35,10 @@ def moments_of(folder: str, before_s: float) -> list[dict]:
     """Goals and shots, in time order, each {"kind", "t", "team", ...}; a shot that a goal of its
     team followed within `before_s` is dropped (the goal's clip shows it)."""
     goals = [{"kind": "goal", **g} for g in goals_of(folder)]
-    shots = [{"kind": "shot", **s} for s in _result(folder).get("shot_events", [])
-             if isinstance(s, dict) and "t" in s]
-    shots = [s for s in shots if not any(g.get("team") == s.get("team") and 0 <= g["t"] - s["t"] <= before_s
-                                         for g in goals)]
+    shots = [{"kind": "shot", **s} for s in _result(folder).get("shot_events", []) if isinstance(s, dict) and "t" in s]
+    shots = [
+        s for s in shots if not any(g.get("team") == s.get("team") and 0 <= g["t"] - s["t"] <= before_s for g in goals)
+    ]
     return sorted(goals + shots, key=lambda m: m["t"])
 
 
@@ -49,12 +49,22 @@ def read_highlights(folder: str) -> list[dict]:
             clips = json.load(fh)
     except (OSError, ValueError):
         return []
-    return [c for c in clips if isinstance(c, dict) and isinstance(c.get("file"), str)
-            and os.path.isfile(os.path.join(folder, c["file"]))] if isinstance(clips, list) else []
+    return (
+        [
+            c
+            for c in clips
+            if isinstance(c, dict)
+            and isinstance(c.get("file"), str)
+            and os.path.isfile(os.path.join(folder, c["file"]))
+        ]
+        if isinstance(clips, list)
+        else []
+    )
 
 
-def write_highlights(folder: str, options: ReplayOptions = ReplayOptions(), before_s: float = 6.0,
-                     after_s: float = 3.0) -> list[dict]:
+def write_highlights(
+    folder: str, options: ReplayOptions = ReplayOptions(), before_s: float = 6.0, after_s: float = 3.0
+) -> list[dict]:
     """One clip per goal and per shot, DIR/highlights/goal_N.mp4 and shot_N.mp4, from `before_s`
     before it to `after_s` after; the clips' list in DIR/highlights/index.json. Returns that list."""
     if before_s < 0 or after_s < 0:
@@ -71,9 +81,19 @@ def write_highlights(folder: str, options: ReplayOptions = ReplayOptions(), befo
         clip_options = replace(options, t_from=max(0.0, t - before_s), t_to=t + after_s)
         path = os.path.join(out_dir, f"{kind}_{counts[kind]}.mp4")
         written = replay(folder, path, clip_options)
-        clips.append({"kind": kind, "path": path, "file": os.path.relpath(path, folder), "t": t,
-                      "team": moment.get("team"), "scorer": moment.get("scorer") or moment.get("robot"),
-                      "half": moment.get("half"), "frames": written["frames"], "camera": options.camera})
+        clips.append(
+            {
+                "kind": kind,
+                "path": path,
+                "file": os.path.relpath(path, folder),
+                "t": t,
+                "team": moment.get("team"),
+                "scorer": moment.get("scorer") or moment.get("robot"),
+                "half": moment.get("half"),
+                "frames": written["frames"],
+                "camera": options.camera,
+            }
+        )
     if moments:
         write_text_atomic(os.path.join(out_dir, INDEX_NAME), json.dumps(clips, indent=1))
     return clips

@@ -78,8 +78,9 @@ def check_port_free(port: int, flag: str) -> None:
         try:
             probe.bind((LOCALHOST, port))
         except OSError:
-            raise ValueError(f"{flag} {port}: the port is in use (another live match or viewer?); "
-                             f"give a free one with {flag}") from None
+            raise ValueError(
+                f"{flag} {port}: the port is in use (another live match or viewer?); give a free one with {flag}"
+            ) from None
 
 
 class LiveStream:
@@ -107,8 +108,12 @@ class LiveStream:
         executable = rerun_executable()
         if executable is None:
             raise ValueError("--live native: rerun's viewer is not installed (pip install -e .); use --live web")
-        self._viewer = subprocess.Popen([executable, self.config.grpc_url], start_new_session=True,
-                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        self._viewer = subprocess.Popen(
+            [executable, self.config.grpc_url],
+            start_new_session=True,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         say(f"live: rerun's viewer started, streaming from {self.config.grpc_url}")
 
 
@@ -118,6 +123,15 @@ def view_command(path: str, web: bool, web_port: int = 9090, grpc_port: int = 98
     if executable is None:
         raise ValueError("rerun's viewer is not installed with this Python (pip install -e .)")
     if web:
-        return [executable, "--web-viewer", "--web-viewer-port", str(web_port), "--port", str(grpc_port),
-                "--bind", LOCALHOST, path]
+        return [
+            executable,
+            "--web-viewer",
+            "--web-viewer-port",
+            str(web_port),
+            "--port",
+            str(grpc_port),
+            "--bind",
+            LOCALHOST,
+            path,
+        ]
     return [executable, path]

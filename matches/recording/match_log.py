@@ -99,8 +99,14 @@ def _record(tag: bytes, payload: bytes) -> bytes:
 class MatchLogWriter:
     """Appends frames to a match log; `due(t)` says when the next frame is wanted."""
 
-    def __init__(self, path: str, model: mujoco.MjModel, robots: list[str], meta: dict | None = None,
-                 config: LogConfig = LogConfig()):
+    def __init__(
+        self,
+        path: str,
+        model: mujoco.MjModel,
+        robots: list[str],
+        meta: dict | None = None,
+        config: LogConfig = LogConfig(),
+    ):
         self.path, self.config, self.robots = path, config, list(robots)
         self.nq = model.nq
         self.frames = 0
@@ -112,11 +118,21 @@ class MatchLogWriter:
         self._beliefs: list[dict] = []
         buffer = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
         mujoco.mj_saveModel(model, None, buffer)
-        head = {"format": FORMAT_VERSION, "rate_hz": config.rate_hz, "chunk_seconds": config.chunk_seconds,
-                "nq": self.nq, "robots": self.robots, "mujoco": mujoco.__version__, **(meta or {})}
+        head = {
+            "format": FORMAT_VERSION,
+            "rate_hz": config.rate_hz,
+            "chunk_seconds": config.chunk_seconds,
+            "nq": self.nq,
+            "robots": self.robots,
+            "mujoco": mujoco.__version__,
+            **(meta or {}),
+        }
         self._file = open(path, "wb")
-        self._write(MAGIC + _record(b"M", zlib.compress(json.dumps(head).encode(), _ZLIB_LEVEL))
-                    + _record(b"W", zlib.compress(buffer.tobytes(), _ZLIB_LEVEL)))
+        self._write(
+            MAGIC
+            + _record(b"M", zlib.compress(json.dumps(head).encode(), _ZLIB_LEVEL))
+            + _record(b"W", zlib.compress(buffer.tobytes(), _ZLIB_LEVEL))
+        )
 
     def _write(self, blob: bytes) -> None:
         self._file.write(blob)
@@ -125,8 +141,14 @@ class MatchLogWriter:
     def due(self, t: float) -> bool:
         return t >= self._next
 
-    def add(self, t: float, qpos: np.ndarray, board: Scoreboard, labels: dict[str, str],
-            beliefs: dict[str, list] | None = None) -> None:
+    def add(
+        self,
+        t: float,
+        qpos: np.ndarray,
+        board: Scoreboard,
+        labels: dict[str, str],
+        beliefs: dict[str, list] | None = None,
+    ) -> None:
         """One frame: the positions at `t` and the overlay of that moment (score bug, labels and
         each robot's beliefs: MatchRunner.beliefs)."""
         self._times.append(float(t))
@@ -145,9 +167,15 @@ class MatchLogWriter:
         """Writes the frames held so far as one chunk."""
         if not self._times:
             return
-        text = json.dumps({"boards": self._boards, "labels": self._labels, "beliefs": self._beliefs}, separators=(",", ":")).encode()
-        body = (_TEXT_LEN.pack(len(text)) + text + np.asarray(self._times, dtype="<f8").tobytes()
-                + _pack_qpos(np.stack(self._qpos)))
+        text = json.dumps(
+            {"boards": self._boards, "labels": self._labels, "beliefs": self._beliefs}, separators=(",", ":")
+        ).encode()
+        body = (
+            _TEXT_LEN.pack(len(text))
+            + text
+            + np.asarray(self._times, dtype="<f8").tobytes()
+            + _pack_qpos(np.stack(self._qpos))
+        )
         head = _CHUNK.pack(self._times[0], self._times[-1], len(self._times))
         self._write(_record(b"C", head + zlib.compress(body, _ZLIB_LEVEL)))
         self._times, self._qpos, self._boards, self._labels, self._beliefs = [], [], [], [], []
@@ -199,11 +227,15 @@ class MatchLog:
         self._offset = 0  # where the next record starts
         self.refresh()
         if not self.meta or self._world is None:
-            raise MatchLogError(f"the match log {self.path!r} ends before its world was written "
-                                "(the match was stopped at once); play the match again")
+            raise MatchLogError(
+                f"the match log {self.path!r} ends before its world was written "
+                "(the match was stopped at once); play the match again"
+            )
         if self.meta.get("format") != FORMAT_VERSION:
-            raise MatchLogError(f"the match log {self.path!r} is of format {self.meta.get('format')}, "
-                                f"this version reads {FORMAT_VERSION}")
+            raise MatchLogError(
+                f"the match log {self.path!r} is of format {self.meta.get('format')}, "
+                f"this version reads {FORMAT_VERSION}"
+            )
         self.robots: list[str] = list(self.meta["robots"])
         self.rate_hz = float(self.meta["rate_hz"])
         self.nq = int(self.meta["nq"])
@@ -282,8 +314,10 @@ class MatchLog:
         try:
             return mujoco.MjModel.from_binary_path("world.mjb", {"world.mjb": self._world})
         except Exception as exc:  # another MuJoCo version's MJB, most likely
-            raise MatchLogError(f"cannot load the world saved in {self.path!r} (MuJoCo "
-                                f"{self.meta.get('mujoco')}; this is {mujoco.__version__}): {exc}") from None
+            raise MatchLogError(
+                f"cannot load the world saved in {self.path!r} (MuJoCo "
+                f"{self.meta.get('mujoco')}; this is {mujoco.__version__}): {exc}"
+            ) from None
 
     def _payload(self, chunk: ChunkRef) -> bytes:
         with open(self.path, "rb") as fh:
@@ -295,29 +329,39 @@ class MatchLog:
         return payload
 
     def _chunk(self, chunk: ChunkRef) -> LogFrames:
-        body = zlib.decompress(self._payload(chunk)[_CHUNK.size:])
+        body = zlib.decompress(self._payload(chunk)[_CHUNK.size :])
         (text_len,) = _TEXT_LEN.unpack_from(body)
         at = _TEXT_LEN.size
-        text = json.loads(body[at:at + text_len])
+        text = json.loads(body[at : at + text_len])
         at += text_len
         n = chunk.frames
         times = np.frombuffer(body, dtype="<f8", count=n, offset=at)
         at += 8 * n
-        qpos = _unpack_qpos(body[at:at + 4 * n * self.nq], n, self.nq)
+        qpos = _unpack_qpos(body[at : at + 4 * n * self.nq], n, self.nq)
         labels = [dict(zip(self.robots, row)) for row in text["labels"]]
-        return LogFrames(times.copy(), qpos, [Scoreboard.from_json(b) for b in text["boards"]], labels,
-                         text.get("beliefs") or [{}] * n)
+        return LogFrames(
+            times.copy(),
+            qpos,
+            [Scoreboard.from_json(b) for b in text["boards"]],
+            labels,
+            text.get("beliefs") or [{}] * n,
+        )
 
     def frames(self, t_from: float, t_to: float) -> LogFrames:
         """Every logged frame of the chunks that hold [t_from, t_to], one chunk's margin each side."""
-        picked = [c for c in self.chunks if c.t_last >= t_from - 1.0 / self.rate_hz
-                  and c.t_first <= t_to + 1.0 / self.rate_hz]
+        picked = [
+            c for c in self.chunks if c.t_last >= t_from - 1.0 / self.rate_hz and c.t_first <= t_to + 1.0 / self.rate_hz
+        ]
         parts = [self._chunk(c) for c in picked]
         if not parts:
             return LogFrames(np.zeros(0), np.zeros((0, self.nq)), [], [], [])
-        return LogFrames(np.concatenate([p.times for p in parts]), np.concatenate([p.qpos for p in parts]),
-                         [b for p in parts for b in p.boards], [lab for p in parts for lab in p.labels],
-                         [b for p in parts for b in p.beliefs])
+        return LogFrames(
+            np.concatenate([p.times for p in parts]),
+            np.concatenate([p.qpos for p in parts]),
+            [b for p in parts for b in p.boards],
+            [lab for p in parts for lab in p.labels],
+            [b for p in parts for b in p.beliefs],
+        )
 
 
 def open_match_log(folder: str) -> MatchLog:
@@ -326,10 +370,14 @@ def open_match_log(folder: str) -> MatchLog:
         raise MatchLogError(f"{folder!r} is not a folder: give the --out folder of a match")
     path = os.path.join(folder, LOG_NAME)
     if not os.path.isfile(path):
-        raise MatchLogError(f"{folder!r} has no match log ({LOG_NAME}): matches played with --no-log or "
-                            "before the log existed cannot be replayed; play the match again")
+        raise MatchLogError(
+            f"{folder!r} has no match log ({LOG_NAME}): matches played with --no-log or "
+            "before the log existed cannot be replayed; play the match again"
+        )
     log = MatchLog(path)
     if not log.chunks:
-        raise MatchLogError(f"the match log {path!r} holds no frames (the match stopped in its first "
-                            f"{log.meta.get('chunk_seconds', 2)} s)")
+        raise MatchLogError(
+            f"the match log {path!r} holds no frames (the match stopped in its first "
+            f"{log.meta.get('chunk_seconds', 2)} s)"
+        )
     return log

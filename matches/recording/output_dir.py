@@ -50,8 +50,14 @@ class OutputDirError(ValueError):
     """An output path that cannot be used; the message is one line: the problem and the fix."""
 
 
-def match_bytes(seconds: float, rerun: bool = False, video: bool = False, perception: str = "camera",
-                cameras: str = "low", match_log: bool = True) -> int:
+def match_bytes(
+    seconds: float,
+    rerun: bool = False,
+    video: bool = False,
+    perception: str = "camera",
+    cameras: str = "low",
+    match_log: bool = True,
+) -> int:
     """About how many bytes one match of `seconds` writes (a rough upper figure, see the rates).
     `cameras` is the recording's head-camera policy (`--rerun-cameras`); the oracle modes log no
     camera images whatever it says."""
@@ -91,23 +97,27 @@ def prepare_dir(path: str, need_bytes: int = 0, flag: str = "--out") -> None:
     if not os.path.isdir(path):
         existing = _nearest_existing(path)
         if not os.path.isdir(existing):
-            raise OutputDirError(f"cannot create {flag} {path!r}: {existing!r} is a file, not a folder; "
-                                 "choose a path whose parents are folders")
-        with _os_errors_as(f"cannot create {flag} {path!r}", f"no permission to write in {existing!r}",
-                           "choose another folder"):
+            raise OutputDirError(
+                f"cannot create {flag} {path!r}: {existing!r} is a file, not a folder; "
+                "choose a path whose parents are folders"
+            )
+        with _os_errors_as(
+            f"cannot create {flag} {path!r}", f"no permission to write in {existing!r}", "choose another folder"
+        ):
             os.makedirs(path, exist_ok=True)
     # The folder exists; can this process write in it (permissions, a read-only disk)?
-    with _os_errors_as(f"cannot write in {flag} {path!r}", "no permission",
-                       "free some space or choose another folder"):
+    with _os_errors_as(f"cannot write in {flag} {path!r}", "no permission", "free some space or choose another folder"):
         fd, probe = tempfile.mkstemp(dir=path, prefix=".write-check-")
         os.close(fd)
         os.unlink(probe)
     need = need_bytes + FREE_MARGIN_BYTES if need_bytes > 0 else 0
     free = shutil.disk_usage(path).free
     if free < need:
-        raise OutputDirError(f"not enough space for {flag} {path!r}: {free / _MB:.0f} MB free, about "
-                             f"{need / _MB:.0f} MB needed; free some space, choose a folder on another disk, "
-                             "or write less (shorter --seconds, no video or recording)")
+        raise OutputDirError(
+            f"not enough space for {flag} {path!r}: {free / _MB:.0f} MB free, about "
+            f"{need / _MB:.0f} MB needed; free some space, choose a folder on another disk, "
+            "or write less (shorter --seconds, no video or recording)"
+        )
 
 
 def prepare_file(path: str, flag: str = "--json") -> None:
@@ -116,8 +126,10 @@ def prepare_file(path: str, flag: str = "--json") -> None:
         raise OutputDirError(f"{flag} {path!r} is a folder, not a file: give a file name")
     existing = _nearest_existing(os.path.dirname(os.path.abspath(path)))
     if not os.path.isdir(existing):
-        raise OutputDirError(f"cannot write {flag} {path!r}: {existing!r} is a file, not a folder; "
-                             "choose a path whose parents are folders")
+        raise OutputDirError(
+            f"cannot write {flag} {path!r}: {existing!r} is a file, not a folder; "
+            "choose a path whose parents are folders"
+        )
     prepare_dir(os.path.dirname(os.path.abspath(path)), flag=f"{flag} {path!r}: its folder")
 
 
@@ -150,18 +162,21 @@ def read_result(folder: str) -> ResultFile:
         return ResultFile("finished", result, "holds a finished match")
     if result.get("partial") is True:
         return ResultFile("partial", result, "is partial (the match did not finish)")
-    return ResultFile("unreadable", result, "has no \"partial\": true/false (not a match's result)")
+    return ResultFile("unreadable", result, 'has no "partial": true/false (not a match\'s result)')
 
 
-def prepare_match_dir(path: str, overwrite: bool = False, need_bytes: int = 0,
-                      log: Callable[[str], None] = lambda line: None) -> None:
+def prepare_match_dir(
+    path: str, overwrite: bool = False, need_bytes: int = 0, log: Callable[[str], None] = lambda line: None
+) -> None:
     """`prepare_dir` for one match's folder, then: a finished match there is kept (OutputDirError)
     unless `overwrite`; an earlier match's outputs (finished, partial or unreadable) are removed,
     and `log` says so, so that no stale video or report stays beside the new result."""
     found = read_result(path) if os.path.isdir(path) else ResultFile("missing")
     if found.state == "finished" and not overwrite:
-        raise OutputDirError(f"--out {path!r} already holds a finished match (result.json), which is kept: "
-                             "choose another --out, or add --overwrite to replace it")
+        raise OutputDirError(
+            f"--out {path!r} already holds a finished match (result.json), which is kept: "
+            "choose another --out, or add --overwrite to replace it"
+        )
     present = [name for name in MATCH_OUTPUTS if os.path.isfile(os.path.join(path, name))]
     if os.path.isdir(os.path.join(path, HIGHLIGHTS_DIR)):
         present.append(HIGHLIGHTS_DIR)
@@ -169,8 +184,9 @@ def prepare_match_dir(path: str, overwrite: bool = False, need_bytes: int = 0,
     prepare_dir(path, max(0, need_bytes - freed))
     if not present:
         return
-    what = {"finished": "the finished match", "partial": "the partial match"}.get(found.state,
-                                                                                   "an earlier match's outputs")
+    what = {"finished": "the finished match", "partial": "the partial match"}.get(
+        found.state, "an earlier match's outputs"
+    )
     log(f"replacing {what} in {path} ({', '.join(present)})")
     for name in present:
         if name == HIGHLIGHTS_DIR:

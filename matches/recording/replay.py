@@ -74,8 +74,10 @@ def frame_times(log: MatchLog, options: ReplayOptions) -> np.ndarray:
     start = log.start if options.t_from is None else max(options.t_from, log.start)
     end = log.end if options.t_to is None else min(options.t_to, log.end)
     if end < start:
-        raise MatchLogError(f"the log holds {log.start:.1f}-{log.end:.1f} s of the match: --from/--to "
-                            f"({options.t_from}, {options.t_to}) select nothing in it")
+        raise MatchLogError(
+            f"the log holds {log.start:.1f}-{log.end:.1f} s of the match: --from/--to "
+            f"({options.t_from}, {options.t_to}) select nothing in it"
+        )
     return _every_frame(start, end, options.fps)
 
 
@@ -88,7 +90,7 @@ def _free_xy(model: mujoco.MjModel, frames: LogFrames, body: str) -> np.ndarray:
     if joint < 0 or model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
         raise ValueError(f"{body!r} is not a free body, a camera cannot follow it")
     adr = model.jnt_qposadr[joint]
-    return frames.qpos[:, adr:adr + 2]
+    return frames.qpos[:, adr : adr + 2]
 
 
 class _Target:
@@ -98,8 +100,7 @@ class _Target:
     Following a robot: its position, no spread. Following play: the ball and the two robots
     nearest it (60/40), the spread their distance from that point, so they stay in frame."""
 
-    def __init__(self, model: mujoco.MjModel, frames: LogFrames, body: str, smoothing_s: float,
-                 others: list[str] = ()):
+    def __init__(self, model: mujoco.MjModel, frames: LogFrames, body: str, smoothing_s: float, others: list[str] = ()):
         self.times, self.smoothing_s = frames.times, smoothing_s
         xy = _free_xy(model, frames, body)
         if not others or len(xy) == 0:
@@ -109,8 +110,9 @@ class _Target:
         gaps = np.linalg.norm(robots - xy[:, None, :], axis=2)
         nearest = np.take_along_axis(robots, np.argsort(gaps, axis=1)[:, :2, None], axis=1)
         self.point = 0.6 * xy + 0.4 * nearest.mean(axis=1)
-        self.spread = np.max(np.linalg.norm(np.concatenate([xy[:, None], nearest], axis=1)
-                                            - self.point[:, None], axis=2), axis=1)
+        self.spread = np.max(
+            np.linalg.norm(np.concatenate([xy[:, None], nearest], axis=1) - self.point[:, None], axis=2), axis=1
+        )
 
     def at(self, t: float) -> tuple[np.ndarray, float]:
         lo, hi = np.searchsorted(self.times, [t - self.smoothing_s, t + self.smoothing_s + 1e-9])
@@ -130,14 +132,18 @@ class ReplayCamera:
         if kind == "head":
             self.cam_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, f"{name}/head_camera")
             if self.cam_id < 0:
-                raise ValueError(f"--camera {options.camera!r}: no robot {name!r} in this match "
-                                 f"(robots: {', '.join(_robots(model))})")
+                raise ValueError(
+                    f"--camera {options.camera!r}: no robot {name!r} in this match "
+                    f"(robots: {', '.join(_robots(model))})"
+                )
             return
         self.cam_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "broadcast")
         if kind == "robot":
             if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{name}/trunk") < 0:
-                raise ValueError(f"--camera {options.camera!r}: no robot {name!r} in this match "
-                                 f"(robots: {', '.join(_robots(model))})")
+                raise ValueError(
+                    f"--camera {options.camera!r}: no robot {name!r} in this match "
+                    f"(robots: {', '.join(_robots(model))})"
+                )
             self.target = _Target(model, frames, f"{name}/trunk", options.smoothing_s)
         elif kind == FOLLOW:
             trunks = [f"{robot}/trunk" for robot in _robots(model)]
@@ -158,8 +164,13 @@ class ReplayCamera:
         look, spread = self.target.at(t)
         look = np.clip(look, -self.limits, self.limits)
         point = np.array([look[0], 0.5 * look[1], 0.0])
-        distance = float(np.clip(self.options.follow_distance_m + 1.2 * max(spread - 1.0, 0.0),
-                                 self.options.follow_distance_m, 2 * self.options.follow_distance_m))
+        distance = float(
+            np.clip(
+                self.options.follow_distance_m + 1.2 * max(spread - 1.0, 0.0),
+                self.options.follow_distance_m,
+                2 * self.options.follow_distance_m,
+            )
+        )
         self.model.cam_pos[self.cam_id] = point - distance * self.forward
 
 
@@ -223,8 +234,7 @@ def _window(log: MatchLog, times: np.ndarray, options: ReplayOptions) -> LogFram
     return log.frames(float(times[0]) - margin, float(times[-1]) + margin)
 
 
-def replay(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(),
-           progress=None) -> dict:
+def replay(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(), progress=None) -> dict:
     """Renders `folder`'s match log to `out_path` (H.264 MP4); returns what was written."""
     log = open_match_log(folder)
     times = frame_times(log, options)
@@ -243,12 +253,25 @@ def replay(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(),
             os.replace(partial, out_path)
         elif os.path.exists(partial):
             os.unlink(partial)
-    return {"path": out_path, "frames": renderer.frames, "fps": options.fps, "camera": options.camera,
-            "from_s": float(times[0]), "to_s": float(times[-1]), "truncated_log": log.truncated}
+    return {
+        "path": out_path,
+        "frames": renderer.frames,
+        "fps": options.fps,
+        "camera": options.camera,
+        "from_s": float(times[0]),
+        "to_s": float(times[-1]),
+        "truncated_log": log.truncated,
+    }
 
 
-def follow(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(), parent_pid: int | None = None,
-           poll_s: float = 0.5, batch_s: float = 4.0) -> dict:
+def follow(
+    folder: str,
+    out_path: str,
+    options: ReplayOptions = ReplayOptions(),
+    parent_pid: int | None = None,
+    poll_s: float = 0.5,
+    batch_s: float = 4.0,
+) -> dict:
     """Renders the log of a match that is being played, as it grows, into `out_path` (a
     fragmented MP4, playable at any moment): the frames `replay` gives for the whole match.
     Ends when the match closes its log, or when `parent_pid` (the match) is gone and the log
@@ -297,8 +320,13 @@ def follow(folder: str, out_path: str, options: ReplayOptions = ReplayOptions(),
     finally:
         if renderer is not None:
             renderer.close()
-    return {"path": out_path, "frames": renderer.frames if renderer else 0, "fps": options.fps,
-            "camera": options.camera, "complete_log": bool(log and log.complete)}
+    return {
+        "path": out_path,
+        "frames": renderer.frames if renderer else 0,
+        "fps": options.fps,
+        "camera": options.camera,
+        "complete_log": bool(log and log.complete),
+    }
 
 
 def default_video_name(options: ReplayOptions) -> str:

@@ -89,9 +89,9 @@ class _RobotGeoms:
     """One robot's collision geoms, split by how rerun draws them (sizes fixed at load)."""
 
     trunk_body: int
-    boxes: np.ndarray          # geom ids drawn as boxes (spheres as cubes)
+    boxes: np.ndarray  # geom ids drawn as boxes (spheres as cubes)
     box_half_sizes: np.ndarray
-    capsules: np.ndarray       # geom ids drawn as capsules
+    capsules: np.ndarray  # geom ids drawn as capsules
     capsule_half_lengths: np.ndarray
     capsule_radii: np.ndarray
 
@@ -103,8 +103,14 @@ class MatchRecorder:
     `images_logged` counts the kept ones per robot.
     """
 
-    def __init__(self, path: str | None, robots: list[str], recording_id: str = "match",
-                 cameras: CameraPolicy = CAMERA_POLICIES[DEFAULT_CAMERA_POLICY], live: Any = None):
+    def __init__(
+        self,
+        path: str | None,
+        robots: list[str],
+        recording_id: str = "match",
+        cameras: CameraPolicy = CAMERA_POLICIES[DEFAULT_CAMERA_POLICY],
+        live: Any = None,
+    ):
         """`path`: the .rrd file (None: none); `live`: a matches.recording.live.LiveStream, whose
         gRPC server gets the same stream, for a viewer watching the match as it plays."""
         self.path = path
@@ -146,22 +152,35 @@ class MatchRecorder:
                     R = data.geom_xmat[g].reshape(3, 3)
                     half_sizes.append(np.abs(R) @ np.array([r, r, h]))
         self.rec.log("field/lines", rr.LineStrips3D(strips, colors=[(240, 240, 240)], radii=0.02), static=True)
-        self.rec.log("field/goals", rr.Boxes3D(centers=centers, half_sizes=half_sizes,
-                                               colors=[(230, 230, 230)]), static=True)
-        self.rec.log("field/turf", rr.Boxes3D(centers=[[0, 0, -0.01]], half_sizes=[[5.5, 4.0, 0.005]],
-                                              colors=[(40, 120, 45)]), static=True)
+        self.rec.log(
+            "field/goals", rr.Boxes3D(centers=centers, half_sizes=half_sizes, colors=[(230, 230, 230)]), static=True
+        )
+        self.rec.log(
+            "field/turf",
+            rr.Boxes3D(centers=[[0, 0, -0.01]], half_sizes=[[5.5, 4.0, 0.005]], colors=[(40, 120, 45)]),
+            static=True,
+        )
         for robot in self.robots:
             prefix = robot + "/"
-            ids = [g for g in range(model.ngeom)
-                   if model.geom(g).name.startswith(prefix) and model.geom_contype[g] != 0]
+            ids = [
+                g for g in range(model.ngeom) if model.geom(g).name.startswith(prefix) and model.geom_contype[g] != 0
+            ]
             caps = np.array([g for g in ids if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE], dtype=int)
             boxes = np.array([g for g in ids if model.geom_type[g] != mujoco.mjtGeom.mjGEOM_CAPSULE], dtype=int)
-            half = [model.geom_size[g].copy() if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
-                    else np.full(3, model.geom_size[g][0]) for g in boxes]
+            half = [
+                model.geom_size[g].copy()
+                if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
+                else np.full(3, model.geom_size[g][0])
+                for g in boxes
+            ]
             self._geoms[robot] = _RobotGeoms(
-                trunk_body=model.body(f"{robot}/trunk").id, boxes=boxes,
-                box_half_sizes=np.array(half).reshape(-1, 3), capsules=caps,
-                capsule_half_lengths=model.geom_size[caps, 1].copy(), capsule_radii=model.geom_size[caps, 0].copy())
+                trunk_body=model.body(f"{robot}/trunk").id,
+                boxes=boxes,
+                box_half_sizes=np.array(half).reshape(-1, 3),
+                capsules=caps,
+                capsule_half_lengths=model.geom_size[caps, 1].copy(),
+                capsule_radii=model.geom_size[caps, 0].copy(),
+            )
 
     # ---- per frame -----------------------------------------------------------------------------
 
@@ -173,60 +192,102 @@ class MatchRecorder:
         self.rec.log("field/ball", rr.Points3D([data.xpos[ball]], radii=self._ball_radius, colors=[(255, 115, 0)]))
         for robot, geoms in self._geoms.items():
             team = robot.split("_")[0]
-            self.rec.log(f"field/robots/{robot}/boxes", rr.Boxes3D(
-                centers=data.geom_xpos[geoms.boxes], half_sizes=geoms.box_half_sizes,
-                quaternions=quats_xyzw(data.geom_xmat[geoms.boxes]), colors=[_rgb(team)], fill_mode="solid"))
+            self.rec.log(
+                f"field/robots/{robot}/boxes",
+                rr.Boxes3D(
+                    centers=data.geom_xpos[geoms.boxes],
+                    half_sizes=geoms.box_half_sizes,
+                    quaternions=quats_xyzw(data.geom_xmat[geoms.boxes]),
+                    colors=[_rgb(team)],
+                    fill_mode="solid",
+                ),
+            )
             mats = data.geom_xmat[geoms.capsules]
             # rerun's capsule runs along +z from its origin; MuJoCo's is centred on its position.
             starts = data.geom_xpos[geoms.capsules] - mats[:, 2::3] * geoms.capsule_half_lengths[:, None]
-            self.rec.log(f"field/robots/{robot}/limbs", rr.Capsules3D(
-                lengths=2 * geoms.capsule_half_lengths, radii=geoms.capsule_radii, translations=starts,
-                quaternions=quats_xyzw(mats), colors=[(60, 60, 65)]))
+            self.rec.log(
+                f"field/robots/{robot}/limbs",
+                rr.Capsules3D(
+                    lengths=2 * geoms.capsule_half_lengths,
+                    radii=geoms.capsule_radii,
+                    translations=starts,
+                    quaternions=quats_xyzw(mats),
+                    colors=[(60, 60, 65)],
+                ),
+            )
             trunk = data.xpos[geoms.trunk_body]
-            self.rec.log(f"field/robots/{robot}/label", rr.Points3D(
-                [trunk + [0, 0, 0.3]], labels=[f"{robot}: {labels.get(robot, '')}"], radii=0.01,
-                colors=[_rgb(team)], show_labels=True))
+            self.rec.log(
+                f"field/robots/{robot}/label",
+                rr.Points3D(
+                    [trunk + [0, 0, 0.3]],
+                    labels=[f"{robot}: {labels.get(robot, '')}"],
+                    radii=0.01,
+                    colors=[_rgb(team)],
+                    show_labels=True,
+                ),
+            )
 
-    def log_belief(self, t: float, robot: str, ball_field: tuple[float, float] | None,
-                   pose_field: tuple[float, float, float] | None, ball_confidence: float = 1.0) -> None:
+    def log_belief(
+        self,
+        t: float,
+        robot: str,
+        ball_field: tuple[float, float] | None,
+        pose_field: tuple[float, float, float] | None,
+        ball_confidence: float = 1.0,
+    ) -> None:
         """A robot's world-model estimates, in the world frame (the runner un-mirrors away robots)."""
         self._at(t)
         team = robot.split("_")[0]
         if ball_field is not None:
-            self.rec.log(f"field/beliefs/{robot}/ball", rr.Points3D(
-                [[ball_field[0], ball_field[1], self._ball_radius]], radii=0.03,
-                colors=[(*_rgb(team), int(80 + 175 * max(0.0, min(1.0, ball_confidence))))]))
+            self.rec.log(
+                f"field/beliefs/{robot}/ball",
+                rr.Points3D(
+                    [[ball_field[0], ball_field[1], self._ball_radius]],
+                    radii=0.03,
+                    colors=[(*_rgb(team), int(80 + 175 * max(0.0, min(1.0, ball_confidence))))],
+                ),
+            )
         else:
             self.rec.log(f"field/beliefs/{robot}/ball", rr.Clear(recursive=False))
         if pose_field is not None:
             x, y, yaw = pose_field
-            self.rec.log(f"field/beliefs/{robot}/pose", rr.Arrows3D(
-                origins=[[x, y, 0.02]], vectors=[[0.3 * math.cos(yaw), 0.3 * math.sin(yaw), 0]],
-                colors=[_rgb(team)]))
+            self.rec.log(
+                f"field/beliefs/{robot}/pose",
+                rr.Arrows3D(
+                    origins=[[x, y, 0.02]], vectors=[[0.3 * math.cos(yaw), 0.3 * math.sin(yaw), 0]], colors=[_rgb(team)]
+                ),
+            )
 
-    def log_camera(self, t: float, robot: str, image: np.ndarray,
-                   ball_circle: tuple[float, float, float] | None = None,
-                   posts: list[tuple[float, float]] | None = None) -> bool:
+    def log_camera(
+        self,
+        t: float,
+        robot: str,
+        image: np.ndarray,
+        ball_circle: tuple[float, float, float] | None = None,
+        posts: list[tuple[float, float]] | None = None,
+    ) -> bool:
         """A head-camera frame taken at `t` and what was detected in it, if the camera policy keeps
         it (the runner offers every frame); returns whether it was logged."""
         if not self._camera_sampler.take(robot, t):
             return False
         self._at(t)
         # OpenCV's JPEG encoder is about twice as fast as rerun's compress() for the same quality.
-        ok, jpeg = cv2.imencode(".jpg", cv2.cvtColor(image, cv2.COLOR_RGB2BGR),
-                                (cv2.IMWRITE_JPEG_QUALITY, self.cameras.jpeg_quality))
+        ok, jpeg = cv2.imencode(
+            ".jpg", cv2.cvtColor(image, cv2.COLOR_RGB2BGR), (cv2.IMWRITE_JPEG_QUALITY, self.cameras.jpeg_quality)
+        )
         if ok:
             self.rec.log(f"robots/{robot}/camera", rr.EncodedImage(contents=jpeg.tobytes(), media_type="image/jpeg"))
             self.images_logged[robot] = self.images_logged.get(robot, 0) + 1
         if ball_circle is not None:
             u, v, r = ball_circle
-            self.rec.log(f"robots/{robot}/camera/detections/ball", rr.Ellipses2D(
-                centers=[[u, v]], half_sizes=[[r, r]], colors=[(255, 255, 0)]))
+            self.rec.log(
+                f"robots/{robot}/camera/detections/ball",
+                rr.Ellipses2D(centers=[[u, v]], half_sizes=[[r, r]], colors=[(255, 255, 0)]),
+            )
         else:
             self.rec.log(f"robots/{robot}/camera/detections/ball", rr.Clear(recursive=False))
         if posts:
-            self.rec.log(f"robots/{robot}/camera/detections/posts", rr.Points2D(
-                posts, radii=4, colors=[(0, 255, 255)]))
+            self.rec.log(f"robots/{robot}/camera/detections/posts", rr.Points2D(posts, radii=4, colors=[(0, 255, 255)]))
         else:
             self.rec.log(f"robots/{robot}/camera/detections/posts", rr.Clear(recursive=False))
         return True

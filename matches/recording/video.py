@@ -25,7 +25,9 @@ class VideoWriter:
         self.path = path
         self.width, self.height, self.fps = width, height, fps
         self._container = av.open(
-            path, mode="w", format="mp4",
+            path,
+            mode="w",
+            format="mp4",
             options={"movflags": "frag_keyframe+empty_moov+default_base_moof", "flush_packets": "1"},
         )
         stream = self._container.add_stream("libx264", rate=fps)
@@ -71,5 +73,10 @@ def probe_video(path: str) -> dict:
                 frames += 1
         except av.error.FFmpegError:
             truncated = True
-        return {"codec": stream.codec_context.name, "width": stream.width, "height": stream.height,
-                "frames": frames, "truncated": truncated}
+        return {
+            "codec": stream.codec_context.name,
+            "width": stream.width,
+            "height": stream.height,
+            "frames": frames,
+            "truncated": truncated,
+        }

@@ -25,10 +25,23 @@ class VideoWorker:
         ReplayOptions(fps=fps, camera=camera)  # bad options: an error here, before the match starts
         self.out_path = out_path
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "matches.recording.video_worker", folder, out_path, "--fps", str(fps),
-             "--camera", camera, "--parent", str(os.getpid())],
+            [
+                sys.executable,
+                "-m",
+                "matches.recording.video_worker",
+                folder,
+                out_path,
+                "--fps",
+                str(fps),
+                "--camera",
+                camera,
+                "--parent",
+                str(os.getpid()),
+            ],
             env={**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")},
-            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+        )
 
     def finish(self, timeout_s: float = 1800.0) -> str | None:
         """Waits for the video (the log must be closed first); returns a problem, or None."""

@@ -18,7 +18,20 @@ from .referee import (
 )
 
 __all__ = [
-    "FALLEN_PENALTY_REASON", "EndsChanged", "GamePhase", "GameStateView", "SetPlay", "FallCounted", "Goal", "Penalty",
-    "PhaseChange", "PlaceBall", "PlaceRobot", "Referee", "RefereeConfig", "RefereeOutput", "Restart",
+    "FALLEN_PENALTY_REASON",
+    "EndsChanged",
+    "GamePhase",
+    "GameStateView",
+    "SetPlay",
+    "FallCounted",
+    "Goal",
+    "Penalty",
+    "PhaseChange",
+    "PlaceBall",
+    "PlaceRobot",
+    "Referee",
+    "RefereeConfig",
+    "RefereeOutput",
+    "Restart",
     "RobotTruth",
 ]

@@ -165,8 +165,14 @@ class _RobotRecord:
 class Referee:
     """Call `update` once per control tick with the truth; read `view()` for the robots."""
 
-    def __init__(self, teams: tuple[str, str], config: RefereeConfig = RefereeConfig(),
-                 field: FieldSpec = FieldSpec(), ball: BallSpec = BallSpec(), first_kickoff: str | None = None):
+    def __init__(
+        self,
+        teams: tuple[str, str],
+        config: RefereeConfig = RefereeConfig(),
+        field: FieldSpec = FieldSpec(),
+        ball: BallSpec = BallSpec(),
+        first_kickoff: str | None = None,
+    ):
         if len(teams) != 2 or teams[0] == teams[1]:
             raise ValueError(f"a match needs two differently named teams, got {teams!r}")
         self.teams = teams
@@ -232,20 +238,26 @@ class Referee:
             secondary = 0.0
         penalized = tuple(
             (name, max(0.0, rec.penalized_until - t))
-            for name, rec in sorted(self._robots.items()) if rec.penalized_until is not None
+            for name, rec in sorted(self._robots.items())
+            if rec.penalized_until is not None
         )
         return GameStateView(
-            phase=self.phase, set_play=self.set_play, kicking_team=self.kicking_team,
-            score=tuple((team, self.score[team]) for team in self.teams), half=self.half,
+            phase=self.phase,
+            set_play=self.set_play,
+            kicking_team=self.kicking_team,
+            score=tuple((team, self.score[team]) for team in self.teams),
+            half=self.half,
             seconds_remaining=max(0.0, cfg.half_seconds - self._clock),
-            secondary_seconds_remaining=max(0.0, secondary), ball_in_play=self._ball_in_play,
+            secondary_seconds_remaining=max(0.0, secondary),
+            ball_in_play=self._ball_in_play,
             penalized=penalized,
         )
 
     # ---- the rules -----------------------------------------------------------------------------
 
-    def update(self, t: float, ball_xyz: tuple[float, float, float], robots: list[RobotTruth],
-               touches: list[str]) -> RefereeOutput:
+    def update(
+        self, t: float, ball_xyz: tuple[float, float, float], robots: list[RobotTruth], touches: list[str]
+    ) -> RefereeOutput:
         out = RefereeOutput()
         dt = 0.0 if self._last_t is None else max(0.0, t - self._last_t)
         self._last_t = t
@@ -337,7 +349,8 @@ class Referee:
 
     def _goal(self, t: float, attacking: str, defending: str, out: RefereeOutput) -> None:
         direct_from_kickoff = (
-            self.set_play == SetPlay.KICK_OFF and self.kicking_team == attacking
+            self.set_play == SetPlay.KICK_OFF
+            and self.kicking_team == attacking
             and len(self._touched_since_kickoff) <= 1
         )
         if direct_from_kickoff:
@@ -350,8 +363,9 @@ class Referee:
         self.kicking_team = defending
         self._enter(GamePhase.READY, t, out)
 
-    def _goal_line_out(self, t: float, bx: float, by: float, attacking: str, defending: str,
-                       out: RefereeOutput) -> None:
+    def _goal_line_out(
+        self, t: float, bx: float, by: float, attacking: str, defending: str, out: RefereeOutput
+    ) -> None:
         if self._team_of(self._last_touch) == defending:
             x = math.copysign(self.field.half_length, bx)
             y = math.copysign(self.field.half_width, by)
@@ -378,8 +392,7 @@ class Referee:
                 return px, py
         return x, y
 
-    def _restart(self, t: float, kind: SetPlay, team: str | None, x: float, y: float,
-                 out: RefereeOutput) -> None:
+    def _restart(self, t: float, kind: SetPlay, team: str | None, x: float, y: float, out: RefereeOutput) -> None:
         along = (0.0, 1.0) if kind == SetPlay.GOAL_KICK else (1.0, 0.0)  # along its line
         x, y = self._clear_spot(x, y, along)
         self.set_play = kind
@@ -422,7 +435,9 @@ class Referee:
                     rec.fallen_since = None
                     x = -self.attacking_sign(r.team) * (f.half_length - f.penalty_mark_distance)
                     side = -1.0 if ball_xyz[1] > 0 else 1.0  # the touch line farther from the ball
-                    out.placements.append(PlaceRobot(r.name, x, side * f.half_width, -side * math.pi / 2, penalized=False))
+                    out.placements.append(
+                        PlaceRobot(r.name, x, side * f.half_width, -side * math.pi / 2, penalized=False)
+                    )
                 continue
             if r.fallen:
                 if rec.fallen_since is None:
@@ -434,13 +449,13 @@ class Referee:
             else:
                 rec.fallen_since = None
 
-    def penalize(self, t: float, robot: str, reason: str, out: RefereeOutput,
-                 x: float = 0.0, y: float = 0.0) -> None:
+    def penalize(self, t: float, robot: str, reason: str, out: RefereeOutput, x: float = 0.0, y: float = 0.0) -> None:
         """A removal penalty: the robot leaves the field for `removal_seconds`."""
         rec = self._robots[robot]
         rec.penalized_until = t + self.config.removal_seconds
         rec.fallen_since = None
         side = 1.0 if y >= 0 else -1.0
         out.events.append(Penalty(t, robot, reason, self.config.removal_seconds))
-        out.placements.append(PlaceRobot(robot, x, side * (self.field.half_width + 0.7), -side * math.pi / 2,
-                                          penalized=True))
+        out.placements.append(
+            PlaceRobot(robot, x, side * (self.field.half_width + 0.7), -side * math.pi / 2, penalized=True)
+        )

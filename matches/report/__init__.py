@@ -27,8 +27,10 @@ def detect_kind(out_dir: str) -> str:
     for kind, name in KINDS:
         if os.path.isfile(os.path.join(out_dir, name)):
             return kind
-    raise ValueError(f"{out_dir!r} has none of ablation.json, summary.json, result.json: give the --out folder "
-                     "of `hsm-soccer match`, `tournament` or `ablation`")
+    raise ValueError(
+        f"{out_dir!r} has none of ablation.json, summary.json, result.json: give the --out folder "
+        "of `hsm-soccer match`, `tournament` or `ablation`"
+    )
 
 
 def _load(path: str) -> dict:
@@ -68,9 +70,14 @@ def write_report(out_dir: str) -> str:
     else:
         source = os.path.join(out_dir, "ablation.json")
         ablation = _load(source)
-        _write_match_reports([match_dir(os.path.join(out_dir, str(v.get("name"))), seed)
-                              for v in ablation.get("variants") or [] if isinstance(v, dict)
-                              for seed in ablation.get("seeds") or []])
+        _write_match_reports(
+            [
+                match_dir(os.path.join(out_dir, str(v.get("name"))), seed)
+                for v in ablation.get("variants") or []
+                if isinstance(v, dict)
+                for seed in ablation.get("seeds") or []
+            ]
+        )
         html = build_ablation_report(ablation, source, out_dir)
     write_text_atomic(path, html)
     return path

@@ -43,10 +43,12 @@ _SEEK_JS = """
 
 
 def page(title: str, subtitle: str, sections: Sequence[str]) -> str:
-    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-            f"<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{esc(title)}</title>"
-            f"<style>{_CSS}</style></head><body><h1>{esc(title)}</h1><p class=\"sub\">{subtitle}</p>"
-            f"{''.join(sections)}<script>{_SEEK_JS}</script></body></html>\n")
+    return (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        f'<meta name="viewport" content="width=device-width, initial-scale=1"><title>{esc(title)}</title>'
+        f'<style>{_CSS}</style></head><body><h1>{esc(title)}</h1><p class="sub">{subtitle}</p>'
+        f"{''.join(sections)}<script>{_SEEK_JS}</script></body></html>\n"
+    )
 
 
 def section(title: str, *parts: str) -> str:

@@ -13,8 +13,24 @@ from dataclasses import dataclass, field
 from collections.abc import Iterable, Sequence
 
 #: Okabe-Ito (colour-blind safe) first, then further distinct hues for long category lists.
-PALETTE = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#F0E442", "#000000",
-           "#8C564B", "#7F7F7F", "#17BECF", "#BCBD22", "#9467BD", "#AEC7E8", "#FF9896", "#98DF8A")
+PALETTE = (
+    "#0072B2",
+    "#E69F00",
+    "#009E73",
+    "#CC79A7",
+    "#56B4E9",
+    "#D55E00",
+    "#F0E442",
+    "#000000",
+    "#8C564B",
+    "#7F7F7F",
+    "#17BECF",
+    "#BCBD22",
+    "#9467BD",
+    "#AEC7E8",
+    "#FF9896",
+    "#98DF8A",
+)
 TEAM_COLORS = {"home": "#0072B2", "away": "#D55E00", "none": "#CCCCCC"}
 FONT = 'font-family="sans-serif" font-size="11"'
 
@@ -63,9 +79,11 @@ def nice_ticks(lo: float, hi: float, count: int = 5) -> list[float]:
 
 
 def _svg(width: float, height: float, title: str, body: list[str]) -> str:
-    return (f'<svg class="chart" role="img" width="{width:.0f}" '
-            f'height="{height:.0f}" viewBox="0 0 {width:.0f} {height:.0f}" {FONT}>'
-            f"<title>{esc(title)}</title>{''.join(body)}</svg>")
+    return (
+        f'<svg class="chart" role="img" width="{width:.0f}" '
+        f'height="{height:.0f}" viewBox="0 0 {width:.0f} {height:.0f}" {FONT}>'
+        f"<title>{esc(title)}</title>{''.join(body)}</svg>"
+    )
 
 
 def _x_axis(x0: float, x1: float, y: float, lo: float, hi: float, label: str) -> list[str]:
@@ -73,8 +91,10 @@ def _x_axis(x0: float, x1: float, y: float, lo: float, hi: float, label: str) ->
     out = [f'<line x1="{x0:.1f}" y1="{y:.1f}" x2="{x1:.1f}" y2="{y:.1f}" stroke="#444"/>']
     for v in nice_ticks(lo, hi, 8):
         x = x0 + (v - lo) * scale
-        out.append(f'<line x1="{x:.1f}" y1="{y:.1f}" x2="{x:.1f}" y2="{y + 4:.1f}" stroke="#444"/>'
-                   f'<text x="{x:.1f}" y="{y + 15:.1f}" text-anchor="middle">{fmt(v)}</text>')
+        out.append(
+            f'<line x1="{x:.1f}" y1="{y:.1f}" x2="{x:.1f}" y2="{y + 4:.1f}" stroke="#444"/>'
+            f'<text x="{x:.1f}" y="{y + 15:.1f}" text-anchor="middle">{fmt(v)}</text>'
+        )
     if label:
         out.append(f'<text x="{(x0 + x1) / 2:.1f}" y="{y + 29:.1f}" text-anchor="middle">{esc(label)}</text>')
     return out
@@ -86,12 +106,15 @@ def _y_axis(x: float, y0: float, y1: float, lo: float, hi: float, label: str, gr
     out = [f'<line x1="{x:.1f}" y1="{y0:.1f}" x2="{x:.1f}" y2="{y1:.1f}" stroke="#444"/>']
     for v in nice_ticks(lo, hi, 5):
         y = y0 - (v - lo) * scale
-        out.append(f'<line x1="{x:.1f}" y1="{y:.1f}" x2="{grid_to:.1f}" y2="{y:.1f}" stroke="#e4e4e4"/>'
-                   f'<text x="{x - 5:.1f}" y="{y + 4:.1f}" text-anchor="end">{fmt(v)}</text>')
+        out.append(
+            f'<line x1="{x:.1f}" y1="{y:.1f}" x2="{grid_to:.1f}" y2="{y:.1f}" stroke="#e4e4e4"/>'
+            f'<text x="{x - 5:.1f}" y="{y + 4:.1f}" text-anchor="end">{fmt(v)}</text>'
+        )
     if label:
         cy = (y0 + y1) / 2
-        out.append(f'<text x="12" y="{cy:.1f}" text-anchor="middle" transform="rotate(-90 12 {cy:.1f})">'
-                   f"{esc(label)}</text>")
+        out.append(
+            f'<text x="12" y="{cy:.1f}" text-anchor="middle" transform="rotate(-90 12 {cy:.1f})">{esc(label)}</text>'
+        )
     return out
 
 
@@ -126,8 +149,15 @@ def run_spans(runs: Sequence[Sequence], t_end: float) -> list[tuple[float, float
     return spans
 
 
-def lanes_chart(lanes: Sequence[Lane], t_end: float, title: str, markers: Sequence[Marker] = (),
-                width: int = 940, lane_height: int = 20, label_width: int = 170) -> str:
+def lanes_chart(
+    lanes: Sequence[Lane],
+    t_end: float,
+    title: str,
+    markers: Sequence[Marker] = (),
+    width: int = 940,
+    lane_height: int = 20,
+    label_width: int = 170,
+) -> str:
     """Horizontal bars of categorical state over simulated time, one lane per signal."""
     top, gap, bottom = 8, 4, 40
     x0, x1 = label_width, width - 12
@@ -140,9 +170,11 @@ def lanes_chart(lanes: Sequence[Lane], t_end: float, title: str, markers: Sequen
         body.append(f'<text x="{x0 - 6}" y="{y + lane_height * 0.7:.1f}" text-anchor="end">{esc(lane.label)}</text>')
         for start, end, value in run_spans(lane.runs, t_end):
             w = max(0.5, (end - start) * sx)
-            body.append(f'<rect class="mark" x="{x0 + start * sx:.2f}" y="{y}" width="{w:.2f}" '
-                        f'height="{lane_height}" fill="{lane.colors.get(value, "#999")}">'
-                        f"<title>{esc(lane.label)}: {esc(value)} ({start:.1f}-{end:.1f} s)</title></rect>")
+            body.append(
+                f'<rect class="mark" x="{x0 + start * sx:.2f}" y="{y}" width="{w:.2f}" '
+                f'height="{lane_height}" fill="{lane.colors.get(value, "#999")}">'
+                f"<title>{esc(lane.label)}: {esc(value)} ({start:.1f}-{end:.1f} s)</title></rect>"
+            )
     axis_y = top + len(lanes) * (lane_height + gap)
     body += _x_axis(x0, x1, axis_y, 0.0, span, "simulated time (s)")
     for m in markers:
@@ -152,10 +184,12 @@ def lanes_chart(lanes: Sequence[Lane], t_end: float, title: str, markers: Sequen
         else:
             ya = top + m.lane * (lane_height + gap) - 2
             yb = ya + lane_height + 4
-        body.append(f'<g class="mark seek" data-t="{m.t:.2f}"><line x1="{x:.2f}" y1="{ya:.1f}" x2="{x:.2f}" '
-                    f'y2="{yb:.1f}" stroke="{m.color}" stroke-width="2"/><path d="M{x - 4:.2f},{ya - 4:.1f} '
-                    f'L{x + 4:.2f},{ya - 4:.1f} L{x:.2f},{ya + 2:.1f} Z" fill="{m.color}"/>'
-                    f"<title>{esc(m.label)} (t={m.t:.1f} s)</title></g>")
+        body.append(
+            f'<g class="mark seek" data-t="{m.t:.2f}"><line x1="{x:.2f}" y1="{ya:.1f}" x2="{x:.2f}" '
+            f'y2="{yb:.1f}" stroke="{m.color}" stroke-width="2"/><path d="M{x - 4:.2f},{ya - 4:.1f} '
+            f'L{x + 4:.2f},{ya - 4:.1f} L{x:.2f},{ya + 2:.1f} Z" fill="{m.color}"/>'
+            f"<title>{esc(m.label)} (t={m.t:.1f} s)</title></g>"
+        )
     return _svg(width, height, title, body)
 
 
@@ -170,8 +204,14 @@ class Bar:
     color: str = PALETTE[0]
 
 
-def bar_chart(bars: Sequence[Bar], title: str, y_label: str = "", width: int = 460, height: int = 240,
-              y_range: tuple[float, float] | None = None) -> str:
+def bar_chart(
+    bars: Sequence[Bar],
+    title: str,
+    y_label: str = "",
+    width: int = 460,
+    height: int = 240,
+    y_range: tuple[float, float] | None = None,
+) -> str:
     """Vertical bars from zero with 95 % interval whiskers; a bar without a value is labelled n/a."""
     left, right, top, bottom = 56, 12, 22, 46
     values = [v for b in bars for v in (b.value, *(b.ci95 or ())) if v is not None and math.isfinite(v)]
@@ -206,16 +246,20 @@ def bar_chart(bars: Sequence[Bar], title: str, y_label: str = "", width: int = 4
         ci = ""
         if b.ci95 is not None and all(v is not None for v in b.ci95):
             ci = f", 95 % CI [{fmt(b.ci95[0])}, {fmt(b.ci95[1])}]"
-        body.append(f'<rect class="mark" x="{cx - bw / 2:.1f}" y="{min(yv, zero):.1f}" width="{bw:.1f}" '
-                    f'height="{max(0.8, abs(zero - yv)):.1f}" fill="{b.color}"><title>{esc(b.label)}: '
-                    f"{fmt(b.value)}{ci}</title></rect>")
+        body.append(
+            f'<rect class="mark" x="{cx - bw / 2:.1f}" y="{min(yv, zero):.1f}" width="{bw:.1f}" '
+            f'height="{max(0.8, abs(zero - yv)):.1f}" fill="{b.color}"><title>{esc(b.label)}: '
+            f"{fmt(b.value)}{ci}</title></rect>"
+        )
         body.append(f'<text x="{cx:.1f}" y="{y0 + 28:.1f}" text-anchor="middle" fill="#333">{fmt(b.value)}</text>')
         if ci:
             ya, yb = y_of(b.ci95[0]), y_of(b.ci95[1])
-            body.append(f'<g class="mark whisker" stroke="#222" stroke-width="1.4"><line x1="{cx:.1f}" '
-                        f'y1="{ya:.1f}" x2="{cx:.1f}" y2="{yb:.1f}"/><line x1="{cx - 7:.1f}" y1="{ya:.1f}" '
-                        f'x2="{cx + 7:.1f}" y2="{ya:.1f}"/><line x1="{cx - 7:.1f}" y1="{yb:.1f}" x2="{cx + 7:.1f}" '
-                        f'y2="{yb:.1f}"/><title>95 % CI [{fmt(b.ci95[0])}, {fmt(b.ci95[1])}]</title></g>')
+            body.append(
+                f'<g class="mark whisker" stroke="#222" stroke-width="1.4"><line x1="{cx:.1f}" '
+                f'y1="{ya:.1f}" x2="{cx:.1f}" y2="{yb:.1f}"/><line x1="{cx - 7:.1f}" y1="{ya:.1f}" '
+                f'x2="{cx + 7:.1f}" y2="{ya:.1f}"/><line x1="{cx - 7:.1f}" y1="{yb:.1f}" x2="{cx + 7:.1f}" '
+                f'y2="{yb:.1f}"/><title>95 % CI [{fmt(b.ci95[0])}, {fmt(b.ci95[1])}]</title></g>'
+            )
     return _svg(width, height, title, body)
 
 
@@ -260,9 +304,13 @@ def line_chart(chart: LineChart) -> str:
         points = " ".join(f"{x0 + (x - x_lo) * sx:.1f},{y0 - (y - y_lo) * sy:.1f}" for x, y in zip(s.xs, s.ys))
         dash = ' stroke-dasharray="5,3"' if s.dashed else ""
         last = f"{fmt(s.ys[-1])}" if s.ys else "n/a"
-        body.append(f'<polyline class="mark" points="{points}" fill="none" stroke="{s.color}" stroke-width="2"{dash}>'
-                    f"<title>{esc(s.label)}: {last} at the end</title></polyline>")
+        body.append(
+            f'<polyline class="mark" points="{points}" fill="none" stroke="{s.color}" stroke-width="2"{dash}>'
+            f"<title>{esc(s.label)}: {last} at the end</title></polyline>"
+        )
         ly = top + 6 + i * 16
-        body.append(f'<line x1="{x1 + 10}" y1="{ly}" x2="{x1 + 28}" y2="{ly}" stroke="{s.color}" stroke-width="2"{dash}/>'
-                    f'<text x="{x1 + 32}" y="{ly + 4}">{esc(s.label)}</text>')
+        body.append(
+            f'<line x1="{x1 + 10}" y1="{ly}" x2="{x1 + 28}" y2="{ly}" stroke="{s.color}" stroke-width="2"{dash}/>'
+            f'<text x="{x1 + 32}" y="{ly + 4}">{esc(s.label)}</text>'
+        )
     return _svg(chart.width, chart.height, chart.title, body)

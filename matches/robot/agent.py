@@ -56,8 +56,15 @@ class Perceiver(Protocol):
     """A robot's perception as the agent drives it: `SoccerPerceiver` (camera or oracle), or
     `BlindPerceiver` for a brain that needs none. Only the oracle modes read `truth`."""
 
-    def update(self, t: float, proprio: Proprioception, odometry: tuple[float, float, float],
-               data: mujoco.MjData, truth: WorldTruth | None, inbox: dict) -> PerceptionView: ...
+    def update(
+        self,
+        t: float,
+        proprio: Proprioception,
+        odometry: tuple[float, float, float],
+        data: mujoco.MjData,
+        truth: WorldTruth | None,
+        inbox: dict,
+    ) -> PerceptionView: ...
 
     def sensors(self, view: PerceptionView, agent: RobotAgent, game: Any, inbox: dict, now: float) -> Any: ...
 
@@ -100,8 +107,18 @@ def mirror_xy(xy: tuple[float, float] | None, sign: float) -> tuple[float, float
 class RobotAgent:
     """The robot-side pipeline for one robot."""
 
-    def __init__(self, name: str, team: str, number: int, io: RobotIO, motion: MotionManager,
-                 brain: Brain, perceiver: Perceiver, side_sign: float, behavior_period_s: float = 0.0):
+    def __init__(
+        self,
+        name: str,
+        team: str,
+        number: int,
+        io: RobotIO,
+        motion: MotionManager,
+        brain: Brain,
+        perceiver: Perceiver,
+        side_sign: float,
+        behavior_period_s: float = 0.0,
+    ):
         self.name, self.team, self.number = name, team, number
         # The brain decides at its own rate (like a real robot's cognition loop); the gait runs every
         # control tick on the latest fused commands. 0: every control tick.
@@ -146,7 +163,9 @@ class RobotAgent:
         self.perceiver.change_ends(side_sign, pose_world)
         self.reset_after_placement()
 
-    def control_tick(self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: WorldTruth | None = None) -> AgentTick:
+    def control_tick(
+        self, data: mujoco.MjData, t: float, game: Any, inbox: dict, truth: WorldTruth | None = None
+    ) -> AgentTick:
         timer = self.timer
         with timer.stage("gait"):
             proprio = self.io.read(data)
@@ -170,16 +189,18 @@ class RobotAgent:
         self._was_kicking = kicking
         return self._report(targets, commands, view, kick_started, cpu, decided)
 
-    def _report(self, targets: np.ndarray, commands: Any, view: Any, kick_started: bool,
-                cpu: float = 0.0, decided: bool = True) -> AgentTick:
+    def _report(
+        self, targets: np.ndarray, commands: Any, view: Any, kick_started: bool, cpu: float = 0.0, decided: bool = True
+    ) -> AgentTick:
         result = getattr(commands, "result", None)
         states: dict[str, str] = {}
         transitions: tuple[str, ...] = ()
         if result is not None:
             states = {r.behavior: r.state for r in result.path}
             if decided:  # a held result's transitions were reported when it was made
-                transitions = tuple(f"{tr.behavior}: {tr.source} -> {tr.target} ({tr.condition})"
-                                    for tr in result.transitions)
+                transitions = tuple(
+                    f"{tr.behavior}: {tr.source} -> {tr.target} ({tr.condition})" for tr in result.transitions
+                )
         # The label names the role and the role behavior's control state (Fig. 3's states for the
         # Attacker); before roles exist, the deepest decision behavior's state.
         focus = None
@@ -191,10 +212,21 @@ class RobotAgent:
         ball_world = mirror_xy(view.ball_field, self.side_sign) if view.ball_field is not None else None
         pose_world = mirror_pose(view.pose_field, self.side_sign) if view.pose_field is not None else None
         return AgentTick(
-            targets=targets, gait=tuple(commands.gait), kick=commands.kick, kick_started=kick_started,
-            message=commands.message, role=commands.role, states=states, label=label,
-            hsm_result=result, transitions=transitions, belief_ball_world=ball_world,
-            belief_ball_confidence=view.ball_confidence, belief_pose_world=pose_world,
-            camera_frame=view.camera_frame, behavior_cpu_s=cpu,
-            active_behaviors=len(result.path) if result is not None else 0, decided=decided,
+            targets=targets,
+            gait=tuple(commands.gait),
+            kick=commands.kick,
+            kick_started=kick_started,
+            message=commands.message,
+            role=commands.role,
+            states=states,
+            label=label,
+            hsm_result=result,
+            transitions=transitions,
+            belief_ball_world=ball_world,
+            belief_ball_confidence=view.ball_confidence,
+            belief_pose_world=pose_world,
+            camera_frame=view.camera_frame,
+            behavior_cpu_s=cpu,
+            active_behaviors=len(result.path) if result is not None else 0,
+            decided=decided,
         )

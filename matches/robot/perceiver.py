@@ -49,8 +49,14 @@ SEEN_RECENTLY_S = 1.0
 
 
 #: Median ball travel of each kick (m), measured by tests/benchmarks/bench_gait.py (docs/gait.md).
-MEASURED_KICK_TRAVEL_M = {"forward_left": 1.0, "forward_right": 1.0, "forward_inner_left": 0.95,
-                          "forward_inner_right": 0.95, "side_left": 0.75, "side_right": 0.75}
+MEASURED_KICK_TRAVEL_M = {
+    "forward_left": 1.0,
+    "forward_right": 1.0,
+    "forward_inner_left": 0.95,
+    "forward_inner_right": 0.95,
+    "side_left": 0.75,
+    "side_right": 0.75,
+}
 
 
 def kick_regions() -> tuple[KickRegion, ...]:
@@ -58,9 +64,17 @@ def kick_regions() -> tuple[KickRegion, ...]:
     out = []
     for kind in KICK_TYPES.values():
         r = kind.region
-        out.append(KickRegion(kind.name, r.x_min, r.x_max, r.y_min, r.y_max,
-                              direction_robot=math.atan2(kind.direction[1], kind.direction[0]),
-                              distance=MEASURED_KICK_TRAVEL_M.get(kind.name, 0.5)))
+        out.append(
+            KickRegion(
+                kind.name,
+                r.x_min,
+                r.x_max,
+                r.y_min,
+                r.y_max,
+                direction_robot=math.atan2(kind.direction[1], kind.direction[0]),
+                distance=MEASURED_KICK_TRAVEL_M.get(kind.name, 0.5),
+            )
+        )
     return tuple(out)
 
 
@@ -89,11 +103,15 @@ def _game_info(game: Any, team: str, robot: str) -> GameInfo:
         return GameInfo()
     penalty_left = next((s for name, s in game.penalized if name == robot), 0.0)
     return GameInfo(
-        phase=_BROADCAST_PHASE.get(game.phase.value, game.phase.value), set_play=game.set_play.value,
+        phase=_BROADCAST_PHASE.get(game.phase.value, game.phase.value),
+        set_play=game.set_play.value,
         kicking_team_is_us=None if game.kicking_team is None else game.kicking_team == team,
-        penalized=game.is_penalized(robot), penalty_seconds_remaining=penalty_left,
-        seconds_remaining=game.seconds_remaining, secondary_seconds_remaining=game.secondary_seconds_remaining,
-        first_half=game.half == 1, score_us=game.score_of(team),
+        penalized=game.is_penalized(robot),
+        penalty_seconds_remaining=penalty_left,
+        seconds_remaining=game.seconds_remaining,
+        secondary_seconds_remaining=game.secondary_seconds_remaining,
+        first_half=game.half == 1,
+        score_us=game.score_of(team),
         score_them=sum(goals for name, goals in game.score if name != team),
     )
 
@@ -102,22 +120,39 @@ def _teammates(inbox: dict, now: float) -> tuple[TeammateInfo, ...]:
     out = []
     for _sender, msg in sorted(inbox.items()):
         p: TeamMessageOut = msg.payload
-        out.append(TeammateInfo(
-            name=p.name, number=p.number, pose_field=tuple(p.pose_field), pose_confidence=p.pose_confidence,
-            ball_field=p.ball_field, ball_confidence=p.ball_confidence, time_to_ball_s=p.time_to_ball_s,
-            role=p.role, fallen=p.fallen, penalized=p.penalized, age_s=max(0.0, now - msg.sent_at),
-        ))
+        out.append(
+            TeammateInfo(
+                name=p.name,
+                number=p.number,
+                pose_field=tuple(p.pose_field),
+                pose_confidence=p.pose_confidence,
+                ball_field=p.ball_field,
+                ball_confidence=p.ball_confidence,
+                time_to_ball_s=p.time_to_ball_s,
+                role=p.role,
+                fallen=p.fallen,
+                penalized=p.penalized,
+                age_s=max(0.0, now - msg.sent_at),
+            )
+        )
     return tuple(out)
 
 
 def field_dims(pitch: FieldSpec, ball: BallSpec) -> FieldDims:
     """The behaviours' field dimensions, from the match's pitch (behaviors/ imports none of ours)."""
     return FieldDims(
-        half_length=pitch.half_length, half_width=pitch.half_width, goal_half_width=pitch.goal_width / 2,
-        goal_depth=pitch.goal_depth, goal_area_length=pitch.goal_area_depth,
-        goal_area_half_width=pitch.goal_area_width / 2, penalty_area_length=pitch.penalty_area_depth,
-        penalty_area_half_width=pitch.penalty_area_width / 2, penalty_mark_distance=pitch.penalty_mark_distance,
-        centre_circle_radius=pitch.center_circle_diameter / 2, ball_radius=ball.radius)
+        half_length=pitch.half_length,
+        half_width=pitch.half_width,
+        goal_half_width=pitch.goal_width / 2,
+        goal_depth=pitch.goal_depth,
+        goal_area_length=pitch.goal_area_depth,
+        goal_area_half_width=pitch.goal_area_width / 2,
+        penalty_area_length=pitch.penalty_area_depth,
+        penalty_area_half_width=pitch.penalty_area_width / 2,
+        penalty_mark_distance=pitch.penalty_mark_distance,
+        centre_circle_radius=pitch.center_circle_diameter / 2,
+        ball_radius=ball.radius,
+    )
 
 
 class SoccerPerceiver:
@@ -156,8 +191,15 @@ class SoccerPerceiver:
         self.perception.relocalize(pose_world)
         self.reset()
 
-    def update(self, t: float, proprio: Any, odometry: tuple[float, float, float], data: Any,
-               truth: WorldTruth | None, inbox: dict) -> PerceptionView:
+    def update(
+        self,
+        t: float,
+        proprio: Any,
+        odometry: tuple[float, float, float],
+        data: Any,
+        truth: WorldTruth | None,
+        inbox: dict,
+    ) -> PerceptionView:
         oracle = None
         if self.mode != "camera" and self.perception.camera.would_fire(t):  # read only when a frame is due
             oracle = self._oracle_truth(truth)
@@ -189,13 +231,18 @@ class SoccerPerceiver:
 
     def _oracle_truth(self, truth: WorldTruth | None) -> OracleTruth:
         if truth is None:
-            raise ValueError(f"perception mode {self.mode!r} needs simulator truth; the runner passes it only "
-                             "in the oracle modes")
+            raise ValueError(
+                f"perception mode {self.mode!r} needs simulator truth; the runner passes it only in the oracle modes"
+            )
         me = self.perception.robot
         mine = truth.robots[me]
         others = tuple((r.x, r.y, name.split("_")[0]) for name, r in truth.robots.items() if name != me)
-        return OracleTruth(robot_pose=(mine.x, mine.y, mine.yaw), ball_xy=truth.ball_xy,
-                           ball_velocity=truth.ball_velocity, obstacles=others)
+        return OracleTruth(
+            robot_pose=(mine.x, mine.y, mine.yaw),
+            ball_xy=truth.ball_xy,
+            ball_velocity=truth.ball_velocity,
+            obstacles=others,
+        )
 
     def sensors(self, view: PerceptionView, agent: Any, game: Any, inbox: dict, now: float) -> SoccerSensors:
         snap = view.snapshot
@@ -209,8 +256,9 @@ class SoccerPerceiver:
             position_field=view.ball_field if has_ball else None,
             velocity_field=(s * b.velocity_field[0], s * b.velocity_field[1]),
             seconds_since_seen=float(b.time_since_seen),
-            seconds_still=self.ball_rest.update(view.ball_field if has_ball else None, now,
-                                                (float(b.velocity_field[0]), float(b.velocity_field[1]))),
+            seconds_still=self.ball_rest.update(
+                view.ball_field if has_ball else None, now, (float(b.velocity_field[0]), float(b.velocity_field[1]))
+            ),
         )
         pose_std = snap.pose.std_xy
         px, py, pyaw = view.pose_field
@@ -223,13 +271,24 @@ class SoccerPerceiver:
         )
         motion = agent.motion.state
         return SoccerSensors(
-            now=now, me=RobotId(agent.name, team, agent.number), ball=ball, pose=pose, goal=goal,
-            obstacles=obstacles, game=_game_info(game, team, agent.name), team=_teammates(inbox, now),
+            now=now,
+            me=RobotId(agent.name, team, agent.number),
+            ball=ball,
+            pose=pose,
+            goal=goal,
+            obstacles=obstacles,
+            game=_game_info(game, team, agent.name),
+            team=_teammates(inbox, now),
             motion=MotionInfo(
-                state=motion.mode.value, current_kick=motion.kick, last_kick_done=motion.last_kick_done,
-                can_kick=bool(motion.stable), head_yaw=view.head[0], head_pitch=view.head[1],
+                state=motion.mode.value,
+                current_kick=motion.kick,
+                last_kick_done=motion.last_kick_done,
+                can_kick=bool(motion.stable),
+                head_yaw=view.head[0],
+                head_pitch=view.head[1],
             ),
-            kicks=KICKS, field=self.field,
+            kicks=KICKS,
+            field=self.field,
         )
 
     def _goal_belief(self, snap: Any, pose: PoseBelief) -> GoalBelief:
@@ -240,14 +299,25 @@ class SoccerPerceiver:
             c, s_ = math.cos(pose.yaw_field), math.sin(pose.yaw_field)
             gx = pose.x_field + c * g.distance * math.cos(g.bearing) - s_ * g.distance * math.sin(g.bearing)
             if gx > 0 or pose.confidence < 0.2:
-                return GoalBelief(source="posts", bearing_robot=g.bearing, distance=g.distance,
-                                  posts_visible=len(g.posts), left_post_robot=g.left_post,
-                                  right_post_robot=g.right_post, seconds_since_seen=g.time_since_seen)
+                return GoalBelief(
+                    source="posts",
+                    bearing_robot=g.bearing,
+                    distance=g.distance,
+                    posts_visible=len(g.posts),
+                    left_post_robot=g.left_post,
+                    right_post_robot=g.right_post,
+                    seconds_since_seen=g.time_since_seen,
+                )
         dx, dy = opp[0] - pose.x_field, opp[1] - pose.y_field
         bearing = math.atan2(dy, dx) - pose.yaw_field
         bearing = math.atan2(math.sin(bearing), math.cos(bearing))
-        return GoalBelief(source="pose", bearing_robot=bearing, distance=math.hypot(dx, dy), posts_visible=0,
-                          seconds_since_seen=g.time_since_seen)
+        return GoalBelief(
+            source="pose",
+            bearing_robot=bearing,
+            distance=math.hypot(dx, dy),
+            posts_visible=0,
+            seconds_since_seen=g.time_since_seen,
+        )
 
 
 class BlindPerceiver:

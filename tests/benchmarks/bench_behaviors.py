@@ -6,6 +6,7 @@ Shape: Root -> 7 decision behaviors (2 states, a hysteresis latch, 3 transitions
 (2 states, a transition, one policy on gait / head / kick), so all 50 behaviors are active every
 tick and three fusion mechanisms run.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -18,8 +19,19 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # run from anywhere without installing
 
-from behaviors import (HSM, Behavior, Condition, ControlState, Priority, Superposition, Threshold, Transition,
-                       VirtualActuator, VirtualSensors, Voting)
+from behaviors import (
+    HSM,
+    Behavior,
+    Condition,
+    ControlState,
+    Priority,
+    Superposition,
+    Threshold,
+    Transition,
+    VirtualActuator,
+    VirtualSensors,
+    Voting,
+)
 
 KICKS = ("left", "right", "none")
 
@@ -47,20 +59,36 @@ def build() -> HSM:
         for k in range(leaves_per_mid):
             va, fn = policies[n % 3]
             n += 1
-            leaves.append(Behavior(f"Leaf{m}_{k}", [
-                ControlState("Run", policies={va: fn}, transitions=[Transition("Hold", odd, min_dwell=0.05)]),
-                ControlState("Hold", policies={va: fn}, transitions=[Transition("Run", even)]),
-            ], writes=(va,)))
+            leaves.append(
+                Behavior(
+                    f"Leaf{m}_{k}",
+                    [
+                        ControlState("Run", policies={va: fn}, transitions=[Transition("Hold", odd, min_dwell=0.05)]),
+                        ControlState("Hold", policies={va: fn}, transitions=[Transition("Run", even)]),
+                    ],
+                    writes=(va,),
+                )
+            )
         close = Threshold(f"close{m}", lambda s, c: s.ball_distance, enter_below=0.5, leave_above=0.7)
-        mid_behaviors.append(Behavior(f"Mid{m}", [
-            ControlState("Far", activates=leaves, transitions=[Transition("Near", close),
-                                                              Transition("Far", lambda s, c: False, "never")]),
-            ControlState("Near", activates=leaves, transitions=[Transition("Far", ~close, min_dwell=0.1)]),
-        ]))
+        mid_behaviors.append(
+            Behavior(
+                f"Mid{m}",
+                [
+                    ControlState(
+                        "Far",
+                        activates=leaves,
+                        transitions=[Transition("Near", close), Transition("Far", lambda s, c: False, "never")],
+                    ),
+                    ControlState("Near", activates=leaves, transitions=[Transition("Far", ~close, min_dwell=0.1)]),
+                ],
+            )
+        )
     root = Behavior("Root", [ControlState("Play", activates=mid_behaviors)])
-    vas = [VirtualActuator("gait", Superposition(dims=3, max_norm=0.3, norm_axes=(0, 1)), default=(0.0, 0.0, 0.0)),
-           VirtualActuator("head", Priority(), default=(0.0, 0.0)),
-           VirtualActuator("kick", Voting(options=KICKS))]
+    vas = [
+        VirtualActuator("gait", Superposition(dims=3, max_norm=0.3, norm_axes=(0, 1)), default=(0.0, 0.0, 0.0)),
+        VirtualActuator("head", Priority(), default=(0.0, 0.0)),
+        VirtualActuator("kick", Voting(options=KICKS)),
+    ]
     return HSM(root, vas)
 
 
@@ -83,10 +111,14 @@ def main(argv=None) -> int:
         fired += len(r.transitions)
     assert len(r.path) == len(hsm.behaviors) == 50, (len(r.path), len(hsm.behaviors))
     ms = sorted(1e3 * t for t in times)
-    print(f"behaviors: {len(hsm.behaviors)} (all active), VAs: {len(hsm.actuators)}, ticks: {args.ticks}, "
-          f"transitions fired: {fired}")
-    print(f"ms per tick: mean {statistics.fmean(ms):.4f}  median {statistics.median(ms):.4f}  "
-          f"p95 {ms[int(0.95 * len(ms))]:.4f}  max {ms[-1]:.4f}   (target <= 0.2 ms)")
+    print(
+        f"behaviors: {len(hsm.behaviors)} (all active), VAs: {len(hsm.actuators)}, ticks: {args.ticks}, "
+        f"transitions fired: {fired}"
+    )
+    print(
+        f"ms per tick: mean {statistics.fmean(ms):.4f}  median {statistics.median(ms):.4f}  "
+        f"p95 {ms[int(0.95 * len(ms))]:.4f}  max {ms[-1]:.4f}   (target <= 0.2 ms)"
+    )
     print(f"python {sys.version.split()[0]}")
     return 0
 

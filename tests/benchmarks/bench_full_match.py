@@ -12,6 +12,7 @@ apart of its children: the video worker), wall time, real-time
 factor, the sizes of result.json, match.mp4 and match.rrd, and the robot faults the match logged
 (a physics reset is one). Prints numbers; not a test. Linux only (it reads /proc).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -109,8 +110,11 @@ def measure(out_dir: Path, match_args: list[str], poll_s: float) -> Figures:
         if sim is not None:
             last_sim = sim
         if rss is not None:
-            samples.append(Sample(round(time.perf_counter() - start, 1), last_sim, round(rss / 1024, 1),
-                                  round(worker_kb / 1024, 1)))
+            samples.append(
+                Sample(
+                    round(time.perf_counter() - start, 1), last_sim, round(rss / 1024, 1), round(worker_kb / 1024, 1)
+                )
+            )
         time.sleep(poll_s)
     wall = time.perf_counter() - start
     tail = proc.stdout.read() if proc.stdout else ""
@@ -122,26 +126,38 @@ def measure(out_dir: Path, match_args: list[str], poll_s: float) -> Figures:
     worker_after_2 = [s.worker_rss_mb for s in samples if s.sim_s >= 120.0 and s.worker_rss_mb > 0]
     worker_growth = ((max(worker_after_2) - worker_after_2[0]) / worker_after_2[0]) if worker_after_2 else None
     faults = [f"{name}: {f}" for name, robot in result.get("robots", {}).items() for f in robot.get("faults", [])]
-    sizes = {name: round((out_dir / name).stat().st_size / 1e6, 2) if (out_dir / name).exists() else None
-             for name in OUTPUT_FILES}
+    sizes = {
+        name: round((out_dir / name).stat().st_size / 1e6, 2) if (out_dir / name).exists() else None
+        for name in OUTPUT_FILES
+    }
     if proc.returncode != 0:
         print(tail[-2000:], file=sys.stderr)
-    return Figures(command=cmd, returncode=proc.returncode, wall_s=round(wall, 1), sim_s=sim,
-                   real_time_factor=round(sim / wall, 3) if wall > 0 else None,
-                   peak_rss_mb=round(peak_kb / 1024, 1), rss_at_minute_mb=at,
-                   worker_peak_rss_mb=round(worker_peak_kb / 1024, 1),
-                   worker_rss_at_minute_mb={str(m): next((s.worker_rss_mb for s in samples if s.sim_s >= 60.0 * m), None)
-                                            for m in MINUTE_MARKS},
-                   worker_growth_after_minute_2=round(worker_growth, 4) if worker_growth is not None else None,
-                   growth_after_minute_2=round(growth, 4) if growth is not None else None,
-                   file_mb=sizes, score=result.get("score", {}), halves=len(result.get("halves", []) or []) or None,
-                   faults=faults, samples=samples)
+    return Figures(
+        command=cmd,
+        returncode=proc.returncode,
+        wall_s=round(wall, 1),
+        sim_s=sim,
+        real_time_factor=round(sim / wall, 3) if wall > 0 else None,
+        peak_rss_mb=round(peak_kb / 1024, 1),
+        rss_at_minute_mb=at,
+        worker_peak_rss_mb=round(worker_peak_kb / 1024, 1),
+        worker_rss_at_minute_mb={
+            str(m): next((s.worker_rss_mb for s in samples if s.sim_s >= 60.0 * m), None) for m in MINUTE_MARKS
+        },
+        worker_growth_after_minute_2=round(worker_growth, 4) if worker_growth is not None else None,
+        growth_after_minute_2=round(growth, 4) if growth is not None else None,
+        file_mb=sizes,
+        score=result.get("score", {}),
+        halves=len(result.get("halves", []) or []) or None,
+        faults=faults,
+        samples=samples,
+    )
 
 
 def main() -> int:
     argv = sys.argv[1:]
-    match_args = argv[argv.index("--") + 1:] if "--" in argv else []
-    own = argv[:argv.index("--")] if "--" in argv else argv
+    match_args = argv[argv.index("--") + 1 :] if "--" in argv else []
+    own = argv[: argv.index("--")] if "--" in argv else argv
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", required=True, type=Path, help="the match's output folder (must not hold a finished match)")
     p.add_argument("--json", type=Path, help="also write the figures (with every sample) here")

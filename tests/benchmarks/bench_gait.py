@@ -45,8 +45,13 @@ def _jobs(section: str, seeds: int):
         return [("getup", i, {"side": side}) for i in range(2 * seeds) for side in ("front", "back")]
     if section == "push":
         n = max(3, seeds // 2)
-        return [("push", i, {"impulse": j, "direction": d, "feedback": fb})
-                for d in ("side", "forward") for fb in (True, False) for j in PUSH_LADDER for i in range(n)]
+        return [
+            ("push", i, {"impulse": j, "direction": d, "feedback": fb})
+            for d in ("side", "forward")
+            for fb in (True, False)
+            for j in PUSH_LADDER
+            for i in range(n)
+        ]
     raise ValueError(section)
 
 
@@ -57,33 +62,61 @@ def _summary(section: str, results) -> dict:
         v = [o["forward_m"] / o["duration_s"] for o in outs]
         cpu = [o["gait_cpu_ms_per_tick"] for o in outs]
         odo = [o["odometry"]["error_m"] / max(1e-6, o["distance_m"]) for o in outs]
-        return {"target": "forward >= 0.15 m/s over 30 s (0.20 ceiling)", "forward_mps_min": min(v),
-                "forward_mps_median": st.median(v), "runs_fell": sum(o["fell"] for o in outs),
-                "gait_cpu_ms_per_tick_mean": st.mean(cpu), "odometry_rel_error_median": st.median(odo)}
+        return {
+            "target": "forward >= 0.15 m/s over 30 s (0.20 ceiling)",
+            "forward_mps_min": min(v),
+            "forward_mps_median": st.median(v),
+            "runs_fell": sum(o["fell"] for o in outs),
+            "gait_cpu_ms_per_tick_mean": st.mean(cpu),
+            "odometry_rel_error_median": st.median(odo),
+        }
     if section == "turn":
         w = [abs(o["yaw_rate_rps"]) for o in outs]
-        return {"target": "turn >= 0.6 rad/s", "yaw_rate_min": min(w), "yaw_rate_median": st.median(w),
-                "runs_fell": sum(o["fell"] for o in outs)}
+        return {
+            "target": "turn >= 0.6 rad/s",
+            "yaw_rate_min": min(w),
+            "yaw_rate_median": st.median(w),
+            "runs_fell": sum(o["fell"] for o in outs),
+        }
     if section == "sidestep":
         v = [o["lateral_speed_mps"] for o in outs]
-        return {"target": "sidestep >= 0.06 m/s", "lateral_mps_min": min(v), "lateral_mps_median": st.median(v),
-                "runs_fell": sum(o["fell"] for o in outs)}
+        return {
+            "target": "sidestep >= 0.06 m/s",
+            "lateral_mps_min": min(v),
+            "lateral_mps_median": st.median(v),
+            "runs_fell": sum(o["fell"] for o in outs),
+        }
     if section == "omni":
         cpu = [o["gait_cpu_ms_per_tick"] for o in outs]
-        return {"target": "0 falls in 10 seeds of 60 s", "falls": falls, "runs_fell": sum(o["fell"] for o in outs),
-                "gait_cpu_ms_per_tick_mean": st.mean(cpu), "max_tilt_deg": max(o["max_tilt_deg"] for o in outs)}
+        return {
+            "target": "0 falls in 10 seeds of 60 s",
+            "falls": falls,
+            "runs_fell": sum(o["fell"] for o in outs),
+            "gait_cpu_ms_per_tick_mean": st.mean(cpu),
+            "max_tilt_deg": max(o["max_tilt_deg"] for o in outs),
+        }
     if section in ("kick", "sidekick"):
         by = {}
         for o in outs:
             by.setdefault(o["kick"], []).append(o)
-        out = {"target": ("forward: median >= 1.0 m, |dir err| <= 10 deg, no fall in >= 19/20" if section == "kick"
-                          else "side: >= 0.5 m sideways")}
+        out = {
+            "target": (
+                "forward: median >= 1.0 m, |dir err| <= 10 deg, no fall in >= 19/20"
+                if section == "kick"
+                else "side: >= 0.5 m sideways"
+            )
+        }
         for k, os_ in by.items():
             d = [o["ball_distance_m"] for o in os_]
             lat = [abs(o["ball_left_m"]) for o in os_]
-            out[k] = {"median_m": st.median(d), "min_m": min(d), "median_sideways_m": st.median(lat),
-                      "max_abs_dir_err_deg": max(abs(o["ball_direction_error_deg"]) for o in os_),
-                      "falls": sum(o["fell"] for o in os_), "kicks": len(os_)}
+            out[k] = {
+                "median_m": st.median(d),
+                "min_m": min(d),
+                "median_sideways_m": st.median(lat),
+                "max_abs_dir_err_deg": max(abs(o["ball_direction_error_deg"]) for o in os_),
+                "falls": sum(o["fell"] for o in os_),
+                "kicks": len(os_),
+            }
         all_d = [o["ball_distance_m"] for o in outs]
         out["all"] = {"median_m": st.median(all_d), "no_fall": sum(not o["fell"] for o in outs), "kicks": len(outs)}
         return out
@@ -92,8 +125,11 @@ def _summary(section: str, results) -> dict:
         for side in ("front", "back"):
             os_ = [o for o in outs if o["side"] == side]
             ok = [o for o in os_ if o["success"]]
-            out[side] = {"success": len(ok), "of": len(os_),
-                         "max_duration_s": max((o["duration_s"] for o in ok), default=None)}
+            out[side] = {
+                "success": len(ok),
+                "of": len(os_),
+                "max_duration_s": max((o["duration_s"] for o in ok), default=None),
+            }
         return out
     if section == "push":
         out = {"target": "largest push impulse survived (all seeds), with and without IMU feedback"}
@@ -101,8 +137,11 @@ def _summary(section: str, results) -> dict:
             for fb in (True, False):
                 best = 0.0
                 for j in PUSH_LADDER:
-                    rs = [r[3] for r in results if r[2]["direction"] == d and r[2]["feedback"] == fb
-                          and r[2]["impulse"] == j]
+                    rs = [
+                        r[3]
+                        for r in results
+                        if r[2]["direction"] == d and r[2]["feedback"] == fb and r[2]["impulse"] == j
+                    ]
                     if rs and not any(o["fell"] for o in rs):
                         best = j
                     else:

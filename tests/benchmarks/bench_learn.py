@@ -39,9 +39,14 @@ def _episode(env, policies: dict, agents: list[str]) -> dict:
         if term[a] or trunc[a]:
             break
     wall = time.perf_counter() - start
-    return {"decisions": steps, "agent_steps": steps * len(agents), "wall_s": round(wall, 2),
-            "agent_steps_per_s": round(steps * len(agents) / wall, 1), "sim_end_s": info[agents[0]]["sim_time"],
-            "touches": sum(info[a]["ball_touches"] for a in agents)}
+    return {
+        "decisions": steps,
+        "agent_steps": steps * len(agents),
+        "wall_s": round(wall, 2),
+        "agent_steps_per_s": round(steps * len(agents) / wall, 1),
+        "sim_end_s": info[agents[0]]["sim_time"],
+        "touches": sum(info[a]["ball_touches"] for a in agents),
+    }
 
 
 def throughput(seconds: float, perception: str) -> dict:
@@ -54,7 +59,10 @@ def throughput(seconds: float, perception: str) -> dict:
     options = LearnOptions(perception=perception, seconds=seconds, end_on_goal=False)
     start = time.perf_counter()
     result = run_match(options.match_setup(1))
-    out["match_only"] = {"wall_s": round(time.perf_counter() - start, 2), "real_time_factor": result["real_time_factor"]}
+    out["match_only"] = {
+        "wall_s": round(time.perf_counter() - start, 2),
+        "real_time_factor": result["real_time_factor"],
+    }
     for name, make in (("random", None), ("scripted", walk_to_ball)):
         env = learn.parallel_env(perception=perception, seconds=seconds, controlled=("home_2",), end_on_goal=False)
         policy = make or RandomPolicy(env.action_space("home_2"), seed=1)
@@ -62,8 +70,9 @@ def throughput(seconds: float, perception: str) -> dict:
         env.close()
     env = learn.parallel_env(perception=perception, seconds=seconds, end_on_goal=False)
     agents = list(env.possible_agents)
-    out["six_robots_random"] = _episode(env, {a: RandomPolicy(env.action_space(a), seed=k) for k, a in enumerate(agents)},
-                                        agents)
+    out["six_robots_random"] = _episode(
+        env, {a: RandomPolicy(env.action_space(a), seed=k) for k, a in enumerate(agents)}, agents
+    )
     env.close()
     return out
 
@@ -74,16 +83,33 @@ def score(seeds: list[int], perception: str, seconds: float) -> dict:
 
     rows = []
     for seed in seeds:
-        setup = MatchSetup(seconds=seconds, seed=seed, perception=perception, rerun=False,
-                           home=load_team_file(POLICY_TEAM), away=TeamFile(brain="stand"))
+        setup = MatchSetup(
+            seconds=seconds,
+            seed=seed,
+            perception=perception,
+            rerun=False,
+            home=load_team_file(POLICY_TEAM),
+            away=TeamFile(brain="stand"),
+        )
         start = time.perf_counter()
         result = run_match(setup, stop_when=lambda runner: runner.referee.score["home"] > 0)
         goals = result["goals"]
-        rows.append({"seed": seed, "scored": bool(goals), "goal_t": goals[0]["t"] if goals else None,
-                     "wall_s": round(time.perf_counter() - start, 1)})
+        rows.append(
+            {
+                "seed": seed,
+                "scored": bool(goals),
+                "goal_t": goals[0]["t"] if goals else None,
+                "wall_s": round(time.perf_counter() - start, 1),
+            }
+        )
         print(json.dumps(rows[-1]), flush=True)
-    return {"perception": perception, "seconds": seconds, "seeds": rows,
-            "scored": sum(r["scored"] for r in rows), "of": len(rows)}
+    return {
+        "perception": perception,
+        "seconds": seconds,
+        "seeds": rows,
+        "scored": sum(r["scored"] for r in rows),
+        "of": len(rows),
+    }
 
 
 def main() -> int:

@@ -1,6 +1,6 @@
 """Perception benchmark: prints the detector scores and timings (no assertions on time).
 
-    MUJOCO_GL=egl .venv/bin/python tests/benchmarks/bench_perception.py [FRAMES] [SEED]
+MUJOCO_GL=egl .venv/bin/python tests/benchmarks/bench_perception.py [FRAMES] [SEED]
 """
 
 import json

@@ -54,7 +54,8 @@ def main() -> int:
             if name in ("score", "finish"):
                 times = [r["time_to_goal_s"] for r in runs if r["scored"]]
                 report[name] = {
-                    "scored": sum(r["scored"] for r in runs), "of": len(runs),
+                    "scored": sum(r["scored"] for r in runs),
+                    "of": len(runs),
                     "time_to_goal_s_median": statistics.median(times) if times else None,
                     "falls_total": sum(r["falls"] for r in runs),
                     "per_seed": [(r["seed"], r["scored"], r["time_to_goal_s"], r["falls"]) for r in runs],
@@ -62,7 +63,8 @@ def main() -> int:
             else:
                 ok = [r for r in runs if r["reached_ball"] and r["contacts"] == 0]
                 report["avoid"] = {
-                    "reached_without_contact": len(ok), "of": len(runs),
+                    "reached_without_contact": len(ok),
+                    "of": len(runs),
                     "per_seed": [(r["seed"], r["reached_ball"], r["time_to_ball_s"], r["contacts"]) for r in runs],
                 }
     if not args.only or args.only == "match":
@@ -72,7 +74,8 @@ def main() -> int:
             for behavior, n in robot["flip_flops"].items():
                 flips[behavior] = flips.get(behavior, 0) + n
         report["match"] = {
-            "seconds": result["sim_seconds"], "score": result["score"],
+            "seconds": result["sim_seconds"],
+            "score": result["score"],
             "longest_double_attacker_s": {t: v["longest_double_attacker_s"] for t, v in result["teams"].items()},
             "role_changes_per_minute": {n: r["role_changes_per_minute"] for n, r in result["robots"].items()},
             "flip_flops_per_behavior": dict(sorted(flips.items())),

@@ -9,6 +9,7 @@ each, and prints each run's wall time, the medians and their ratio, and the vide
 and rate. The video is rendered by the match's worker process from the log; the figure says
 what that costs the match on this machine. Prints numbers; not a test.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -26,8 +27,12 @@ def _run(out: str, args: list[str]) -> float:
     exe = shutil.which("hsm-soccer") or sys.exit("hsm-soccer is not on PATH: activate the project's venv first")
     shutil.rmtree(out, ignore_errors=True)
     start = time.perf_counter()
-    subprocess.run([exe, "match", "--out", out, "--no-rerun", "--no-report", *args], check=True,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(
+        [exe, "match", "--out", out, "--no-rerun", "--no-report", *args],
+        check=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     return time.perf_counter() - start
 
 
@@ -55,11 +60,20 @@ def main() -> int:
                     video = probe_video(os.path.join(out, "match.mp4"))
     medians = {name: statistics.median(walls) for name, walls in runs.items()}
     ratio = medians["with"] / medians["without"]
-    report = {"seconds": args.seconds, "perception": args.perception, "seed": args.seed, "runs_s": runs,
-              "median_s": medians, "video_overhead": round(ratio - 1.0, 4),
-              "video_frames": video.get("frames"), "video_fps": round(video.get("frames", 0) / args.seconds, 2)}
-    print(f"--video adds {100 * (ratio - 1):.1f} % (median {medians['with']:.1f} s against {medians['without']:.1f} s); "
-          f"{report['video_frames']} frames, {report['video_fps']} per simulated second")
+    report = {
+        "seconds": args.seconds,
+        "perception": args.perception,
+        "seed": args.seed,
+        "runs_s": runs,
+        "median_s": medians,
+        "video_overhead": round(ratio - 1.0, 4),
+        "video_frames": video.get("frames"),
+        "video_fps": round(video.get("frames", 0) / args.seconds, 2),
+    }
+    print(
+        f"--video adds {100 * (ratio - 1):.1f} % (median {medians['with']:.1f} s against {medians['without']:.1f} s); "
+        f"{report['video_frames']} frames, {report['video_fps']} per simulated second"
+    )
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(report, fh, indent=2)

@@ -1,4 +1,5 @@
 """placo's IK draws from C's rand(): a run must not depend on what ran before it in the process."""
+
 import numpy as np
 
 from gait import WalkEngine, reset_placo_random

@@ -104,6 +104,7 @@ def test_lying_on_a_flank_starts_a_roll_onto_the_back(side):
     # The arm on top swings back over the trunk (it tips the body onto the back).
     upper = "right" if side == "left" else "left"
     from gait.proprioception import JOINTS, Proprioception
+
     m.start(Proprioception(time=0.0))
     q = m.step(Proprioception(time=0.0), m.duration)
     assert q[JOINTS.index(f"{upper}_shoulder_pitch")] > 1.0
@@ -180,5 +181,5 @@ def test_a_getup_that_fails_lies_still_a_while_before_the_next_try():
     ends = [t for (t, m), (_, prev) in zip(modes[1:], modes) if prev is MotionMode.GETTING_UP and m is not prev]
     assert len(starts) >= 3, starts
     waits = [s - e for e, s in zip(ends, starts[1:])]
-    assert all(w >= 1.0 for w in waits), waits               # lies still at least a second ...
-    assert waits[1] > waits[0] + 0.5, waits                  # ... and longer after each failure
+    assert all(w >= 1.0 for w in waits), waits  # lies still at least a second ...
+    assert waits[1] > waits[0] + 0.5, waits  # ... and longer after each failure

@@ -60,8 +60,9 @@ def test_odometry_roughly_matches_true_displacement():
         true = math.hypot(out["forward_m"], out["left_m"])
         odo = out["odometry"]
         assert out["odometry"]["error_m"] <= 0.2 * true + 0.05, (name, out)
-        assert math.copysign(1, odo["forward_m"] if name == "walk" else odo["left_m"]) == \
-            math.copysign(1, out["forward_m"] if name == "walk" else out["left_m"])
+        assert math.copysign(1, odo["forward_m"] if name == "walk" else odo["left_m"]) == math.copysign(
+            1, out["forward_m"] if name == "walk" else out["left_m"]
+        )
 
 
 def test_nan_and_infinite_gait_vectors_are_refused():

@@ -14,8 +14,9 @@ def test_rig_images_are_pixel_identical_to_a_plain_renderer(world_3v3):
     data = world_3v3.make_data()
     mujoco.mj_forward(model, data)
     config = CameraConfig()
-    plain = make_renderer(model, config.width, config.height, msaa_samples=config.msaa_samples,
-                          slices=config.slices, stacks=config.stacks)
+    plain = make_renderer(
+        model, config.width, config.height, msaa_samples=config.msaa_samples, slices=config.slices, stacks=config.stacks
+    )
     rig = CameraRig(model, config, threaded=True)
     try:
         cams = [resolve_camera(model, f"{team}_{k}") for team in ("home", "away") for k in (1, 2, 3)]

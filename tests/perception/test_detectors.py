@@ -13,8 +13,10 @@ from perception.projection import project_points
 
 INTR = CameraIntrinsics.from_fovy(45.0, 320, 240)
 PITCH = 0.35
-POSE = CameraPose(rotation=np.array([[math.cos(PITCH), 0, math.sin(PITCH)], [0, 1, 0],
-                                     [-math.sin(PITCH), 0, math.cos(PITCH)]]), translation=np.array([0, 0, 0.4]))
+POSE = CameraPose(
+    rotation=np.array([[math.cos(PITCH), 0, math.sin(PITCH)], [0, 1, 0], [-math.sin(PITCH), 0, math.cos(PITCH)]]),
+    translation=np.array([0, 0, 0.4]),
+)
 GREEN = (40, 128, 45)
 ORANGE = (255, 115, 0)
 
@@ -27,7 +29,7 @@ def _scene_with_ball(xy, occlude=None, shade=True):
     r = INTR.fy * math.tan(math.asin(0.0725 / np.linalg.norm(centre[0] - POSE.translation)))
     cv2.circle(img, (int(round(u - 0.5)), int(round(v - 0.5))), int(round(r)), ORANGE, -1, lineType=cv2.LINE_AA)
     if shade:  # the lower half in shadow
-        lower = img[int(v):int(v + r + 1), :]
+        lower = img[int(v) : int(v + r + 1), :]
         mask = (lower == ORANGE).all(axis=-1)
         lower[mask] = (90, 40, 0)
     if occlude is not None:
@@ -87,11 +89,16 @@ def test_masks_from_split_channels_equal_the_three_channel_tests():
     from perception.goal_detector import GoalDetectorConfig, white_mask
 
     rng = np.random.default_rng(2)
-    hsv = np.stack([rng.integers(0, 180, (240, 320)), rng.integers(0, 256, (240, 320)),
-                    rng.integers(0, 256, (240, 320))], axis=-1).astype(np.uint8)
+    hsv = np.stack(
+        [rng.integers(0, 180, (240, 320)), rng.integers(0, 256, (240, 320)), rng.integers(0, 256, (240, 320))], axis=-1
+    ).astype(np.uint8)
     ball, goal = BallDetectorConfig(), GoalDetectorConfig()
-    hsv[0, :4] = [(ball.hue_low, ball.saturation_min, ball.value_min), (ball.hue_high, 255, 255),
-                  (ball.hue_low - 1, 200, 200), (0, goal.saturation_max, goal.tophat_value_min)]  # band edges
+    hsv[0, :4] = [
+        (ball.hue_low, ball.saturation_min, ball.value_min),
+        (ball.hue_high, 255, 255),
+        (ball.hue_low - 1, 200, 200),
+        (0, goal.saturation_max, goal.tophat_value_min),
+    ]  # band edges
     planes = cv2.split(hsv)
     ref = cv2.inRange(hsv, (ball.hue_low, ball.saturation_min, ball.value_min), (ball.hue_high, 255, 255))
     assert np.array_equal(orange_mask(hsv, ball, planes), ref)

@@ -11,6 +11,8 @@ import math
 import numpy as np
 import pytest
 
+from poses import camera_pose
+
 from matches.experiments.perception_eval import OBSERVER, SceneGenerator, Stage
 from perception.ball_detector import _circles_3pts, fit_arc
 from perception.camera import CameraConfig, CameraIntrinsics, HeadCamera
@@ -63,23 +65,26 @@ def test_half_resolution_planes_equal_a_nearest_resize_and_vivid_equals_in_range
 
     rng = np.random.default_rng(5)
     for h, w in ((240, 320), (121, 161)):
-        hsv = np.stack([rng.integers(0, 180, (h, w)), rng.integers(0, 256, (h, w)),
-                        rng.integers(0, 256, (h, w))], axis=-1).astype(np.uint8)
+        hsv = np.stack(
+            [rng.integers(0, 180, (h, w)), rng.integers(0, 256, (h, w)), rng.integers(0, 256, (h, w))], axis=-1
+        ).astype(np.uint8)
         small = [ObstacleDetector._downsample(p, 2) for p in cv2.split(hsv)]
         assert np.array_equal(cv2.merge(small), hsv[::2, ::2])
         if h % 2 == 0 and w % 2 == 0:
             assert np.array_equal(cv2.merge(small), cv2.resize(hsv, (w // 2, h // 2), interpolation=cv2.INTER_NEAREST))
         cfg = ObstacleDetector().config
-        vivid = cv2.threshold(small[1], cfg.saturation_min - 1, 255, cv2.THRESH_BINARY)[1] & \
-            cv2.threshold(small[2], cfg.value_min - 1, 255, cv2.THRESH_BINARY)[1]
-        assert np.array_equal(vivid, cv2.inRange(cv2.merge(small), (0, cfg.saturation_min, cfg.value_min),
-                                                 (180, 255, 255)))
+        vivid = (
+            cv2.threshold(small[1], cfg.saturation_min - 1, 255, cv2.THRESH_BINARY)[1]
+            & cv2.threshold(small[2], cfg.value_min - 1, 255, cv2.THRESH_BINARY)[1]
+        )
+        assert np.array_equal(
+            vivid, cv2.inRange(cv2.merge(small), (0, cfg.saturation_min, cfg.value_min), (180, 255, 255))
+        )
 
 
 def test_box_precheck_is_conservative_for_random_upright_poses():
     """Whenever the pre-check drops a box, no base a candidate in it could have passes `_check`'s
     horizon, range and width tests (sampled over the box, for random upright camera poses)."""
-    from perception.kinematics import CameraPose
     from perception.projection import ground_point
 
     rng = np.random.default_rng(7)
@@ -88,12 +93,9 @@ def test_box_precheck_is_conservative_for_random_upright_poses():
     dropped = 0
     for _ in range(3000):
         yaw, pitch, roll = rng.uniform(-1.2, 1.2), rng.uniform(-0.3, 1.2), rng.uniform(-0.4, 0.4)
-        cy, sy, cp, sp, cr, sr = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch), math.cos(roll), math.sin(roll)
-        rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
-        ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-        rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
-        pose = CameraPose(rotation=rz @ ry @ rx, translation=np.array([rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05),
-                                                                       rng.uniform(0.3, 0.5)]))
+        pose = camera_pose(
+            yaw, pitch, roll, [rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(0.3, 0.5)]
+        )
         x, y = int(rng.integers(0, 300)), int(rng.integers(0, 230))
         w, h = int(rng.integers(1, min(60, 320 - x) + 1)), int(rng.integers(cfg.min_height_px, 240 - y + 1))
         if not det._box_cannot_hold_post(x, y, w, h, pose, INTR):

@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from matches.experiments.perception_eval import OBSERVER, Stage
+from poses import camera_pose
+
 from perception.camera import CameraConfig, CameraIntrinsics, HeadCamera
 from perception.kinematics import HeadKinematics
 from perception.projection import ground_point, pixel_to_ground, project_point, project_points, sphere_from_circle
@@ -58,17 +60,11 @@ def test_pixel_ground_round_trip_and_sphere():
 
 
 def test_scalar_projections_match_the_vectorised_ones():
-    from perception.kinematics import CameraPose
-
     intr = CameraIntrinsics.from_fovy(45.0, 320, 240)
     rng = np.random.default_rng(3)
     for _ in range(20):
         yaw, pitch, roll = rng.uniform(-1, 1), rng.uniform(0.1, 0.9), rng.uniform(-0.2, 0.2)
-        cy, sy, cp, sp, cr, sr = (math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch),
-                                  math.cos(roll), math.sin(roll))
-        rot = (np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]]) @ np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-               @ np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]]))
-        pose = CameraPose(rotation=rot, translation=np.array([0.1, -0.2, 0.45]))
+        pose = camera_pose(yaw, pitch, roll, [0.1, -0.2, 0.45])
         u, v = rng.uniform(0, 320), rng.uniform(0, 240)
         for z in (0.0, 0.035):
             ref = pixel_to_ground(pose, intr, u, v, z)[0]

@@ -1,9 +1,9 @@
 """Field-line points on synthetic masks: ground positions, and the cut above the horizon."""
 
-import math
-
 import cv2
 import numpy as np
+
+from poses import camera_pose
 
 from perception.camera import CameraIntrinsics
 from perception.kinematics import CameraPose
@@ -14,10 +14,7 @@ INTR = CameraIntrinsics.from_fovy(45.0, 320, 240)
 
 
 def _pose(pitch: float, roll: float = 0.0, yaw: float = 0.0, height: float = 0.45) -> CameraPose:
-    cy, sy, cp, sp, cr, sr = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch), math.cos(roll), math.sin(roll)
-    rot = (np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]]) @ np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-           @ np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]]))
-    return CameraPose(rotation=rot, translation=np.array([0.0, 0.0, height]))
+    return camera_pose(yaw, pitch, roll, [0.0, 0.0, height])
 
 
 def test_rows_cut_above_the_horizon_hold_no_ground_pixel():

@@ -13,7 +13,7 @@ from perception.world_model import OracleTruth, WorldModel, WorldModelConfig
 
 def test_ball_filter_tracks_velocity_and_ignores_outliers():
     f = BallFilter()
-    r = np.eye(2) * 0.02 ** 2
+    r = np.eye(2) * 0.02**2
     rng = np.random.default_rng(0)
     for k in range(30):
         f.predict(1 / 15)
@@ -93,6 +93,8 @@ def test_relocalize_restarts_the_pose_at_the_placed_pose_and_drops_the_ball():
     assert wm.fuse_teammate_ball((0.5, 0.0), confidence=0.8)
     wm.relocalize((1.0, -0.2, math.pi))
     pose = wm.pose()
-    assert (pose.x, pose.y) == pytest.approx((1.0, -0.2), abs=0.03) and abs(math.remainder(pose.theta - math.pi, 2 * math.pi)) < 0.03
+    assert (pose.x, pose.y) == pytest.approx((1.0, -0.2), abs=0.03) and abs(
+        math.remainder(pose.theta - math.pi, 2 * math.pi)
+    ) < 0.03
     snap = wm.snapshot()
     assert snap.ball.confidence == 0.0 and snap.ball.source == "none"

@@ -12,11 +12,32 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 LAYERS = ("robot_models", "gait", "perception", "behaviors", "matches")
 #: Names that mean a pitch dimension wherever they are given a number.
 PITCH_NAMES = {
-    "half_length", "half_width", "length", "width_m", "goal_width", "goal_inner_width", "goal_half_width",
-    "goal_height", "goal_depth", "post_diameter", "post_height", "line_width", "ball_radius", "ball_diameter",
-    "center_circle_diameter", "center_circle_radius", "centre_circle_radius", "goal_area_depth", "goal_area_width",
-    "goal_area_length", "goal_area_half_width", "penalty_area_depth", "penalty_area_width", "penalty_area_length",
-    "penalty_area_half_width", "penalty_mark_distance",
+    "half_length",
+    "half_width",
+    "length",
+    "width_m",
+    "goal_width",
+    "goal_inner_width",
+    "goal_half_width",
+    "goal_height",
+    "goal_depth",
+    "post_diameter",
+    "post_height",
+    "line_width",
+    "ball_radius",
+    "ball_diameter",
+    "center_circle_diameter",
+    "center_circle_radius",
+    "centre_circle_radius",
+    "goal_area_depth",
+    "goal_area_width",
+    "goal_area_length",
+    "goal_area_half_width",
+    "penalty_area_depth",
+    "penalty_area_width",
+    "penalty_area_length",
+    "penalty_area_half_width",
+    "penalty_mark_distance",
 }
 #: The one description, and the behaviours' stand-alone defaults, which the test below keeps equal to it.
 ALLOWED = {os.path.join("robot_models", "pitch.py"), os.path.join("behaviors", "soccer", "sensors.py")}
@@ -28,8 +49,9 @@ def _numbers_given_to_pitch_names(tree: ast.AST) -> list[tuple[int, str]]:
     def number(node) -> bool:
         if isinstance(node, ast.UnaryOp):
             node = node.operand
-        return isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(
-            node.value, bool)
+        return (
+            isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool)
+        )
 
     for node in ast.walk(tree):
         if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name) and node.value is not None:
@@ -44,8 +66,9 @@ def _numbers_given_to_pitch_names(tree: ast.AST) -> list[tuple[int, str]]:
             found.append((node.value.lineno, node.arg))
         elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
             args = node.args.args + node.args.kwonlyargs
-            defaults = [None] * (len(node.args.args) - len(node.args.defaults)) + node.args.defaults + \
-                node.args.kw_defaults
+            defaults = (
+                [None] * (len(node.args.args) - len(node.args.defaults)) + node.args.defaults + node.args.kw_defaults
+            )
             for arg, default in zip(args, defaults):
                 if default is not None and arg.arg in PITCH_NAMES and number(default):
                     found.append((default.lineno, arg.arg))
@@ -70,9 +93,14 @@ def test_no_module_but_the_pitch_writes_a_field_or_ball_number():
 
 
 def test_the_checker_finds_a_second_copy():
-    tree = ast.parse("class X:\n    ball_radius: float = 0.075\n\ndef f(goal_width=2.6):\n    pass\n"
-                     "g(half_length=4.5)\n")
-    assert sorted(what for _, what in _numbers_given_to_pitch_names(tree)) == ["ball_radius", "goal_width", "half_length"]
+    tree = ast.parse(
+        "class X:\n    ball_radius: float = 0.075\n\ndef f(goal_width=2.6):\n    pass\ng(half_length=4.5)\n"
+    )
+    assert sorted(what for _, what in _numbers_given_to_pitch_names(tree)) == [
+        "ball_radius",
+        "goal_width",
+        "half_length",
+    ]
 
 
 def test_the_behaviours_field_is_the_pitch():

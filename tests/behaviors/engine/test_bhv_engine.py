@@ -1,13 +1,30 @@
 """Tick semantics: top-down arbitration, one transition per tick, reuse, commonality,
 re-activation, timers, determinism, read-only sensors and runtime errors."""
+
 import dataclasses
 import math
 
 import pytest
 
-from behaviors import (HSM, OVERRIDDEN, USED, Behavior, BehaviorError, Command, Condition, ControlState,
-                       Policy, Priority, Superposition, Threshold, Transition, VirtualActuator, VirtualSensors,
-                       Voting, condition)
+from behaviors import (
+    HSM,
+    OVERRIDDEN,
+    USED,
+    Behavior,
+    BehaviorError,
+    Command,
+    Condition,
+    ControlState,
+    Policy,
+    Priority,
+    Superposition,
+    Threshold,
+    Transition,
+    VirtualActuator,
+    VirtualSensors,
+    Voting,
+    condition,
+)
 
 always = Condition("always", lambda s, c: True)
 
@@ -21,16 +38,27 @@ def vas(*names, fusion=Priority):
 
 
 def test_at_most_one_transition_per_behavior_per_tick():
-    b = Behavior("B", [ControlState("A", transitions=[Transition("B", always)]),
-                       ControlState("B", transitions=[Transition("C", always)]),
-                       ControlState("C")])
+    b = Behavior(
+        "B",
+        [
+            ControlState("A", transitions=[Transition("B", always)]),
+            ControlState("B", transitions=[Transition("C", always)]),
+            ControlState("C"),
+        ],
+    )
     hsm = HSM(b, [])
     assert [hsm.tick({}, t).state_of("B") for t in (0, 1, 2, 3)] == ["B", "C", "C", "C"]
 
 
 def test_first_enabled_transition_in_declaration_order_wins():
-    b = Behavior("B", [ControlState("A", transitions=[Transition("X", flag("x")), Transition("Y", always)]),
-                       ControlState("X"), ControlState("Y")])
+    b = Behavior(
+        "B",
+        [
+            ControlState("A", transitions=[Transition("X", flag("x")), Transition("Y", always)]),
+            ControlState("X"),
+            ControlState("Y"),
+        ],
+    )
     assert HSM(b, []).tick({"x": True}, 0).state_of("B") == "X"
     assert HSM(b, []).tick({"x": False}, 0).state_of("B") == "Y"
 
@@ -39,8 +67,13 @@ def test_top_down_a_parent_transition_switches_children_in_the_same_tick():
     calls = []
     child1 = Behavior.leaf("One", {"out": lambda s, c: calls.append("One") or 1})
     child2 = Behavior.leaf("Two", {"out": lambda s, c: calls.append("Two") or 2})
-    parent = Behavior("P", [ControlState("S1", activates=[child1], transitions=[Transition("S2", flag("go"))]),
-                            ControlState("S2", activates=[child2])])
+    parent = Behavior(
+        "P",
+        [
+            ControlState("S1", activates=[child1], transitions=[Transition("S2", flag("go"))]),
+            ControlState("S2", activates=[child2]),
+        ],
+    )
     hsm = HSM(parent, vas("out"))
     assert hsm.tick({}, 0).commands["out"] == 1
     r = hsm.tick({"go": True}, 1)
@@ -60,8 +93,11 @@ def test_reused_behavior_runs_once_per_tick_and_its_request_counts_once():
         runs["policy"] += 1
         return (1.0,)
 
-    shared = Behavior("Shared", [ControlState("S", policies={"v": counting_policy},
-                                              transitions=[Transition("S", counting_cond)])], writes="v")
+    shared = Behavior(
+        "Shared",
+        [ControlState("S", policies={"v": counting_policy}, transitions=[Transition("S", counting_cond)])],
+        writes="v",
+    )
     left = Behavior("Left", [ControlState("L", activates=[shared])])
     right = Behavior("Right", [ControlState("R", activates=["Shared"])])
     root = Behavior("Root", [ControlState("Both", activates=[left, right, shared])])
@@ -81,9 +117,11 @@ def _commonality_hsm(child_head=None, overridable=True, grandchild_head=None):
     child_pol = {"head": child_head} if child_head else {}
     child = Behavior("Child", [ControlState("C", activates=[grand], policies=child_pol)], writes=tuple(child_pol))
     other = Behavior.leaf("Other", {"gait": (0.1,)})
-    top = Behavior("Top", [ControlState("T", activates=[child, other],
-                                        policies={"head": Policy((1.0, 0.0), overridable=overridable)})],
-                   writes=("head",))
+    top = Behavior(
+        "Top",
+        [ControlState("T", activates=[child, other], policies={"head": Policy((1.0, 0.0), overridable=overridable)})],
+        writes=("head",),
+    )
     return HSM(top, [VirtualActuator("head", Superposition()), VirtualActuator("gait", Superposition())])
 
 
@@ -116,11 +154,21 @@ class _Restart:
         close = Threshold("close", lambda s, c: s.get("d"), enter_below=0.3, leave_above=0.5)
         self.child = Behavior(
             "Child",
-            [ControlState("First", policies={"out": "first"}, transitions=[Transition("Second", flag("next"))]),
-             ControlState("Second", policies={"out": lambda s, c: "second+close" if c.latch("close") else "second"})],
-            writes="out", keep_state=keep_state, latches=[close])
-        self.root = Behavior("Root", [ControlState("On", activates=[self.child], transitions=[Transition("Off", flag("off"))]),
-                                      ControlState("Off", transitions=[Transition("On", flag("on"))])])
+            [
+                ControlState("First", policies={"out": "first"}, transitions=[Transition("Second", flag("next"))]),
+                ControlState("Second", policies={"out": lambda s, c: "second+close" if c.latch("close") else "second"}),
+            ],
+            writes="out",
+            keep_state=keep_state,
+            latches=[close],
+        )
+        self.root = Behavior(
+            "Root",
+            [
+                ControlState("On", activates=[self.child], transitions=[Transition("Off", flag("off"))]),
+                ControlState("Off", transitions=[Transition("On", flag("on"))]),
+            ],
+        )
         self.hsm = HSM(self.root, vas("out", fusion=Voting))
 
 
@@ -145,9 +193,14 @@ def test_reactivation_restarts_unless_keep_state(keep_state):
 
 def test_timers_time_in_state_and_since_activation():
     seen = []
-    child = Behavior("C", [ControlState("A", transitions=[Transition("B", lambda s, c: c.time_in_state >= 0.5, "half")]),
-                           ControlState("B", policies={"t": lambda s, c: seen.append((c.time_in_state, c.time_since_activation))})],
-                     writes="t")
+    child = Behavior(
+        "C",
+        [
+            ControlState("A", transitions=[Transition("B", lambda s, c: c.time_in_state >= 0.5, "half")]),
+            ControlState("B", policies={"t": lambda s, c: seen.append((c.time_in_state, c.time_since_activation))}),
+        ],
+        writes="t",
+    )
     root = Behavior("R", [ControlState("S", activates=[child])])
     hsm = HSM(root, vas("t"))
     for k in range(11):
@@ -161,9 +214,13 @@ def test_timers_time_in_state_and_since_activation():
 def test_same_inputs_same_outputs():
     def run():
         from fig3_attacker import FakeWorld, make_hsm
+
         hsm, out = make_hsm(), []
-        worlds = [FakeWorld(), FakeWorld(ball_seen=True, ball_distance=1.0, obstacle=(0.2, 0.1)),
-                  FakeWorld(ball_seen=True, ball_distance=0.2, goal_in_front=True)]
+        worlds = [
+            FakeWorld(),
+            FakeWorld(ball_seen=True, ball_distance=1.0, obstacle=(0.2, 0.1)),
+            FakeWorld(ball_seen=True, ball_distance=0.2, goal_in_front=True),
+        ]
         for k in range(120):
             out.append(hsm.tick(worlds[(k // 40)], k * 0.02))
         return out, hsm.transition_log
@@ -210,6 +267,7 @@ def _writer(pol):
 def test_sensors_are_read_only():
     with pytest.raises(BehaviorError, match="behavior 'W', state 'Active', policy for virtual actuator 'out'"):
         _writer(lambda s, c: setattr(s, "x", 1.0)).tick(Snap(), 0)
+
     def assign(s, c):
         s["x"] = 1.0
 
@@ -220,6 +278,7 @@ def test_sensors_are_read_only():
     with pytest.raises(TypeError, match="read-only"):
         _writer(lambda s, c: 0).tick(Mutable(), 0)
     with pytest.raises(TypeError, match="non-frozen"):
+
         @dataclasses.dataclass
         class Sub(VirtualSensors):
             y: int = 0
@@ -231,8 +290,9 @@ def test_a_raising_condition_names_behavior_state_and_condition():
         return 1 / 0
 
     hsm = HSM(Behavior("Striker", [ControlState("Approach", transitions=[Transition("Approach", bad)])]), [])
-    with pytest.raises(BehaviorError, match="behavior 'Striker', state 'Approach', condition 'Ball Close': "
-                                            "ZeroDivisionError") as info:
+    with pytest.raises(
+        BehaviorError, match="behavior 'Striker', state 'Approach', condition 'Ball Close': ZeroDivisionError"
+    ) as info:
         hsm.tick({}, 0)
     assert isinstance(info.value.__cause__, ZeroDivisionError)
     assert (info.value.behavior, info.value.state) == ("Striker", "Approach")
@@ -272,8 +332,9 @@ def test_finished_on_an_unknown_behavior_is_an_error():
 def test_the_engine_stays_consistent_after_a_failing_tick():
     boom = Condition("boom", lambda s, c: 1 / 0 if s.get("boom") else False)
     x = Behavior("X", [ControlState("S", transitions=[Transition("S", boom)])])
-    root = Behavior("Root", [ControlState("A", activates=[x], transitions=[Transition("B", flag("leave"))]),
-                             ControlState("B")])
+    root = Behavior(
+        "Root", [ControlState("A", activates=[x], transitions=[Transition("B", flag("leave"))]), ControlState("B")]
+    )
     hsm = HSM(root, [])
     with pytest.raises(BehaviorError, match="behavior 'X', state 'S', condition 'boom'"):
         hsm.tick({"boom": True}, 0.0)  # X got activated before it failed
@@ -284,8 +345,13 @@ def test_the_engine_stays_consistent_after_a_failing_tick():
 def test_variant_reuses_a_definition_with_other_params():
     walk = Behavior.leaf("WalkTo", {"gait": lambda s, c: (c.params["speed"],)}, params={"speed": 0.1})
     fast = walk.variant("WalkFast", speed=0.3)
-    root = Behavior("R", [ControlState("Slow", activates=[walk], transitions=[Transition("Fast", flag("hurry"))]),
-                          ControlState("Fast", activates=[fast])])
+    root = Behavior(
+        "R",
+        [
+            ControlState("Slow", activates=[walk], transitions=[Transition("Fast", flag("hurry"))]),
+            ControlState("Fast", activates=[fast]),
+        ],
+    )
     hsm = HSM(root, [VirtualActuator("gait", Superposition())])
     assert hsm.tick({}, 0).commands["gait"] == (0.1,)
     r = hsm.tick({"hurry": True}, 1)

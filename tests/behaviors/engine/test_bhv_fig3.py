@@ -1,4 +1,5 @@
 """The paper's Fig. 3 Attacker walks through its states as the fake world changes."""
+
 from fig3_attacker import FakeWorld, make_hsm
 
 from behaviors import render_text
@@ -22,8 +23,7 @@ def test_attacker_goes_search_approach_lineup_kick():
     assert set(res[-1].active) == {"Attacker", "LookAround", "TurnInPlace"}
     assert res[-1].commands["gait"] == (0.0, 0.0, 0.5)
 
-    t, res = run(hsm, FakeWorld(ball_seen=True, ball_distance=2.0, ball_bearing=0.2,
-                                obstacle=(0.3, 0.05)), t, 0.5)
+    t, res = run(hsm, FakeWorld(ball_seen=True, ball_distance=2.0, ball_bearing=0.2, obstacle=(0.3, 0.05)), t, 0.5)
     last = res[-1]
     assert last.state_of("Attacker") == "ApproachBall"
     # WalkToBall, TrackBall and AvoidObstacle run in parallel under ApproachBall
@@ -46,13 +46,16 @@ def test_attacker_goes_search_approach_lineup_kick():
     t, res = run(hsm, FakeWorld(ball_seen=True, ball_distance=0.3, goal_in_front=True), t, 0.5)
     fired = [(r.source, r.target, r.condition) for r in hsm.transition_log if r.behavior == "Attacker"]
     # the ball is still in front after the kick, so the cycle starts again
-    assert fired[:5] == [("SearchBall", "ApproachBall", "Ball Found"),
-                         ("ApproachBall", "LineUp", "Ball Close"),
-                         ("LineUp", "Kick", "Open Shot"),
-                         ("Kick", "SearchBall", "Kick Done"),
-                         ("SearchBall", "ApproachBall", "Ball Found")]
+    assert fired[:5] == [
+        ("SearchBall", "ApproachBall", "Ball Found"),
+        ("ApproachBall", "LineUp", "Ball Close"),
+        ("LineUp", "Kick", "Open Shot"),
+        ("Kick", "SearchBall", "Kick Done"),
+        ("SearchBall", "ApproachBall", "Ball Found"),
+    ]
     assert ("KickBall", "Swing", "Done", "after 0.3s") in [
-        (r.behavior, r.source, r.target, r.condition) for r in hsm.transition_log]
+        (r.behavior, r.source, r.target, r.condition) for r in hsm.transition_log
+    ]
 
 
 def test_open_shot_needs_goal_and_free_path():
@@ -74,10 +77,10 @@ def test_idle_child_requests_nothing():
         r = hsm.tick(world, t)
         if r.state_of("KickBall") == "Done":
             idle = r
-    assert idle.state_of("Attacker") == "Kick"          # the child is idle but still active
-    assert idle.requests_of("KickBall") == {}            # ... and requests nothing
+    assert idle.state_of("Attacker") == "Kick"  # the child is idle but still active
+    assert idle.requests_of("KickBall") == {}  # ... and requests nothing
     assert idle.fusion["kick"].trace == ()
-    assert idle.commands["kick"] is None                 # VA default: no kick
+    assert idle.commands["kick"] is None  # VA default: no kick
     nxt = hsm.tick(world, t + DT)
     assert nxt.state_of("Attacker") == "SearchBall" and "KickBall" in nxt.deactivated
 

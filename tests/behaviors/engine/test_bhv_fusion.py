@@ -1,12 +1,31 @@
 """Fusion mechanisms: superposition, voting, priority, registry; potential-field steering."""
+
 import math
 from dataclasses import dataclass
 
 import pytest
 
-from behaviors import (ABSTAINED, FUSION_MECHANISMS, HSM, LOST, USED, ActuatorSet, Behavior, ControlState,
-                       FusionError, FusionMechanism, FusionResult, HierarchyError, Priority, Request,
-                       Superposition, VirtualActuator, Voting, make_fusion, register_fusion)
+from behaviors import (
+    ABSTAINED,
+    FUSION_MECHANISMS,
+    HSM,
+    LOST,
+    USED,
+    ActuatorSet,
+    Behavior,
+    ControlState,
+    FusionError,
+    FusionMechanism,
+    FusionResult,
+    HierarchyError,
+    Priority,
+    Request,
+    Superposition,
+    VirtualActuator,
+    Voting,
+    make_fusion,
+    register_fusion,
+)
 from behaviors.engine.fusion import Contribution
 
 
@@ -73,8 +92,10 @@ def test_superposition_steers_around_an_obstacle():
         subs = [Behavior.leaf("WalkToBall", {"gait": walk})]
         if with_avoid:
             subs.append(Behavior.leaf("AvoidObstacle", {"gait": avoid}))
-        hsm = HSM(Behavior("Go", [ControlState("Go", activates=subs)]),
-                  [VirtualActuator("gait", Superposition(max_norm=0.3), default=(0.0, 0.0))])
+        hsm = HSM(
+            Behavior("Go", [ControlState("Go", activates=subs)]),
+            [VirtualActuator("gait", Superposition(max_norm=0.3), default=(0.0, 0.0))],
+        )
         x, y, closest, dt = 0.0, 0.0, math.inf, 0.05
         for k in range(400):
             vx, vy = hsm.tick({"x": x, "y": y}, k * dt).commands["gait"]
@@ -83,10 +104,10 @@ def test_superposition_steers_around_an_obstacle():
         return closest, math.hypot(x - ball[0], y - ball[1])
 
     straight_closest, _ = simulate(with_avoid=False)
-    assert straight_closest < radius            # walking straight would hit the obstacle
+    assert straight_closest < radius  # walking straight would hit the obstacle
     closest, to_ball = simulate(with_avoid=True)
-    assert closest > radius                     # the fused field steers around it
-    assert to_ball < 0.1                        # ... and still reaches the ball
+    assert closest > radius  # the fused field steers around it
+    assert to_ball < 0.1  # ... and still reaches the ball
 
 
 # --- voting ------------------------------------------------------------------------------------
@@ -94,8 +115,16 @@ KICKS = ("right_forward", "left_forward", "right_side")
 
 
 def test_voting_majority_with_weights():
-    res = Voting(options=KICKS).fuse("va", [req("a", "left_forward", 1.0), req("b", "right_side", 1.0),
-                                            req("c", "right_side", 0.5), req("d", "left_forward", 0.2)], None)
+    res = Voting(options=KICKS).fuse(
+        "va",
+        [
+            req("a", "left_forward", 1.0),
+            req("b", "right_side", 1.0),
+            req("c", "right_side", 0.5),
+            req("d", "left_forward", 0.2),
+        ],
+        None,
+    )
     assert res.command == "right_side"
     assert {c.behavior: c.outcome for c in res.trace} == {"a": LOST, "b": USED, "c": USED, "d": LOST}
     assert [c.share for c in res.trace if c.outcome == USED] == pytest.approx([1 / 1.5, 0.5 / 1.5])
@@ -116,8 +145,9 @@ def test_voting_tie_is_broken_by_declared_order_and_abstentions_do_not_count():
 
 def test_voting_all_abstain_gives_default_and_scores_can_veto():
     assert Voting(options=KICKS).fuse("va", [req("a", None)], "right_forward").command == "right_forward"
-    res = Voting(options=KICKS).fuse("va", [req("a", "left_forward", 1.0),
-                                            req("b", {"left_forward": -2.0, "right_side": 0.5})], None)
+    res = Voting(options=KICKS).fuse(
+        "va", [req("a", "left_forward", 1.0), req("b", {"left_forward": -2.0, "right_side": 0.5})], None
+    )
     assert res.command == "right_side"
     assert Voting().fuse("va", [req("a", {"x": -1.0})], "none").command == "none"
 
@@ -160,12 +190,18 @@ def test_a_custom_mechanism_can_be_registered_and_configured_per_robot():
             if not live:
                 return FusionResult(va, default)
             m = sum(r.value for r in live) / len(live)
-            return FusionResult(va, m, tuple(Contribution(r.behavior, r.state, r.value, r.weight, r.priority,
-                                                          1 / len(live), USED) for r in live))
+            return FusionResult(
+                va,
+                m,
+                tuple(
+                    Contribution(r.behavior, r.state, r.value, r.weight, r.priority, 1 / len(live), USED) for r in live
+                ),
+            )
 
     assert FUSION_MECHANISMS["test_mean"] is Mean
-    root = Behavior("R", [ControlState("S", activates=[Behavior.leaf("A", {"v": 1.0}),
-                                                       Behavior.leaf("B", {"v": 3.0})])])
+    root = Behavior(
+        "R", [ControlState("S", activates=[Behavior.leaf("A", {"v": 1.0}), Behavior.leaf("B", {"v": 3.0})])]
+    )
     robot_x = HSM(root, ActuatorSet.from_config({"v": {"fusion": "test_mean"}}))
     robot_y = HSM(root, ActuatorSet.from_config({"v": {"fusion": {"type": "priority"}}}))
     assert robot_x.tick({}, 0).commands["v"] == 2.0

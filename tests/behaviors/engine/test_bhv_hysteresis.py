@@ -1,10 +1,21 @@
 """Hysteresis latches, dwell and hold times under noisy signals."""
+
 import random
 
 import pytest
 
-from behaviors import (HSM, Behavior, ControlState, HierarchyError, Hysteresis, Threshold, Transition,
-                       VirtualActuator, Voting, condition)
+from behaviors import (
+    HSM,
+    Behavior,
+    ControlState,
+    HierarchyError,
+    Hysteresis,
+    Threshold,
+    Transition,
+    VirtualActuator,
+    Voting,
+    condition,
+)
 
 DT = 0.02
 
@@ -21,8 +32,13 @@ def noisy_distance(seed=7, noise=0.08):
 
 
 def count_flips(near, far, **tr_kwargs):
-    b = Behavior("B", [ControlState("Far", transitions=[Transition("Near", near, **tr_kwargs)]),
-                       ControlState("Near", transitions=[Transition("Far", far, **tr_kwargs)])])
+    b = Behavior(
+        "B",
+        [
+            ControlState("Far", transitions=[Transition("Near", near, **tr_kwargs)]),
+            ControlState("Near", transitions=[Transition("Far", far, **tr_kwargs)]),
+        ],
+    )
     hsm = HSM(b, [])
     for t, d in noisy_distance():
         hsm.tick({"d": d}, t)
@@ -62,8 +78,12 @@ def test_hold_debounces_a_condition():
 
 
 def _latch_hsm(latch):
-    b = Behavior("L", [ControlState("S", policies={"out": lambda s, c: "on" if c.latch(latch.name) else "off"})],
-                 writes=("out",), latches=[latch])
+    b = Behavior(
+        "L",
+        [ControlState("S", policies={"out": lambda s, c: "on" if c.latch(latch.name) else "off"})],
+        writes=("out",),
+        latches=[latch],
+    )
     return HSM(b, [VirtualActuator("out", Voting())])
 
 
@@ -76,8 +96,8 @@ def test_threshold_latch_switches_on_enter_and_off_on_leave():
 
 def test_latch_min_dwell_and_none_signal():
     hsm = _latch_hsm(Threshold("high", lambda s, c: s["x"], enter_above=0.5, leave_below=0.3, min_dwell=0.5))
-    assert hsm.tick({"x": 0.9}, 0.0).commands["out"] == "on"   # the first switch is immediate
-    assert hsm.tick({"x": 0.0}, 0.2).commands["out"] == "on"   # dwelling
+    assert hsm.tick({"x": 0.9}, 0.0).commands["out"] == "on"  # the first switch is immediate
+    assert hsm.tick({"x": 0.0}, 0.2).commands["out"] == "on"  # dwelling
     assert hsm.tick({"x": None}, 0.6).commands["out"] == "on"  # no information: unchanged
     assert hsm.tick({"x": 0.0}, 0.7).commands["out"] == "off"
 
@@ -85,19 +105,30 @@ def test_latch_min_dwell_and_none_signal():
 def test_generic_hysteresis_with_predicates():
     lt = Hysteresis("armed", enter=lambda s, c: s["button"], leave=lambda s, c: s["reset"], initial=False)
     hsm = _latch_hsm(lt)
-    outs = [hsm.tick(s, i).commands["out"] for i, s in enumerate([
-        {"button": False, "reset": False}, {"button": True, "reset": False},
-        {"button": False, "reset": False}, {"button": False, "reset": True}])]
+    outs = [
+        hsm.tick(s, i).commands["out"]
+        for i, s in enumerate(
+            [
+                {"button": False, "reset": False},
+                {"button": True, "reset": False},
+                {"button": False, "reset": False},
+                {"button": False, "reset": True},
+            ]
+        )
+    ]
     assert outs == ["off", "on", "on", "off"]
 
 
-@pytest.mark.parametrize("kwargs", [
-    {"enter_above": 0.5},                                     # half a pair
-    {"enter_above": 0.5, "leave_below": 0.3, "enter_below": 0.1},
-    {"enter_above": 0.3, "leave_below": 0.5},                 # gap the wrong way
-    {"enter_below": 0.5, "leave_above": 0.3},
-    {"enter_above": 0.5, "leave_below": 0.3, "min_dwell": -1},
-])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"enter_above": 0.5},  # half a pair
+        {"enter_above": 0.5, "leave_below": 0.3, "enter_below": 0.1},
+        {"enter_above": 0.3, "leave_below": 0.5},  # gap the wrong way
+        {"enter_below": 0.5, "leave_above": 0.3},
+        {"enter_above": 0.5, "leave_below": 0.3, "min_dwell": -1},
+    ],
+)
 def test_threshold_rejects_bad_thresholds(kwargs):
     with pytest.raises(HierarchyError, match="'t'"):
         Threshold("t", lambda s, c: 0.0, **kwargs)

@@ -1,4 +1,5 @@
 """behaviors/ stays pure Python: no simulator, motion or vision imports."""
+
 import ast
 import pathlib
 import subprocess
@@ -17,7 +18,12 @@ def test_no_forbidden_imports_anywhere_in_the_package():
     offenders = []
     for path in PKG.rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text(), str(path))):
-            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
-                [node.module or ""] if isinstance(node, ast.ImportFrom) and node.level == 0 else []
+            names = (
+                [a.name for a in node.names]
+                if isinstance(node, ast.Import)
+                else [node.module or ""]
+                if isinstance(node, ast.ImportFrom) and node.level == 0
+                else []
+            )
             offenders += [f"{path.name}: {n}" for n in names if n.split(".")[0] in FORBIDDEN]
     assert PKG.is_dir() and not offenders

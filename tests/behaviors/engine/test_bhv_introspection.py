@@ -1,4 +1,5 @@
 """Introspection: records, transition log, text tree, DOT and Mermaid export."""
+
 import re
 
 from fig3_attacker import Attacker, FakeWorld, make_hsm
@@ -14,15 +15,27 @@ def test_activation_path_records_carry_state_timers_and_params():
     assert (rec.state, rec.depth, rec.parent, dict(rec.params)) == ("Active", 1, "Attacker", {"speed": 0.2})
     assert rec.time_in_state == 0.0 and r.record("Attacker").time_since_activation == 0.5
     (tr,) = r.transitions
-    assert (tr.time, tr.tick, tr.behavior, tr.source, tr.target, tr.condition) == \
-        (0.5, 2, "Attacker", "SearchBall", "ApproachBall", "Ball Found")
+    assert (tr.time, tr.tick, tr.behavior, tr.source, tr.target, tr.condition) == (
+        0.5,
+        2,
+        "Attacker",
+        "SearchBall",
+        "ApproachBall",
+        "Ball Found",
+    )
 
 
 def test_transition_log_is_bounded():
     from behaviors import Condition, Transition
+
     flip = Condition("flip", lambda s, c: True)
-    b = Behavior("B", [ControlState("A", transitions=[Transition("B", flip)]),
-                       ControlState("B", transitions=[Transition("A", flip)])])
+    b = Behavior(
+        "B",
+        [
+            ControlState("A", transitions=[Transition("B", flip)]),
+            ControlState("B", transitions=[Transition("A", flip)]),
+        ],
+    )
     hsm = HSM(b, [], log_size=5)
     for t in range(20):
         hsm.tick({}, t)
@@ -31,7 +44,9 @@ def test_transition_log_is_bounded():
 
 def test_render_text_marks_a_shared_behavior():
     shared = Behavior.leaf("Shared", {"v": 1})
-    root = Behavior("Root", [ControlState("S", activates=[Behavior("L", [ControlState("X", activates=[shared])]), shared])])
+    root = Behavior(
+        "Root", [ControlState("S", activates=[Behavior("L", [ControlState("X", activates=[shared])]), shared])]
+    )
     text = render_text(HSM(root, {"v": {"fusion": "priority"}}).tick({}, 0.0))
     assert text.splitlines()[1:] == [
         "Root: S (0.00s)",
@@ -48,8 +63,10 @@ def test_export_dot_lists_states_transitions_and_sub_behaviors():
     assert '"Attacker.SearchBall" [label="SearchBall", peripheries=2];' in dot
     assert '"Attacker.LineUp" -> "Attacker.Kick" [label="Open Shot"];' in dot
     assert '"Attacker.LineUp" -> "Attacker.ApproachBall" [label="Ball Far"];' in dot
-    assert '"Attacker.ApproachBall" -> "AvoidObstacle.Active" [style=dashed, arrowhead=empty, ' \
-           'lhead="cluster_AvoidObstacle"];' in dot
+    assert (
+        '"Attacker.ApproachBall" -> "AvoidObstacle.Active" [style=dashed, arrowhead=empty, '
+        'lhead="cluster_AvoidObstacle"];' in dot
+    )
     assert '"KickBall.Done" [label="Done", shape=box, style=filled, fillcolor=lightgrey];' in dot
     # every behavior of the hierarchy has a cluster; braces balance
     assert len(re.findall(r"subgraph \"cluster_", dot)) == len(make_hsm().behaviors) == 8
@@ -61,7 +78,7 @@ def test_export_mermaid_lists_states_transitions_and_sub_behaviors():
     lines = mm.splitlines()
     assert lines[0] == "flowchart TD"
     assert '  subgraph B_Attacker["Attacker"]' in lines
-    assert '    B_Attacker__start(( )) --> B_Attacker__SearchBall' in lines
+    assert "    B_Attacker__start(( )) --> B_Attacker__SearchBall" in lines
     assert '    B_Attacker__SearchBall -->|"Ball Found"| B_Attacker__ApproachBall' in lines
     assert '    B_Attacker__Kick -->|"Kick Done"| B_Attacker__SearchBall' in lines
     for sub in ("WalkToBall", "TrackBall", "AvoidObstacle"):
@@ -83,13 +100,18 @@ def test_one_preorder_serves_the_flat_mode_the_exporters_and_the_text_view():
     first, state by state, a reused behavior expanded once and reported again where reached."""
     from behaviors.engine.behavior import preorder
     from behaviors.soccer.graph import hierarchy_text
+
     shared = Behavior.leaf("Shared", {"v": 1})
     inner = Behavior("L", [ControlState("X", activates=[shared])])
     root = Behavior("Root", [ControlState("S", activates=[inner]), ControlState("T", activates=[shared])])
     hsm = HSM(root, {"v": {"fusion": "priority"}})
     visits = [(v.behavior, v.depth, v.parent, v.state, v.first) for v in preorder(hsm.behaviors, "Root")]
-    assert visits == [("Root", 0, None, None, True), ("L", 1, "Root", "S", True),
-                      ("Shared", 2, "L", "X", True), ("Shared", 1, "Root", "T", False)]
+    assert visits == [
+        ("Root", 0, None, None, True),
+        ("L", 1, "Root", "S", True),
+        ("Shared", 2, "L", "X", True),
+        ("Shared", 1, "Root", "T", False),
+    ]
     assert hsm.total_behaviors == 3
     assert export_dot(hsm).index("cluster_L") < export_dot(hsm).index("cluster_Shared")
     text = hierarchy_text(hsm)

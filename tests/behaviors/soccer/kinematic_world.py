@@ -5,14 +5,14 @@ horizontal field of view around the commanded head yaw and within 4.5 m, with ~5
 ~2 deg bearing noise; a kick takes 0.6 s and moves the ball along the kick direction.  Field
 frame as in behaviors.soccer.sensors (+x attacks).  Deterministic for a seed.
 """
+
 from __future__ import annotations
 
 import math
 import random
 from dataclasses import dataclass, field
 
-from behaviors.soccer import (BallBelief, GameInfo, MotionInfo, Obstacle, PoseBelief, RobotId,
-                              SoccerSensors)
+from behaviors.soccer import BallBelief, GameInfo, MotionInfo, Obstacle, PoseBelief, RobotId, SoccerSensors
 from behaviors.soccer.geometry import field_to_robot, wrap
 
 HALF_FOV = math.radians(29.0)
@@ -54,15 +54,33 @@ class KinematicWorld:
         elif self.est is not None:
             self.est = rel  # the filter's prediction from odometry
         since = now - self.last_seen
-        ball = BallBelief(seen_recently=since < 1.0, confidence=max(0.0, 1.0 - since / 3.0),
-                          position_robot=self.est, position_field=None, seconds_since_seen=since)
-        obstacles = tuple(Obstacle(field_to_robot(self.robot, o), team_is_mine=False) for o in self.obstacles
-                          if math.hypot(*field_to_robot(self.robot, o)) < 3.0)
-        motion = MotionInfo(state="kicking" if self.kick else "walking", current_kick=self.kick,
-                            last_kick_done=self.kick_done, head_yaw=self.head_yaw)
-        return SoccerSensors(now=now, me=RobotId(f"home_{self.number}", "home", self.number), ball=ball,
-                             pose=PoseBelief(*self.robot, confidence=0.9), obstacles=obstacles,
-                             game=GameInfo(phase="PLAYING"), motion=motion)
+        ball = BallBelief(
+            seen_recently=since < 1.0,
+            confidence=max(0.0, 1.0 - since / 3.0),
+            position_robot=self.est,
+            position_field=None,
+            seconds_since_seen=since,
+        )
+        obstacles = tuple(
+            Obstacle(field_to_robot(self.robot, o), team_is_mine=False)
+            for o in self.obstacles
+            if math.hypot(*field_to_robot(self.robot, o)) < 3.0
+        )
+        motion = MotionInfo(
+            state="kicking" if self.kick else "walking",
+            current_kick=self.kick,
+            last_kick_done=self.kick_done,
+            head_yaw=self.head_yaw,
+        )
+        return SoccerSensors(
+            now=now,
+            me=RobotId(f"home_{self.number}", "home", self.number),
+            ball=ball,
+            pose=PoseBelief(*self.robot, confidence=0.9),
+            obstacles=obstacles,
+            game=GameInfo(phase="PLAYING"),
+            motion=motion,
+        )
 
     def step(self, cmd, now: float, dt: float) -> None:
         self.kick_done = None
@@ -82,11 +100,13 @@ class KinematicWorld:
         if math.hypot(*rel) < 0.11:  # walking into the ball nudges it
             self.ball = (self.ball[0] + 0.05 * c, self.ball[1] + 0.05 * s)
         for o in self.obstacles:
-            self.min_obstacle_distance = min(self.min_obstacle_distance,
-                                             math.hypot(self.robot[0] - o[0], self.robot[1] - o[1]))
+            self.min_obstacle_distance = min(
+                self.min_obstacle_distance, math.hypot(self.robot[0] - o[0], self.robot[1] - o[1])
+            )
 
     def _release_kick(self) -> None:
         from behaviors.soccer.sensors import DEFAULT_KICKS
+
         k = next(k for k in DEFAULT_KICKS if k.name == self.kick)
         rel = field_to_robot(self.robot, self.ball)
         if k.contains(rel, -0.02):

@@ -3,6 +3,7 @@
 Not the MuJoCo drills (the matches engineer wires those), but the same criteria on the behavior
 logic alone: score within 90 s in >= 9/10 seeds; reach the ball past a robot without contact.
 """
+
 import math
 
 from kinematic_world import KinematicWorld, run
@@ -22,13 +23,13 @@ def test_drill_score_logic_scores_within_90s_in_9_of_10_seeds():
 def test_drill_avoid_logic_reaches_ball_without_contact():
     ok = 0
     for seed in range(10):
-        world = KinematicWorld(seed, robot=(-2.0, 0.0, 0.0), ball=(0.5, 0.05),
-                               obstacles=[(-0.8, 0.02 * (seed - 5))])
+        world = KinematicWorld(seed, robot=(-2.0, 0.0, 0.0), ball=(0.5, 0.05), obstacles=[(-0.8, 0.02 * (seed - 5))])
 
         def reached(w):
             return math.hypot(w.robot[0] - w.ball[0], w.robot[1] - w.ball[1]) < 0.3
+
         run(world, build_soccer_robot(), 60.0, until=reached)
-        ok += reached(world) and world.min_obstacle_distance > 0.35   # two 0.15 m robots + margin
+        ok += reached(world) and world.min_obstacle_distance > 0.35  # two 0.15 m robots + margin
     assert ok >= 9
 
 
@@ -38,6 +39,7 @@ def test_without_avoid_obstacle_the_robot_walks_into_the_obstacle():
     from behaviors.soccer.actuators import actuator_set
     from behaviors.soccer import SoccerRobot, TeamConfig
     from behaviors import HSM
+
     cfg = TeamConfig().replace("avoid", radius=0.01)
     robot = SoccerRobot(HSM(build_hierarchy(cfg), actuator_set(cfg)), cfg)
     world = KinematicWorld(0, robot=(-2.0, 0.0, 0.0), ball=(0.5, 0.05), obstacles=[(-0.8, 0.0)])

@@ -1,4 +1,5 @@
 """Team TOML files: strict keys, VA fusion overrides, the guide's example team, hsm-graph."""
+
 import os
 import subprocess
 import sys
@@ -51,6 +52,7 @@ def test_fusion_override_changes_the_va(tmp_path):
 def test_guide_example_team_loads_ticks_and_shoots_early():
     """The worked example of docs/researcher-guide.md: plugin behavior + fusion change."""
     from behaviors.soccer import BallBelief, PoseBelief, RobotId
+
     robot = build_soccer_robot(os.path.join(EXAMPLES, "long_shot.toml"))
     assert "ShootFromDistance" in robot.hsm.behaviors
     assert robot.hsm.actuators["gait"].fusion.kind == "priority"
@@ -59,11 +61,15 @@ def test_guide_example_team_loads_ticks_and_shoots_early():
     # example's ShootFromDistance already votes to kick.
     import math
     from behaviors.soccer import Obstacle
+
     def s(t):
-        return SoccerSensors(now=t, me=RobotId("home_2", "home", 2),
-                             ball=BallBelief(True, 1.0, (0.15, 0.05), seconds_since_seen=0.0),
-                             pose=PoseBelief(2.5, 0.0, math.radians(-10), 0.9),
-                             obstacles=(Obstacle((0.6, 0.9), team_is_mine=False),))
+        return SoccerSensors(
+            now=t,
+            me=RobotId("home_2", "home", 2),
+            ball=BallBelief(True, 1.0, (0.15, 0.05), seconds_since_seen=0.0),
+            pose=PoseBelief(2.5, 0.0, math.radians(-10), 0.9),
+            obstacles=(Obstacle((0.6, 0.9), team_is_mine=False),),
+        )
 
     default = build_soccer_robot()
     kicks_ex, kicks_def = [], []
@@ -78,27 +84,51 @@ def test_guide_example_team_loads_ticks_and_shoots_early():
 def test_example_plugin_rejects_unknown_plugin_keys(tmp_path):
     text = open(os.path.join(EXAMPLES, "long_shot.toml")).read().replace("max_range", "max_rnage")
     p = tmp_path / "t.toml"
-    p.write_text(text.replace('plugin = "shoot_from_distance.py"',
-                              f'plugin = "{os.path.join(EXAMPLES, "shoot_from_distance.py")}"'))
+    p.write_text(
+        text.replace(
+            'plugin = "shoot_from_distance.py"', f'plugin = "{os.path.join(EXAMPLES, "shoot_from_distance.py")}"'
+        )
+    )
     with pytest.raises(ValueError, match="unknown key 'max_rnage' in \\[plugin\\]"):
         build_soccer_robot(str(p))
 
 
 @pytest.mark.parametrize("fmt,marker", [("text", "Attacker"), ("dot", "digraph HSM"), ("mermaid", "flowchart TD")])
 def test_hsm_graph_prints_the_whole_hierarchy(fmt, marker):
-    out = subprocess.run([sys.executable, "-m", "matches.cli", "hsm-graph", "--format", fmt],
-                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    out = subprocess.run(
+        [sys.executable, "-m", "matches.cli", "hsm-graph", "--format", fmt],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert out.returncode == 0, out.stderr
     assert marker in out.stdout
-    for name in ("Game", "Team", "Attacker", "Supporter", "Defender", "Goalie", "WalkToBall",
-                 "TrackBall", "AvoidObstacle", "SearchBall", "LineUpForKick", "KickBall"):
+    for name in (
+        "Game",
+        "Team",
+        "Attacker",
+        "Supporter",
+        "Defender",
+        "Goalie",
+        "WalkToBall",
+        "TrackBall",
+        "AvoidObstacle",
+        "SearchBall",
+        "LineUpForKick",
+        "KickBall",
+    ):
         assert name in out.stdout, name
 
 
 def test_hsm_graph_of_the_example_team_shows_the_new_behavior_in_lineup():
-    out = subprocess.run([sys.executable, "-m", "matches.cli", "hsm-graph", "--team",
-                          os.path.join(EXAMPLES, "long_shot.toml")],
-                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    out = subprocess.run(
+        [sys.executable, "-m", "matches.cli", "hsm-graph", "--team", os.path.join(EXAMPLES, "long_shot.toml")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert out.returncode == 0, out.stderr
     text = out.stdout
     assert "gait (priority)" in text

@@ -1,22 +1,25 @@
 """Game-state behaviors: READY walks to the formation, SET stands, penalized waits, fallen yields."""
+
 import math
 
-from behaviors.soccer import (BallBelief, GameInfo, MotionInfo, PoseBelief, RobotId, SoccerSensors,
-                              build_soccer_robot)
+from behaviors.soccer import BallBelief, GameInfo, MotionInfo, PoseBelief, RobotId, SoccerSensors, build_soccer_robot
 
 
 def at(phase, pose, number=2, **game):
-    return SoccerSensors(me=RobotId(f"home_{number}", "home", number), pose=PoseBelief(*pose, confidence=0.9),
-                         game=GameInfo(phase=phase, **game))
+    return SoccerSensors(
+        me=RobotId(f"home_{number}", "home", number),
+        pose=PoseBelief(*pose, confidence=0.9),
+        game=GameInfo(phase=phase, **game),
+    )
 
 
 def test_ready_walks_toward_the_kickoff_formation():
     robot = build_soccer_robot()
-    formation = robot.config.formation.ours[1]            # player 2, our kick-off
+    formation = robot.config.formation.ours[1]  # player 2, our kick-off
     pose = (-3.0, 2.0, 0.0)
     start = math.dist(pose[:2], formation)
     t = 0.0
-    for _ in range(600):                                   # 30 s of READY, integrating the gait
+    for _ in range(600):  # 30 s of READY, integrating the gait
         cmd = robot.tick(at("READY", pose, kicking_team_is_us=True), t)
         vx, vy, wz = cmd.gait
         c, s = math.cos(pose[2]), math.sin(pose[2])
@@ -38,11 +41,12 @@ def test_formation_depends_on_who_kicks_off():
 def test_set_stands_and_watches_playing_plays():
     robot = build_soccer_robot()
     ball = BallBelief(True, 1.0, (1.0, 0.5), seconds_since_seen=0.0)
-    s = SoccerSensors(me=RobotId("home_2", "home", 2), ball=ball, pose=PoseBelief(-1, 0, 0, 0.9),
-                      game=GameInfo(phase="SET"))
+    s = SoccerSensors(
+        me=RobotId("home_2", "home", 2), ball=ball, pose=PoseBelief(-1, 0, 0, 0.9), game=GameInfo(phase="SET")
+    )
     cmd = robot.tick(s, 0.0)
     assert cmd.result.state_of("Game") == "Set" and cmd.gait == (0.0, 0.0, 0.0)
-    assert cmd.head.yaw > 0.3                               # TrackBall, not the sweep
+    assert cmd.head.yaw > 0.3  # TrackBall, not the sweep
     cmd = robot.tick(SoccerSensors(me=s.me, ball=ball, pose=s.pose, game=GameInfo(phase="PLAYING")), 0.05)
     assert cmd.result.state_of("Game") == "Playing" and cmd.role == "Attacker"
 
@@ -54,8 +58,8 @@ def test_common_head_sweep_applies_when_nobody_tracks():
         cmd = robot.tick(at("PLAYING", (-1.0, 0.0, 0.0)), i * 0.05)
         yaws.append(cmd.head.yaw)
         owner = [c.behavior for c in cmd.result.fusion["head"].trace if c.outcome == "used"]
-        assert owner == ["Game"]                             # defined once, at the top
-    assert max(yaws) > 1.0 and min(yaws) < -1.0              # sweeps across the pan range
+        assert owner == ["Game"]  # defined once, at the top
+    assert max(yaws) > 1.0 and min(yaws) < -1.0  # sweeps across the pan range
 
 
 def test_penalized_waits_then_resumes():
@@ -84,6 +88,7 @@ def test_finished_and_initial_stand():
 
 def test_drill_robot_with_fixed_role_plays_attacker_even_as_player_one():
     import pytest
+
     robot = build_soccer_robot(role="Attacker")
     cmd = robot.tick(SoccerSensors(me=RobotId("home_1", "home", 1)), 0.0)
     assert cmd.role == "Attacker" and cmd.result.state_of("Attacker") == "SearchBall"

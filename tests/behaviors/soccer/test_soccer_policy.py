@@ -1,11 +1,11 @@
 """PolicyBehavior: a callable observation -> action as a behavior, and a team TOML's [policies]."""
+
 import os
 
 import pytest
 
 from behaviors import HSM, Behavior, Command, ControlState, Policy
-from behaviors.soccer import (BallBelief, PolicyBehavior, SoccerSensors, TeamConfig, actuator_set,
-                              build_soccer_robot)
+from behaviors.soccer import BallBelief, PolicyBehavior, SoccerSensors, TeamConfig, actuator_set, build_soccer_robot
 from behaviors.soccer.observation import INDEX, OBSERVATION, observe
 from behaviors.soccer.policy import decode_action
 from behaviors.soccer.sensors import DEFAULT_KICKS
@@ -73,19 +73,30 @@ def _team(tmp_path, text):
     return str(p)
 
 
-@pytest.mark.parametrize("text, message", [
-    ('[policies]\nWalkToBall = "m:f"\n', "is not 'Behavior.State.SubBehavior'"),
-    ('[policies]\n"Attacker.ApproachBall.WalkToBall" = "no_colon"\n', "is not 'module:callable'"),
-    ('[policies]\n"Atacker.ApproachBall.WalkToBall" = "matches.learn.policies:walk_to_ball"\n',
-     "no behavior 'Atacker'"),
-    ('[policies]\n"Attacker.Approach.WalkToBall" = "matches.learn.policies:walk_to_ball"\n',
-     "has no state 'Approach'; its states: SearchBall, ApproachBall"),
-    ('[policies]\n"Attacker.ApproachBall.Dribble" = "matches.learn.policies:walk_to_ball"\n',
-     "does not activate 'Dribble'; it activates WalkToBall, TrackBall, AvoidObstacle"),
-    ('[policies]\n"Attacker.ApproachBall.WalkToBall" = "matches.learn.policies:nothing"\n',
-     "has no callable 'nothing'"),
-    ('[policies]\n"Attacker.ApproachBall.WalkToBall" = "no_such_module_x:f"\n', "cannot import"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ('[policies]\nWalkToBall = "m:f"\n', "is not 'Behavior.State.SubBehavior'"),
+        ('[policies]\n"Attacker.ApproachBall.WalkToBall" = "no_colon"\n', "is not 'module:callable'"),
+        (
+            '[policies]\n"Atacker.ApproachBall.WalkToBall" = "matches.learn.policies:walk_to_ball"\n',
+            "no behavior 'Atacker'",
+        ),
+        (
+            '[policies]\n"Attacker.Approach.WalkToBall" = "matches.learn.policies:walk_to_ball"\n',
+            "has no state 'Approach'; its states: SearchBall, ApproachBall",
+        ),
+        (
+            '[policies]\n"Attacker.ApproachBall.Dribble" = "matches.learn.policies:walk_to_ball"\n',
+            "does not activate 'Dribble'; it activates WalkToBall, TrackBall, AvoidObstacle",
+        ),
+        (
+            '[policies]\n"Attacker.ApproachBall.WalkToBall" = "matches.learn.policies:nothing"\n',
+            "has no callable 'nothing'",
+        ),
+        ('[policies]\n"Attacker.ApproachBall.WalkToBall" = "no_such_module_x:f"\n', "cannot import"),
+    ],
+)
 def test_bad_policies_entries_name_the_problem(tmp_path, text, message):
     with pytest.raises(ValueError, match=message):
         build_soccer_robot(TeamConfig.load(_team(tmp_path, text)))

@@ -1,9 +1,9 @@
 """Role assignment: exclusive, stable under noise, robust to fallen / penalized / missing robots."""
+
 import math
 import random
 
-from behaviors.soccer import (BallBelief, PoseBelief, RobotId, SoccerSensors, TeammateInfo,
-                              build_soccer_robot)
+from behaviors.soccer import BallBelief, PoseBelief, RobotId, SoccerSensors, TeammateInfo, build_soccer_robot
 from behaviors.soccer.geometry import field_to_robot
 
 BALL = (0.5, 0.3)
@@ -13,9 +13,9 @@ class Team:
     """Three robots of one team exchanging messages every tick (optionally with noisy sensing)."""
 
     def __init__(self, poses, noise=0.0, seed=0):
-        self.poses = dict(poses)                   # number -> field pose
+        self.poses = dict(poses)  # number -> field pose
         self.robots = {n: build_soccer_robot() for n in self.poses}
-        self.inbox = {}                            # number -> TeamMessageOut
+        self.inbox = {}  # number -> TeamMessageOut
         self.fallen, self.penalized, self.silent = set(), set(), set()
         self.rng, self.noise = random.Random(seed), noise
         self.roles = {}
@@ -24,15 +24,34 @@ class Team:
         rel = field_to_robot(self.poses[n], BALL)
         k = 1.0 + self.rng.gauss(0.0, self.noise)
         ball = BallBelief(True, 1.0, (rel[0] * k, rel[1] * k), BALL, seconds_since_seen=0.0)
-        team = tuple(TeammateInfo(m.name, m.number, m.pose_field, m.pose_confidence, m.ball_field,
-                                  m.ball_confidence, m.time_to_ball_s, m.role, m.fallen, m.penalized,
-                                  age_s=99.0 if num in self.silent else 0.1)
-                     for num, m in self.inbox.items() if num != n)
+        team = tuple(
+            TeammateInfo(
+                m.name,
+                m.number,
+                m.pose_field,
+                m.pose_confidence,
+                m.ball_field,
+                m.ball_confidence,
+                m.time_to_ball_s,
+                m.role,
+                m.fallen,
+                m.penalized,
+                age_s=99.0 if num in self.silent else 0.1,
+            )
+            for num, m in self.inbox.items()
+            if num != n
+        )
         from behaviors.soccer import GameInfo, MotionInfo
-        return SoccerSensors(now=t, me=RobotId(f"home_{n}", "home", n), ball=ball,
-                             pose=PoseBelief(*self.poses[n], confidence=0.9), team=team,
-                             game=GameInfo(penalized=n in self.penalized),
-                             motion=MotionInfo(state="fallen" if n in self.fallen else "walking"))
+
+        return SoccerSensors(
+            now=t,
+            me=RobotId(f"home_{n}", "home", n),
+            ball=ball,
+            pose=PoseBelief(*self.poses[n], confidence=0.9),
+            team=team,
+            game=GameInfo(penalized=n in self.penalized),
+            motion=MotionInfo(state="fallen" if n in self.fallen else "walking"),
+        )
 
     def tick(self, t):
         out = {n: r.tick(self.sensors(n, t), t) for n, r in self.robots.items()}
@@ -71,7 +90,7 @@ def test_never_two_attackers_for_long_when_both_race_for_the_ball():
 
 
 def test_roles_do_not_flap_under_noise():
-    poses = {1: (-4.0, 0.0, 0.0), 2: (-0.5, 0.3, 0.0), 3: (-0.4, -0.2, 0.0)}   # nearly equal
+    poses = {1: (-4.0, 0.0, 0.0), 2: (-0.5, 0.3, 0.0), 3: (-0.4, -0.2, 0.0)}  # nearly equal
     team = Team(poses, noise=0.08, seed=2)
     _, hist = run(team, 30.0)
     changes = sum(1 for a, b in zip(hist, hist[1:]) for n in a if a[n] != b[n])
@@ -84,7 +103,7 @@ def test_fallen_teammate_loses_its_role_and_gets_it_back_when_up():
     assert team.roles[2] == "Attacker"
     team.fallen.add(2)
     _, hist = run(team, 2.0, t0=1.0)
-    assert team.roles[2] is None                     # fallen: plays no role
+    assert team.roles[2] is None  # fallen: plays no role
     assert team.roles[3] == "Attacker"
     team.fallen.clear()
     run(team, 2.0, t0=3.0)
@@ -107,7 +126,7 @@ def test_penalized_robot_waits_and_its_role_is_taken():
 def test_missing_teammate_is_replaced():
     team = Team(POSES)
     run(team, 1.0)
-    team.silent.add(2)                               # its messages are stale now
+    team.silent.add(2)  # its messages are stale now
     for i in range(10):
         team.tick(1.0 + 0.1 * i)
     assert team.roles[3] == "Attacker"

@@ -1,6 +1,5 @@
 """The pitch, goals, ball and 3v3 world follow the KidSize rules."""
 
-
 import mujoco
 import numpy as np
 import pytest
@@ -66,12 +65,12 @@ def _roll_distance(speed: float) -> float:
     ball = model.body("ball").id
     r = model.geom_size[model.geom("ball").id][0]
     adr = model.jnt_dofadr[model.joint("ball_root").id]
-    data.qvel[adr:adr + 3] = [speed, 0, 0]
-    data.qvel[adr + 3:adr + 6] = [0, speed / r, 0]  # rolling, not sliding
+    data.qvel[adr : adr + 3] = [speed, 0, 0]
+    data.qvel[adr + 3 : adr + 6] = [0, speed / r, 0]  # rolling, not sliding
     start = data.xpos[ball].copy()
     for _ in range(int(20 / model.opt.timestep)):
         mujoco.mj_step(model, data)
-        if np.linalg.norm(data.qvel[adr:adr + 3]) < 0.005:
+        if np.linalg.norm(data.qvel[adr : adr + 3]) < 0.005:
             break
     return float(np.linalg.norm(data.xpos[ball][:2] - start[:2]))
 
@@ -85,7 +84,7 @@ def test_net_stops_the_ball():
     world = build_world(WorldConfig(teams=(), ball_xy=(4.0, 0.0)))
     model, data = world.model, world.make_data()
     adr = model.jnt_dofadr[model.joint("ball_root").id]
-    data.qvel[adr:adr + 3] = [4.0, 0, 0]
+    data.qvel[adr : adr + 3] = [4.0, 0, 0]
     for _ in range(int(3 / model.opt.timestep)):
         mujoco.mj_step(model, data)
     x = data.xpos[model.body("ball").id][0]

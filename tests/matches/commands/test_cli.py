@@ -10,8 +10,9 @@ from matches.cli import COMMANDS, main
 
 
 def test_help_lists_every_subcommand():
-    out = subprocess.run([sys.executable, "-m", "matches.cli", "--help"], capture_output=True, text=True,
-                         check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-m", "matches.cli", "--help"], capture_output=True, text=True, check=True
+    ).stdout
     for name in COMMANDS:
         assert name.replace("_", "-") in out
 
@@ -60,8 +61,14 @@ def _fake_matches(monkeypatch) -> list:
 
     def fake_run_match(setup):
         setups.append(setup)
-        return {"score": {}, "sim_seconds": 1.0, "wall_seconds": 1.0, "real_time_factor": 1.0,
-                "partial": False, "interrupted": None}
+        return {
+            "score": {},
+            "sim_seconds": 1.0,
+            "wall_seconds": 1.0,
+            "real_time_factor": 1.0,
+            "partial": False,
+            "interrupted": None,
+        }
 
     monkeypatch.setattr("matches.play.match.run_match", fake_run_match)
     return setups
@@ -88,8 +95,10 @@ def test_match_length_flags_halves_and_conflicts(tmp_path, capsys, monkeypatch):
     setups = _fake_matches(monkeypatch)
     base = ["match", "--no-report", "--no-rerun"]
     assert main([*base, "--out", str(tmp_path / "a"), "--halves", "2"]) == 0
-    assert main([*base, "--out", str(tmp_path / "b"), "--halves", "2", "--half-seconds", "20",
-                 "--half-time-seconds", "2"]) == 0
+    assert (
+        main([*base, "--out", str(tmp_path / "b"), "--halves", "2", "--half-seconds", "20", "--half-time-seconds", "2"])
+        == 0
+    )
     assert main([*base, "--out", str(tmp_path / "c"), "--seconds", "7"]) == 0
     two, short, one = setups
     assert two.referee_config().half_seconds == 600 and two.referee_config().halves == 2
@@ -97,10 +106,12 @@ def test_match_length_flags_halves_and_conflicts(tmp_path, capsys, monkeypatch):
     assert short.sim_seconds() > short.planned_seconds() == 2 * (5 + 1 + 20) + 2
     assert one.half_seconds is None and one.sim_seconds() == 7
     capsys.readouterr()
-    for bad, says in ((["--halves", "2", "--seconds", "30"], "with --halves 2 give --half-seconds"),
-                      (["--seconds", "30", "--half-seconds", "20"], "not both"),
-                      (["--half-time-seconds", "3"], "needs --halves 2"),
-                      (["--halves", "2", "--half-seconds", "-1"], "--half-seconds must be positive")):
+    for bad, says in (
+        (["--halves", "2", "--seconds", "30"], "with --halves 2 give --half-seconds"),
+        (["--seconds", "30", "--half-seconds", "20"], "not both"),
+        (["--half-time-seconds", "3"], "needs --halves 2"),
+        (["--halves", "2", "--half-seconds", "-1"], "--half-seconds must be positive"),
+    ):
         assert main([*base, "--out", str(tmp_path / "bad"), *bad]) == 2
         err = capsys.readouterr().err
         assert says in err and "Traceback" not in err and len(err.strip().splitlines()) == 1

@@ -12,10 +12,14 @@ from matches.cli import main
 #: Each command with the function that would start its simulation (patched to record a call).
 COMMANDS = {
     "match": ("matches.play.match.run_match", ["match", "--seconds", "1", "--perception", "oracle"]),
-    "tournament": ("matches.experiments.tournament.run_tournament",
-                   ["tournament", "--matches", "1", "--seconds", "1", "--perception", "oracle"]),
-    "ablation": ("matches.experiments.ablation.run_ablation",
-                 ["ablation", "--matches", "1", "--seconds", "1", "--perception", "oracle"]),
+    "tournament": (
+        "matches.experiments.tournament.run_tournament",
+        ["tournament", "--matches", "1", "--seconds", "1", "--perception", "oracle"],
+    ),
+    "ablation": (
+        "matches.experiments.ablation.run_ablation",
+        ["ablation", "--matches", "1", "--seconds", "1", "--perception", "oracle"],
+    ),
 }
 QUICK_MATCH = ["match", "--seconds", "1", "--seed", "1", "--perception", "oracle", "--no-rerun", "--no-report"]
 

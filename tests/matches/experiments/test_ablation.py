@@ -8,8 +8,18 @@ import random
 
 import pytest
 
-from behaviors import (HSM, Behavior, ControlState, HierarchyError, Policy, Priority, Superposition, Threshold,
-                       Transition, VirtualActuator)
+from behaviors import (
+    HSM,
+    Behavior,
+    ControlState,
+    HierarchyError,
+    Policy,
+    Priority,
+    Superposition,
+    Threshold,
+    Transition,
+    VirtualActuator,
+)
 from behaviors.engine.conditions import after
 from behaviors.soccer import build_soccer_robot
 from behaviors.soccer.actuators import actuator_set
@@ -25,10 +35,31 @@ FILES = {v.name: v.path() for v in VARIANTS}
 
 #: ablation.json keys: the contract with the HTML report (matches/report/stats_report.py)
 TOP_KEYS = {"kind", "opponent", "perception", "match_seconds", "seeds", "workers", "wall_seconds", "variants"}
-FIGURES = {"goals_for", "goals_against", "falls", "robot_contacts", "flip_flops_per_min",
-           "role_changes_per_min", "behavior_cpu_ms_per_tick", "active_behaviors_per_tick"} | set(SUMMARY_FIGURES)
-VARIANT_KEYS = {"name", "description", "team_file", "matches", "failed", "wins", "draws", "losses", "win_rate",
-                "draw_rate", "loss_rate", "total_behaviors", "goalless_matches"} | FIGURES
+FIGURES = {
+    "goals_for",
+    "goals_against",
+    "falls",
+    "robot_contacts",
+    "flip_flops_per_min",
+    "role_changes_per_min",
+    "behavior_cpu_ms_per_tick",
+    "active_behaviors_per_tick",
+} | set(SUMMARY_FIGURES)
+VARIANT_KEYS = {
+    "name",
+    "description",
+    "team_file",
+    "matches",
+    "failed",
+    "wins",
+    "draws",
+    "losses",
+    "win_rate",
+    "draw_rate",
+    "loss_rate",
+    "total_behaviors",
+    "goalless_matches",
+} | FIGURES
 
 
 def differences(config: TeamConfig) -> dict:
@@ -54,12 +85,17 @@ def test_variant_files_ship_with_the_package_and_differ_from_the_default_in_one_
         assert team.behavior.team.name == name
     assert differences(teams["hsm_fusion"].behavior) == {}
     assert differences(teams["arbitration_only"].behavior) == {
-        "actuators": {"gait": {"fusion": {"type": "priority"}},
-                      "kick": {"fusion": {"type": "priority", "ballots": True}}}}
-    assert differences(teams["flat_fusion"].behavior) == {"engine": dataclasses.replace(
-        TeamConfig().engine, hierarchy="flat")}
-    assert differences(teams["no_hysteresis"].behavior) == {"engine": dataclasses.replace(
-        TeamConfig().engine, hysteresis="off")}
+        "actuators": {
+            "gait": {"fusion": {"type": "priority"}},
+            "kick": {"fusion": {"type": "priority", "ballots": True}},
+        }
+    }
+    assert differences(teams["flat_fusion"].behavior) == {
+        "engine": dataclasses.replace(TeamConfig().engine, hierarchy="flat")
+    }
+    assert differences(teams["no_hysteresis"].behavior) == {
+        "engine": dataclasses.replace(TeamConfig().engine, hysteresis="off")
+    }
 
 
 def test_unknown_engine_values_name_the_key_and_the_choices():
@@ -100,8 +136,10 @@ def test_arbitration_only_fuses_the_gait_winner_take_all_and_the_default_superpo
 
 def test_winner_take_all_kick_takes_the_winners_best_scored_kick():
     kick = Behavior.leaf("KickBall", {"kick": lambda s, c: {"left_forward": 1.2, "right_forward": 1.9}})
-    hsm = HSM(Behavior("Kick", [ControlState("K", activates=[kick])]),
-              actuator_set(load_team_file(FILES["arbitration_only"]).behavior))
+    hsm = HSM(
+        Behavior("Kick", [ControlState("K", activates=[kick])]),
+        actuator_set(load_team_file(FILES["arbitration_only"]).behavior),
+    )
     assert hsm.tick({}, 0.0).commands["kick"] == "right_forward"
     assert Priority(ballots=True).fuse("kick", [], None).command is None
 
@@ -123,14 +161,27 @@ def tree() -> Behavior:
     """Root alternates A (activating Walk) and B (activating a counting FSA and Turn) every 0.1 s."""
     walk = Behavior.leaf("Walk", {"gait": (0.1, 0.0, 0.0)})
     turn = Behavior.leaf("Turn", {"gait": (0.0, 0.0, 0.3)})
-    counter = Behavior("Counter", [ControlState("One", transitions=[Transition("Two", after(0.05), name="t1")]),
-                                   ControlState("Two", transitions=[Transition("Done", after(0.05), name="t2")]),
-                                   ControlState("Done", final=True)])
-    return Behavior("Root", [
-        ControlState("A", activates=[walk], policies={"gait": (0.0, 0.1, 0.0)},
-                     transitions=[Transition("B", after(0.1), name="to B")]),
-        ControlState("B", activates=[counter, turn], transitions=[Transition("A", after(0.1), name="to A")])],
-        writes=("gait",))
+    counter = Behavior(
+        "Counter",
+        [
+            ControlState("One", transitions=[Transition("Two", after(0.05), name="t1")]),
+            ControlState("Two", transitions=[Transition("Done", after(0.05), name="t2")]),
+            ControlState("Done", final=True),
+        ],
+    )
+    return Behavior(
+        "Root",
+        [
+            ControlState(
+                "A",
+                activates=[walk],
+                policies={"gait": (0.0, 0.1, 0.0)},
+                transitions=[Transition("B", after(0.1), name="to B")],
+            ),
+            ControlState("B", activates=[counter, turn], transitions=[Transition("A", after(0.1), name="to A")]),
+        ],
+        writes=("gait",),
+    )
 
 
 def test_flat_mode_ticks_every_behaviour_every_tick_and_fuses_all_requests():
@@ -155,8 +206,15 @@ def test_flat_mode_ticks_every_behaviour_every_tick_and_fuses_all_requests():
 def test_flat_fusion_team_runs_all_its_behaviours_in_a_match(tmp_path):
     from matches.play.match import MatchSetup, run_match
 
-    setup = MatchSetup(seconds=2.0, seed=3, perception="oracle", rerun=False, out_dir=str(tmp_path),
-                       home=load_team_file(FILES["flat_fusion"]), away=load_team_file(None))
+    setup = MatchSetup(
+        seconds=2.0,
+        seed=3,
+        perception="oracle",
+        rerun=False,
+        out_dir=str(tmp_path),
+        home=load_team_file(FILES["flat_fusion"]),
+        away=load_team_file(None),
+    )
     result = run_match(setup)
     n = build_soccer_robot().total_behaviors  # every behaviour reachable from the root
     home, away = result["teams"]["home"], result["teams"]["away"]
@@ -175,8 +233,13 @@ def test_flat_fusion_team_runs_all_its_behaviours_in_a_match(tmp_path):
 
 def flips(hysteresis: bool) -> int:
     close = Threshold("close", lambda s, c: s["d"], enter_below=0.4, leave_above=0.6)
-    b = Behavior("B", [ControlState("Far", transitions=[Transition("Near", close)]),
-                       ControlState("Near", transitions=[Transition("Far", ~close)])])
+    b = Behavior(
+        "B",
+        [
+            ControlState("Far", transitions=[Transition("Near", close)]),
+            ControlState("Near", transitions=[Transition("Far", ~close)]),
+        ],
+    )
     hsm = HSM(b, [], hysteresis=hysteresis)
     rng = random.Random(7)
     for k in range(1000):  # 1 -> 0 -> 1 over 20 s, with noise wider than the midpoint's margin
@@ -226,16 +289,36 @@ def fake_match(job: MatchJob) -> dict:
     os.makedirs(job.out_dir, exist_ok=True)
     with open(os.path.join(job.out_dir, "played"), "a") as fh:
         fh.write("x")
-    teams = {side: {"falls": 0, "robot_contacts": job.seed, "flip_flops_per_minute": 1.0,
-                    "role_changes_per_minute": 0.5, "behavior_cpu_ms_per_tick": 0.2 if flat and side == "home"
-                    else 0.1, "active_behaviors_per_tick": 22.0 if flat and side == "home" else 7.0,
-                    "total_behaviors": 22} for side in ("home", "away")}
+    teams = {
+        side: {
+            "falls": 0,
+            "robot_contacts": job.seed,
+            "flip_flops_per_minute": 1.0,
+            "role_changes_per_minute": 0.5,
+            "behavior_cpu_ms_per_tick": 0.2 if flat and side == "home" else 0.1,
+            "active_behaviors_per_tick": 22.0 if flat and side == "home" else 7.0,
+            "total_behaviors": 22,
+        }
+        for side in ("home", "away")
+    }
     play = {key: float(job.seed) for key in SUMMARY_FIGURES}
-    result = {"seed": job.seed, "partial": False, "score": {"home": int(flat), "away": 0}, "play": play,
-              "robots": {"home_1": {"falls": 1}, "away_1": {"falls": 0}}, "teams": teams,
-              "real_time_factor": 1.0, "sim_seconds": job.seconds, "wall_seconds": 1.0,
-              "config": {"seconds": job.seconds, "perception": job.perception, "home": {"source": job.home},
-                         "away": {"source": "default"}}}
+    result = {
+        "seed": job.seed,
+        "partial": False,
+        "score": {"home": int(flat), "away": 0},
+        "play": play,
+        "robots": {"home_1": {"falls": 1}, "away_1": {"falls": 0}},
+        "teams": teams,
+        "real_time_factor": 1.0,
+        "sim_seconds": job.seconds,
+        "wall_seconds": 1.0,
+        "config": {
+            "seconds": job.seconds,
+            "perception": job.perception,
+            "home": {"source": job.home},
+            "away": {"source": "default"},
+        },
+    }
     write_json_atomic(os.path.join(job.out_dir, "result.json"), result)
     from matches.experiments.tournament import record_of
 
@@ -253,7 +336,11 @@ def test_ablation_writes_the_schema_and_a_table_and_resumes(tmp_path):
     assert on_disk == json.loads(json.dumps(doc))
     assert set(on_disk) == TOP_KEYS
     assert (on_disk["kind"], on_disk["opponent"], on_disk["perception"], on_disk["seeds"]) == (
-        "ablation", "default", "oracle", [0, 1, 2])
+        "ablation",
+        "default",
+        "oracle",
+        [0, 1, 2],
+    )
     assert [v["name"] for v in on_disk["variants"]] == [v.name for v in VARIANTS]
     for v in on_disk["variants"]:
         assert set(v) == VARIANT_KEYS, v["name"]
@@ -287,8 +374,7 @@ def test_ablation_writes_the_schema_and_a_table_and_resumes(tmp_path):
 def test_ablation_command_end_to_end_with_real_matches(tmp_path):
     from matches.cli import main
 
-    assert main(["ablation", "--matches", "1", "--seconds", "2", "--perception", "oracle",
-                 "--out", str(tmp_path)]) == 0
+    assert main(["ablation", "--matches", "1", "--seconds", "2", "--perception", "oracle", "--out", str(tmp_path)]) == 0
     doc = json.loads((tmp_path / "ablation.json").read_text())
     assert set(doc) == TOP_KEYS and doc["match_seconds"] == 2.0
     by_name = {v["name"]: v for v in doc["variants"]}

@@ -17,22 +17,56 @@ from matches.experiments.tournament import (
     wilson_interval,
 )
 
-SUMMARY_KEYS = {"wins", "draws", "losses", "win_rate", "win_rate_ci95", "goals", "goal_difference", "falls",
-                "real_time_factor_mean", "matches_finished", "matches_failed", "failed", "per_match",
-                "skipped_finished", "wall_seconds", "config"}
+SUMMARY_KEYS = {
+    "wins",
+    "draws",
+    "losses",
+    "win_rate",
+    "win_rate_ci95",
+    "goals",
+    "goal_difference",
+    "falls",
+    "real_time_factor_mean",
+    "matches_finished",
+    "matches_failed",
+    "failed",
+    "per_match",
+    "skipped_finished",
+    "wall_seconds",
+    "config",
+}
 
 
 # ---- fake matches for the failure paths (module level: they are sent to worker processes) ---------
 
 
 def _fake_result(job: MatchJob) -> dict:
-    record = {"seed": job.seed, "home_goals": job.seed % 3, "away_goals": 1, "home_falls": 0, "away_falls": 1,
-              "real_time_factor": 2.0, "sim_seconds": job.seconds, "wall_seconds": job.seconds / 2}
-    write_json_atomic(os.path.join(job.out_dir, "result.json"), {
-        "seed": job.seed, "partial": False, "score": {"home": record["home_goals"], "away": 1},
-        "robots": {"home_1": {"falls": 0}, "away_1": {"falls": 1}}, "real_time_factor": 2.0,
-        "config": {"seconds": job.seconds, "perception": job.perception, "home": {"source": "default"},
-                   "away": {"source": "default"}}})
+    record = {
+        "seed": job.seed,
+        "home_goals": job.seed % 3,
+        "away_goals": 1,
+        "home_falls": 0,
+        "away_falls": 1,
+        "real_time_factor": 2.0,
+        "sim_seconds": job.seconds,
+        "wall_seconds": job.seconds / 2,
+    }
+    write_json_atomic(
+        os.path.join(job.out_dir, "result.json"),
+        {
+            "seed": job.seed,
+            "partial": False,
+            "score": {"home": record["home_goals"], "away": 1},
+            "robots": {"home_1": {"falls": 0}, "away_1": {"falls": 1}},
+            "real_time_factor": 2.0,
+            "config": {
+                "seconds": job.seconds,
+                "perception": job.perception,
+                "home": {"source": "default"},
+                "away": {"source": "default"},
+            },
+        },
+    )
     return record
 
 
@@ -88,8 +122,9 @@ def test_ray_backend_runs_on_a_local_ray_instance(tmp_path):
     ray = pytest.importorskip("ray")
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
-        config = TournamentConfig(matches=2, workers=2, seconds=3.0, perception="oracle", backend="ray",
-                                  out_dir=str(tmp_path))
+        config = TournamentConfig(
+            matches=2, workers=2, seconds=3.0, perception="oracle", backend="ray", out_dir=str(tmp_path)
+        )
         summary = run_tournament(config)
     finally:
         ray.shutdown()
@@ -151,31 +186,40 @@ def test_a_corrupt_or_partial_result_json_is_played_again_and_the_tournament_com
     assert "seed 3: result.json is partial" in text and "playing it again" in text
 
 
-_GOOD = {"seed": 0, "partial": False, "score": {"home": 1, "away": 0}, "robots": {"home_1": {"falls": 0}},
-         "real_time_factor": 2.0, "teams": {"home": {"falls": 0}},
-         "config": {"seconds": 1.0, "perception": "oracle", "home": {"source": "default"},
-                    "away": {"source": "default"}}}
+_GOOD = {
+    "seed": 0,
+    "partial": False,
+    "score": {"home": 1, "away": 0},
+    "robots": {"home_1": {"falls": 0}},
+    "real_time_factor": 2.0,
+    "teams": {"home": {"falls": 0}},
+    "config": {"seconds": 1.0, "perception": "oracle", "home": {"source": "default"}, "away": {"source": "default"}},
+}
 
 
-@pytest.mark.parametrize("text, why", [
-    ("", "cannot be read"),
-    ('{"seed": 0, "partial": fal', "cannot be read"),
-    ("null", "not a JSON object"),
-    ('"done"', "not a JSON object"),
-    (json.dumps({**_GOOD, "partial": True}), "is partial"),
-    (json.dumps({k: v for k, v in _GOOD.items() if k != "partial"}), "no \"partial\""),
-    (json.dumps({**_GOOD, "config": ["oracle"]}), "no readable config"),
-    (json.dumps({**_GOOD, "config": {**_GOOD["config"], "home": "default"}}), "no readable config"),
-    (json.dumps({**_GOOD, "score": {"home": "two", "away": 0}}), "unreadable figures"),
-    (json.dumps({**_GOOD, "score": [1, 0]}), "unreadable figures"),
-    (json.dumps({**_GOOD, "robots": ["home_1"]}), "unreadable figures"),
-    (json.dumps({**_GOOD, "real_time_factor": "fast"}), "unreadable figure (real_time_factor)"),
-    (json.dumps({**_GOOD, "teams": {"home": {"falls": "many"}}}), "unreadable figure (teams.home.falls)"),
-    (json.dumps({**_GOOD, "score": {"home": float("inf"), "away": 0}}), "unreadable figures"),
-])
+@pytest.mark.parametrize(
+    "text, why",
+    [
+        ("", "cannot be read"),
+        ('{"seed": 0, "partial": fal', "cannot be read"),
+        ("null", "not a JSON object"),
+        ('"done"', "not a JSON object"),
+        (json.dumps({**_GOOD, "partial": True}), "is partial"),
+        (json.dumps({k: v for k, v in _GOOD.items() if k != "partial"}), 'no "partial"'),
+        (json.dumps({**_GOOD, "config": ["oracle"]}), "no readable config"),
+        (json.dumps({**_GOOD, "config": {**_GOOD["config"], "home": "default"}}), "no readable config"),
+        (json.dumps({**_GOOD, "score": {"home": "two", "away": 0}}), "unreadable figures"),
+        (json.dumps({**_GOOD, "score": [1, 0]}), "unreadable figures"),
+        (json.dumps({**_GOOD, "robots": ["home_1"]}), "unreadable figures"),
+        (json.dumps({**_GOOD, "real_time_factor": "fast"}), "unreadable figure (real_time_factor)"),
+        (json.dumps({**_GOOD, "teams": {"home": {"falls": "many"}}}), "unreadable figure (teams.home.falls)"),
+        (json.dumps({**_GOOD, "score": {"home": float("inf"), "away": 0}}), "unreadable figures"),
+    ],
+)
 def test_resume_never_trusts_a_result_json_it_cannot_read(tmp_path, text, why):
-    job = MatchJob(seed=0, out_dir=str(tmp_path), home=None, away=None, seconds=1.0, perception="oracle",
-                   rerun=False, video=False)
+    job = MatchJob(
+        seed=0, out_dir=str(tmp_path), home=None, away=None, seconds=1.0, perception="oracle", rerun=False, video=False
+    )
     (tmp_path / "result.json").write_text(json.dumps(_GOOD))
     assert resume_state(job)[0]["home_goals"] == 1  # the good one counts as done
     (tmp_path / "result.json").write_text(text)
@@ -203,7 +247,7 @@ def test_wilson_interval_and_t_interval():
     assert wilson_interval(0, 0) is None
     assert t_quantile_975(1) == pytest.approx(12.706) and t_quantile_975(1000) == pytest.approx(1.962, abs=0.003)
     m = mean_interval([1.0, 2.0, 3.0])
-    assert m["mean"] == 2.0 and m["ci95"] == pytest.approx([2 - 4.303 / 3 ** 0.5, 2 + 4.303 / 3 ** 0.5], abs=1e-3)
+    assert m["mean"] == 2.0 and m["ci95"] == pytest.approx([2 - 4.303 / 3**0.5, 2 + 4.303 / 3**0.5], abs=1e-3)
     assert mean_interval([1.0])["ci95"] is None
 
 

@@ -1,5 +1,6 @@
 """The learning environments (matches/learn): the PettingZoo and Gymnasium APIs, determinism,
 clear option errors. Oracle perception and short matches keep them quick."""
+
 import warnings
 
 import numpy as np
@@ -88,14 +89,17 @@ def test_registered_with_gymnasium_one_robot_observes_its_beliefs_and_renders():
         env.close()
 
 
-@pytest.mark.parametrize("options, message", [
-    (dict(controlled=("home_9",)), r"unknown robot 'home_9' in controlled: this match has home_1, home_2"),
-    (dict(perception="xray"), r"unknown perception mode 'xray': pass perception= one of 'camera'"),
-    (dict(seconds=-5), r"seconds is the match length .* positive number \(e.g. seconds=60\), got -5"),
-    (dict(seconds=1.0), r"leaves no play after READY"),
-    (dict(decision_hz=500), r"decision_hz must be in \(0, 100\]"),
-    (dict(perceptoin="oracle"), r"unknown option 'perceptoin'; options: perception, seconds"),
-])
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        (dict(controlled=("home_9",)), r"unknown robot 'home_9' in controlled: this match has home_1, home_2"),
+        (dict(perception="xray"), r"unknown perception mode 'xray': pass perception= one of 'camera'"),
+        (dict(seconds=-5), r"seconds is the match length .* positive number \(e.g. seconds=60\), got -5"),
+        (dict(seconds=1.0), r"leaves no play after READY"),
+        (dict(decision_hz=500), r"decision_hz must be in \(0, 100\]"),
+        (dict(perceptoin="oracle"), r"unknown option 'perceptoin'; options: perception, seconds"),
+    ],
+)
 def test_bad_options_are_clear_errors(options, message):
     with pytest.raises(ValueError, match=message):
         learn.parallel_env(**options)

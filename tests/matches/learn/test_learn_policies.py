@@ -2,6 +2,7 @@
 random policy plays a whole 60 s episode, and a team whose Attacker approaches the ball with a
 PolicyBehavior scores against a team that stands still (oracle here; camera figures:
 tests/benchmarks/bench_learn.py score, docs/performance.md)."""
+
 import math
 import os
 
@@ -60,9 +61,14 @@ def test_an_attacker_approaching_with_a_policy_behavior_scores_against_a_standin
     from matches.play.match import MatchSetup, run_match
     from matches.play.team_file import TeamFile, load_team_file
 
-    setup = MatchSetup(seconds=180, seed=1, perception="oracle", rerun=False,
-                       home=load_team_file(os.path.join(ROOT, "docs", "examples", "policy_attacker.toml")),
-                       away=TeamFile(brain="stand"))
+    setup = MatchSetup(
+        seconds=180,
+        seed=1,
+        perception="oracle",
+        rerun=False,
+        home=load_team_file(os.path.join(ROOT, "docs", "examples", "policy_attacker.toml")),
+        away=TeamFile(brain="stand"),
+    )
     states = set()
 
     def stop(runner) -> bool:

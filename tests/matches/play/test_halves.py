@@ -10,14 +10,24 @@ from matches.play.team_file import TeamFile
 
 #: Two robots a team (a goalie and a field player), oracle, 2 x 20 s of PLAYING: ~50 simulated s.
 TWO = TeamFile(robots=2)
-HALVES = dict(perception="oracle", rerun=False, home=TWO, away=TWO, halves=2, half_seconds=20.0,
-              half_time_seconds=2.0, ready_seconds=1.0, set_seconds=1.0)
+HALVES = dict(
+    perception="oracle",
+    rerun=False,
+    home=TWO,
+    away=TWO,
+    halves=2,
+    half_seconds=20.0,
+    half_time_seconds=2.0,
+    ready_seconds=1.0,
+    set_seconds=1.0,
+)
 
 
 def test_two_halves_change_ends_and_credit_the_second_half_goal_to_the_team_attacking_it(tmp_path, goal_hook):
     teleported: list[float] = []
-    result = run_match(MatchSetup(seed=1, out_dir=str(tmp_path), **HALVES),
-                       stop_when=goal_hook(teleported, half=2, playing_s=11.0))
+    result = run_match(
+        MatchSetup(seed=1, out_dir=str(tmp_path), **HALVES), stop_when=goal_hook(teleported, half=2, playing_s=11.0)
+    )
     assert result["final_phase"] == "FINISHED" and not result["partial"]
     first, second = result["halves"]
     assert first["attacks"] == {"home": "+x", "away": "-x"} and second["attacks"] == {"home": "-x", "away": "+x"}
@@ -42,8 +52,9 @@ def test_two_halves_change_ends_and_credit_the_second_half_goal_to_the_team_atta
 
 
 def test_two_halves_are_deterministic():
-    setup = MatchSetup(seed=4, **{**HALVES, "half_seconds": 3.0, "home": TeamFile(robots=1),
-                                  "away": TeamFile(robots=1)})
+    setup = MatchSetup(
+        seed=4, **{**HALVES, "half_seconds": 3.0, "home": TeamFile(robots=1), "away": TeamFile(robots=1)}
+    )
     first, second = run_match(setup), run_match(setup)
     assert len(first["halves"]) == 2
     assert without_machine_figures(first) == without_machine_figures(second)

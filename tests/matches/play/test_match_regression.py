@@ -25,9 +25,9 @@ def _teleport_ball_once(at: float, xyz, vel=(0.0, 0.0, 0.0)):
     def hook(runner) -> bool:
         if not done and runner.data.time >= at:
             d, q, v = runner.data, runner.ball_qpos, runner.ball_qvel
-            d.qpos[q:q + 3] = xyz
-            d.qvel[v:v + 3] = vel
-            d.qvel[v + 3:v + 6] = 0
+            d.qpos[q : q + 3] = xyz
+            d.qvel[v : v + 3] = vel
+            d.qvel[v + 3 : v + 6] = 0
             done.append(True)
         return False
 
@@ -35,8 +35,9 @@ def _teleport_ball_once(at: float, xyz, vel=(0.0, 0.0, 0.0)):
 
 
 def test_goal_is_counted_exactly_once_when_the_ball_is_put_over_the_line(tmp_path):
-    setup = MatchSetup(seconds=20, seed=1, out_dir=str(tmp_path), perception="oracle", rerun=False,
-                       home=STAND, away=STAND, **QUICK)
+    setup = MatchSetup(
+        seconds=20, seed=1, out_dir=str(tmp_path), perception="oracle", rerun=False, home=STAND, away=STAND, **QUICK
+    )
     result = run_match(setup, stop_when=_teleport_ball_once(13.0, (4.5 + 0.2, 0.3, 0.0725)))
     assert result["score"] == {"home": 1, "away": 0}
     assert len(result["goals"]) == 1 and result["goals"][0]["team"] == "home"
@@ -53,14 +54,16 @@ def test_ball_out_over_the_touch_line_is_placed_back_for_a_throw_in():
         t = runner.data.time
         if 13.0 <= t < 13.02:
             d, q, v = runner.data, runner.ball_qpos, runner.ball_qvel
-            d.qpos[q:q + 3] = (1.0, 3.0 + 0.2, 0.0725)
-            d.qvel[v:v + 6] = 0
+            d.qpos[q : q + 3] = (1.0, 3.0 + 0.2, 0.0725)
+            d.qvel[v : v + 6] = 0
         if t > 13.5 and not placed:
             placed.append(runner.data.xpos[runner.ball_body].copy())
         return False
 
-    result = run_match(MatchSetup(seconds=14, seed=2, perception="oracle", rerun=False, home=STAND,
-                                  away=STAND, **QUICK), stop_when=hook)
+    result = run_match(
+        MatchSetup(seconds=14, seed=2, perception="oracle", rerun=False, home=STAND, away=STAND, **QUICK),
+        stop_when=hook,
+    )
     restarts = [e for e in result["events"] if e["kind"] == "restart"]
     assert restarts and restarts[0]["set_play"] == "THROW_IN"
     assert placed[0][:2] == pytest.approx([1.0, 3.0], abs=0.05)  # on the touch line, inside the field
@@ -85,8 +88,10 @@ def test_a_robot_whose_behavior_raises_is_removed_and_the_match_completes(tmp_pa
             runner.slots["home_2"].agent.brain = _RaisingBrain()
         return False
 
-    result = run_match(MatchSetup(seconds=8, seed=3, out_dir=str(tmp_path), perception="oracle", rerun=False,
-                                  **QUICK), stop_when=break_home_2)
+    result = run_match(
+        MatchSetup(seconds=8, seed=3, out_dir=str(tmp_path), perception="oracle", rerun=False, **QUICK),
+        stop_when=break_home_2,
+    )
     assert result["sim_seconds"] == pytest.approx(8.0, abs=0.02)
     robot = result["robots"]["home_2"]
     assert robot["removed"] and "RuntimeError: behavior bug for the test" in robot["faults"][0]
@@ -104,8 +109,9 @@ def test_a_physics_blow_up_in_one_robot_resets_it_and_the_match_completes():
             broken.append(True)
         return False
 
-    result = run_match(MatchSetup(seconds=6, seed=4, perception="oracle", rerun=False, **QUICK),
-                       stop_when=blow_up_away_3)
+    result = run_match(
+        MatchSetup(seconds=6, seed=4, perception="oracle", rerun=False, **QUICK), stop_when=blow_up_away_3
+    )
     assert result["sim_seconds"] == pytest.approx(6.0, abs=0.02)
     faults = result["robots"]["away_3"]["faults"]
     assert faults and "blow-up" in faults[0]
@@ -116,9 +122,24 @@ def test_a_physics_blow_up_in_one_robot_resets_it_and_the_match_completes():
 def _start_match(out, seconds=120):
     env = dict(os.environ, MUJOCO_GL="egl")
     return subprocess.Popen(
-        [sys.executable, "-m", "matches.cli", "match", "--seconds", str(seconds), "--seed", "1", "--out", str(out),
-         "--perception", "oracle", "--video"],
-        env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        [
+            sys.executable,
+            "-m",
+            "matches.cli",
+            "match",
+            "--seconds",
+            str(seconds),
+            "--seed",
+            "1",
+            "--out",
+            str(out),
+            "--perception",
+            "oracle",
+            "--video",
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
     )
 
 
@@ -181,16 +202,27 @@ def test_match_writes_video_recording_and_result(tmp_path):
         assert key in result
     assert result["config"]["perception"] == "camera"
     robot = result["robots"]["home_2"]
-    for key in ("falls", "distance_walked_m", "kicks", "ball_touches", "time_per_role_s", "time_per_state_s",
-                "state_transitions", "flip_flops"):
+    for key in (
+        "falls",
+        "distance_walked_m",
+        "kicks",
+        "ball_touches",
+        "time_per_role_s",
+        "time_per_state_s",
+        "state_transitions",
+        "flip_flops",
+    ):
         assert key in robot
     video = probe_video(str(tmp_path / "match.mp4"))
     assert video["codec"] == "h264" and (video["width"], video["height"]) == (960, 540)
     assert abs(video["frames"] - 25 * result["sim_seconds"]) <= 1  # 25 fps, the whole match
     rrd = tmp_path / "match.rrd"
     assert rrd.stat().st_size > 10_000
-    stats = subprocess.run([os.path.join(os.path.dirname(sys.executable), "rerun"), "rrd", "stats", str(rrd)],
-                           capture_output=True, text=True)
+    stats = subprocess.run(
+        [os.path.join(os.path.dirname(sys.executable), "rerun"), "rrd", "stats", str(rrd)],
+        capture_output=True,
+        text=True,
+    )
     assert stats.returncode == 0, stats.stderr
 
 

@@ -13,11 +13,11 @@ DT = 0.01
 
 
 def test_a_ball_rolling_fast_enough_at_the_goal_mouth_is_on_a_shot_path():
-    assert path_reaches_goal(3.0, 0.0, 2.0, 0.0, +1.0, SPEC, R)       # 1.5 m to go, rolls ~5 m
-    assert not path_reaches_goal(3.0, 0.0, 0.5, 0.0, +1.0, SPEC, R)   # stops after ~0.3 m
-    assert not path_reaches_goal(3.0, 0.0, 2.0, 2.0, +1.0, SPEC, R)   # crosses the line wide of the post
+    assert path_reaches_goal(3.0, 0.0, 2.0, 0.0, +1.0, SPEC, R)  # 1.5 m to go, rolls ~5 m
+    assert not path_reaches_goal(3.0, 0.0, 0.5, 0.0, +1.0, SPEC, R)  # stops after ~0.3 m
+    assert not path_reaches_goal(3.0, 0.0, 2.0, 2.0, +1.0, SPEC, R)  # crosses the line wide of the post
     assert not path_reaches_goal(3.0, 0.0, -2.0, 0.0, +1.0, SPEC, R)  # away from the goal it attacks
-    assert path_reaches_goal(-3.0, 0.5, -2.0, 0.0, -1.0, SPEC, R)     # the away team attacks -x
+    assert path_reaches_goal(-3.0, 0.5, -2.0, 0.0, -1.0, SPEC, R)  # the away team attacks -x
 
 
 def _roll(tracker: PlayTracker, t0: float, seconds: float, ball, vel, touching=(), kicks=(), restart_at=None):
@@ -25,8 +25,16 @@ def _roll(tracker: PlayTracker, t0: float, seconds: float, ball, vel, touching=(
     t, x, y = t0, ball[0], ball[1]
     kicks = list(kicks)
     while t < t0 + seconds - 1e-9:
-        tracker.on_tick(t, DT, True, (x, y), vel, set(touching) if t == t0 else set(),
-                        kicks if t == t0 else [], restart_at is not None and abs(t - restart_at) < DT / 2)
+        tracker.on_tick(
+            t,
+            DT,
+            True,
+            (x, y),
+            vel,
+            set(touching) if t == t0 else set(),
+            kicks if t == t0 else [],
+            restart_at is not None and abs(t - restart_at) < DT / 2,
+        )
         x, y, t = x + vel[0] * DT, y + vel[1] * DT, round(t + DT, 6)
     return t
 
@@ -71,38 +79,47 @@ def test_play_figures_are_rates_per_ten_minutes_of_playing():
     tr = PlayTracker(SPEC, R)
     tr.playing_s = 300.0
     tr.shots = {"home": 3, "away": 1}
-    robots = [{"team": "home", "falls": 2, "kicks": 10}, {"team": "home", "falls": 0, "kicks": 4},
-              {"team": "away", "falls": 1, "kicks": 6}, {"team": "away", "falls": 1, "kicks": 0}]
-    teams = {"home": {"robot_contacts_teammates": 2, "robot_contacts_opponents": 6},
-             "away": {"robot_contacts_teammates": 4, "robot_contacts_opponents": 6}}
+    robots = [
+        {"team": "home", "falls": 2, "kicks": 10},
+        {"team": "home", "falls": 0, "kicks": 4},
+        {"team": "away", "falls": 1, "kicks": 6},
+        {"team": "away", "falls": 1, "kicks": 0},
+    ]
+    teams = {
+        "home": {"robot_contacts_teammates": 2, "robot_contacts_opponents": 6},
+        "away": {"robot_contacts_teammates": 4, "robot_contacts_opponents": 6},
+    }
     out = play_figures(tr, {"home": 2, "away": 1}, robots, teams, {"home": 1, "away": 0})
-    assert out["goals_per_10min"] == 6.0                  # 3 goals in 5 minutes
+    assert out["goals_per_10min"] == 6.0  # 3 goals in 5 minutes
     assert out["shots_per_10min"] == 8.0
-    assert out["kicks_per_robot_per_10min"] == 10.0      # 20 kicks / 4 robots / half the rate time
+    assert out["kicks_per_robot_per_10min"] == 10.0  # 20 kicks / 4 robots / half the rate time
     assert out["falls_per_robot_per_10min"] == 2.0
     assert out["teammate_contacts_per_team_per_10min"] == 6.0
-    assert out["opponent_contacts_per_10min"] == 12.0    # 6 pairs, counted once
+    assert out["opponent_contacts_per_10min"] == 12.0  # 6 pairs, counted once
     assert out["fallen_penalties"] == 1
     assert out["teams"]["home"]["goals_per_10min"] == 4.0
     assert per_ten_minutes(5, 0.0) is None
 
 
 def test_the_tournament_summary_gives_each_play_figure_a_mean_and_interval():
-    records = [{"home_goals": g, "away_goals": 0, "play": {"goals_per_10min": 2.0 * g, "idle_ball_share": 0.1}}
-               for g in (0, 1, 2)]
+    records = [
+        {"home_goals": g, "away_goals": 0, "play": {"goals_per_10min": 2.0 * g, "idle_ball_share": 0.1}}
+        for g in (0, 1, 2)
+    ]
     summary = play_summary(records)
     assert summary["goals_per_10min"]["mean"] == 2.0 and summary["goals_per_10min"]["n"] == 3
     assert summary["goals_per_10min"]["ci95"][0] < 2.0 < summary["goals_per_10min"]["ci95"][1]
     assert summary["goalless_matches"] == {"count": 1, "of": 3}
-    assert summary["shots_per_10min"]["n"] == 0           # a figure no match has: no mean
+    assert summary["shots_per_10min"]["n"] == 0  # a figure no match has: no mean
 
 
 def test_a_ball_that_leaves_the_foot_sliding_is_judged_by_the_speed_it_will_roll_at():
     """Struck without spin, the shell ball keeps 60 % of its speed once it rolls: 2 m/s from 2 m
     out rolls about 1.4 m, short of the line; the same ball rolling already reaches it."""
     from matches.play.play_figures import rolling_velocity
+
     assert rolling_velocity((2.0, 0.0), (0.0, 0.0, 0.0), R) == pytest.approx((1.2, 0.0))
-    rolling = (0.0, 2.0 / R, 0.0)                                  # topspin that matches the speed
+    rolling = (0.0, 2.0 / R, 0.0)  # topspin that matches the speed
     assert rolling_velocity((2.0, 0.0), rolling, R) == pytest.approx((2.0, 0.0))
     sliding, rolls = PlayTracker(SPEC, R), PlayTracker(SPEC, R)
     for tr, spin in ((sliding, (0.0, 0.0, 0.0)), (rolls, rolling)):

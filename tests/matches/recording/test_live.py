@@ -49,8 +49,10 @@ def _viewer_streams(browser, url: str) -> dict:
     page.wait_for_load_state("load")
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
-        canvas = page.evaluate("() => { const c = document.getElementById('the_canvas_id');"
-                               " return c ? c.getBoundingClientRect().width : 0; }")
+        canvas = page.evaluate(
+            "() => { const c = document.getElementById('the_canvas_id');"
+            " return c ? c.getBoundingClientRect().width : 0; }"
+        )
         wasm = any(u.endswith("re_viewer_bg.wasm") and s == 200 for u, s in responses)
         stream = any("MessageProxyService/ReadMessages" in u and s == 200 for u, s in responses)
         if canvas > 0 and wasm and stream:
@@ -65,10 +67,33 @@ def test_live_web_streams_the_match_to_rerun_s_web_viewer_in_a_browser(tmp_path,
     web, grpc = _free_port(), _free_port()
     out = tmp_path / "live"
     match = subprocess.Popen(
-        [sys.executable, "-m", "matches.cli", "match", "--seconds", "30", "--perception", "oracle", "--seed", "4",
-         "--live", "web", "--live-port", str(web), "--live-grpc-port", str(grpc), "--out", str(out),
-         "--no-report", "--no-log"],
-        stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True, env={**os.environ, "MUJOCO_GL": "egl"})
+        [
+            sys.executable,
+            "-m",
+            "matches.cli",
+            "match",
+            "--seconds",
+            "30",
+            "--perception",
+            "oracle",
+            "--seed",
+            "4",
+            "--live",
+            "web",
+            "--live-port",
+            str(web),
+            "--live-grpc-port",
+            str(grpc),
+            "--out",
+            str(out),
+            "--no-report",
+            "--no-log",
+        ],
+        stderr=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        text=True,
+        env={**os.environ, "MUJOCO_GL": "egl"},
+    )
     try:
         url = _read_address(match, r"live: open (http://\S+)")
         assert url.startswith(f"http://127.0.0.1:{web}/") and f"%3A{grpc}%2Fproxy" in url
@@ -85,11 +110,28 @@ def test_live_web_streams_the_match_to_rerun_s_web_viewer_in_a_browser(tmp_path,
 
 def test_view_serves_a_finished_match_s_recording_to_the_web_viewer(tmp_path, browser):
     folder = tmp_path / "played"
-    assert main(["match", "--seconds", "3", "--perception", "oracle", "--out", str(folder), "--no-report",
-                 "--no-log"]) == 0
+    assert (
+        main(["match", "--seconds", "3", "--perception", "oracle", "--out", str(folder), "--no-report", "--no-log"])
+        == 0
+    )
     web, grpc = _free_port(), _free_port()
-    view = subprocess.Popen([sys.executable, "-m", "matches.cli", "view", str(folder), "--web", "--port", str(web),
-                             "--grpc-port", str(grpc)], stdout=subprocess.PIPE, text=True, start_new_session=True)
+    view = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "matches.cli",
+            "view",
+            str(folder),
+            "--web",
+            "--port",
+            str(web),
+            "--grpc-port",
+            str(grpc),
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     try:
         url = _read_address(view, r"open (http://\S+)")
         seen = _viewer_streams(browser, url)
@@ -99,11 +141,14 @@ def test_view_serves_a_finished_match_s_recording_to_the_web_viewer(tmp_path, br
         view.wait(timeout=30)
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--live", "tv"], "give native, web"),
-    (["--live", "web", "--live-port", "80"], "between 1024 and 65535"),
-    (["--live", "web", "--live-port", "9999", "--live-grpc-port", "9999"], "give two ports"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--live", "tv"], "give native, web"),
+        (["--live", "web", "--live-port", "80"], "between 1024 and 65535"),
+        (["--live", "web", "--live-port", "9999", "--live-grpc-port", "9999"], "give two ports"),
+    ],
+)
 def test_bad_live_options_are_one_clear_line(tmp_path, capsys, args, message):
     assert main(["match", "--seconds", "2", "--out", str(tmp_path / "m"), *args]) == 2
     err = capsys.readouterr().err.strip()
@@ -115,8 +160,26 @@ def test_a_port_in_use_is_said_before_the_match_starts(tmp_path, capsys):
         held.bind(("127.0.0.1", 0))
         held.listen()
         port = held.getsockname()[1]
-        assert main(["match", "--seconds", "2", "--perception", "oracle", "--out", str(tmp_path / "m"),
-                     "--live", "web", "--live-grpc-port", str(port), "--live-port", str(_free_port())]) == 2
+        assert (
+            main(
+                [
+                    "match",
+                    "--seconds",
+                    "2",
+                    "--perception",
+                    "oracle",
+                    "--out",
+                    str(tmp_path / "m"),
+                    "--live",
+                    "web",
+                    "--live-grpc-port",
+                    str(port),
+                    "--live-port",
+                    str(_free_port()),
+                ]
+            )
+            == 2
+        )
     assert "the port is in use" in capsys.readouterr().err
     assert not (tmp_path / "m" / "result.json").exists()
 

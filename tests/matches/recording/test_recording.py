@@ -8,7 +8,11 @@ import numpy as np
 import pytest
 
 from matches.recording.camera_policy import (
-    CAMERA_POLICIES, DEFAULT_CAMERA_POLICY, CameraPolicy, CameraSampler, camera_policy,
+    CAMERA_POLICIES,
+    DEFAULT_CAMERA_POLICY,
+    CameraPolicy,
+    CameraSampler,
+    camera_policy,
 )
 from matches.recording.rerun_log import MatchRecorder, quats_xyzw
 
@@ -60,8 +64,7 @@ def test_recording_places_capsules_on_the_model_geoms(tmp_path, world_3v3):
         q = quats_xyzw(data.geom_xmat[g][None])[0]
         m = np.empty(9)
         mujoco.mju_quat2Mat(m, np.r_[q[3], q[:3]])
-        np.testing.assert_allclose(start + m.reshape(3, 3)[:, 2] * 2 * half, data.geom_xpos[g] + axis * half,
-                                   atol=1e-9)
+        np.testing.assert_allclose(start + m.reshape(3, 3)[:, 2] * 2 * half, data.geom_xpos[g] + axis * half, atol=1e-9)
 
 
 # ---- head-camera budget (issue 19: a full match's recording <= 150 MB by default) ----------------
@@ -69,8 +72,9 @@ def test_recording_places_capsules_on_the_model_geoms(tmp_path, world_3v3):
 CAMERA_HZ = 15.0  # perception.camera.CameraConfig.rate_hz
 
 
-def _kept(policy: CameraPolicy, times: list[float], robot: str = "home_1",
-          sampler: CameraSampler | None = None) -> list[float]:
+def _kept(
+    policy: CameraPolicy, times: list[float], robot: str = "home_1", sampler: CameraSampler | None = None
+) -> list[float]:
     sampler = sampler or CameraSampler(policy)
     return [t for t in times if sampler.take(robot, t)]
 
@@ -137,8 +141,17 @@ def test_a_short_camera_match_records_fewer_images_by_default_than_full(tmp_path
     counts, sizes = {}, {}
     for name in ("low", "full"):
         runners = []
-        run_match(MatchSetup(seconds=2.0, seed=1, out_dir=str(tmp_path / name), perception="camera",
-                             rerun_cameras=name, ready_seconds=1.0), on_runner=runners.append)
+        run_match(
+            MatchSetup(
+                seconds=2.0,
+                seed=1,
+                out_dir=str(tmp_path / name),
+                perception="camera",
+                rerun_cameras=name,
+                ready_seconds=1.0,
+            ),
+            on_runner=runners.append,
+        )
         counts[name] = runners[0].recorder.images_logged
         sizes[name] = (tmp_path / name / "match.rrd").stat().st_size
         assert json.loads((tmp_path / name / "result.json").read_text())["config"]["rerun_cameras"] == name

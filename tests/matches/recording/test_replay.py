@@ -20,8 +20,9 @@ from matches.play.team_file import TeamFile
 TWO = TeamFile(robots=2)
 #: 2 robots a team, oracle, 1 s READY + 1 s SET + ~13 s PLAYING, with the video (rendered from
 #: the log by its worker process) and no recording.
-SHORT = dict(perception="oracle", rerun=False, video=True, home=TWO, away=TWO, seconds=15.0, ready_seconds=1.0,
-             set_seconds=1.0)
+SHORT = dict(
+    perception="oracle", rerun=False, video=True, home=TWO, away=TWO, seconds=15.0, ready_seconds=1.0, set_seconds=1.0
+)
 
 
 @pytest.fixture(scope="module")
@@ -88,7 +89,10 @@ _PLAY = """async (src) => {
     v.muted = true;
     v.src = src;
     document.body.appendChild(v);
-    await new Promise((ok, fail) => { v.onloadeddata = ok; v.onerror = () => fail(new Error('video error ' + (v.error && v.error.code))); });
+    await new Promise((ok, fail) => {
+        v.onloadeddata = ok;
+        v.onerror = () => fail(new Error('video error ' + (v.error && v.error.code)));
+    });
     await v.play();
     await new Promise(ok => setTimeout(ok, 800));
     return {duration: v.duration, width: v.videoWidth, height: v.videoHeight, time: v.currentTime};
@@ -137,7 +141,7 @@ def test_a_killed_matchs_log_replays_up_to_its_last_whole_chunk(played, tmp_path
     torn = tmp_path / "torn"
     torn.mkdir()
     data = (folder / LOG_NAME).read_bytes()
-    (torn / LOG_NAME).write_bytes(data[:len(data) - 200])  # the last chunk torn, as by a SIGKILL
+    (torn / LOG_NAME).write_bytes(data[: len(data) - 200])  # the last chunk torn, as by a SIGKILL
     log = MatchLog(str(torn / LOG_NAME))
     whole = open_match_log(str(folder))
     assert log.truncated and 0 < log.frames_total < whole.frames_total
@@ -173,13 +177,16 @@ def test_highlights_give_a_clip_of_each_goal_linked_from_an_index(played, tmp_pa
     assert probe_video(str(copy / clip["file"]))["frames"] == clip["frames"] == 31
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--camera", "sky"], "is not a camera"),
-    (["--camera", "robot:nobody"], "no robot 'nobody'"),
-    (["--from", "5", "--to", "2"], "must be after --from"),
-    (["--from", "500", "--to", "600"], "select nothing"),
-    (["--out", "video.avi"], "ending in .mp4"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--camera", "sky"], "is not a camera"),
+        (["--camera", "robot:nobody"], "no robot 'nobody'"),
+        (["--from", "5", "--to", "2"], "must be after --from"),
+        (["--from", "500", "--to", "600"], "select nothing"),
+        (["--out", "video.avi"], "ending in .mp4"),
+    ],
+)
 def test_replay_bad_options_are_one_clear_line_and_exit_2(played, tmp_path, capsys, args, message):
     folder, _ = played
     if "--out" in args:
@@ -197,9 +204,17 @@ def test_replay_of_a_folder_without_a_log_says_why(tmp_path, capsys):
 def test_highlights_take_goals_and_shots_leaving_a_goals_own_shot_to_its_clip(tmp_path):
     from matches.recording.highlights import moments_of
 
-    (tmp_path / "result.json").write_text(json.dumps({
-        "goals": [{"t": 20.0, "team": "home", "scorer": "home_2", "half": 1}],
-        "shot_events": [{"t": 17.5, "team": "home", "robot": "home_2"}, {"t": 40.0, "team": "away", "robot": "away_2"},
-                        {"t": 19.0, "team": "away", "robot": "away_3"}]}))
+    (tmp_path / "result.json").write_text(
+        json.dumps(
+            {
+                "goals": [{"t": 20.0, "team": "home", "scorer": "home_2", "half": 1}],
+                "shot_events": [
+                    {"t": 17.5, "team": "home", "robot": "home_2"},
+                    {"t": 40.0, "team": "away", "robot": "away_2"},
+                    {"t": 19.0, "team": "away", "robot": "away_3"},
+                ],
+            }
+        )
+    )
     moments = moments_of(str(tmp_path), before_s=6.0)
     assert [(m["kind"], m["t"]) for m in moments] == [("shot", 19.0), ("goal", 20.0), ("shot", 40.0)]

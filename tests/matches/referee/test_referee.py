@@ -23,8 +23,10 @@ R = 0.0725
 
 
 def robots(fallen=()):
-    return [RobotTruth("home_1", "home", -1, 0, "home_1" in fallen),
-            RobotTruth("away_1", "away", 1, 0, "away_1" in fallen)]
+    return [
+        RobotTruth("home_1", "home", -1, 0, "home_1" in fallen),
+        RobotTruth("away_1", "away", 1, 0, "away_1" in fallen),
+    ]
 
 
 def to_playing(ref, t=0.0):
@@ -125,8 +127,7 @@ def test_goal_line_out_corner_when_defenders_touched_last_else_goal_kick():
 
 
 def test_dropped_ball_when_stuck():
-    ref = Referee(("home", "away"), RefereeConfig(half_seconds=600, ready_seconds=1, set_seconds=1,
-                                                  stuck_seconds=5))
+    ref = Referee(("home", "away"), RefereeConfig(half_seconds=600, ready_seconds=1, set_seconds=1, stuck_seconds=5))
     t = to_playing(ref)
     kinds = []
     for i in range(700):
@@ -153,8 +154,9 @@ def test_fall_counted_then_removal_after_twenty_seconds_and_return():
 
 
 def test_halves_and_finish():
-    ref = Referee(("home", "away"), RefereeConfig(half_seconds=3, halves=2, ready_seconds=1, set_seconds=1,
-                                                  half_time_seconds=1))
+    ref = Referee(
+        ("home", "away"), RefereeConfig(half_seconds=3, halves=2, ready_seconds=1, set_seconds=1, half_time_seconds=1)
+    )
     t = 0.0
     phases = []
     while ref.phase != GamePhase.FINISHED and t < 30:
@@ -215,8 +217,9 @@ def test_a_goal_over_the_plus_x_line_in_the_second_half_counts_for_the_team_now_
 
 
 def test_second_half_goal_kick_and_penalty_re_entry_follow_the_new_ends():
-    ref = Referee(("home", "away"), RefereeConfig(half_seconds=40, halves=2, ready_seconds=1, set_seconds=1,
-                                                  half_time_seconds=1))
+    ref = Referee(
+        ("home", "away"), RefereeConfig(half_seconds=40, halves=2, ready_seconds=1, set_seconds=1, half_time_seconds=1)
+    )
     t, _ = to_second_half(ref)
     out = ref.update(t, (4.5 + R + 0.05, 1.5, R), robots(), ["away_1"])  # away shoots wide of +x
     restart = next(e for e in out.events if isinstance(e, Restart))

@@ -34,19 +34,37 @@ def _match_result(seed: int = 3, with_timeline: bool = True) -> dict:
             status = "fallen" if name == "away_2" and 9.0 <= t < 11.0 else "playing"
             robots[name] = RobotSample(team, role, state, status, (x, 0.0), 0.1 * t)
         tl.sample(t, phase, (0.0, 0.0), robots)
-    robot = {"falls": 0, "distance_walked_m": 2.0, "kicks": 1, "ball_touches": 2, "robot_contacts": 0,
-             "role_changes": 0, "role_changes_per_minute": 0.0, "time_per_role_s": {"Attacker": 14.0},
-             "time_per_state_s": {}, "state_transitions": {}, "flip_flops": {"Attacker": 1}, "faults": [],
-             "removed": False}
+    robot = {
+        "falls": 0,
+        "distance_walked_m": 2.0,
+        "kicks": 1,
+        "ball_touches": 2,
+        "robot_contacts": 0,
+        "role_changes": 0,
+        "role_changes_per_minute": 0.0,
+        "time_per_role_s": {"Attacker": 14.0},
+        "time_per_state_s": {},
+        "state_transitions": {},
+        "flip_flops": {"Attacker": 1},
+        "faults": [],
+        "removed": False,
+    }
     result = {
         "score": {"home": 1, "away": 1},
         "goals": [{"t": 12.4, "team": "home", "scorer": "home_2"}, {"t": 17.0, "team": "away", "scorer": "away_2"}],
         "robots": {"home_2": {"team": "home", **robot}, "away_2": {"team": "away", **robot, "falls": 1}},
-        "events": [{"t": 0.0, "kind": "phase", "phase": "READY", "half": 1},
-                   {"t": 9.0, "kind": "fall", "robot": "away_2"},
-                   {"t": 12.4, "kind": "goal", "team": "home", "scorer": "home_2"}],
-        "final_phase": "FINISHED", "sim_seconds": 20.0, "wall_seconds": 11.0, "real_time_factor": 1.8,
-        "seed": seed, "partial": False, "interrupted": None,
+        "events": [
+            {"t": 0.0, "kind": "phase", "phase": "READY", "half": 1},
+            {"t": 9.0, "kind": "fall", "robot": "away_2"},
+            {"t": 12.4, "kind": "goal", "team": "home", "scorer": "home_2"},
+        ],
+        "final_phase": "FINISHED",
+        "sim_seconds": 20.0,
+        "wall_seconds": 11.0,
+        "real_time_factor": 1.8,
+        "seed": seed,
+        "partial": False,
+        "interrupted": None,
         "config": {"perception": "oracle", "home": {"source": "default"}, "away": {"source": "default"}},
     }
     if with_timeline:
@@ -58,13 +76,24 @@ def _tournament_dir(root) -> str:
     out = os.path.join(str(root), "tournament")
     records = []
     for seed, (h, a) in enumerate([(2, 0), (1, 1), (0, 1), (3, 1)]):
-        records.append({"seed": seed, "home_goals": h, "away_goals": a, "home_falls": seed, "away_falls": 1,
-                        "real_time_factor": 2.0, "sim_seconds": 20.0, "wall_seconds": 10.0})
+        records.append(
+            {
+                "seed": seed,
+                "home_goals": h,
+                "away_goals": a,
+                "home_falls": seed,
+                "away_falls": 1,
+                "real_time_factor": 2.0,
+                "sim_seconds": 20.0,
+                "wall_seconds": 10.0,
+            }
+        )
         result = _match_result(seed)
         result["score"] = {"home": h, "away": a}
         write_json_atomic(os.path.join(out, "matches", f"seed_{seed}", "result.json"), result)
-    summary = summarize(records, [], TournamentConfig(matches=4, seconds=20.0, perception="oracle", out_dir=out),
-                        40.0, [])
+    summary = summarize(
+        records, [], TournamentConfig(matches=4, seconds=20.0, perception="oracle", out_dir=out), 40.0, []
+    )
     write_json_atomic(os.path.join(out, "summary.json"), summary)
     return out
 
@@ -85,23 +114,46 @@ def _ablation_dir(root) -> str:
     variants = []
     for name, (w, d, lo, falls, cpu) in ABLATION_VARIANTS.items():
         n = w + d + lo
-        variants.append({
-            "name": name, "description": f"the {name} variant", "team_file": f"matches/teams/ablation/{name}.toml",
-            "matches": n, "failed": 0, "wins": w, "draws": d, "losses": lo,
-            "win_rate": _rate(w, n), "draw_rate": _rate(d, n), "loss_rate": _rate(lo, n),
-            "goals_for": mean_interval([1.0, 2.0, 0.0, 1.0]), "goals_against": mean_interval([0.0, 1.0, 1.0, 0.0]),
-            "falls": mean_interval(falls), "robot_contacts": mean_interval([4.0, 5.0, 3.0, 6.0]),
-            "flip_flops_per_min": mean_interval([0.5, 1.5, 1.0, 1.0]),
-            "role_changes_per_min": mean_interval([2.0, 3.0, 2.5, 2.5]),
-            "behavior_cpu_ms_per_tick": mean_interval(cpu), "active_behaviors_per_tick": mean_interval([9.0] * 4),
-            "total_behaviors": 31,
-            **{key: mean_interval([0.5, 1.0, 1.5, 1.0]) for key in SUMMARY_FIGURES},
-        })
+        variants.append(
+            {
+                "name": name,
+                "description": f"the {name} variant",
+                "team_file": f"matches/teams/ablation/{name}.toml",
+                "matches": n,
+                "failed": 0,
+                "wins": w,
+                "draws": d,
+                "losses": lo,
+                "win_rate": _rate(w, n),
+                "draw_rate": _rate(d, n),
+                "loss_rate": _rate(lo, n),
+                "goals_for": mean_interval([1.0, 2.0, 0.0, 1.0]),
+                "goals_against": mean_interval([0.0, 1.0, 1.0, 0.0]),
+                "falls": mean_interval(falls),
+                "robot_contacts": mean_interval([4.0, 5.0, 3.0, 6.0]),
+                "flip_flops_per_min": mean_interval([0.5, 1.5, 1.0, 1.0]),
+                "role_changes_per_min": mean_interval([2.0, 3.0, 2.5, 2.5]),
+                "behavior_cpu_ms_per_tick": mean_interval(cpu),
+                "active_behaviors_per_tick": mean_interval([9.0] * 4),
+                "total_behaviors": 31,
+                **{key: mean_interval([0.5, 1.0, 1.5, 1.0]) for key in SUMMARY_FIGURES},
+            }
+        )
     for name, seed in (("hsm_fusion", 0), ("flat_fusion", 2)):  # two of the matches' folders
         write_json_atomic(os.path.join(out, name, "matches", f"seed_{seed}", "result.json"), _match_result(seed))
-    write_json_atomic(os.path.join(out, "ablation.json"), {
-        "kind": "ablation", "opponent": "default", "perception": "camera", "match_seconds": 30.0,
-        "seeds": [0, 1, 2, 3], "workers": 2, "wall_seconds": 1234.5, "variants": variants})
+    write_json_atomic(
+        os.path.join(out, "ablation.json"),
+        {
+            "kind": "ablation",
+            "opponent": "default",
+            "perception": "camera",
+            "match_seconds": 30.0,
+            "seeds": [0, 1, 2, 3],
+            "workers": 2,
+            "wall_seconds": 1234.5,
+            "variants": variants,
+        },
+    )
     return out
 
 
@@ -278,8 +330,18 @@ def test_reports_render_in_headless_chromium(tmp_path, browser):
 def test_a_real_short_match_report_renders_with_its_video(tmp_path, browser):
     from matches.play.match import MatchSetup, run_match
 
-    run_match(MatchSetup(seconds=5, seed=2, out_dir=str(tmp_path), perception="oracle", video=True, rerun=False,
-                         ready_seconds=1.0, set_seconds=1.0))
+    run_match(
+        MatchSetup(
+            seconds=5,
+            seed=2,
+            out_dir=str(tmp_path),
+            perception="oracle",
+            video=True,
+            rerun=False,
+            ready_seconds=1.0,
+            set_seconds=1.0,
+        )
+    )
     assert main(["report", str(tmp_path)]) == 0
     result = json.load(open(tmp_path / "result.json"))
     assert {r for r in result["timeline"]["robots"]} == set(result["robots"])
