@@ -39,7 +39,7 @@ class KickRegion:
     def contains(self, x: float, y: float) -> bool:
         return self.x_min <= x <= self.x_max and self.y_min <= y <= self.y_max
 
-    def center(self) -> tuple[float, float]:
+    def centre(self) -> tuple[float, float]:
         return (self.x_min + self.x_max) / 2, (self.y_min + self.y_max) / 2
 
     def half_extents(self) -> tuple[float, float]:

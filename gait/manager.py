@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robot_models import DARWIN_OP, RobotDescription
+from robot_models.fall import FallConfig, FallDetector, FallStatus
 
-from .fall import FallConfig, FallDetector, FallStatus
 from .getup import make_getup
 from .kicks import KICK_TYPES, KickMotion, KickSolver
 from .limits import validate
@@ -208,13 +208,19 @@ class MotionManager:
             return self._motion.step(p, self.dt)
         if status is FallStatus.UPRIGHT:  # caught itself
             self._to_standing(p)
-            return self._motion.step(p, self.dt)
+            return self._running().step(p, self.dt)
         # Falling or rolling: hold a compact, arms-forward pose that protects the head.
         return make_getup("brace", self.desc).brace_pose(p)
 
+    def _running(self) -> Motion:
+        """The motion of a mode that runs one (getting up, kicking, moving to the stand pose)."""
+        assert self._motion is not None, f"mode {self.state.mode.value} runs no motion"
+        return self._motion
+
     def _getting_up(self, p: Proprioception) -> np.ndarray:
-        out = self._motion.step(p, self.dt)
-        if self._motion.done:
+        motion = self._running()
+        out = motion.step(p, self.dt)
+        if motion.done:
             if p.tilt() < self.config.fall.upright_tilt:
                 self.state.getups += 1
                 self._failed_getups = 0
@@ -249,8 +255,9 @@ class MotionManager:
         return self._motion.step(p, self.dt)
 
     def _kicking(self, p: Proprioception) -> np.ndarray:
-        out = self._motion.step(p, self.dt)
-        if self._motion.done:
+        motion = self._running()
+        out = motion.step(p, self.dt)
+        if motion.done:
             self.state.last_kick_done = self.state.kick
             self.state.kick = None
             self.state.mode = MotionMode.STANDING

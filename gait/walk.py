@@ -205,6 +205,7 @@ class WalkEngine:
                 return self.targets()
         self._maybe_replan(want_move)
         traj = self.trajectory
+        assert traj is not None  # walking: _start or _maybe_replan planned one
         self.tasks.update_tasks_from_trajectory(traj, self.t)
         self.robot.update_kinematics()
         self.solver.solve(True)
@@ -220,7 +221,8 @@ class WalkEngine:
     def _ramp(self, target: tuple[float, float, float]) -> None:
         c = self.config
         lim = (c.accel_v * self.dt, c.accel_v * self.dt, c.accel_wz * self.dt)
-        self.command = tuple(cur + min(max(tgt - cur, -m), m) for cur, tgt, m in zip(self.command, target, lim))
+        vx, vy, wz = (cur + min(max(tgt - cur, -m), m) for cur, tgt, m in zip(self.command, target, lim))
+        self.command = (vx, vy, wz)
 
     def _configure_planner(self, steps: int) -> None:
         T = self.config.step_period
@@ -275,6 +277,7 @@ class WalkEngine:
         c = self.config
         if len(supports) <= c.footstep_lookahead:
             return False
+        assert self.trajectory is not None  # only asked while a trajectory runs
         for n in range(c.footstep_lookahead, 0, -1):  # the farthest footsteps move most: they decide first
             new, old = supports[n], self.trajectory.get_next_support(self.t, n)
             # placo's Footsteps are indexed, not iterated: its iterator costs ~5 us a support

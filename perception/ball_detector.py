@@ -11,6 +11,8 @@ rejected, which keeps field lines, posts, robots and the far side out.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import functools
 import math
 from dataclasses import dataclass, field
@@ -66,9 +68,7 @@ class BallDetection:
     distance: float | None = None  # ground distance from the robot origin (m)
 
 
-def orange_mask(
-    hsv: np.ndarray, cfg: BallDetectorConfig, planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-) -> np.ndarray:
+def orange_mask(hsv: np.ndarray, cfg: BallDetectorConfig, planes: Sequence[np.ndarray] | None = None) -> np.ndarray:
     """Ball-coloured pixels. `planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller
     already has them; single-channel tests on them cost half of a three-channel inRange."""
     if planes is None:
@@ -149,10 +149,10 @@ def fit_arc(
     if counts[best] < 5:
         return None
     best_in = inliers[best]
-    cx, cy, r = _fit_circle_lsq(points[best_in])
+    cx, cy, radius = _fit_circle_lsq(points[best_in])
     ang = np.arctan2(points[best_in, 1] - cy, points[best_in, 0] - cx)
     bins = ((ang + math.pi) / (2 * math.pi) * 24).astype(int) % 24
-    return cx, cy, r, np.count_nonzero(np.bincount(bins, minlength=24)) / 24.0
+    return cx, cy, radius, np.count_nonzero(np.bincount(bins, minlength=24)) / 24.0
 
 
 class BallDetector:

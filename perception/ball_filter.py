@@ -87,6 +87,7 @@ class BallFilter:
             qm = np.diag([q * dt**3 / 3, q * dt**3 / 3, q * dt, q * dt])
             self._model = (f, f.T, qm)
             self._model_dt = dt
+        assert self._model is not None  # built above for this dt, or earlier for the same dt
         return self._model
 
     def missed(self, dt: float) -> None:

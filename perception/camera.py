@@ -18,7 +18,7 @@ import numpy as np
 from robot_models import HEAD_CAMERA
 
 if TYPE_CHECKING:
-    from .camera_rig import CameraRig
+    from .camera_rig import CameraRig, RenderTicket
 
 from .rendering import make_renderer, render_camera
 
@@ -124,7 +124,7 @@ class HeadCamera:
                 f"camera rig renders {rig.config.width}x{rig.config.height}, this camera is "
                 f"{config.width}x{config.height}"
             )
-        self._ticket = None
+        self._ticket: RenderTicket | None = None
         self._next_time: float | None = None
 
     @property

@@ -53,6 +53,7 @@ class RenderTicket:
         self._done.wait()
         if self._error is not None:
             raise RuntimeError("head-camera render failed") from self._error
+        assert self._image is not None  # set before _done, unless the render failed
         return self._image
 
 

@@ -62,7 +62,7 @@ class FieldLandmarks:
         return [(s, lab, self.post_xy(s, lab)) for s in GOAL_SIDES for lab in ("left", "right")]
 
     def line_segments(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
-        """Centre lines of the straight field markings (the centre circle is `center_circle`)."""
+        """Centre lines of the straight field markings (the centre circle is `centre_circle`)."""
         hl, hw, c = self.half_length, self.half_width, self.line_width / 2
         segs = [
             ((-hl + c, hw - c), (hl - c, hw - c)),
@@ -83,5 +83,5 @@ class FieldLandmarks:
         return segs
 
     @property
-    def center_circle_radius(self) -> float:
-        return self.pitch.center_circle_diameter / 2 - self.line_width / 2
+    def centre_circle_radius(self) -> float:
+        return self.pitch.centre_circle_diameter / 2 - self.line_width / 2

@@ -12,6 +12,8 @@ labelled pair, or of the single post seen.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import math
 from dataclasses import dataclass, field
 
@@ -103,7 +105,7 @@ def white_mask(
     hsv: np.ndarray,
     cfg: GoalDetectorConfig,
     kernel: np.ndarray | None = None,
-    planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    planes: Sequence[np.ndarray] | None = None,
 ) -> np.ndarray:
     """Achromatic pixels that are bright, or brighter than their horizontal neighbourhood.
     `planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller already has them."""
@@ -119,7 +121,7 @@ def white_mask(
     ridge = cv2.morphologyEx(value, cv2.MORPH_TOPHAT, kernel)
     bright = cv2.threshold(value, cfg.value_min - 1, 255, cv2.THRESH_BINARY)[1]
     ridge = cv2.threshold(ridge, cfg.tophat_min - 1, 255, cv2.THRESH_BINARY)[1]
-    return grey & (bright | ridge)
+    return np.bitwise_and(grey, np.bitwise_or(bright, ridge))
 
 
 def blob_mask(mask: np.ndarray, contour: np.ndarray, x: int, y: int, w: int, h: int) -> np.ndarray:
@@ -277,10 +279,10 @@ class GoalDetector:
         rn = math.hypot(rx, ry)
         if rn < 1e-6:
             return None, "degenerate"
-        center = (base[0] + 0.5 * cfg.post_diameter * rx / rn, base[1] + 0.5 * cfg.post_diameter * ry / rn)
+        centre = (base[0] + 0.5 * cfg.post_diameter * rx / rn, base[1] + 0.5 * cfg.post_diameter * ry / rn)
         cam_range = math.sqrt(rn * rn + tz * tz)
         ratio = width / (intr.fx * cfg.post_diameter / cam_range)
-        distance = math.hypot(center[0], center[1])
+        distance = math.hypot(centre[0], centre[1])
         if distance > cfg.max_range_m:
             return None, "far"
         if ratio < cfg.width_ratio_min:
@@ -291,9 +293,9 @@ class GoalDetector:
             return None, "taper"
         if ratio > cfg.width_ratio_max:
             return None, "wide"
-        if self._drifts(cols, rows_any, q, x0, u, bottom, center, width, pose, intr):
+        if self._drifts(cols, rows_any, q, x0, u, bottom, centre, width, pose, intr):
             return None, "not vertical"
-        tip = project_point(pose, intr, center[0], center[1], cfg.post_height)
+        tip = project_point(pose, intr, centre[0], centre[1], cfg.post_height)
         top_exp = max(0.0, tip[1]) if tip is not None else 0.0
         expected_h = bottom - top_exp
         if expected_h <= 0 or (bottom - top) < cfg.min_height_fraction * expected_h:
@@ -303,9 +305,9 @@ class GoalDetector:
             u=u,
             v=bottom,
             width_px=width,
-            position=center,
+            position=centre,
             distance=distance,
-            bearing=float(math.atan2(center[1], center[0])),
+            bearing=float(math.atan2(centre[1], centre[0])),
             label="unknown",
             confidence=float(max(0.05, confidence)),
         ), "post"
@@ -318,15 +320,15 @@ class GoalDetector:
         x0: int,
         u: float,
         bottom: float,
-        center: tuple[float, float],
+        centre: tuple[float, float],
         width: float,
         pose: CameraPose,
         intr: CameraIntrinsics,
     ) -> bool:
         """True when the candidate's top leans off the image of the vertical through its base."""
         cfg = self.config
-        foot = project_point(pose, intr, center[0], center[1], 0.0)
-        head = project_point(pose, intr, center[0], center[1], 0.3)
+        foot = project_point(pose, intr, centre[0], centre[1], 0.0)
+        head = project_point(pose, intr, centre[0], centre[1], 0.3)
         if foot is None or head is None or abs(head[1] - foot[1]) < 1e-6:
             return False
         slope = (head[0] - foot[0]) / (head[1] - foot[1])  # du per dv along the vertical

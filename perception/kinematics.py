@@ -45,7 +45,7 @@ class CameraPose:
         return tuple(map(tuple, self.rotation.tolist())), tuple(self.translation.tolist())
 
 
-def _tilt_rows(w: float, x: float, y: float, z: float) -> tuple[tuple[float, float, float], ...]:
+def _tilt_rows(w: float, x: float, y: float, z: float) -> tuple[tuple[float, ...], ...]:
     """Rz(-yaw) @ R(q) as three rows of floats, for a quaternion (w, x, y, z) of any nonzero norm."""
     n = math.sqrt(w * w + x * x + y * y + z * z)
     w, x, y, z = w / n, x / n, y / n, z / n
@@ -105,7 +105,7 @@ class HeadKinematics:
                 f"this one has {', '.join(unknown) or 'joints of more than one angle'}"
             )
         #: q slot -> index into Proprioception.joint_pos (JOINTS order)
-        self._from_encoders = np.array([JOINTS.index(n) for n in sorted(q_index, key=q_index.get)])
+        self._from_encoders = np.array([JOINTS.index(n) for n in sorted(q_index, key=q_index.__getitem__)])
 
     def joint_vector(self, joint_pos: np.ndarray) -> np.ndarray:
         """pinocchio's configuration from encoder angles in `JOINTS` order."""

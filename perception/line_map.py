@@ -32,7 +32,7 @@ class LineMap:
         for a, b in landmarks.line_segments():
             cv2.line(img, cell(*a), cell(*b), 0, 1)
         cx, cy = cell(0.0, 0.0)
-        cv2.circle(img, (cx, cy), int(round(landmarks.center_circle_radius / resolution)), 0, 1)
+        cv2.circle(img, (cx, cy), int(round(landmarks.centre_circle_radius / resolution)), 0, 1)
         self.distance = (cv2.distanceTransform(img, cv2.DIST_L2, 5) * resolution).astype(np.float32)
         self.shape = self.distance.shape
 

@@ -97,7 +97,7 @@ class PoseEstimate:
     x: float
     y: float
     theta: float
-    covariance: tuple[tuple[float, float, float], ...]
+    covariance: tuple[tuple[float, ...], ...]  # 3 x 3
 
     @property
     def std_xy(self) -> float:

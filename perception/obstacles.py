@@ -8,6 +8,8 @@ the bottom of the image is reported as `truncated`: it is nearer than the positi
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import colorsys
 import math
 from dataclasses import dataclass, field
@@ -84,7 +86,7 @@ class ObstacleDetector:
         hsv: np.ndarray,
         pose: CameraPose,
         intr: CameraIntrinsics,
-        planes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+        planes: Sequence[np.ndarray] | None = None,
     ) -> list[ObstacleDetection]:
         """`planes`: this frame's H, S, V channels (`cv2.split(hsv)`) if a caller already has them."""
         cfg = self.config
@@ -94,7 +96,7 @@ class ObstacleDetector:
         if planes is None:
             planes = cv2.split(hsv)
         if k > 1:
-            planes = tuple(self._downsample(p, k) for p in planes)
+            planes = [self._downsample(p, k) for p in planes]
         hue, sat, value = planes
         # One pass for all teams: saturated-and-lit pixels (single-channel thresholds), then a hue
         # lookup table.
@@ -102,7 +104,7 @@ class ObstacleDetector:
         cv2.bitwise_and(team_of, cv2.threshold(sat, cfg.saturation_min - 1, 255, cv2.THRESH_BINARY)[1], dst=team_of)
         cv2.bitwise_and(team_of, cv2.threshold(value, cfg.value_min - 1, 255, cv2.THRESH_BINARY)[1], dst=team_of)
         for i, team in enumerate(self._hues):
-            mask = cv2.compare(team_of, i + 1, cv2.CMP_EQ)
+            mask = cv2.compare(team_of, i + 1, cv2.CMP_EQ)  # type: ignore[call-overload]  # stubs lack the scalar form
             if cv2.countNonZero(mask) * k * k < cfg.min_area_px:
                 continue
             merged = cv2.dilate(mask, self._kernel)

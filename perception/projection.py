@@ -118,8 +118,8 @@ def sphere_from_circle(
     ax, ay, az = ax / n, ay / n, az / n
     alpha = math.fsum(math.acos(min(1.0, max(-1.0, x * ax + y * ay + z * az))) for x, y, z in rays) / samples
     dist = radius / max(math.sin(alpha), 1e-6)
-    (bx, by, bz), s = _ray_to_plane(pose, ax, ay, az, radius)
+    (bx, by, bz), along = _ray_to_plane(pose, ax, ay, az, radius)
     t = pose.floats[1]
     # Where the axis meets z = radius; NaN at or above its horizon.
-    on_plane = (t[0] + s * bx, t[1] + s * by, t[2] + s * bz) if s is not None else (math.nan,) * 3
+    on_plane = (t[0] + along * bx, t[1] + along * by, t[2] + along * bz) if along is not None else (math.nan,) * 3
     return np.array(on_plane), np.array((t[0] + dist * bx, t[1] + dist * by, t[2] + dist * bz)), dist

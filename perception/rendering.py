@@ -17,6 +17,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("LP_NUM_THREADS", "0")
 
 import mujoco  # noqa: E402  (MUJOCO_GL must be set first)
+import numpy as np  # noqa: E402
 
 CHEAP_FLAGS_OFF = (
     mujoco.mjtRndFlag.mjRND_SHADOW,
@@ -62,7 +63,7 @@ def make_renderer(
     return renderer
 
 
-def render_camera(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int) -> object:
+def render_camera(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int) -> np.ndarray:
     """An RGB uint8 image (H, W, 3) from a named or numbered camera."""
     renderer.update_scene(data, camera=camera)
     for flag in CHEAP_FLAGS_OFF:

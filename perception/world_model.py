@@ -194,6 +194,7 @@ class WorldModel:
             g = frame.goal
             dist = None
             if g.both_posts:
+                assert g.left is not None and g.right is not None  # both_posts: both are set
                 mid = np.add(g.left.position, g.right.position) / 2
                 dist = float(np.hypot(*mid))
             else:

@@ -29,7 +29,8 @@ _WHERE = {
         "mjcf",
     ),
     **dict.fromkeys(("SHELL_INERTIA_RATIO", "BallSpec", "FieldSpec"), "pitch"),
-    **dict.fromkeys(("JOINTS", "Proprioception", "SensorReader"), "proprioception"),
+    **dict.fromkeys(("JOINTS", "Proprioception", "SensorReader", "imu_yaw"), "proprioception"),
+    **dict.fromkeys(("FallConfig", "FallDetector", "FallStatus"), "fall"),
 }
 
 __all__ = list(_WHERE)

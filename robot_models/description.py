@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields, replace
+from typing import Any
 
 SIDES = ("left", "right")
 LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
@@ -168,7 +169,7 @@ class RobotDescription:
     neck_offset_z: float = 0.051
     head_size: tuple[float, float, float] = (0.08, 0.09, 0.08)
     trunk_size: tuple[float, float, float] = (0.10, 0.11, 0.13)
-    trunk_center_drop: float = 0.035  # trunk box centre below the trunk origin
+    trunk_centre_drop: float = 0.035  # trunk box centre below the trunk origin
     foot_length: float = 0.104
     foot_width: float = 0.066
     sole_thickness: float = 0.012
@@ -213,7 +214,7 @@ class RobotDescription:
                 f"({2 * self.hip_offset_y:.3f} m), got {self.stand_feet_spacing}"
             )
 
-    def with_changes(self, **changes: object) -> RobotDescription:
+    def with_changes(self, **changes: Any) -> RobotDescription:
         """A copy with some fields replaced (validated again)."""
         return replace(self, **changes)
 

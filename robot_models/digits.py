@@ -35,7 +35,7 @@ def _segment_layout(width: float, height: float) -> dict[str, tuple[float, float
 
 
 def add_number_geoms(
-    body, number: int, *, prefix: str, center: tuple[float, float, float], facing: float, height: float = 0.05
+    body, number: int, *, prefix: str, centre: tuple[float, float, float], facing: float, height: float = 0.05
 ) -> None:
     """Adds the digits of `number` on a plane facing +x (facing=1) or -x (facing=-1) of `body`.
 
@@ -47,7 +47,7 @@ def add_number_geoms(
     width = height * 0.55
     thick = height * 0.12
     pitch = width + thick * 2.5
-    cx, cy, cz = center
+    cx, cy, cz = centre
     start = -(len(digits) - 1) * pitch / 2
     for i, digit in enumerate(digits):
         u0 = start + i * pitch

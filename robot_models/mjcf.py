@@ -117,7 +117,7 @@ class _RobotBuilder:
             name=self.n("trunk_shell"),
             type=mujoco.mjtGeom.mjGEOM_BOX,
             size=[tx / 2, ty / 2, tz / 2],
-            pos=[0, 0, (-d.trunk_center_drop)],
+            pos=[0, 0, (-d.trunk_centre_drop)],
             rgba=self.team_rgba,
         )
         # A grey chest plate over the jersey so the number stands out.
@@ -125,7 +125,7 @@ class _RobotBuilder:
             trunk,
             type=mujoco.mjtGeom.mjGEOM_BOX,
             size=[0.002, ty / 2 - 0.012, tz / 2 - 0.025],
-            pos=[tx / 2 + 0.001, 0, (-d.trunk_center_drop) + 0.005],
+            pos=[tx / 2 + 0.001, 0, (-d.trunk_centre_drop) + 0.005],
             rgba=list(BODY_GREY),
         )
         for face in (1.0, -1.0):
@@ -133,7 +133,7 @@ class _RobotBuilder:
                 trunk,
                 self.look.number,
                 prefix=self.n(f"number_{'front' if face > 0 else 'back'}_"),
-                center=(face * (tx / 2 + 0.003), 0.0, (-d.trunk_center_drop) + 0.005),
+                centre=(face * (tx / 2 + 0.003), 0.0, (-d.trunk_centre_drop) + 0.005),
                 facing=face,
                 height=0.06,
             )

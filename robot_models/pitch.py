@@ -20,7 +20,7 @@ class FieldSpec:
     width: float = 6.0
     border: float = 1.0
     line_width: float = 0.05
-    center_circle_diameter: float = 1.5
+    centre_circle_diameter: float = 1.5
     penalty_mark_distance: float = 1.5
     goal_area_depth: float = 1.0
     goal_area_width: float = 3.0
@@ -46,7 +46,7 @@ class FieldSpec:
     def half_width(self) -> float:
         return self.width / 2
 
-    def goal_post_centers(self, side: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    def goal_post_centres(self, side: float) -> tuple[tuple[float, float], tuple[float, float]]:
         """(x, y) of the two post centres of the goal at x = side * half_length (side = +1 or -1)."""
         r = self.post_diameter / 2
         x = side * (self.half_length + r)

@@ -57,6 +57,14 @@ class Proprioception:
         return {n: float(v) for n, v in zip(JOINTS, self.joint_pos)}
 
 
+def imu_yaw(q) -> float:
+    """The IMU quaternion's yaw (rad): only its changes mean anything, as a real IMU's drifts."""
+    w, x, y, z = (float(v) for v in q)
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
 def earth_up(q) -> tuple[float, float, float]:
     """Earth z in the trunk frame: the last row of `quat_to_matrix(q)`, computed alike but
     without building the matrix (the motion layer asks for it several times a tick)."""

@@ -37,3 +37,8 @@ def test_ruff_check_is_clean():
 def test_the_code_is_laid_out_by_ruff_format():
     done = _run(_tool("ruff"), "format", "--check", "--no-cache", *PACKAGES, "tests")
     assert done.returncode == 0, "run `ruff format` on these:\n" + done.stdout[-4000:] + done.stderr[-2000:]
+
+
+def test_mypy_finds_no_type_errors():
+    done = _run(_tool("mypy"), "--cache-dir", os.devnull)  # the files and settings: pyproject's [tool.mypy]
+    assert done.returncode == 0, done.stdout[-6000:] + done.stderr[-2000:]

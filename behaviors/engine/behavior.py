@@ -73,17 +73,28 @@ class Transition:
             if not getattr(self, attr) >= 0.0:
                 raise HierarchyError(f"transition {self.name!r} -> {self.target!r}: {attr} must be >= 0")
 
+    @property
+    def label(self) -> str:
+        """``name``, for a transition of a ``Behavior`` (which refuses a transition without one)."""
+        assert self.name is not None, f"the transition to {self.target!r} has no name"
+        return self.name
 
-def _name_of(ref: Any) -> str:
+
+def _name_of(ref: str | Behavior) -> str:
     return ref.name if isinstance(ref, Behavior) else ref
 
 
-@dataclass(frozen=True)
+#: the default of ``ControlState(policies=...)`` and ``Behavior(params=...)``: an empty mapping
+_EMPTY: Mapping[str, Any] = MappingProxyType({})
+
+
+@dataclass(frozen=True, init=False)
 class ControlState:
     """One control state: which sub-behaviors run, which VAs it commands, where it can go.
 
     ``activates``: behavior names (or ``Behavior`` objects, collected by the engine) run in
-    parallel while this state is active.  ``policies``: ``{va_name: Policy | callable | constant}``.
+    parallel while this state is active; the state keeps their names, and the objects in
+    ``inline``.  ``policies``: ``{va_name: Policy | callable | constant}``, kept as ``Policy``.
     ``joint_policy``: optional ``fn(sensors, ctx) -> {va_name: value}`` for VAs that must be set in
     coordination (checked against the behavior's declared VAs at tick time).  ``final``: the state
     is where the behavior idles when done; it may not activate anything or request anything, and
@@ -91,26 +102,46 @@ class ControlState:
     """
 
     name: str
-    activates: Sequence[str | Behavior] = ()
-    policies: Mapping[str, Any] = field(default_factory=dict)
-    transitions: Sequence[Transition] = ()
-    joint_policy: Callable[..., Mapping[str, Any]] | None = None
-    final: bool = False
-    doc: str = ""
+    #: the names of the sub-behaviors it runs (given as names or ``Behavior`` objects)
+    activates: tuple[str, ...]
+    policies: Mapping[str, Policy]
+    transitions: tuple[Transition, ...]
+    joint_policy: Callable[..., Mapping[str, Any]] | None
+    final: bool
+    doc: str
     #: Behavior objects given inline in ``activates`` (so the engine can find their definitions)
     inline: tuple[Behavior, ...] = field(default=(), init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        refs = tuple(self.activates) if not isinstance(self.activates, (str, Behavior)) else (self.activates,)
-        names = tuple(_name_of(r) for r in refs)
-        object.__setattr__(self, "activates", names)
+    def __init__(
+        self,
+        name: str,
+        activates: str | Behavior | Sequence[str | Behavior] = (),
+        policies: Mapping[str, Any] = _EMPTY,
+        transitions: Sequence[Transition] = (),
+        joint_policy: Callable[..., Mapping[str, Any]] | None = None,
+        final: bool = False,
+        doc: str = "",
+    ) -> None:
+        refs = tuple(activates) if not isinstance(activates, (str, Behavior)) else (activates,)
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "activates", tuple(_name_of(r) for r in refs))
         object.__setattr__(self, "inline", tuple(r for r in refs if isinstance(r, Behavior)))
-        pol = {va: p if isinstance(p, Policy) else Policy(p) for va, p in dict(self.policies).items()}
+        pol = {va: p if isinstance(p, Policy) else Policy(p) for va, p in dict(policies).items()}
         object.__setattr__(self, "policies", MappingProxyType(pol))
-        object.__setattr__(self, "transitions", tuple(self.transitions))
+        object.__setattr__(self, "transitions", tuple(transitions))
+        object.__setattr__(self, "joint_policy", joint_policy)
+        object.__setattr__(self, "final", final)
+        object.__setattr__(self, "doc", doc)
+
+    def with_activates(self, activates: Sequence[str | Behavior]) -> ControlState:
+        """This state running ``activates`` (names or ``Behavior`` objects) instead; the rest as is
+        (what ``dataclasses.replace(state, activates=...)`` does)."""
+        return type(self)(
+            self.name, activates, self.policies, self.transitions, self.joint_policy, self.final, self.doc
+        )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class Behavior:
     """A behavior: an FSA of control states plus what it declares about itself.
 
@@ -119,50 +150,64 @@ class Behavior:
     variants with :meth:`variant`.  ``keep_state``: on re-activation resume the state it was in
     (and its latches and memory) instead of restarting from ``initial``.  ``latches``: hysteresis
     latches read by policies via ``ctx.latch``; those used in transitions are found automatically.
+    ``states``, ``writes`` (one name or several) and ``latches`` are kept as tuples, ``initial``
+    (default: the first state) as the state's name.
     """
 
     name: str
-    states: Sequence[ControlState]
-    initial: str | None = None
-    writes: str | Sequence[str] = ()
-    params: Mapping[str, Any] = field(default_factory=dict)
-    keep_state: bool = False
-    latches: Sequence[Hysteresis] = ()
-    doc: str = ""
+    states: tuple[ControlState, ...]
+    initial: str
+    writes: tuple[str, ...]
+    params: Mapping[str, Any]
+    keep_state: bool
+    latches: tuple[Hysteresis, ...]
+    doc: str
 
-    def __post_init__(self) -> None:
-        name = self.name
+    def __init__(
+        self,
+        name: str,
+        states: ControlState | Sequence[ControlState],
+        initial: str | None = None,
+        writes: str | Sequence[str] = (),
+        params: Mapping[str, Any] = _EMPTY,
+        keep_state: bool = False,
+        latches: Sequence[Hysteresis] = (),
+        doc: str = "",
+    ) -> None:
         if not name or not isinstance(name, str):
             raise HierarchyError(f"a behavior needs a non-empty string name, got {name!r}")
-        states = (self.states,) if isinstance(self.states, ControlState) else tuple(self.states)
-        if not states:
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "keep_state", keep_state)
+        object.__setattr__(self, "doc", doc)
+        all_states = (states,) if isinstance(states, ControlState) else tuple(states)
+        if not all_states:
             raise HierarchyError(f"behavior {name!r} has no control states")
-        writes = (self.writes,) if isinstance(self.writes, str) else tuple(self.writes)
-        object.__setattr__(self, "states", states)
-        object.__setattr__(self, "writes", writes)
-        object.__setattr__(self, "params", MappingProxyType(dict(self.params)))
-        seen = set()
-        for st in states:
+        all_writes = (writes,) if isinstance(writes, str) else tuple(writes)
+        object.__setattr__(self, "states", all_states)
+        object.__setattr__(self, "writes", all_writes)
+        object.__setattr__(self, "params", MappingProxyType(dict(params)))
+        seen: set[str] = set()
+        for st in all_states:
             if not isinstance(st, ControlState):
                 raise HierarchyError(f"behavior {name!r}: states must be ControlState, got {st!r}")
             if st.name in seen:
                 raise HierarchyError(f"behavior {name!r} has two states named {st.name!r}")
             seen.add(st.name)
-        initial = states[0].name if self.initial is None else self.initial
-        if initial not in seen:
-            raise HierarchyError(f"behavior {name!r}: initial state {initial!r} is not one of its states")
-        object.__setattr__(self, "initial", initial)
-        latches = {}
-        for lt in tuple(self.latches) + tuple(
-            latch for st in states for t in st.transitions for latch in getattr(t.condition, "latches", ())
+        first = all_states[0].name if initial is None else initial
+        if first not in seen:
+            raise HierarchyError(f"behavior {name!r}: initial state {first!r} is not one of its states")
+        object.__setattr__(self, "initial", first)
+        found: dict[str, Hysteresis] = {}
+        for lt in tuple(latches) + tuple(
+            latch for st in all_states for t in st.transitions for latch in getattr(t.condition, "latches", ())
         ):
-            if latches.setdefault(lt.name, lt) is not lt:
+            if found.setdefault(lt.name, lt) is not lt:
                 raise HierarchyError(f"behavior {name!r} uses two different latches named {lt.name!r}")
-        object.__setattr__(self, "latches", tuple(latches.values()))
-        for st in states:
-            self._check_state(st, seen, writes)
+        object.__setattr__(self, "latches", tuple(found.values()))
+        for st in all_states:
+            self._check_state(st, seen, all_writes)
 
-    def _check_state(self, st: ControlState, state_names: set, writes: tuple[str, ...]) -> None:
+    def _check_state(self, st: ControlState, state_names: set[str], writes: tuple[str, ...]) -> None:
         where = f"behavior {self.name!r}, state {st.name!r}"
         if len(set(st.activates)) != len(st.activates):
             raise HierarchyError(f"{where} activates the same behavior twice: {list(st.activates)}")

@@ -201,7 +201,7 @@ class HSM:
                 cs.children = tuple(nodes[c] for c in st.activates)
                 cs.children_rev = cs.children[::-1]
                 cs.transitions = tuple(
-                    _CTransition(compiled[name][t.target], _raw(t.condition), t.name, t.min_dwell, t.hold, i)
+                    _CTransition(compiled[name][t.target], _raw(t.condition), t.label, t.min_dwell, t.hold, i)
                     for i, t in enumerate(st.transitions)
                 )
         self._nodes = nodes

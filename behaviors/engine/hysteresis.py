@@ -113,12 +113,14 @@ class Threshold(Hysteresis):
                 f"threshold {name!r}: give exactly one pair, enter_above+leave_below or enter_below+leave_above"
             )
         if high:
+            assert enter_above is not None and leave_below is not None  # high says so
             on, off = float(enter_above), float(leave_below)
             if off > on:
                 raise HierarchyError(f"threshold {name!r}: leave_below ({off:g}) must be <= enter_above ({on:g})")
             enter = lambda s, c: _gt(signal(s, c), on)  # noqa: E731
             leave = lambda s, c: _lt(signal(s, c), off)  # noqa: E731
         else:
+            assert enter_below is not None and leave_above is not None  # low (high == low raised above)
             on, off = float(enter_below), float(leave_above)
             if off < on:
                 raise HierarchyError(f"threshold {name!r}: leave_above ({off:g}) must be >= enter_below ({on:g})")

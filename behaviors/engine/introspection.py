@@ -156,7 +156,7 @@ def export_dot(hsm: HSM) -> str:
             lines.append(f"    {_dq(name + '.' + st.name)} [{', '.join(attrs)}];")
             for tr in st.transitions:
                 lines.append(
-                    f"    {_dq(name + '.' + st.name)} -> {_dq(name + '.' + tr.target)} [label={_dq(tr.name)}];"
+                    f"    {_dq(name + '.' + st.name)} -> {_dq(name + '.' + tr.target)} [label={_dq(tr.label)}];"
                 )
             for sub in st.activates:
                 tgt = sub + "." + hsm.behaviors[sub].initial
@@ -191,7 +191,7 @@ def export_mermaid(hsm: HSM) -> str:
             label = st.name + (" [" + ", ".join(st.policies) + "]" if st.policies else "")
             lines.append(f"    {sid}[[{_mq(label)}]]" if st.final else f"    {sid}({_mq(label)})")
             for tr in st.transitions:
-                lines.append(f"    {sid} -->|{_mq(tr.name)}| {bid}__{_mid(tr.target)}")
+                lines.append(f"    {sid} -->|{_mq(tr.label)}| {bid}__{_mid(tr.target)}")
             for sub in st.activates:
                 edges.append(f"  {sid} -.-> B_{_mid(sub)}")
         lines.append("  end")

@@ -33,7 +33,7 @@ def read_only(sensors: Any) -> Any:
     if t in _READ_ONLY_TYPES:
         return sensors
     if isinstance(sensors, Mapping):
-        return MappingProxyType(sensors)  # type: ignore[arg-type]
+        return MappingProxyType(sensors)
     params = getattr(t, "__dataclass_params__", None)
     if (params is not None and params.frozen) or isinstance(sensors, tuple):
         _READ_ONLY_TYPES.add(t)

@@ -98,6 +98,7 @@ class ShotAim:
         ):
             kept = None
         if kept is not None:
+            assert goal is not None  # no goal: kept was dropped above
             a = bearing((goal[0] - ball[0], goal[1] - ball[1])) + kept.offset
             far = (ball[0] + PASS_CHECK_M * math.cos(a), ball[1] + PASS_CHECK_M * math.sin(a))
             if not shot_blocked(s, ball, far, self.corridor, PASS_CHECK_M):
@@ -107,6 +108,7 @@ class ShotAim:
                 return Aim(a, "pass")
         self._decisions.pop(key, None)
         if fresh.kind == "pass":
+            assert goal is not None  # fresh_aim passes only at a goal it sees (the same one)
             base = bearing((goal[0] - ball[0], goal[1] - ball[1]))
             self._decisions[key] = _Decision(math.remainder(fresh.direction - base, math.tau), now, now)
         return fresh

@@ -12,7 +12,7 @@ from collections.abc import Mapping, Sequence
 from behaviors.engine.behavior import Behavior, ControlState, Transition
 
 
-def activations(st: ControlState) -> list:
+def activations(st: ControlState) -> list[str | Behavior]:
     """A state's sub-behaviors as objects where it was given objects (names otherwise).
 
     ``ControlState`` stores names plus the inline objects; rebuilding a state from the names alone
@@ -25,7 +25,7 @@ def activations(st: ControlState) -> list:
 def _replace_state(behavior: Behavior, state: str, **changes: Any) -> Behavior:
     behavior.state(state)  # KeyError naming the behavior if the state does not exist
     changes.setdefault("activates", None)
-    states = []
+    states: list[ControlState] = []
     for st in behavior.states:
         if st.name == state:
             ch = dict(changes)
@@ -33,7 +33,7 @@ def _replace_state(behavior: Behavior, state: str, **changes: Any) -> Behavior:
                 ch["activates"] = activations(st)
             st = dataclasses.replace(st, **ch)
         states.append(st)
-    return dataclasses.replace(behavior, states=states)
+    return dataclasses.replace(behavior, states=tuple(states))
 
 
 def add_to_state(behavior: Behavior, state: str, *subs: Any, policies: Mapping[str, Any] | None = None) -> Behavior:
@@ -54,4 +54,4 @@ def add_transition(behavior: Behavior, state: str, transition: Transition, *, fi
 
 def add_state(behavior: Behavior, state: ControlState) -> Behavior:
     """``behavior`` with a new control state (reach it with ``add_transition``)."""
-    return dataclasses.replace(behavior, states=[*behavior.states, state])
+    return dataclasses.replace(behavior, states=(*behavior.states, state))

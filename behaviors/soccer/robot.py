@@ -39,7 +39,7 @@ def flat_params(config: TeamConfig) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for f in dataclasses.fields(config):
         value = getattr(config, f.name)
-        if not dataclasses.is_dataclass(value) or f.name in ("team", "engine"):
+        if not dataclasses.is_dataclass(value) or isinstance(value, type) or f.name in ("team", "engine"):
             continue
         for k, v in dataclasses.asdict(value).items():
             if k in out:
@@ -58,8 +58,9 @@ def load_plugin(config: TeamConfig) -> Any:
         if not os.path.exists(path):
             raise ValueError(f"[team] plugin {ref!r}: no such file {path}")
         spec = importlib.util.spec_from_file_location(f"hsm_team_plugin_{abs(hash(path))}", path)
+        assert spec is not None and spec.loader is not None  # a .py file always gets the source loader
         module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)  # type: ignore[union-attr]
+        spec.loader.exec_module(module)
         return module
     return importlib.import_module(ref)
 
@@ -100,13 +101,10 @@ class SoccerRobot:
         t = sensors.now if now is None else now
         result = self.hsm.tick(sensors, t)
         c = result.commands
-        g = self.config.gait
+        # The gait VA's fusion keeps the vector within the team's speeds ([gait]); the motion
+        # layer clips it once more, to what the robot can walk.
         vx, vy, wz = (tuple(float(x) for x in c["gait"]) + (0.0, 0.0, 0.0))[:3]
-        gait = (
-            clamp(vx, -g.max_backward, g.max_forward),
-            clamp(vy, -g.max_side, g.max_side),
-            clamp(wz, -g.max_turn, g.max_turn),
-        )
+        gait = (vx, vy, wz)
         h = self.config.head
         yaw, pitch = c["head"] if c["head"] is not None else (0.0, 0.3)
         head = HeadTarget(clamp(float(yaw), -h.max_yaw, h.max_yaw), clamp(float(pitch), h.min_pitch, h.max_pitch))

@@ -66,7 +66,9 @@ class Conditions:
             def test(s: SoccerSensors, ctx: Any) -> bool:
                 if not own_ball_ok(s, p["lost_confidence"]):
                     return False
-                return any(k.contains(s.ball.position_robot, margin) for k in s.kicks)
+                ball = s.ball.position_robot
+                assert ball is not None  # own_ball_ok checks it
+                return any(k.contains(ball, margin) for k in s.kicks)
 
             return test
 
@@ -78,6 +80,7 @@ class Conditions:
             if not own_ball_ok(s, p["lost_confidence"]):
                 return None
             ball = s.ball.position_robot
+            assert ball is not None  # own_ball_ok checks it
             want = sk.shot_direction(s, ap, ball)
             errs = [abs(wrap(want - k.direction_robot)) for k in s.kicks if k.contains(ball, p["kick_stay_margin"])]
             return math.degrees(min(errs)) if errs else None
@@ -91,7 +94,9 @@ class Conditions:
             """No free direction: neither a shot at the goal nor a pass past the robot that blocks it."""
             if not own_ball_ok(s, p["lost_confidence"]):
                 return False
-            return not self.aim(s, s.ball.position_robot).free
+            ball = s.ball.position_robot
+            assert ball is not None  # own_ball_ok checks it
+            return not self.aim(s, ball).free
 
         self.robot_in_way = robot_in_way
         both = self.goal_in_front & ~robot_in_way
@@ -137,9 +142,11 @@ class Conditions:
         @condition(name="Ball Contested")
         def contested(s: SoccerSensors, ctx: Any) -> bool:
             """An opponent at the ball: whoever kicks first has it, so no time to line up."""
-            return own_ball_ok(s, p["lost_confidence"]) and sk.opponent_near_ball(
-                s, s.ball.position_robot, p["contest_radius"]
-            )
+            if not own_ball_ok(s, p["lost_confidence"]):
+                return False
+            ball = s.ball.position_robot
+            assert ball is not None  # own_ball_ok checks it
+            return sk.opponent_near_ball(s, ball, p["contest_radius"])
 
         self.contested = contested
 
@@ -152,12 +159,16 @@ class Conditions:
 
         def dribble_lane(max_deg: float, max_goal_deg: float, max_m: float, clear: float):
             def test(s: SoccerSensors, ctx: Any) -> bool:
-                if not own_ball_ok(s, p["lost_confidence"]) or s.ball.distance > max_m:
+                if not own_ball_ok(s, p["lost_confidence"]):
                     return False
-                geo = sk.dribble_geometry(s, p, s.ball.position_robot)
+                ball, distance = s.ball.position_robot, s.ball.distance
+                assert ball is not None and distance is not None  # own_ball_ok checks the ball's position
+                if distance > max_m:
+                    return False
+                geo = sk.dribble_geometry(s, p, ball)
                 if geo is None or abs(geo[0]) > math.radians(max_deg) or abs(geo[1]) > math.radians(max_goal_deg):
                     return False
-                return not sk.opponent_near_ball(s, s.ball.position_robot, clear, ahead_only=True)
+                return not sk.opponent_near_ball(s, ball, clear, ahead_only=True)
 
             return test
 
@@ -166,6 +177,7 @@ class Conditions:
                 if not own_ball_ok(s, p["lost_confidence"]):
                     return False
                 ball = s.ball.position_robot
+                assert ball is not None  # own_ball_ok checks it
                 mine = norm(ball)
                 for ob in s.obstacles:
                     if ob.team_is_mine is True:
@@ -200,6 +212,7 @@ class Conditions:
             if not own_ball_ok(s, p["lost_confidence"]):
                 return False
             ball = s.ball.position_robot
+            assert ball is not None  # own_ball_ok checks it
             aim = open_aim_robot(s, ball, p["shot_corridor"], p["shot_check_range"])
             return aim is not None and norm((aim[0] - ball[0], aim[1] - ball[1])) < p["shot_range_m"]
 

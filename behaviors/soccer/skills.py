@@ -457,6 +457,7 @@ def kick_votes(s: SoccerSensors, ctx: Any) -> dict[str, float] | None:
     if not own_ball_ok(s, p["lost_confidence"]) or s.motion.current_kick is not None:
         return None
     ball = s.ball.position_robot
+    assert ball is not None  # own_ball_ok checks it
     want = shot_direction(s, p, ball)
     votes = {}
     for k in free_kicks(s, ball):
@@ -475,6 +476,7 @@ def settle_ball(s: SoccerSensors, ctx: Any) -> tuple | None:
     if not own_ball_ok(s, p["lost_confidence"]) or s.motion.current_kick is not None:
         return None
     ball = s.ball.position_robot
+    assert ball is not None  # own_ball_ok checks it
     free = free_kicks(s, ball)
     k = nearest_kick(ball, free)
     if k is None or any(r.contains(ball, p["kick_vote_margin"]) for r in free) or s.motion.state != "standing":
@@ -604,7 +606,7 @@ def make_kick_ball(params: Mapping[str, Any], aim: ShotAim | None = None) -> Beh
     )
 
 
-def make_stand(params: Mapping[str, Any] = None, name: str = "Stand") -> Behavior:
+def make_stand(params: Mapping[str, Any] | None = None, name: str = "Stand") -> Behavior:
     return Behavior.leaf(name, {"gait": (0.0, 0.0, 0.0)}, params=dict(params or {}), doc="Stand still")
 
 

@@ -40,7 +40,10 @@ class TeamSection:
 
 @dataclass(frozen=True)
 class GaitSection:
-    """Walk limits (robot frame); the gait VA clips to them."""
+    """How fast this team's robots walk (robot frame): the skills plan with these speeds and the
+    gait VA's fusion keeps the fused vector within them. They are a choice within what the robot
+    can walk (the motion layer's limits, gait.GaitLimits, which clips once more); loading a team
+    refuses a speed beyond those."""
 
     max_forward: float = 0.20  # m/s
     max_backward: float = 0.08  # m/s

@@ -77,9 +77,9 @@ def _substitute(root: Behavior, new: Behavior, memo: dict[int, Behavior]) -> Beh
     for st in root.states:
         subs = [_substitute(b, new, memo) if isinstance(b, Behavior) else b for b in activations(st)]
         if any(a is not b for a, b in zip(subs, activations(st))):
-            st, changed = dataclasses.replace(st, activates=subs), True
+            st, changed = st.with_activates(subs), True
         states.append(st)
-    memo[id(root)] = out = dataclasses.replace(root, states=states) if changed else root
+    memo[id(root)] = out = dataclasses.replace(root, states=tuple(states)) if changed else root
     return out
 
 
@@ -107,7 +107,7 @@ def with_policy(roles: Mapping[str, Behavior], path: str, policy: Any) -> dict[s
     replacement = PolicyBehavior(policy, name=f"{sub}Policy", doc=f"A policy in place of {sub}")
     subs = [replacement if (b.name if isinstance(b, Behavior) else b) == sub else b for b in activations(state)]
     edited = dataclasses.replace(
-        owner, states=[dataclasses.replace(st, activates=subs) if st.name == state_name else st for st in owner.states]
+        owner, states=tuple(st.with_activates(subs) if st.name == state_name else st for st in owner.states)
     )
     memo: dict[int, Behavior] = {}
     return {role: _substitute(b, edited, memo) for role, b in roles.items()}

@@ -38,7 +38,9 @@ def ball_field(s: SoccerSensors, p: Mapping[str, float]) -> Vec2 | None:
     if own_ball_ok(s, p["lost_confidence"]) and s.ball.position_field is not None:
         return s.ball.position_field
     if own_ball_ok(s, p["lost_confidence"]) and s.pose.confidence > 0:
-        return robot_to_field(s.pose.pose_field, s.ball.position_robot)
+        ball = s.ball.position_robot
+        assert ball is not None  # own_ball_ok checks it
+        return robot_to_field(s.pose.pose_field, ball)
     return team_ball_field(s, p["team_min_confidence"], p["team_max_age"])
 
 

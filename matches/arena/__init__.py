@@ -1,6 +1,8 @@
-"""The match arena: the KidSize pitch, goals, ball and the robots composed into one MuJoCo world."""
+"""The match arena: the KidSize pitch, goals, ball (robot_models/pitch_mjcf.py) and the teams'
+robots composed into one MuJoCo world."""
 
-from .field import BallSpec, FieldSpec, add_ball, add_field
+from robot_models.pitch import BallSpec, FieldSpec
+from robot_models.pitch_mjcf import add_ball, add_field
 from .world import (
     MAX_ROBOTS_PER_TEAM,
     RobotPlacement,

@@ -26,7 +26,8 @@ class RobotSlices:
 
 
 def robot_slices(model: mujoco.MjModel, prefix: str) -> RobotSlices:
-    qpos, qvel = [], []
+    qpos: list[int] = []
+    qvel: list[int] = []
     free_q = free_v = -1
     for j in range(model.njnt):
         if not model.joint(j).name.startswith(prefix):

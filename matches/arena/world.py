@@ -14,9 +14,10 @@ from dataclasses import dataclass, field as dc_field
 import mujoco
 import numpy as np
 
-from robot_models import DARWIN_OP, RobotDescription, RobotLook, add_robot, configure_options, standing_qpos
+from robot_models import DARWIN_OP, RobotDescription, RobotLook, add_robot, standing_qpos
+from robot_models.pitch import BallSpec, FieldSpec
+from robot_models.pitch_mjcf import pitch_spec
 
-from .field import BallSpec, FieldSpec, add_ball, add_field
 
 MAX_ROBOTS_PER_TEAM = 4
 #: Robots closer than this (trunk centres, metres) would start interpenetrating.
@@ -174,11 +175,13 @@ def _robot_joint_mask(model: mujoco.MjModel, prefix: str) -> np.ndarray:
 
 def build_world(config: WorldConfig) -> World:
     """Builds and compiles the world described by `config`."""
-    spec = mujoco.MjSpec()
-    spec.modelname = "kidsize_" + "_v_".join(f"{t.name}{len(t.robots)}" for t in config.teams)
-    configure_options(spec, timestep=config.timestep)
-    add_field(spec, config.field)
-    add_ball(spec, config.ball, config.ball_xy)
+    spec = pitch_spec(
+        config.field,
+        config.ball,
+        config.ball_xy,
+        config.timestep,
+        name="kidsize_" + "_v_".join(f"{t.name}{len(t.robots)}" for t in config.teams),
+    )
     for team in config.teams:
         for r in team.robots:
             desc = team.description

@@ -34,6 +34,7 @@ def run(args: argparse.Namespace) -> int:
         mujoco.mj_step(model, data)
     wide = render_camera(make_renderer(model, 960, 540), data, "broadcast")
     head = render_camera(make_renderer(model, 320, 240), data, f"{args.robot}/{HEAD_CAMERA}")
+    assert isinstance(head, np.ndarray)  # the renderer's RGB image (render_camera is typed object)
     head = cv2.resize(head, (720, 540), interpolation=cv2.INTER_NEAREST)
     cv2.putText(
         head, f"{args.robot} head camera (320x240)", (10, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.8, (255, 255, 255), 2

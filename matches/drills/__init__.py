@@ -1,91 +1,9 @@
-"""Drills: one robot (and a ball where needed) on the field, one skill, JSON metrics.
+"""The drill registry (gait/drills): the motion layer's drills, and the drills here that play a
+short match with a scripted start (matches/drills/soccer.py)."""
 
-A drill is a function `fn(seed: int, params: dict) -> dict` registered under a name with its
-default parameters. `hsm-soccer drill NAME --seed N [--param KEY=VALUE ...] [--json FILE]` runs
-it. Adding a drill: write a module that calls `register(...)` (or uses `@drill(...)`) and append
-the module to DRILL_MODULES.
-"""
+from gait.drills import DRILL_MODULES, DrillSpec, drill, parse_params, register, registry, run_drill
 
-from __future__ import annotations
+if "matches.drills.soccer" not in DRILL_MODULES:
+    DRILL_MODULES.append("matches.drills.soccer")
 
-import importlib
-from dataclasses import dataclass, field
-from typing import Any
-from collections.abc import Callable
-
-from gait import reset_placo_random
-
-DrillFn = Callable[[int, dict[str, Any]], dict[str, Any]]
-
-#: Modules whose import registers drills (others add theirs here, e.g. score/avoid).
-DRILL_MODULES = ["matches.drills.motion", "matches.drills.soccer"]
-
-
-@dataclass(frozen=True)
-class DrillSpec:
-    name: str
-    fn: DrillFn
-    help: str = ""
-    params: dict[str, Any] = field(default_factory=dict)
-
-
-_REGISTRY: dict[str, DrillSpec] = {}
-
-
-def register(name: str, fn: DrillFn, help: str = "", params: dict[str, Any] | None = None) -> None:
-    if name in _REGISTRY and _REGISTRY[name].fn is not fn:
-        raise ValueError(f"drill {name!r} is registered twice")
-    _REGISTRY[name] = DrillSpec(name, fn, help, dict(params or {}))
-
-
-def drill(name: str, help: str = "", **params: Any) -> Callable[[DrillFn], DrillFn]:
-    """Decorator form of `register`; keyword arguments are the parameters' defaults."""
-
-    def deco(fn: DrillFn) -> DrillFn:
-        register(name, fn, help, params)
-        return fn
-
-    return deco
-
-
-def registry() -> dict[str, DrillSpec]:
-    for mod in DRILL_MODULES:
-        importlib.import_module(mod)
-    return dict(_REGISTRY)
-
-
-def parse_params(spec: DrillSpec, pairs: list[str]) -> dict[str, Any]:
-    """KEY=VALUE strings -> params, each coerced to its default's type; unknown keys refused."""
-    params = dict(spec.params)
-    for pair in pairs:
-        if "=" not in pair:
-            raise ValueError(f"--param wants KEY=VALUE, got {pair!r}")
-        key, value = pair.split("=", 1)
-        if key not in params:
-            known = ", ".join(sorted(params)) or "none"
-            raise ValueError(f"drill {spec.name!r} has no parameter {key!r} (known: {known})")
-        default = params[key]
-        try:
-            if isinstance(default, bool):
-                if value.lower() not in ("1", "0", "true", "false", "yes", "no"):
-                    raise ValueError(value)
-                params[key] = value.lower() in ("1", "true", "yes")
-            elif isinstance(default, (int, float)):
-                params[key] = type(default)(value)
-            else:
-                params[key] = value
-        except ValueError:
-            raise ValueError(f"parameter {key!r} must be a {type(default).__name__}, got {value!r}") from None
-    return params
-
-
-def run_drill(name: str, seed: int, params: dict[str, Any] | None = None) -> dict[str, Any]:
-    specs = registry()
-    if name not in specs:
-        raise ValueError(f"unknown drill {name!r}; known: {', '.join(sorted(specs))}")
-    spec = specs[name]
-    full = dict(spec.params)
-    full.update(params or {})
-    reset_placo_random()  # the same seed gives the same drill whatever ran before in this process
-    metrics = spec.fn(int(seed), full)
-    return {"drill": name, "seed": int(seed), "params": full, **metrics}
+__all__ = ["DRILL_MODULES", "DrillSpec", "drill", "parse_params", "register", "registry", "run_drill"]

@@ -31,7 +31,7 @@ def _physics_only(seconds: float) -> dict:
     from gait import JOINTS
     from matches.play.match import MatchSetup, _world
     from matches.play.profiler import StageTimer
-    from matches.arena.robot_io import RobotIO
+    from robot_models.robot_io import RobotIO
 
     world = _world(MatchSetup())
     data = world.make_data()

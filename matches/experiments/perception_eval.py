@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import cast
 
 import cv2
 import mujoco
@@ -180,7 +181,7 @@ class SceneGenerator:
             return float(np.clip(p[0], -lim_x, lim_x)), float(np.clip(p[1], -lim_y, lim_y))
         if kind == "ball_near_post":
             side = 1.0 if x > 0 else -1.0
-            post = np.array(f.goal_post_centers(side)[rng.integers(2)])
+            post = np.array(f.goal_post_centres(side)[rng.integers(2)])
             a = rng.uniform(0, 2 * math.pi)
             p = post + (f.post_diameter / 2 + st.ball_radius + rng.uniform(0.0, 0.25)) * np.array(
                 [math.cos(a), math.sin(a)]
@@ -279,7 +280,7 @@ class SceneGenerator:
                             distance=dist,
                             seen=seen,
                             u=u,
-                            width_px=intr.fx * st.field.post_diameter / max(np.linalg.norm(base), 0.1),
+                            width_px=intr.fx * st.field.post_diameter / max(float(np.linalg.norm(base)), 0.1),
                         )
                     )
                 else:
@@ -300,7 +301,7 @@ def motion_blur(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     k = np.zeros((length, length), np.float32)
     k[length // 2, :] = 1.0 / length
     rot = cv2.getRotationMatrix2D(((length - 1) / 2, (length - 1) / 2), float(rng.uniform(0, 180)), 1.0)
-    k = cv2.warpAffine(k, rot, (length, length))
+    k = cast(np.ndarray, cv2.warpAffine(k, rot, (length, length)))  # float32 in, float32 out
     k /= max(k.sum(), 1e-6)
     return cv2.filter2D(image, -1, k)
 
@@ -381,7 +382,9 @@ def evaluate(
             eligible += 1
             if matched:
                 found += 1
+                assert det is not None  # matched only with a detection
                 if det.position is not None:
+                    assert det.distance is not None  # the detector ranges the ball it places
                     range_err.append(abs(det.distance - true_range) / true_range)
                     b_est = math.atan2(det.position[1], det.position[0])
                     b_true = math.atan2(truth.ball_robot[1], truth.ball_robot[0])

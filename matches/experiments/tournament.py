@@ -267,7 +267,7 @@ def t_quantile_975(dof: int) -> float:
         return math.nan
     if dof <= len(_T975):
         return _T975[dof - 1]
-    previous = (len(_T975), _T975[-1])
+    previous: tuple[float, float] = (len(_T975), _T975[-1])  # (dof, quantile); the last dof is inf
     for d, q in _T975_TAIL:
         if dof <= d:  # linear in 1/dof between the table's rows
             a, b = 1.0 / previous[0], (0.0 if math.isinf(d) else 1.0 / d)

@@ -70,6 +70,12 @@ class ControlledBrain:
         self.action: PolicyAction = STAND
         self.sensors: SoccerSensors | None = None
 
+    @property
+    def snapshot(self) -> SoccerSensors:
+        """The last virtual-sensor snapshot (the robot's observation): there is one once the robot has ticked."""
+        assert self.sensors is not None, "the robot has not ticked yet"
+        return self.sensors
+
     def check(self, action: Any) -> PolicyAction:
         """An action (a mapping gait/kick/head, see behaviors.soccer.policy) decoded and clipped
         to the limits; a malformed one is a ValueError. Play it by assigning `action`."""
@@ -88,10 +94,11 @@ class ControlledBrain:
         if not self.in_control:
             return self.hsm.tick(sensors, now)
         a = self.action
+        assert a.gait is not None and a.head is not None  # `check` (ActionLimits.clip) and STAND set both
         return SoccerCommands(
             gait=a.gait,
             head=a.head,
-            kick=a.kick,  # type: ignore[arg-type]
+            kick=a.kick,
             message=team_message(sensors, self._message_ctx, None),
             role=None,
         )

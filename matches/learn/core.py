@@ -108,7 +108,7 @@ class MatchEpisodes:
 
     def _observations(self) -> dict[str, np.ndarray]:
         brains = self.session.brains  # type: ignore[union-attr]
-        return {name: np.asarray(observe(brains[name].sensors), dtype=np.float32) for name in self.robots}
+        return {name: np.asarray(observe(brains[name].snapshot), dtype=np.float32) for name in self.robots}
 
     def _remember(self) -> None:
         runner = self._runner()

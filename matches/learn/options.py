@@ -105,10 +105,10 @@ class LearnOptions:
                 raise ValueError(f"controlled names a robot twice: {names}")
             object.__setattr__(self, "controlled", names)
         for name in self.controlled_robots:
-            team = self.home if name.startswith("home_") else self.away
-            if team.brain != "soccer":  # type: ignore[union-attr]
+            team = self.team_file("home" if name.startswith("home_") else "away")
+            if team.brain != "soccer":
                 raise ValueError(
-                    f"robot {name!r} is on a team with brain = {team.brain!r}: a controlled robot "  # type: ignore[union-attr]
+                    f"robot {name!r} is on a team with brain = {team.brain!r}: a controlled robot "
                     "needs the soccer brain's perception (use another robot or team file)"
                 )
 
@@ -121,14 +121,20 @@ class LearnOptions:
                 raise ValueError(f"unknown option {key!r}; options: {', '.join(known)}")
         return cls(**{**(defaults or {}), **options})
 
+    def team_file(self, side: str) -> TeamFile:
+        """The team file of ``side`` ("home"; anything else: "away"), as ``__post_init__`` loaded it."""
+        team = self.home if side == "home" else self.away
+        assert isinstance(team, TeamFile)  # __post_init__ loads a path and fills in None
+        return team
+
     @property
     def robots(self) -> tuple[str, ...]:
         """Every robot of the match, home first."""
         return tuple(
             f"{side}_{n}"
-            for side, team in (("home", self.home), ("away", self.away))
+            for side, team in (("home", self.team_file("home")), ("away", self.team_file("away")))
             for n in range(1, team.robots + 1)
-        )  # type: ignore[union-attr]
+        )
 
     @property
     def controlled_robots(self) -> tuple[str, ...]:
@@ -141,9 +147,9 @@ class LearnOptions:
             seed=seed,
             perception=self.perception,
             rerun=False,
-            home=self.home,
-            away=self.away,
-            ready_seconds=self.ready_seconds,  # type: ignore[arg-type]
+            home=self.team_file("home"),
+            away=self.team_file("away"),
+            ready_seconds=self.ready_seconds,
             set_seconds=self.set_seconds,
         )
 

@@ -114,6 +114,7 @@ class MatchSession:
         self.ticks_per_decision = max(1, round(1.0 / (self.decision_hz * self.control_dt)))
         for name in self.controlled:
             agent = runner.slots[name].agent
+            assert agent is not None  # run_match gives every robot of the world an agent
             brain = self._make_brain(agent)
             agent.brain = brain
             agent.behavior_period_s = 0.0  # a snapshot every control tick; the action holds between decisions

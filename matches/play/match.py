@@ -19,7 +19,7 @@ import numpy as np
 
 from behaviors.soccer import build_soccer_robot
 from gait import ManagerConfig, MotionManager, reset_placo_random
-from matches.robot.agent import RobotAgent
+from matches.robot.agent import Brain, Perceiver, RobotAgent
 from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation
 from matches.robot.messages import MessageConfig
 from matches.robot.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain, field_dims
@@ -27,7 +27,7 @@ from matches.play.profiler import NO_TIMER
 from matches.recording.camera_policy import DEFAULT_CAMERA_POLICY, camera_policy
 from matches.recording.live import LiveConfig
 from matches.referee import RefereeConfig
-from matches.arena.robot_io import RobotIO
+from robot_models.robot_io import RobotIO
 from matches.play.runner import MatchRunner, RunnerConfig
 from matches.play.team_file import TeamFile
 
@@ -224,6 +224,8 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
             name = f"{team.name}_{r.number}"
             io = RobotIO(world.model, name + "/")
             motion = MotionManager(team.description, ManagerConfig())
+            brain: Brain
+            perceiver: Perceiver
             if team_file.brain == "stand":
                 brain, perceiver = StandStillBrain(), BlindPerceiver()
             else:

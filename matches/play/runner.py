@@ -514,30 +514,33 @@ class MatchRunner:
     def beliefs(self) -> dict[str, list[float | None]]:
         """Each robot's world-model estimates in the world frame, for the broadcast's overlay:
         [ball x, ball y, ball confidence, pose x, pose y, pose yaw], None where it has none."""
-        out = {}
+        out: dict[str, list[float | None]] = {}
         for name, slot in self.slots.items():
             tick = slot.last_tick
             if tick is None or not slot.active:
                 continue
             ball, pose = tick.belief_ball_world, tick.belief_pose_world
-            out[name] = (
+            ball_part: list[float | None] = (
                 [round(float(ball[0]), 3), round(float(ball[1]), 3), round(float(tick.belief_ball_confidence), 2)]
                 if ball is not None
                 else [None, None, None]
-            ) + (
+            )
+            pose_part: list[float | None] = (
                 [round(float(pose[0]), 3), round(float(pose[1]), 3), round(float(pose[2]), 3)]
                 if pose is not None
                 else [None, None, None]
             )
+            out[name] = ball_part + pose_part
         return out
 
     def scoreboard(self, t: float) -> Scoreboard:
         """What the broadcast's score bug shows at `t`."""
         view = self.referee.view(t)
         first = self.referee.teams[0]
+        (home, home_goals), (away, away_goals) = view.score  # the referee's two teams, in order
         return Scoreboard(
-            teams=tuple(team for team, _ in view.score),
-            score=tuple(goals for _, goals in view.score),
+            teams=(home, away),
+            score=(home_goals, away_goals),
             phase=view.phase.value,
             set_play=view.set_play.value if view.set_play.value != "NONE" else "",
             half=view.half,

@@ -19,7 +19,8 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
-from behaviors.soccer.team_config import TeamConfig
+from behaviors.soccer.team_config import GaitSection, TeamConfig
+from gait import GaitLimits
 
 BRAINS = ("soccer", "stand")
 
@@ -37,10 +38,27 @@ class TeamFile:
             raise ValueError(f"{self.source}: [lineup] robots must be 1 to 4, got {self.robots!r}")
         if self.brain not in BRAINS:
             raise ValueError(f"{self.source}: [lineup] brain must be one of {', '.join(BRAINS)}, got {self.brain!r}")
+        _check_speeds_within_the_walk(self.behavior.gait, GaitLimits(), self.source)
 
     def describe(self) -> dict[str, Any]:
         """What result.json records as the config used."""
         return {"source": self.source, "robots": self.robots, "brain": self.brain, "toml": self.raw}
+
+
+def _check_speeds_within_the_walk(gait: GaitSection, walk: GaitLimits, source: str) -> None:
+    """A team may walk slower than the robot can, never faster: the motion layer would clip
+    the command, and the skills, planning with the faster speed, would misjudge their timing."""
+    for key, asked, limit in (
+        ("max_forward", gait.max_forward, walk.max_vx_forward),
+        ("max_backward", gait.max_backward, walk.max_vx_backward),
+        ("max_side", gait.max_side, walk.max_vy),
+        ("max_turn", gait.max_turn, walk.max_wz),
+    ):
+        if asked > limit:
+            raise ValueError(
+                f"{source}: [gait] {key} = {asked} is beyond what the robot walks ({limit}, the motion "
+                f"layer's limit in gait/limits.py); set it to {limit} or less"
+            )
 
 
 def load_team_file(path: str | None) -> TeamFile:

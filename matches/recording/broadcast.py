@@ -4,6 +4,7 @@ and a label over each robot that no other label covers."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import cv2
@@ -77,6 +78,10 @@ class Scoreboard:
         )
 
 
+#: A belief marker in pixels: (robot, "ball" or "pose", point, arrow tip: a pose's, None for a ball).
+BeliefMark = tuple[str, str, tuple[int, int], tuple[int, int] | None]
+
+
 class PendingFrame:
     """A broadcast frame whose image is being rendered; `BroadcastView.finish` completes it."""
 
@@ -87,11 +92,11 @@ class PendingFrame:
         ticket,
         board: Scoreboard,
         labels: list[tuple[str, tuple[int, int], str]],
-        marks: list[tuple[str, str, tuple[int, int], tuple[int, int] | None]] = (),
+        marks: Sequence[BeliefMark] = (),
     ):
         self.ticket, self.board, self.labels = ticket, board, labels
         #: Belief markers in pixels: (robot, "ball" or "pose", point, arrow tip or None).
-        self.marks = list(marks)
+        self.marks: list[BeliefMark] = list(marks)
 
 
 _FONT = cv2.FONT_HERSHEY_SIMPLEX
@@ -194,8 +199,8 @@ class BroadcastView:
         marks = self._belief_marks(data, beliefs) if beliefs else []
         return PendingFrame(self.rig.request(data, self.camera), board, placed, marks)
 
-    def _belief_marks(self, data: mujoco.MjData, beliefs: dict[str, list]) -> list:
-        marks = []
+    def _belief_marks(self, data: mujoco.MjData, beliefs: dict[str, list]) -> list[BeliefMark]:
+        marks: list[BeliefMark] = []
 
         def to_pixel(x: float, y: float, z: float) -> tuple[int, int] | None:
             return project(self.model, data, self.camera, np.array([x, y, z]), self.width, self.height)
@@ -219,6 +224,7 @@ class BroadcastView:
             if kind == "ball":
                 cv2.circle(image, (u, v), 7, color, 2, cv2.LINE_AA)
             else:
+                assert tip is not None  # a pose mark has its arrow tip (_belief_marks)
                 cv2.arrowedLine(image, (u, v), tip, color, 2, cv2.LINE_AA, tipLength=0.35)
         bug_bottom = self._draw_board(image, pending.board)
         self._draw_labels(image, pending.labels, top=bug_bottom + 2)

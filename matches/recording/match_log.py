@@ -237,8 +237,8 @@ class MatchLog:
                 f"this version reads {FORMAT_VERSION}"
             )
         self.robots: list[str] = list(self.meta["robots"])
-        self.rate_hz = float(self.meta["rate_hz"])
-        self.nq = int(self.meta["nq"])
+        self.rate_hz: float = float(self.meta["rate_hz"])
+        self.nq: int = int(self.meta["nq"])
         self._drop_torn_tail()
 
     def refresh(self) -> int:

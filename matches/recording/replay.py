@@ -17,6 +17,7 @@ Cameras (`ReplayOptions.camera`):
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -100,7 +101,9 @@ class _Target:
     Following a robot: its position, no spread. Following play: the ball and the two robots
     nearest it (60/40), the spread their distance from that point, so they stay in frame."""
 
-    def __init__(self, model: mujoco.MjModel, frames: LogFrames, body: str, smoothing_s: float, others: list[str] = ()):
+    def __init__(
+        self, model: mujoco.MjModel, frames: LogFrames, body: str, smoothing_s: float, others: Sequence[str] = ()
+    ):
         self.times, self.smoothing_s = frames.times, smoothing_s
         xy = _free_xy(model, frames, body)
         if not others or len(xy) == 0:
@@ -299,6 +302,7 @@ def follow(
                 if renderer is None:
                     renderer = _Renderer(log.model(), options, out_path)
                     next_t = log.start
+                assert next_t is not None  # set with the renderer
                 # What the moving camera's window needs is in, unless the log is complete.
                 horizon = log.end if log.complete else log.end - options.smoothing_s - 1.0 / log.rate_hz
                 times = _every_frame(next_t, horizon, options.fps)
@@ -312,6 +316,7 @@ def follow(
             quiet = 0 if grew else quiet + 1
             if parent_gone and quiet >= 3:
                 if log is not None and log.chunks and renderer is not None:
+                    assert next_t is not None  # set with the renderer
                     times = _every_frame(next_t, log.end, options.fps)
                     if len(times) and times[0] <= log.end:
                         renderer.render(_window(log, times, options), times)

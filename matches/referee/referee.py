@@ -167,7 +167,7 @@ class Referee:
 
     def __init__(
         self,
-        teams: tuple[str, str],
+        teams: tuple[str, ...],
         config: RefereeConfig = RefereeConfig(),
         field: FieldSpec = FieldSpec(),
         ball: BallSpec = BallSpec(),

@@ -170,8 +170,8 @@ def _distance_section(result: dict) -> str:
 def _stats_table(result: dict) -> str:
     rows = []
     for name, r in result.get("robots", {}).items():
-        roles = r.get("time_per_role_s") or {}
-        main_role = max(roles, key=roles.get) if roles else "-"
+        roles: dict[str, float] = r.get("time_per_role_s") or {}
+        main_role = max(roles, key=roles.__getitem__) if roles else "-"
         rows.append(
             [
                 name,

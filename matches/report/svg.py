@@ -253,6 +253,7 @@ def bar_chart(
         )
         body.append(f'<text x="{cx:.1f}" y="{y0 + 28:.1f}" text-anchor="middle" fill="#333">{fmt(b.value)}</text>')
         if ci:
+            assert b.ci95 is not None  # ci is set only from one
             ya, yb = y_of(b.ci95[0]), y_of(b.ci95[1])
             body.append(
                 f'<g class="mark whisker" stroke="#222" stroke-width="1.4"><line x1="{cx:.1f}" '

@@ -21,7 +21,7 @@ import numpy as np
 
 from gait import MotionManager, MotionMode
 from matches.play.profiler import NO_TIMER
-from matches.arena.robot_io import RobotIO
+from robot_models.robot_io import RobotIO
 from matches.arena.truth import WorldTruth
 from robot_models.proprioception import Proprioception
 

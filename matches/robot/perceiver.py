@@ -41,6 +41,7 @@ from matches.robot.agent import mirror_pose, mirror_xy
 from robot_models.pitch import BallSpec, FieldSpec
 from perception.ball_rest import BallRest
 from perception.obstacle_memory import ObstacleMemory
+from perception.opponent_goal import opponent_goal
 from perception.world_model import Odometry, OracleTruth
 
 _HEAD_YAW, _HEAD_PITCH = JOINTS.index("head_yaw"), JOINTS.index("head_pitch")
@@ -124,7 +125,7 @@ def _teammates(inbox: dict, now: float) -> tuple[TeammateInfo, ...]:
             TeammateInfo(
                 name=p.name,
                 number=p.number,
-                pose_field=tuple(p.pose_field),
+                pose_field=(p.pose_field[0], p.pose_field[1], p.pose_field[2]),
                 pose_confidence=p.pose_confidence,
                 ball_field=p.ball_field,
                 ball_confidence=p.ball_confidence,
@@ -150,7 +151,7 @@ def field_dims(pitch: FieldSpec, ball: BallSpec) -> FieldDims:
         penalty_area_length=pitch.penalty_area_depth,
         penalty_area_half_width=pitch.penalty_area_width / 2,
         penalty_mark_distance=pitch.penalty_mark_distance,
-        centre_circle_radius=pitch.center_circle_diameter / 2,
+        centre_circle_radius=pitch.centre_circle_diameter / 2,
         ball_radius=ball.radius,
     )
 
@@ -261,6 +262,7 @@ class SoccerPerceiver:
             ),
         )
         pose_std = snap.pose.std_xy
+        assert view.pose_field is not None  # this perceiver's update always believes a pose
         px, py, pyaw = view.pose_field
         pose = PoseBelief(px, py, pyaw, confidence=float(max(0.0, min(1.0, 1.0 - pose_std / 1.0))))
         goal = self._goal_belief(snap, pose)
@@ -292,31 +294,17 @@ class SoccerPerceiver:
         )
 
     def _goal_belief(self, snap: Any, pose: PoseBelief) -> GoalBelief:
-        g = snap.goal
-        opp = (self.field.half_length, 0.0)
-        # Which goal did the robot see? The one its pose says the posts are nearer to.
-        if g.seen and g.bearing is not None and g.distance is not None:
-            c, s_ = math.cos(pose.yaw_field), math.sin(pose.yaw_field)
-            gx = pose.x_field + c * g.distance * math.cos(g.bearing) - s_ * g.distance * math.sin(g.bearing)
-            if gx > 0 or pose.confidence < 0.2:
-                return GoalBelief(
-                    source="posts",
-                    bearing_robot=g.bearing,
-                    distance=g.distance,
-                    posts_visible=len(g.posts),
-                    left_post_robot=g.left_post,
-                    right_post_robot=g.right_post,
-                    seconds_since_seen=g.time_since_seen,
-                )
-        dx, dy = opp[0] - pose.x_field, opp[1] - pose.y_field
-        bearing = math.atan2(dy, dx) - pose.yaw_field
-        bearing = math.atan2(math.sin(bearing), math.cos(bearing))
+        g = opponent_goal(
+            snap.goal, (pose.x_field, pose.y_field, pose.yaw_field), pose.confidence, self.field.half_length
+        )
         return GoalBelief(
-            source="pose",
-            bearing_robot=bearing,
-            distance=math.hypot(dx, dy),
-            posts_visible=0,
-            seconds_since_seen=g.time_since_seen,
+            source=g.source,
+            bearing_robot=g.bearing_robot,
+            distance=g.distance,
+            posts_visible=g.posts_visible,
+            left_post_robot=g.left_post_robot,
+            right_post_robot=g.right_post_robot,
+            seconds_since_seen=g.seconds_since_seen,
         )
 
 

@@ -5,19 +5,19 @@ import math
 import numpy as np
 import pytest
 
-from gait import FallDetector, FallStatus, MotionManager, MotionMode, Proprioception
+from gait import MotionManager, MotionMode, Proprioception
 from gait.kicks import KICK_TYPES
-from matches.drills import run_drill
-from matches.drills.runner import DrillRunner
-from matches.drills.sim import DrillSim
+from gait.drills import run_drill
+from gait.drills.runner import DrillRunner
+from robot_models.bench import RobotBench
 
 
 def test_every_kick_declares_a_region_and_direction():
     assert {"forward_left", "forward_right", "side_left", "side_right"} <= set(KICK_TYPES)
     for k in KICK_TYPES.values():
         assert math.isclose(math.hypot(*k.direction), 1.0)
-        assert k.region.contains(*k.region.center())
-    assert KICK_TYPES["forward_left"].region.center()[1] > 0 > KICK_TYPES["forward_right"].region.center()[1]
+        assert k.region.contains(*k.region.centre())
+    assert KICK_TYPES["forward_left"].region.centre()[1] > 0 > KICK_TYPES["forward_right"].region.centre()[1]
 
 
 def test_a_ball_centred_between_the_feet_lies_in_a_kick_region():
@@ -49,12 +49,12 @@ def test_side_kick_moves_ball_sideways_without_falling(name):
 def test_side_kick_is_an_inside_sweep_with_the_other_foot():
     # The ball lies ahead of the support foot; the foot on the far side sweeps it across.
     left, right = KICK_TYPES["side_left"], KICK_TYPES["side_right"]
-    assert left.direction == (0.0, 1.0) and left.foot == "right" and left.region.center()[1] > 0
-    assert right.direction == (0.0, -1.0) and right.foot == "left" and right.region.center()[1] < 0
+    assert left.direction == (0.0, 1.0) and left.foot == "right" and left.region.centre()[1] > 0
+    assert right.direction == (0.0, -1.0) and right.foot == "left" and right.region.centre()[1] < 0
 
 
 def test_push_is_detected_as_a_fall_with_its_side():
-    sim = DrillSim()
+    sim = RobotBench()
     r = DrillRunner(sim)
     r.settle(1.0)
     r.force = np.array([60.0, 0.0, 0.0])  # 3 N*s forward: no stance survives it
@@ -67,31 +67,6 @@ def test_push_is_detected_as_a_fall_with_its_side():
     assert MotionMode.FALLEN in seen
     assert r.manager.state.fall_side == "front"
     assert r.manager.state.falls >= 1
-
-
-def test_fall_detector_from_imu_alone():
-    from gait.proprioception import Proprioception
-
-    det = FallDetector()
-    up = Proprioception(time=0.0)
-    assert det.update(up) is FallStatus.UPRIGHT
-    s = math.sin(math.pi / 4)  # lying on the back: trunk pitched -90 deg
-    lying = np.array([s, 0.0, -s, 0.0])
-    for i in range(40):
-        st = det.update(Proprioception(time=0.01 * (i + 1), imu_quat=lying))
-    assert st is FallStatus.FALLEN and det.side == "back" and det.falls == 1
-
-
-@pytest.mark.parametrize("roll,side", [(-90.0, "left"), (90.0, "right"), (-75.0, "left")])
-def test_fall_detector_names_the_flank_lain_on(roll, side):
-    from gait.proprioception import Proprioception
-
-    det = FallDetector()
-    a = math.radians(roll) / 2  # rotation about the trunk's x: -90 deg puts the left flank down
-    quat = np.array([math.cos(a), math.sin(a), 0.0, 0.0])
-    for i in range(40):
-        st = det.update(Proprioception(time=0.01 * i, imu_quat=quat))
-    assert st is FallStatus.FALLEN and det.side == side
 
 
 @pytest.mark.parametrize("side", ["left", "right"])
@@ -111,7 +86,7 @@ def test_lying_on_a_flank_starts_a_roll_onto_the_back(side):
 
 
 def test_manager_refuses_kick_while_walking_and_while_fallen():
-    sim = DrillSim()
+    sim = RobotBench()
     r = DrillRunner(sim)
     r.settle(1.0)
     r.run(1.0, (0.15, 0.0, 0.0))
@@ -130,7 +105,7 @@ def test_manager_refuses_kick_while_walking_and_while_fallen():
 
 
 def test_kick_runs_to_done_and_manager_reports_it():
-    sim = DrillSim()
+    sim = RobotBench()
     r = DrillRunner(sim)
     assert r.stand_until_stable(3.0)
     r.tick(kick="forward_right")
@@ -155,7 +130,7 @@ def test_getup_succeeds(side):
 
 @pytest.mark.parametrize("side", ["front", "back"])
 def test_getup_is_started_for_the_side_lain_on(side):
-    sim = DrillSim()
+    sim = RobotBench()
     r = DrillRunner(sim)
     r.settle(0.5)
     sim.lay_down(side)

@@ -7,9 +7,9 @@ import pytest
 
 from gait import InvalidGaitVector, MotionManager, MotionMode
 from gait.limits import GaitLimits, clip
-from matches.drills import run_drill
-from matches.drills.runner import DrillRunner
-from matches.drills.sim import DrillSim
+from gait.drills import run_drill
+from gait.drills.runner import DrillRunner
+from robot_models.bench import RobotBench
 
 
 def test_walks_two_metres_forward_without_falling():
@@ -27,7 +27,7 @@ def test_turns_on_the_spot():
 
 
 def test_zero_vector_stands_still_feet_do_not_move():
-    sim = DrillSim()
+    sim = RobotBench()
     r = DrillRunner(sim)
     r.settle(1.0)
     feet = [sim.model.site(sim.prefix + f"{s}_foot").id for s in ("left", "right")]
@@ -41,7 +41,7 @@ def test_zero_vector_stands_still_feet_do_not_move():
 
 
 def test_starts_and_stops_on_command_then_holds():
-    sim = DrillSim()
+    sim = RobotBench()
     r = DrillRunner(sim)
     r.settle(1.0)
     r.run(3.0, (0.15, 0.0, 0.0))
@@ -66,7 +66,7 @@ def test_odometry_roughly_matches_true_displacement():
 
 
 def test_nan_and_infinite_gait_vectors_are_refused():
-    sim = DrillSim()
+    sim = RobotBench()
     m = MotionManager()
     p = sim.read()
     for bad in ((math.nan, 0, 0), (0, math.inf, 0), (0, 0, -math.inf), (1, 2), "fast"):
@@ -83,7 +83,7 @@ def test_limits_are_reported_not_silently_exceeded():
     c = clip((0.0, 0.0, -5.0), lim)
     assert c.clipped and c.command[2] == pytest.approx(-lim.max_wz)
     assert clip((0.004, 0.0, 0.01), lim).is_zero
-    sim = DrillSim()
+    sim = RobotBench()
     r = DrillRunner(sim)
     r.settle(0.6)
     r.tick((1.0, 0.0, 0.0))

@@ -107,13 +107,6 @@ def test_unknown_engine_values_name_the_key_and_the_choices():
         HSM(Behavior.leaf("A", {}), [], hierarchy="tree")
 
 
-def test_a_lineup_key_outside_its_table_says_where_it_belongs(tmp_path):
-    team = tmp_path / "stand.toml"
-    team.write_text('brain = "stand"\n')
-    with pytest.raises(ValueError, match=r"'brain' belongs in the \[lineup\] table"):
-        load_team_file(str(team))
-
-
 # ---- arbitration_only: winner-take-all gait and kick ------------------------------------------------
 
 

@@ -1,4 +1,7 @@
-"""The KidSize pitch, goals and ball, built with mujoco.MjSpec.
+"""The KidSize pitch, goals and ball as MuJoCo model elements, built with mujoco.MjSpec from the
+pitch's data (robot_models/pitch.py), as robot_models/mjcf.py builds a robot from its description.
+The match arena (matches/arena) and the one-robot bench (robot_models/bench.py) start from
+`pitch_spec`.
 
 Dimensions follow the RoboCup Humanoid KidSize rules (2025): a 9 x 6 m field inside a 1 m border,
 2.6 x 1.2 x 0.6 m goals with 10 cm white posts, and a FIFA size-1 ball. Lines are visual only; posts,
@@ -14,12 +17,29 @@ import math
 
 import mujoco
 
-from robot_models.pitch import BallSpec, FieldSpec
+from .mjcf import configure_options
+from .pitch import BallSpec, FieldSpec
 
 WHITE = [0.95, 0.95, 0.95, 1.0]
 TURF = [0.16, 0.50, 0.18, 1.0]
 NET = [0.85, 0.85, 0.85, 0.35]
 BALL_ORANGE = [1.0, 0.45, 0.0, 1.0]
+
+
+def pitch_spec(
+    field: FieldSpec = FieldSpec(),
+    ball: BallSpec = BallSpec(),
+    ball_xy: tuple[float, float] = (0.0, 0.0),
+    timestep: float = 0.002,
+    name: str = "kidsize",
+) -> mujoco.MjSpec:
+    """A model spec with the physics options, the pitch and the ball; robots are added to it."""
+    spec = mujoco.MjSpec()
+    spec.modelname = name
+    configure_options(spec, timestep=timestep)
+    add_field(spec, field)
+    add_ball(spec, ball, ball_xy)
+    return spec
 
 
 def _line(body, name: str, x0: float, y0: float, x1: float, y1: float, width: float) -> None:
@@ -68,14 +88,14 @@ def add_field(spec: mujoco.MjSpec, field: FieldSpec = FieldSpec()) -> None:
         _line(world, f"mark_penalty_{tag}", mark - 0.05, 0, mark + 0.05, 0, w)
         _add_goal(spec, field, side, tag)
     _line(world, "line_halfway", 0, -hw + c, 0, hw - c, w)
-    _line(world, "mark_center", -0.05, 0, 0.05, 0, w)
-    radius = field.center_circle_diameter / 2 - c
+    _line(world, "mark_centre", -0.05, 0, 0.05, 0, w)
+    radius = field.centre_circle_diameter / 2 - c
     segments = 32
     for i in range(segments):
         a0, a1 = 2 * math.pi * i / segments, 2 * math.pi * (i + 1) / segments
         _line(
             world,
-            f"line_center_circle_{i}",
+            f"line_centre_circle_{i}",
             radius * math.cos(a0),
             radius * math.sin(a0),
             radius * math.cos(a1),
@@ -88,7 +108,7 @@ def add_field(spec: mujoco.MjSpec, field: FieldSpec = FieldSpec()) -> None:
 def _add_goal(spec: mujoco.MjSpec, field: FieldSpec, side: float, tag: str) -> None:
     world = spec.worldbody
     r = field.post_diameter / 2
-    (xp, yl), (_, yr) = field.goal_post_centers(side)
+    (xp, yl), (_, yr) = field.goal_post_centres(side)
     top = field.goal_height + r
     for y, label in ((yl, "left"), (yr, "right")):
         world.add_geom(

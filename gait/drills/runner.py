@@ -1,4 +1,4 @@
-"""Runs one MotionManager on a DrillSim and keeps the ground-truth score (falls, path, yaw)."""
+"""Runs one MotionManager on the one-robot bench and keeps the ground-truth score (falls, path, yaw)."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from gait import ManagerConfig, MotionManager, MotionMode
+from robot_models.bench import CONTROL_DT, RobotBench
 
-from .sim import CONTROL_DT, DrillSim
+from gait.manager import ManagerConfig, MotionManager, MotionMode
 
 #: Ground truth calls a robot fallen when its trunk origin is this low (standing: ~0.29 m).
 FALLEN_HEIGHT = 0.17
@@ -29,7 +29,7 @@ class Track:
 
 
 class DrillRunner:
-    def __init__(self, sim: DrillSim, config: ManagerConfig = ManagerConfig()):
+    def __init__(self, sim: RobotBench, config: ManagerConfig = ManagerConfig()):
         self.sim = sim
         self.manager = MotionManager(config=config)
         self.track = Track(last_yaw=sim.trunk().yaw)

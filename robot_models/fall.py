@@ -1,8 +1,12 @@
-"""Fall detection from the IMU alone: trunk tilt and angular rate.
+"""Fall detection from the IMU alone: trunk tilt and angular rate. The robot's one detector:
+the motion layer reads it to drop what runs and pick a get-up, perception to stop projecting
+camera frames while the robot is down and to widen its pose belief once it is up again.
 
 Two thresholds, because the two uses differ: *falling* must be flagged early (interrupt the walk
 or kick, go limp-safe) and *fallen* only once the robot lies still (a get-up started while the
-body still rolls starts from the wrong pose). Which way it fell picks the get-up.
+body still rolls starts from the wrong pose). Which way it fell picks the get-up. A fallen robot
+counts as upright again once its trunk has stayed under `upright_tilt` for `upright_time` (the
+motion layer also resets the detector when its get-up finishes).
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ class FallConfig:
     lying_tilt: float = math.radians(60.0)
     still_gyro: float = 0.6  # rad/s
     still_time: float = 0.3  # s
+    upright_time: float = 0.5  # s under upright_tilt before a fallen robot counts as up again
 
 
 class FallDetector:
@@ -38,11 +43,13 @@ class FallDetector:
         self.side = ""  # 'front', 'back', 'left' or 'right' once falling
         self.falls = 0
         self._still_since: float | None = None
+        self._upright_since: float | None = None
 
     def reset(self) -> None:
         self.status = FallStatus.UPRIGHT
         self.side = ""
         self._still_since = None
+        self._upright_since = None
 
     @staticmethod
     def lying_side(p: Proprioception) -> str:
@@ -70,6 +77,14 @@ class FallDetector:
         if self.status is FallStatus.FALLING and tilt < c.upright_tilt:
             self.status = FallStatus.UPRIGHT  # caught itself
             self._still_since = None
+        if self.status is FallStatus.FALLEN:
+            if tilt >= c.upright_tilt:
+                self._upright_since = None
+            elif self._upright_since is None:
+                self._upright_since = p.time
+            elif p.time - self._upright_since >= c.upright_time:
+                self.reset()  # stood up
+                return self.status
         if self.status is not FallStatus.UPRIGHT:
             if tilt > c.lying_tilt and spin < c.still_gyro:
                 if self._still_since is None:

@@ -1,7 +1,10 @@
-"""A one-robot field for drills: the world, the robot's IO, ground truth for the metrics only.
+"""A one-robot bench: one robot and the ball on the KidSize pitch, its IO, and ground truth.
 
-The robot's controller sees only `RobotIO.read()`; the drill reads the true trunk and ball poses
-to *score* what happened (distance walked, falls, ball travel), never to steer.
+What the motion layer's tests and the drills (matches/drills) run on, without the match layer.
+The robot's controller sees only `RobotIO.read()`; the bench's true trunk and ball poses are
+there to *score* what happened (distance walked, falls, ball travel), never to steer. The model is
+the match world's with one robot (the same pitch, ball and robot builders), so what a drill
+measures is what a match gets.
 """
 
 from __future__ import annotations
@@ -12,8 +15,10 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from matches.arena import RobotPlacement, TeamSetup, WorldConfig, build_world, robot_prefix
-from matches.arena.robot_io import RobotIO
+from .description import DARWIN_OP, RobotDescription
+from .mjcf import RobotLook, add_robot, standing_qpos
+from .pitch_mjcf import pitch_spec
+from .robot_io import RobotIO
 
 CONTROL_DT = 0.01  # 100 Hz control, 5 physics steps of 2 ms each
 
@@ -27,16 +32,31 @@ class TruePose:
     tilt: float  # angle of the trunk z axis from vertical, rad
 
 
-class DrillSim:
-    """One robot (home_1) and the ball on the KidSize field."""
+class RobotBench:
+    """One robot and the ball on the pitch."""
 
-    def __init__(self, x: float = 0.0, y: float = 0.0, yaw: float = 0.0, ball_xy: tuple[float, float] = (3.0, 2.5)):
-        self.world = build_world(
-            WorldConfig(teams=(TeamSetup("home", (RobotPlacement(1, x, y, yaw),)),), ball_xy=ball_xy)
+    PREFIX = "robot/"
+
+    def __init__(
+        self,
+        x: float = 0.0,
+        y: float = 0.0,
+        yaw: float = 0.0,
+        ball_xy: tuple[float, float] = (3.0, 2.5),
+        description: RobotDescription = DARWIN_OP,
+    ):
+        spec = pitch_spec(ball_xy=ball_xy, name="robot_bench")
+        add_robot(
+            spec,
+            description,
+            prefix=self.PREFIX,
+            look=RobotLook(),
+            pos=(x, y, description.standing_sole_height()),
+            yaw=yaw,
         )
-        self.model = self.world.model
-        self.data = self.world.make_data()
-        self.prefix = robot_prefix("home", 1)
+        self.model = spec.compile()
+        self.prefix = self.PREFIX
+        self.data = self._standing_data(description)
         self.io = RobotIO(self.model, self.prefix)
         self.substeps = max(1, round(CONTROL_DT / self.model.opt.timestep))
         self.trunk_id = self.model.body(self.prefix + "trunk").id
@@ -46,6 +66,15 @@ class DrillSim:
         root = self.model.joint(self.prefix + "root").id
         self.root_qadr = self.model.jnt_qposadr[root]
         self.root_vadr = self.model.jnt_dofadr[root]
+
+    def _standing_data(self, description: RobotDescription) -> mujoco.MjData:
+        """The robot standing, its actuators holding the standing pose."""
+        data = mujoco.MjData(self.model)
+        data.qpos[:] = standing_qpos(self.model, description, self.prefix)
+        for name, angle in description.standing_pose().items():
+            data.ctrl[self.model.actuator(self.prefix + name).id] = angle
+        mujoco.mj_forward(self.model, data)
+        return data
 
     @property
     def time(self) -> float:

@@ -12,12 +12,13 @@ from typing import Any
 
 import numpy as np
 
-from gait import ManagerConfig, MotionMode
+from robot_models.bench import CONTROL_DT, RobotBench
+
 from gait.kicks import KICK_TYPES
+from gait.manager import ManagerConfig, MotionMode
 
 from . import drill
 from .runner import FALLEN_HEIGHT, DrillRunner
-from .sim import CONTROL_DT, DrillSim
 
 
 def _config(params: dict[str, Any]) -> ManagerConfig:
@@ -30,7 +31,7 @@ def _config(params: dict[str, Any]) -> ManagerConfig:
 def _runner(rng: np.random.Generator, params: dict[str, Any], ball_xy=(3.0, 2.5)) -> DrillRunner:
     yaw = float(rng.uniform(-0.1, 0.1))
     x, y = (float(v) for v in rng.uniform(-0.05, 0.05, 2))
-    return DrillRunner(DrillSim(x - 2.0, y, yaw, ball_xy=ball_xy), _config(params))
+    return DrillRunner(RobotBench(x - 2.0, y, yaw, ball_xy=ball_xy), _config(params))
 
 
 def _compose(pose, d):
@@ -148,7 +149,7 @@ def kick(seed: int, params: dict[str, Any]) -> dict[str, Any]:
     r = _runner(rng, params)
     r.settle(1.0)
     # Put the ball in the kick's region (its centre plus a seeded offset within a third of it).
-    bx, by = kind.region.center()
+    bx, by = kind.region.centre()
     hx, hy = kind.region.half_extents()
     bx += float(rng.uniform(-hx, hx)) / 3
     by += float(rng.uniform(-hy, hy)) / 3
