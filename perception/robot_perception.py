@@ -17,7 +17,8 @@ import mujoco
 import numpy as np
 
 from robot_models import DARWIN_OP, RobotDescription
-from robot_models.proprioception import Proprioception, SensorReader
+from robot_models.fall import FallDetector, FallStatus
+from robot_models.proprioception import Proprioception, SensorReader, imu_yaw
 
 from .camera import CameraConfig, HeadCamera
 from .camera_rig import CameraRig
@@ -28,6 +29,9 @@ from .world_model import Odometry, OracleTruth, WorldModel, WorldModelConfig, Wo
 
 
 _NULL = contextlib.nullcontext()
+#: Past this trunk tilt the camera pose is too uncertain to project a frame (walking tilts < 5 deg;
+#: a fall is the robot's fall detector's to call, robot_models/fall.py).
+UNSTEADY_TILT = math.radians(15.0)
 
 
 class RobotPerception:
@@ -54,7 +58,8 @@ class RobotPerception:
         self.world = WorldModel(landmarks, initial_pose, world, rng=rng, intrinsics=self.camera.intrinsics)
         self.last_frame: FrameObservation | None = None
         self.last_image: np.ndarray | None = None
-        self.fall = FallGuard()
+        self.fall = FallDetector()
+        self._yaw_upright = 0.0  # the IMU's yaw the last time the robot stood
         #: Turn from the IMU's yaw change (a gyro) instead of the gait's planned turn: the plan
         #: misses pushes, contacts and falls (a 3v3 match: 30 deg unseen in a centre-circle shove).
         self.gyro_heading = True
@@ -97,10 +102,15 @@ class RobotPerception:
             if self.mode == "camera":
                 if proprio is None:
                     proprio = self.sensors.read(data)
-                state = self.fall.update(proprio.imu_quat)
-                if state == "up again":  # the IMU already turned the cloud if gyro_heading
-                    self.world.localization.after_fall(0.0 if self.gyro_heading else self.fall.yaw_change)
-                if state != "upright" or self.fall.tilt > self.fall.unsteady:
+                was_down = self.fall.status is not FallStatus.UPRIGHT
+                down = self.fall.update(proprio) is not FallStatus.UPRIGHT
+                yaw = imu_yaw(proprio.imu_quat)
+                if was_down and not down:  # up again; the IMU already turned the cloud if gyro_heading
+                    yaw_change = math.remainder(yaw - self._yaw_upright, 2 * math.pi)
+                    self.world.localization.after_fall(0.0 if self.gyro_heading else yaw_change)
+                if not down:
+                    self._yaw_upright = yaw
+                if down or proprio.tilt() > UNSTEADY_TILT:
                     # Falling or down: the camera pose is too uncertain to project anything.
                     return self.world.snapshot()
                 pose = self.kinematics.camera_pose(proprio)
@@ -120,11 +130,12 @@ class RobotPerception:
         and the IMU's yaw jump from being turned over is not taken as a turn of the robot."""
         self.world.relocalize(pose)
         self._imu_yaw = None
-        self.fall = FallGuard()
+        self.fall = FallDetector()
+        self._yaw_upright = 0.0
 
     def _with_imu_turn(self, imu_quat, odometry: Odometry) -> Odometry:
         """The odometry with its dtheta replaced by the IMU's yaw change since the last tick."""
-        _, yaw = FallGuard.tilt_and_yaw(imu_quat)
+        yaw = imu_yaw(imu_quat)
         previous, self._imu_yaw = self._imu_yaw, yaw
         if previous is None:
             return odometry
@@ -132,52 +143,3 @@ class RobotPerception:
 
     def close(self) -> None:
         self.camera.close()
-
-
-class FallGuard:
-    """Tells from the IMU when the robot lies down and when it is up again.
-
-    Tilt above `down_deg` is a fall; below `up_deg` for `settle_frames` camera frames it is up
-    again, and `yaw_change` is the IMU's yaw then minus its yaw before the fall (only the change
-    is used: a gyro gives it over a few seconds, the absolute yaw of an IMU drifts).
-    """
-
-    def __init__(
-        self, down_deg: float = 45.0, up_deg: float = 20.0, settle_frames: int = 8, unsteady_deg: float = 15.0
-    ):
-        self.down = math.radians(down_deg)
-        self.unsteady = math.radians(unsteady_deg)  # walking tilts < 5 deg; beyond this it is falling
-        self.tilt = 0.0
-        self.up = math.radians(up_deg)
-        self.settle_frames = settle_frames
-        self.fallen = False
-        self._settled = 0
-        self._yaw_upright = 0.0
-        self.yaw_change = 0.0
-
-    @staticmethod
-    def tilt_and_yaw(q) -> tuple[float, float]:
-        w, x, y, z = (float(v) for v in q)
-        n = math.sqrt(w * w + x * x + y * y + z * z)
-        w, x, y, z = w / n, x / n, y / n, z / n
-        up_z = 1.0 - 2.0 * (x * x + y * y)  # the body z axis's vertical component
-        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        return math.acos(max(-1.0, min(1.0, up_z))), yaw
-
-    def update(self, q) -> str:
-        """'upright', 'down' (fallen or getting up) or 'up again' (once, when it stood up)."""
-        tilt, yaw = self.tilt_and_yaw(q)
-        self.tilt = tilt
-        if not self.fallen:
-            if tilt > self.down:
-                self.fallen, self._settled = True, 0
-                return "down"
-            self._yaw_upright = yaw
-            return "upright"
-        self._settled = self._settled + 1 if tilt < self.up else 0
-        if self._settled < self.settle_frames:
-            return "down"
-        self.fallen = False
-        self.yaw_change = math.remainder(yaw - self._yaw_upright, 2 * math.pi)
-        self._yaw_upright = yaw
-        return "up again"

@@ -8,6 +8,8 @@ instead of camera frames; `noisy-oracle` corrupts it with the noise model in Noi
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import math
 from dataclasses import dataclass, field
 
@@ -281,6 +283,17 @@ class WorldModel:
     def _oracle_obstacle(o: tuple[float, float, str], pose) -> Obstacle:
         rel = _rot(-pose[2]) @ (np.array(o[:2]) - pose[:2])
         return Obstacle((float(rel[0]), float(rel[1])), o[2], float(np.hypot(*rel)), float(math.atan2(rel[1], rel[0])))
+
+    def fuse_teammates_ball(self, shared: Iterable[tuple[tuple[float, float], float, float]]) -> bool:
+        """The most confident of the balls teammates share, each (field position, confidence, age
+        in s), fused as `fuse_teammate_ball` does (the first of equals; none without confidence)."""
+        best = None
+        for position, confidence, age in shared:
+            if confidence > 0 and (best is None or confidence > best[1]):
+                best = (position, confidence, age)
+        if best is None:
+            return False
+        return self.fuse_teammate_ball(best[0], best[1], max(0.0, best[2]))
 
     def fuse_teammate_ball(
         self, position_field: tuple[float, float], confidence: float, age: float = 0.0, sigma: float = 0.2

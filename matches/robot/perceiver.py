@@ -205,7 +205,7 @@ class SoccerPerceiver:
         if self.mode != "camera" and self.perception.camera.would_fire(t):  # read only when a frame is due
             oracle = self._oracle_truth(truth)
         if inbox:
-            fused_teammate_ball(self.perception.world, inbox, self.side_sign, t)
+            self.perception.world.fuse_teammates_ball(self._shared_balls(inbox, t))
         snap = self.perception.step(data, t, Odometry(*odometry), oracle=oracle, proprio=proprio)
         self.obstacles.move(*odometry)
         if snap.frame_processed:
@@ -229,6 +229,16 @@ class SoccerPerceiver:
             camera_frame=frame,
             head=(float(proprio.joint_pos[_HEAD_YAW]), float(proprio.joint_pos[_HEAD_PITCH])),
         )
+
+    def _shared_balls(self, inbox: dict, now: float) -> list[tuple[tuple[float, float], float, float]]:
+        """The teammates' balls from their messages: world-frame position, confidence, age."""
+        out = []
+        for msg in inbox.values():
+            p = msg.payload
+            if p.ball_field is not None and p.ball_confidence > 0:
+                xy = mirror_xy(p.ball_field, self.side_sign)
+                out.append((tuple(np.asarray(xy, dtype=float)), float(p.ball_confidence), now - msg.sent_at))
+        return out
 
     def _oracle_truth(self, truth: WorldTruth | None) -> OracleTruth:
         if truth is None:
@@ -353,17 +363,3 @@ class StandStillBrain:
 
     def tick(self, sensors: Any, now: float) -> _StandCommands:
         return _StandCommands()
-
-
-def fused_teammate_ball(world_model: Any, inbox: dict, side_sign: float, now: float) -> None:
-    """Lets the world model borrow the freshest confident teammate ball (field frame of the team)."""
-    best = None
-    for msg in inbox.values():
-        p = msg.payload
-        if p.ball_field is None or p.ball_confidence <= 0:
-            continue
-        if best is None or p.ball_confidence > best[1]:
-            best = (p.ball_field, p.ball_confidence, now - msg.sent_at)
-    if best is not None:
-        xy = mirror_xy(best[0], side_sign)
-        world_model.fuse_teammate_ball(tuple(np.asarray(xy, dtype=float)), float(best[1]), max(0.0, best[2]))

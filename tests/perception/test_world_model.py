@@ -87,6 +87,14 @@ def test_teammate_ball_fills_in_when_ours_is_lost():
         wm.fuse_teammate_ball((1.0, 1.0), confidence=2.0)
 
 
+def test_of_several_shared_balls_the_most_confident_is_fused():
+    wm = WorldModel(FieldLandmarks(), (0.0, 0.0, 0.0))
+    assert not wm.fuse_teammates_ball([((2.0, 0.0), 0.0, 0.0)])  # no confidence: nothing to borrow
+    shared = [((2.0, 0.0), 0.4, 0.1), ((-1.0, 1.5), 0.9, 0.1), ((3.0, -1.0), 0.6, 0.0)]
+    assert wm.fuse_teammates_ball(shared)
+    assert wm.snapshot().ball.position_field == pytest.approx((-1.0, 1.5), abs=0.05)
+
+
 def test_relocalize_restarts_the_pose_at_the_placed_pose_and_drops_the_ball():
     """Half time: a robot carried to the other side is told its pose; the old ball (robot frame) goes."""
     wm = WorldModel(FieldLandmarks(), (-1.0, 0.2, 0.0), rng=np.random.default_rng(0))
