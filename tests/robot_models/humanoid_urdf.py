@@ -1,0 +1,97 @@
+"""A kid-size humanoid written as a ROS-style package (urdf/robot.urdf, meshes/*.stl), for the
+tests that load a robot from a file rather than from RobotDescription.
+
+`write_humanoid` lays out a trunk, two six-joint legs, a two-joint head with a camera link and
+(optionally) three-joint arms, named as placo's humanoid expects; the feet are STL meshes
+referenced by ``package://`` URIs, as real URDFs write them. `leg_scale` lengthens the legs.
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+
+import numpy as np
+
+LEG = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+AXES = {"hip_yaw": "0 0 1", "hip_roll": "1 0 0", "hip_pitch": "0 1 0", "knee": "0 1 0", "ankle_pitch": "0 1 0",
+        "ankle_roll": "1 0 0", "shoulder_pitch": "0 1 0", "shoulder_roll": "1 0 0", "elbow": "0 1 0"}  # fmt: skip
+
+
+def write_stl_box(path: str, size: tuple[float, float, float]) -> None:
+    """A binary STL of a box centred on its origin."""
+    sx, sy, sz = (s / 2 for s in size)
+    v = np.array([[x, y, z] for x in (-sx, sx) for y in (-sy, sy) for z in (-sz, sz)], dtype=np.float32)
+    faces = [(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1),
+             (2, 3, 7), (2, 7, 6), (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)]  # fmt: skip
+    with open(path, "wb") as f:
+        f.write(b"\0" * 80 + struct.pack("<I", len(faces)))
+        for face in faces:
+            f.write(struct.pack("<3f", 0.0, 0.0, 0.0) + b"".join(struct.pack("<3f", *v[i]) for i in face) + b"\0\0")
+
+
+def _link(name: str, mass: float = 0.0, box: tuple[float, float, float] | None = None, mesh: str | None = None) -> str:
+    inertia = '<inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/>'
+    inertial = f'<inertial><mass value="{mass}"/>{inertia}</inertial>' if mass > 0 else ""
+    geometry = f'<box size="{box[0]} {box[1]} {box[2]}"/>' if box else f'<mesh filename="{mesh}"/>' if mesh else ""
+    shape = f"<collision><geometry>{geometry}</geometry></collision>" if geometry else ""
+    return f'<link name="{name}">{inertial}{shape}</link>'
+
+
+def _joint(name: str, parent: str, child: str, xyz: str, kind: str = "revolute") -> str:
+    axis = f'<axis xyz="{AXES.get(name.split("_", 1)[1], "0 1 0")}"/>' if kind == "revolute" else ""
+    limit = '<limit lower="-2.5" upper="2.5" effort="2.5" velocity="5.6"/>' if kind == "revolute" else ""
+    return (
+        f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{xyz}"/>{axis}{limit}</joint>'
+    )
+
+
+def write_humanoid(
+    folder: str,
+    *,
+    package: str = "kid_description",
+    leg_scale: float = 1.0,
+    arms: bool = True,
+    left_foot_frame: bool = True,
+) -> str:
+    """Writes the package under `folder`; returns the URDF's path."""
+    root = os.path.join(folder, package)
+    os.makedirs(os.path.join(root, "urdf"), exist_ok=True)
+    os.makedirs(os.path.join(root, "meshes"), exist_ok=True)
+    write_stl_box(os.path.join(root, "meshes", "foot.stl"), (0.104, 0.066, 0.02))
+    thigh, calf, ankle = 0.093 * leg_scale, 0.093 * leg_scale, 0.033
+    parts = [_link("trunk", 1.0, box=(0.1, 0.12, 0.12))]
+    for side, y in (("left", 0.037), ("right", -0.037)):
+        parent = "trunk"
+        offsets = {"hip_yaw": f"0 {y} -0.06", "knee": f"0 0 {-thigh}", "ankle_pitch": f"0 0 {-calf}"}
+        for joint in LEG:
+            child = f"{side}_{joint}_link"
+            mass, box = (0.1, (0.04, 0.04, thigh)) if joint in ("hip_pitch", "knee") else (0.05, None)
+            parts += [
+                _link(child, mass, box=box),
+                _joint(f"{side}_{joint}", parent, child, offsets.get(joint, "0 0 0")),
+            ]
+            parent = child
+        foot = f"{side}_foot_link"
+        parts += [_link(foot, 0.08, mesh=f"package://{package}/meshes/foot.stl")]
+        parts += [_joint(f"{side}_foot_fixed", parent, foot, f"0.01 0 {-ankle + 0.01}", kind="fixed")]
+        if side == "right" or left_foot_frame:
+            parts += [_link(f"{side}_foot"), _joint(f"{side}_sole", foot, f"{side}_foot", "0 0 -0.01", kind="fixed")]
+        if arms:
+            parent = "trunk"
+            for joint, xyz in (
+                ("shoulder_pitch", f"0 {2.2 * y} 0.05"),
+                ("shoulder_roll", "0 0 0"),
+                ("elbow", "0 0 -0.06"),
+            ):
+                child = f"{side}_{joint}_link"
+                parts += [_link(child, 0.05, box=(0.03, 0.03, 0.06)), _joint(f"{side}_{joint}", parent, child, xyz)]
+                parent = child
+    parts += [_link("neck", 0.03), _joint("head_yaw", "trunk", "neck", "0 0 0.08")]
+    parts += [_link("head", 0.15, box=(0.08, 0.08, 0.08)), _joint("head_pitch", "neck", "head", "0 0 0.03")]
+    parts += [_link("camera"), _joint("camera_fixed", "head", "camera", "0.03 0 0.03", kind="fixed")]
+    path = os.path.join(root, "urdf", "robot.urdf")
+    with open(path, "w") as f:
+        f.write('<?xml version="1.0"?>\n<robot name="kid">\n' + "\n".join(parts) + "\n</robot>\n")
+    return path
