@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
@@ -86,6 +87,15 @@ def _mesh_path(uri: str, model_dir: str) -> str:
             return path
     where = candidates[0] + (" and in the folders above" if len(candidates) > 2 else "")
     raise RobotFileError(f"mesh {uri!r} not found (looked for {where})")
+
+
+def resolved_urdf_text(path: str) -> str:
+    """The URDF at `path` with every mesh filename made an absolute path, for readers that do not
+    resolve ``package://`` themselves (pinocchio, and so placo, given the text)."""
+    with open(path) as f:
+        text = f.read()
+    folder = os.path.dirname(os.path.abspath(path))
+    return re.sub(r'filename="([^"]+)"', lambda m: f'filename="{_mesh_path(m.group(1), folder)}"', text)
 
 
 def _first_line(exc: BaseException) -> str:

@@ -31,6 +31,37 @@ def test_longer_legs_measure_longer(tmp_path):
     assert not long.has_arms and len(long.joints) == 14
 
 
+@pytest.mark.parametrize("leg_scale", [1.0, 1.3])
+def test_placo_and_mujoco_read_a_urdf_alike(tmp_path, leg_scale):
+    """The gait plans with placo, MuJoCo simulates: from the same file they must agree on mass,
+    centre of mass and where the feet and the camera are, in any configuration."""
+    import mujoco
+    import numpy as np
+    import placo
+
+    from robot_models.model_file import load_robot_spec, resolved_urdf_text
+
+    path = write_humanoid(str(tmp_path), leg_scale=leg_scale)
+    robot = placo.HumanoidRobot(os.path.dirname(path), 0, resolved_urdf_text(path))
+    model = load_robot_spec(path)[0].compile()
+    data = mujoco.MjData(model)
+    hinges = [model.joint(j).name for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
+    assert robot.total_mass() == pytest.approx(float(sum(model.body_mass)), abs=1e-9)
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        for name, q in zip(hinges, rng.uniform(-0.6, 0.6, len(hinges))):
+            data.qpos[model.jnt_qposadr[model.joint(name).id]] = q
+            robot.set_joint(name, q)
+        mujoco.mj_forward(model, data)
+        robot.update_kinematics()
+        to_trunk = np.linalg.inv(robot.get_T_world_frame("trunk"))
+        for frame in ("left_foot", "right_foot", "camera"):
+            placo_xyz = (to_trunk @ robot.get_T_world_frame(frame))[:3, 3]
+            assert placo_xyz == pytest.approx(data.body(frame).xpos - data.body("trunk").xpos, abs=1e-9)
+        com = (to_trunk @ np.r_[robot.com_world(), 1.0])[:3]
+        assert com == pytest.approx(data.subtree_com[0] - data.body("trunk").xpos, abs=1e-9)
+
+
 def test_the_built_in_robot_loads_from_its_mjcf_file_with_its_description_s_figures(tmp_path):
     report = check_robot_file(write_robot_files(DARWIN_OP, str(tmp_path))["robot"])
     assert report.format == "mjcf" and report.has_arms
