@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import socket
 import subprocess
+import time
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,11 +37,34 @@ def run(args: argparse.Namespace) -> int:
         check_port_free(args.port, "--port")
         check_port_free(args.grpc_port, "--grpc-port")
     command = view_command(path, web=web, web_port=args.port, grpc_port=args.grpc_port)
-    if web:
-        print(f"  open {config.web_url}   (Ctrl-C stops the viewer)", flush=True)
+    quiet = subprocess.DEVNULL if web else None
+    viewer = subprocess.Popen(command, stdout=quiet, stderr=quiet)
     try:
-        return subprocess.call(
-            command, stdout=subprocess.DEVNULL if web else None, stderr=subprocess.DEVNULL if web else None
-        )
+        if web:  # the address only once both servers answer: a browser sent there earlier is refused
+            for port in (args.port, args.grpc_port):
+                if not _wait_until_listening(port, viewer, VIEWER_START_S):
+                    viewer.terminate()
+                    raise ValueError(
+                        f"rerun's web viewer did not start serving on port {port} within {VIEWER_START_S} s"
+                    )
+            print(f"  open {config.web_url}   (Ctrl-C stops the viewer)", flush=True)
+        return viewer.wait()
     except KeyboardInterrupt:
+        viewer.wait(timeout=10)
         return 0
+
+
+#: s to wait for rerun's viewer to serve (it starts in about a second; a loaded CI box is slower).
+VIEWER_START_S = 60.0
+
+
+def _wait_until_listening(port: int, process: subprocess.Popen, timeout_s: float) -> bool:
+    """Whether 127.0.0.1:`port` accepts a connection before `timeout_s` passes or `process` ends."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and process.poll() is None:
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+            probe.settimeout(0.5)
+            if probe.connect_ex(("127.0.0.1", port)) == 0:
+                return True
+        time.sleep(0.1)
+    return False

@@ -12,7 +12,8 @@ from typing import Any
 import numpy as np
 
 from matches.arena import RobotPlacement
-from matches.play.match import MatchSetup, run_match
+from matches.play import match as play  # run_match looked up at each call, never bound at import
+from matches.play.match import MatchSetup
 from matches.referee import RefereeConfig
 from matches.play.team_file import TeamFile
 
@@ -40,7 +41,7 @@ def _play_until_home_scores(
 ) -> dict[str, Any]:
     """Plays the drill's match until the first goal; the figures of home_2, the attacker
     (``falls`` adds up the robots named in ``fallers``)."""
-    result = run_match(setup, stop_when=lambda runner: bool(runner.goals))
+    result = play.run_match(setup, stop_when=lambda runner: bool(runner.goals))
     goals = result["goals"]
     scored = bool(goals) and goals[0]["team"] == "home"
     return {
@@ -159,7 +160,7 @@ def avoid(seed: int, params: dict[str, Any]) -> dict[str, Any]:
             return True
         return False
 
-    result = run_match(setup, stop_when=reached)
+    result = play.run_match(setup, stop_when=reached)
     return {
         "drill": "avoid",
         "seed": seed,
