@@ -30,11 +30,19 @@ def write_stl_box(path: str, size: tuple[float, float, float]) -> None:
             f.write(struct.pack("<3f", 0.0, 0.0, 0.0) + b"".join(struct.pack("<3f", *v[i]) for i in face) + b"\0\0")
 
 
-def _link(name: str, mass: float = 0.0, box: tuple[float, float, float] | None = None, mesh: str | None = None) -> str:
+def _link(
+    name: str,
+    mass: float = 0.0,
+    box: tuple[float, float, float] | None = None,
+    mesh: str | None = None,
+    down: float = 0.0,
+) -> str:
+    """A link; its collision shape (a box or a mesh), `down` metres below the link's origin."""
     inertia = '<inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/>'
     inertial = f'<inertial><mass value="{mass}"/>{inertia}</inertial>' if mass > 0 else ""
     geometry = f'<box size="{box[0]} {box[1]} {box[2]}"/>' if box else f'<mesh filename="{mesh}"/>' if mesh else ""
-    shape = f"<collision><geometry>{geometry}</geometry></collision>" if geometry else ""
+    origin = f'<origin xyz="0 0 {-down}"/>' if down else ""
+    shape = f"<collision>{origin}<geometry>{geometry}</geometry></collision>" if geometry else ""
     return f'<link name="{name}">{inertial}{shape}</link>'
 
 
@@ -67,11 +75,11 @@ def write_humanoid(
         offsets = {"hip_yaw": f"0 {y} -0.06", "knee": f"0 0 {-thigh}", "ankle_pitch": f"0 0 {-calf}"}
         for joint in LEG:
             child = f"{side}_{joint}_link"
-            mass, box = (0.1, (0.04, 0.04, thigh)) if joint in ("hip_pitch", "knee") else (0.05, None)
-            parts += [
-                _link(child, mass, box=box),
-                _joint(f"{side}_{joint}", parent, child, offsets.get(joint, "0 0 0")),
-            ]
+            # Thigh and shin boxes hang between their joints, shorter than the bone: no part
+            # touches another it is not jointed to.
+            bone = {"hip_pitch": thigh, "knee": calf}.get(joint)
+            link = _link(child, 0.1, box=(0.04, 0.04, 0.8 * bone), down=bone / 2) if bone else _link(child, 0.05)
+            parts += [link, _joint(f"{side}_{joint}", parent, child, offsets.get(joint, "0 0 0"))]
             parent = child
         foot = f"{side}_foot_link"
         parts += [_link(foot, 0.08, mesh=f"package://{package}/meshes/foot.stl")]
@@ -86,7 +94,8 @@ def write_humanoid(
                 ("elbow", "0 0 -0.06"),
             ):
                 child = f"{side}_{joint}_link"
-                parts += [_link(child, 0.05, box=(0.03, 0.03, 0.06)), _joint(f"{side}_{joint}", parent, child, xyz)]
+                link = _link(child, 0.05, box=(0.03, 0.03, 0.05), down=0.03) if joint == "elbow" else _link(child, 0.05)
+                parts += [link, _joint(f"{side}_{joint}", parent, child, xyz)]
                 parent = child
     parts += [_link("neck", 0.03), _joint("head_yaw", "trunk", "neck", "0 0 0.08")]
     parts += [_link("head", 0.15, box=(0.08, 0.08, 0.08)), _joint("head_pitch", "neck", "head", "0 0 0.03")]

@@ -1,0 +1,129 @@
+"""A robot from a model file (robot_models/model_file.py) in a MuJoCo world, with what the
+project adds to every robot: the servos, the sensors the gait and perception read, and the head
+camera, under the same names as the built-in robot's (robot_models/mjcf.py), so that
+`SensorReader` and `RobotIO` read and drive it unchanged.
+
+What an MJCF file brings besides the robot's bodies (a floor, lights, its own actuators, sensors,
+cameras, keyframes, free joint) is removed. Added: a free joint on `trunk`; on every joint the servo's damping,
+armature and friction loss, and a position actuator clipped at the servo's torque within the
+joint's range (the torque-speed line of `ActuatorSpec`); the `imu` site at the trunk with
+`imu_quat`, `imu_gyro` and `imu_accel`; `<joint>_pos` encoders; a touch site over each sole
+(`left_foot_touch`, `right_foot_touch`, sized to the measured foot); and `head_camera` at the
+model's `camera` frame, looking along its +x with +z up.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from .description import SIDES, ActuatorSpec, CameraSpec
+from .mjcf import HEAD_CAMERA, IMU_SITE
+from .model_file import RobotFileReport, check_robot_file, load_robot_spec
+
+#: m: the sole touch sites' thickness (the contact they collect is the sole's, a few mm deep).
+SOLE_SITE_HALF_HEIGHT = 0.005
+#: MuJoCo cameras look along -z with +y up; the `camera` frame looks along +x with +z up.
+_CAMERA_TO_MUJOCO = np.array([0.5, 0.5, -0.5, -0.5])
+
+
+def _frame_parent(spec: mujoco.MjSpec, name: str) -> tuple[mujoco.MjsBody, list[float], list[float]]:
+    """The body a frame is on and its pose there: a site's body and pose, or the body itself."""
+    site = spec.site(name)
+    if site is not None:
+        return site.parent, list(site.pos), list(site.quat)
+    return spec.body(name), [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]
+
+
+def _solid_parent(spec: mujoco.MjSpec, name: str) -> tuple[mujoco.MjsBody, list[float], list[float]]:
+    """Like `_frame_parent`, but past bare links fixed to their parent (a URDF's sole frame is
+    such a link): the body whose geoms make the contacts, and the frame's pose in it. A touch
+    sensor counts only the contacts of its own body's geoms."""
+    body, pos, quat = _frame_parent(spec, name)
+    at, turn = np.array(pos, dtype=float), np.array(quat, dtype=float)
+    while not body.geoms and not body.joints and body.parent.name != "world":
+        moved = np.zeros(3)
+        mujoco.mju_rotVecQuat(moved, at, np.array(body.quat, dtype=float))
+        at = moved + np.array(body.pos, dtype=float)
+        composed = np.zeros(4)
+        mujoco.mju_mulQuat(composed, np.array(body.quat, dtype=float), turn)
+        turn, body = composed, body.parent
+    return body, at.tolist(), turn.tolist()
+
+
+def _keep_only_the_robot(robot: mujoco.MjSpec) -> None:
+    """Removes what an MJCF robot file may bring besides its bodies: a floor and lights, its own
+    actuators, sensors, cameras, keyframes and free joint. The project adds its own, by the names
+    the readers look for; the world brings the ground."""
+    elements = [*robot.worldbody.geoms, *robot.worldbody.lights, *robot.actuators, *robot.sensors, *robot.cameras]
+    elements += [*robot.keys, *(j for j in robot.body("trunk").joints if j.type == mujoco.mjtJoint.mjJNT_FREE)]
+    for element in elements:
+        robot.delete(element)
+    robot.nkey = 0  # the size attribute keyframes leave behind
+
+
+def add_robot_file(
+    spec: mujoco.MjSpec,
+    path: str,
+    *,
+    prefix: str = "",
+    pos: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    yaw: float = 0.0,
+    servo: ActuatorSpec = ActuatorSpec(),
+    camera: CameraSpec = CameraSpec(),
+) -> RobotFileReport:
+    """Attaches the robot in `path` to `spec` under `prefix`, its trunk at `pos` turned by `yaw`;
+    returns the file's report. A RobotFileError for a model that is not a drivable humanoid."""
+    report = check_robot_file(path)
+    robot, _ = load_robot_spec(path)
+    _keep_only_the_robot(robot)
+    robot.body("trunk").add_freejoint(name="root")
+    joints = [j for j in report.joints if robot.joint(j) is not None]
+    for name in joints:
+        joint = robot.joint(name)
+        joint.damping = [servo.damping, 0.0, 0.0]  # linear: the back-EMF line
+        joint.armature, joint.frictionloss = servo.armature, servo.frictionloss
+    if robot.site(IMU_SITE) is None:  # an MJCF file of this project's robots has them already
+        robot.body("trunk").add_site(name=IMU_SITE, size=[0.005, 0, 0])
+    length, width = report.foot_size_m
+    for side in (s for s in SIDES if robot.site(f"{s}_sole_touch") is None):
+        body, at, quat = _solid_parent(robot, f"{side}_foot")
+        body.add_site(
+            name=f"{side}_sole_touch",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[length / 2, width / 2, SOLE_SITE_HALF_HEIGHT],
+            pos=at,
+            quat=quat,
+        )
+    body, at, quat = _frame_parent(robot, "camera")
+    lens = np.zeros(4)
+    mujoco.mju_mulQuat(lens, np.array(quat, dtype=float), _CAMERA_TO_MUJOCO)
+    body.add_camera(name=HEAD_CAMERA, pos=at, quat=lens.tolist(), fovy=camera.vertical_fov_deg)
+    for name in joints:
+        actuator = robot.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        actuator.set_to_position(kp=servo.kp)
+        actuator.ctrlrange = list(robot.joint(name).range)
+        actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        actuator.forcerange = [-servo.torque_limit, servo.torque_limit]
+        actuator.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        robot.add_sensor(
+            name=f"{name}_pos", type=mujoco.mjtSensor.mjSENS_JOINTPOS, objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=name
+        )
+    for sensor, kind in (
+        ("imu_quat", mujoco.mjtSensor.mjSENS_FRAMEQUAT),
+        ("imu_gyro", mujoco.mjtSensor.mjSENS_GYRO),
+        ("imu_accel", mujoco.mjtSensor.mjSENS_ACCELEROMETER),
+    ):
+        robot.add_sensor(name=sensor, type=kind, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=IMU_SITE)
+    for side in SIDES:
+        robot.add_sensor(
+            name=f"{side}_foot_touch",
+            type=mujoco.mjtSensor.mjSENS_TOUCH,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            objname=f"{side}_sole_touch",
+        )
+    frame = spec.worldbody.add_frame(pos=list(pos), quat=[math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+    spec.attach(robot, prefix=prefix, frame=frame)
+    return report
