@@ -40,7 +40,9 @@ def test_a_urdf_robot_beside_a_built_in_one_is_read_and_driven_by_the_same_reade
     model, data, report = _world(write_humanoid(str(tmp_path)))
     home, away = RobotIO(model, "home_1/"), RobotIO(model, "away_1/")
     assert home.read(data).joint_pos.shape == away.read(data).joint_pos.shape == (len(JOINTS),)
-    assert mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "away_1/" + HEAD_CAMERA) >= 0
+    # The head camera looks along the robot's heading (turned by pi: world -x), image up = world up.
+    view = data.cam("away_1/" + HEAD_CAMERA).xmat.reshape(3, 3)
+    assert -view[:, 2] == pytest.approx([-1.0, 0.0, 0.0], abs=1e-9) and view[:, 1] == pytest.approx([0, 0, 1], abs=1e-9)
     # Turned by pi: its IMU says so, and it stands on its soles, which carry its weight.
     p = away.read(data)
     assert abs(abs(p.imu_quat[0]) - 0.0) < 1e-6 and abs(abs(p.imu_quat[3]) - 1.0) < 1e-6
