@@ -20,13 +20,11 @@ import mujoco
 import numpy as np
 
 from .description import SIDES, ActuatorSpec, CameraSpec
-from .mjcf import HEAD_CAMERA, IMU_SITE
+from .mjcf import CAMERA_TO_MUJOCO, HEAD_CAMERA, IMU_SITE, add_servos_and_sensors
 from .model_file import RobotFileReport, check_robot_file, load_robot_spec
 
 #: m: the sole touch sites' thickness (the contact they collect is the sole's, a few mm deep).
 SOLE_SITE_HALF_HEIGHT = 0.005
-#: MuJoCo cameras look along -z with +y up; the `camera` frame looks along +x with +z up.
-_CAMERA_TO_MUJOCO = np.array([0.5, 0.5, -0.5, -0.5])
 
 
 def _frame_parent(spec: mujoco.MjSpec, name: str) -> tuple[mujoco.MjsBody, list[float], list[float]]:
@@ -99,31 +97,9 @@ def add_robot_file(
         )
     body, at, quat = _frame_parent(robot, "camera")
     lens = np.zeros(4)
-    mujoco.mju_mulQuat(lens, np.array(quat, dtype=float), _CAMERA_TO_MUJOCO)
+    mujoco.mju_mulQuat(lens, np.array(quat, dtype=float), CAMERA_TO_MUJOCO)
     body.add_camera(name=HEAD_CAMERA, pos=at, quat=lens.tolist(), fovy=camera.vertical_fov_deg)
-    for name in joints:
-        actuator = robot.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        actuator.set_to_position(kp=servo.kp)
-        actuator.ctrlrange = list(robot.joint(name).range)
-        actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        actuator.forcerange = [-servo.torque_limit, servo.torque_limit]
-        actuator.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        robot.add_sensor(
-            name=f"{name}_pos", type=mujoco.mjtSensor.mjSENS_JOINTPOS, objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=name
-        )
-    for sensor, kind in (
-        ("imu_quat", mujoco.mjtSensor.mjSENS_FRAMEQUAT),
-        ("imu_gyro", mujoco.mjtSensor.mjSENS_GYRO),
-        ("imu_accel", mujoco.mjtSensor.mjSENS_ACCELEROMETER),
-    ):
-        robot.add_sensor(name=sensor, type=kind, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=IMU_SITE)
-    for side in SIDES:
-        robot.add_sensor(
-            name=f"{side}_foot_touch",
-            type=mujoco.mjtSensor.mjSENS_TOUCH,
-            objtype=mujoco.mjtObj.mjOBJ_SITE,
-            objname=f"{side}_sole_touch",
-        )
+    add_servos_and_sensors(robot, {name: tuple(robot.joint(name).range) for name in joints}, servo)
     frame = spec.worldbody.add_frame(pos=list(pos), quat=[math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
     spec.attach(robot, prefix=prefix, frame=frame)
     return report

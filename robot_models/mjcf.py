@@ -13,18 +13,21 @@ at the ``camera`` site.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
-from .description import JOINT_AXES, SIDES, RobotDescription, joint_kind, joint_names
+from .description import JOINT_AXES, SIDES, ActuatorSpec, RobotDescription, joint_kind, joint_names
 from .digits import add_number_geoms
 
 #: Frame names any model must provide for the gait and perception layers.
 REQUIRED_FRAMES = ("trunk", "left_foot", "right_foot", "camera")
 HEAD_CAMERA = "head_camera"
 IMU_SITE = "imu"
+#: MuJoCo cameras look along -z with +y up; the `camera` frame looks along +x with +z up.
+CAMERA_TO_MUJOCO = np.array([0.5, 0.5, -0.5, -0.5])
 
 BODY_GREY = (0.22, 0.22, 0.24, 1.0)
 SOLE_GREY = (0.12, 0.12, 0.12, 1.0)
@@ -181,10 +184,8 @@ class _RobotBuilder:
         cam = d.camera
         lens = _quat_pitch(math.radians(cam.pitch_deg))
         head.add_site(name=self.n("camera"), pos=list(cam.pos), quat=lens, size=[0.004, 0, 0])
-        # MuJoCo cameras look along -z with +y up; the `camera` frame looks along +x with +z up.
-        to_mujoco = np.array([0.5, 0.5, -0.5, -0.5])
         quat = np.zeros(4)
-        mujoco.mju_mulQuat(quat, np.array(lens), to_mujoco)
+        mujoco.mju_mulQuat(quat, np.array(lens), CAMERA_TO_MUJOCO)
         head.add_camera(name=self.n(HEAD_CAMERA), pos=list(cam.pos), fovy=cam.vertical_fov_deg, quat=quat.tolist())
 
     def _arm(self, trunk, side: str) -> None:
@@ -270,40 +271,48 @@ class _RobotBuilder:
     # ---- actuators, sensors, contact filters -------------------------------------------------------
 
     def add_actuators_and_sensors(self) -> None:
-        act = self.d.actuator
-        for name in joint_names():
-            lo, hi = self.limits[name]
-            a = self.spec.add_actuator(name=self.n(name), target=self.n(name), trntype=mujoco.mjtTrn.mjTRN_JOINT)
-            a.set_to_position(kp=act.kp)
-            a.ctrlrange = [lo, hi]
-            a.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
-            a.forcerange = [-act.torque_limit, act.torque_limit]
-            a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        for name in joint_names():
-            self.spec.add_sensor(
-                name=self.n(f"{name}_pos"),
-                type=mujoco.mjtSensor.mjSENS_JOINTPOS,
-                objtype=mujoco.mjtObj.mjOBJ_JOINT,
-                objname=self.n(name),
-            )
-        site = self.n(IMU_SITE)
-        for suffix, kind in (
-            ("imu_quat", mujoco.mjtSensor.mjSENS_FRAMEQUAT),
-            ("imu_gyro", mujoco.mjtSensor.mjSENS_GYRO),
-            ("imu_accel", mujoco.mjtSensor.mjSENS_ACCELEROMETER),
-        ):
-            self.spec.add_sensor(name=self.n(suffix), type=kind, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site)
-        for side in SIDES:
-            self.spec.add_sensor(
-                name=self.n(f"{side}_foot_touch"),
-                type=mujoco.mjtSensor.mjSENS_TOUCH,
-                objtype=mujoco.mjtObj.mjOBJ_SITE,
-                objname=self.n(f"{side}_sole_touch"),
-            )
+        ranges = {name: self.limits[name] for name in joint_names()}
+        add_servos_and_sensors(self.spec, ranges, self.d.actuator, self.prefix)
         # Arms hang close to the trunk and the head sits on it: contacts there are modelling
         # artefacts, not events.
         for a, b in (("trunk", "left_lower_arm"), ("trunk", "right_lower_arm"), ("trunk", "head")):
             self.spec.add_exclude(bodyname1=self.n(a), bodyname2=self.n(b))
+
+
+def add_servos_and_sensors(
+    spec: mujoco.MjSpec, ranges: Mapping[str, tuple[float, float]], servo: ActuatorSpec, prefix: str = ""
+) -> None:
+    """What the readers (proprioception.SensorReader, robot_io.RobotIO) find on every robot, by
+    name: a position servo clipped at `servo`'s torque on each joint of `ranges` (joint: its
+    range), the `<joint>_pos` encoders, the three IMU sensors at the `imu` site and a touch sensor
+    on each `<side>_sole_touch` site. The joints and sites must exist."""
+    for name, (lo, hi) in ranges.items():
+        a = spec.add_actuator(name=prefix + name, target=prefix + name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        a.set_to_position(kp=servo.kp)
+        a.ctrlrange = [lo, hi]
+        a.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        a.forcerange = [-servo.torque_limit, servo.torque_limit]
+        a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    for name in ranges:
+        spec.add_sensor(
+            name=f"{prefix}{name}_pos",
+            type=mujoco.mjtSensor.mjSENS_JOINTPOS,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            objname=prefix + name,
+        )
+    for suffix, kind in (
+        ("imu_quat", mujoco.mjtSensor.mjSENS_FRAMEQUAT),
+        ("imu_gyro", mujoco.mjtSensor.mjSENS_GYRO),
+        ("imu_accel", mujoco.mjtSensor.mjSENS_ACCELEROMETER),
+    ):
+        spec.add_sensor(name=prefix + suffix, type=kind, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=prefix + IMU_SITE)
+    for side in SIDES:
+        spec.add_sensor(
+            name=f"{prefix}{side}_foot_touch",
+            type=mujoco.mjtSensor.mjSENS_TOUCH,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            objname=f"{prefix}{side}_sole_touch",
+        )
 
 
 def configure_options(spec: mujoco.MjSpec, timestep: float = 0.002) -> None:

@@ -235,7 +235,7 @@ class SoccerPerceiver:
         out = []
         for msg in inbox.values():
             p = msg.payload
-            if p.ball_field is not None and p.ball_confidence > 0:
+            if p.ball_field is not None:  # which one has weight is the world model's to say
                 xy = mirror_xy(p.ball_field, self.side_sign)
                 out.append((tuple(np.asarray(xy, dtype=float)), float(p.ball_confidence), now - msg.sent_at))
         return out
