@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from robot_models import RobotDescription
+from robot_models.robot_model import RobotModel
 
 from .motion import Keyframe, KeyframeMotion, pose_array
 from .proprioception import JOINTS, Proprioception
@@ -286,7 +286,7 @@ GETUP_RISE = {"front": 1.13, "back": 1.04}
 class Brace:
     """The pose held while falling: knees bent, arms forward and elbows soft, head tucked."""
 
-    def __init__(self, desc: RobotDescription):
+    def __init__(self, desc: RobotModel):
         pose = dict(desc.standing_pose())
         pose.update(_both(dict(shoulder_pitch=-0.8, elbow=-0.6)))
         pose["head_pitch"] = math.radians(30.0)
@@ -296,7 +296,7 @@ class Brace:
         return self.pose.copy()
 
 
-def make_getup(side: str, desc: RobotDescription, stand_pose: np.ndarray | None = None):
+def make_getup(side: str, desc: RobotModel, stand_pose: np.ndarray | None = None):
     """The get-up for `side` ('front' or 'back'; lying on a flank uses 'front'), or the Brace.
 
     The last keyframe is the walk's stand pose (`stand_pose`) or the description's.

@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import placo
 
-from robot_models import RobotDescription
+from robot_models.robot_model import RobotModel
 
 from .model import load_placo_robot
 from .motion import Motion
@@ -231,7 +231,7 @@ def register_kick(kind: KickType) -> None:
 class KickSolver:
     """A whole-body IK of its own (so a kick never disturbs the walk's plan), reset per kick."""
 
-    def __init__(self, desc: RobotDescription, walk_config, dt: float = 0.01):
+    def __init__(self, desc: RobotModel, walk_config, dt: float = 0.01):
         self.desc = desc
         self.walk_config = walk_config
         self.dt = dt

@@ -18,7 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robot_models import DARWIN_OP, RobotDescription
+from robot_models import DARWIN_OP
+from robot_models.robot_model import RobotModel
 from robot_models.fall import FallConfig, FallDetector, FallStatus
 
 from .getup import make_getup
@@ -100,7 +101,7 @@ class ManagerConfig:
 class MotionManager:
     """Call `tick` once per control period; it returns the 20 joint targets to send."""
 
-    def __init__(self, desc: RobotDescription = DARWIN_OP, config: ManagerConfig = ManagerConfig()):
+    def __init__(self, desc: RobotModel = DARWIN_OP, config: ManagerConfig = ManagerConfig()):
         self.desc = desc
         self.config = config
         self.dt = config.dt

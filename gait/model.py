@@ -1,34 +1,34 @@
-"""Loads the placo model of a robot from its RobotDescription.
+"""Loads the placo model of a robot (a `RobotModel`: the built-in description or a model file).
 
 placo reads the same MJCF that MuJoCo simulates (robot_placo.xml: no floor, no free joint), so the
 kinematics the gait plans with are the kinematics the simulator runs. The file is written once per
-distinct description into a cache folder keyed by a hash of the description.
+distinct robot into a cache folder keyed by the robot's `model_key`.
 """
 
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import os
 import sys
 import tempfile
 
 import placo
 
-from robot_models import RobotDescription, joint_names, write_robot_files
-from robot_models.mjcf import REQUIRED_FRAMES
+from robot_models import joint_names
+from robot_models.mjcf import REQUIRED_FRAMES, atomic_write
+from robot_models.robot_model import RobotModel
 
 _CACHE_ENV = "HSM_SOCCER_GAIT_CACHE"
 
 
-def placo_model_path(desc: RobotDescription) -> str:
-    """Path of robot_placo.xml for `desc`, written on first use (atomic, so parallel runs are safe)."""
-    key = hashlib.sha1(repr(desc).encode()).hexdigest()[:16]
+def placo_model_path(robot: RobotModel) -> str:
+    """Path of robot_placo.xml for `robot`, written on first use (atomic, so parallel runs are safe)."""
     root = os.environ.get(_CACHE_ENV) or os.path.join(tempfile.gettempdir(), "hsm_soccer_gait")
-    folder = os.path.join(root, key)
+    folder = os.path.join(root, robot.model_key())
     path = os.path.join(folder, "robot_placo.xml")
     if not os.path.exists(path):
-        write_robot_files(desc, folder)
+        os.makedirs(folder, exist_ok=True)
+        atomic_write(path, robot.placo_xml())
     return path
 
 
@@ -45,7 +45,7 @@ def _quiet_stdout():
         os.close(saved)
 
 
-def load_placo_robot(desc: RobotDescription) -> placo.HumanoidRobot:
+def load_placo_robot(desc: RobotModel) -> placo.HumanoidRobot:
     """A placo HumanoidRobot for `desc`, checked for the frames and joints the gait needs.
 
     Velocity limits are set to the servo's no-load speed: placo reads none from the MJCF (they

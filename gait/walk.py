@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import placo
 
-from robot_models import DARWIN_OP, RobotDescription
+from robot_models import DARWIN_OP
+from robot_models.robot_model import RobotModel
 
 from .limits import Clip, GaitLimits, clip
 from .model import load_placo_robot
@@ -97,7 +98,7 @@ def _yaw(T: np.ndarray) -> float:
 class WalkEngine:
     """Turns a gait vector into 20 joint targets each control tick (`step`)."""
 
-    def __init__(self, desc: RobotDescription = DARWIN_OP, config: WalkConfig = WalkConfig(), dt: float = 0.01):
+    def __init__(self, desc: RobotModel = DARWIN_OP, config: WalkConfig = WalkConfig(), dt: float = 0.01):
         self.desc = desc
         self.config = config
         self.dt = dt

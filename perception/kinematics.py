@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 import tempfile
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from robot_models import DARWIN_OP, RobotDescription, write_robot_files
+from robot_models import DARWIN_OP
+from robot_models.robot_model import RobotModel
 from robot_models.proprioception import JOINTS, Proprioception
 
 
@@ -69,13 +71,15 @@ def tilt_from_imu(q: tuple[float, float, float, float] | np.ndarray) -> np.ndarr
 _MODEL_CACHE: dict[str, object] = {}
 
 
-def _pinocchio_model(desc: RobotDescription):
+def _pinocchio_model(robot: RobotModel):
     import pinocchio as pin
 
-    key = repr(desc)  # the description holds dicts, so it is not hashable; its repr is exact
+    key = robot.model_key()
     if key not in _MODEL_CACHE:
         with tempfile.TemporaryDirectory(prefix="hsm-perception-") as folder:
-            path = write_robot_files(desc, folder)["robot_placo"]
+            path = os.path.join(folder, "robot_placo.xml")
+            with open(path, "w") as f:
+                f.write(robot.placo_xml())
             _MODEL_CACHE[key] = pin.buildModelFromMJCF(path)
     return _MODEL_CACHE[key]
 
@@ -85,7 +89,7 @@ class HeadKinematics:
 
     FRAMES = ("camera", "left_foot", "right_foot")
 
-    def __init__(self, desc: RobotDescription = DARWIN_OP):
+    def __init__(self, desc: RobotModel = DARWIN_OP):
         import pinocchio as pin
 
         self._pin = pin

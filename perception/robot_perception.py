@@ -16,7 +16,8 @@ import math
 import mujoco
 import numpy as np
 
-from robot_models import DARWIN_OP, RobotDescription
+from robot_models import DARWIN_OP
+from robot_models.robot_model import RobotModel
 from robot_models.fall import FallDetector, FallStatus
 from robot_models.proprioception import Proprioception, SensorReader, imu_yaw
 
@@ -45,7 +46,7 @@ class RobotPerception:
         camera: CameraConfig = CameraConfig(),
         frame: FrameConfig = FrameConfig(),
         world: WorldModelConfig = WorldModelConfig(),
-        description: RobotDescription = DARWIN_OP,
+        description: RobotModel = DARWIN_OP,
         rng: np.random.Generator | None = None,
         renderer: mujoco.Renderer | None = None,
         rig: CameraRig | None = None,

@@ -15,10 +15,11 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from .description import DARWIN_OP, RobotDescription
-from .mjcf import RobotLook, add_robot, standing_qpos
+from .description import DARWIN_OP
+from .mjcf import RobotLook, standing_qpos
 from .pitch_mjcf import pitch_spec
 from .robot_io import RobotIO
+from .robot_model import RobotModel
 
 CONTROL_DT = 0.01  # 100 Hz control, 5 physics steps of 2 ms each
 
@@ -43,16 +44,11 @@ class RobotBench:
         y: float = 0.0,
         yaw: float = 0.0,
         ball_xy: tuple[float, float] = (3.0, 2.5),
-        description: RobotDescription = DARWIN_OP,
+        description: RobotModel = DARWIN_OP,
     ):
         spec = pitch_spec(ball_xy=ball_xy, name="robot_bench")
-        add_robot(
-            spec,
-            description,
-            prefix=self.PREFIX,
-            look=RobotLook(),
-            pos=(x, y, description.standing_sole_height()),
-            yaw=yaw,
+        description.add_to(
+            spec, prefix=self.PREFIX, look=RobotLook(), pos=(x, y, description.standing_sole_height()), yaw=yaw
         )
         self.model = spec.compile()
         self.prefix = self.PREFIX
@@ -67,7 +63,7 @@ class RobotBench:
         self.root_qadr = self.model.jnt_qposadr[root]
         self.root_vadr = self.model.jnt_dofadr[root]
 
-    def _standing_data(self, description: RobotDescription) -> mujoco.MjData:
+    def _standing_data(self, description: RobotModel) -> mujoco.MjData:
         """The robot standing, its actuators holding the standing pose."""
         data = mujoco.MjData(self.model)
         data.qpos[:] = standing_qpos(self.model, description, self.prefix)

@@ -263,5 +263,22 @@ class RobotDescription:
         hip_to_ankle = (self.thigh_length + self.calf_length) * math.cos(half_bend)
         return self.hip_offset_z + hip_to_ankle * math.cos(roll) + self.ankle_height
 
+    # ---- what every robot model answers (robot_models/robot_model.py) -------------------------
+
+    def model_key(self) -> str:
+        import hashlib
+
+        return hashlib.sha1(repr(self).encode()).hexdigest()[:16]
+
+    def placo_xml(self) -> str:
+        from .mjcf import robot_spec
+
+        return robot_spec(self, for_placo=True).to_xml()
+
+    def add_to(self, spec, *, prefix, look, pos, yaw) -> None:
+        from .mjcf import add_robot
+
+        add_robot(spec, self, prefix=prefix, look=look, pos=pos, yaw=yaw)
+
 
 DARWIN_OP = RobotDescription()

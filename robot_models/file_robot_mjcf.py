@@ -62,6 +62,21 @@ def _keep_only_the_robot(robot: mujoco.MjSpec) -> None:
     robot.nkey = 0  # the size attribute keyframes leave behind
 
 
+def _exclude_jointed_neighbours(robot: mujoco.MjSpec) -> None:
+    """No contact between a solid link and the next solid link up its chain. MuJoCo leaves out
+    only a body's contacts with its parent, but a URDF hip or ankle is a stack of geom-less links
+    on joints at one point, so the thigh's parent is not the trunk that its collision box meets
+    at every step; collision shapes of jointed neighbours overlap in most real models."""
+    for body in robot.bodies:
+        if not body.geoms or body.name == "world":
+            continue
+        up = body.parent
+        while up.name != "world" and not up.geoms:
+            up = up.parent
+        if up.name != "world" and up is not body.parent:
+            robot.add_exclude(bodyname1=up.name, bodyname2=body.name)
+
+
 def add_robot_file(
     spec: mujoco.MjSpec,
     path: str,
@@ -77,12 +92,15 @@ def add_robot_file(
     report = check_robot_file(path)
     robot, _ = load_robot_spec(path)
     _keep_only_the_robot(robot)
-    robot.body("trunk").add_freejoint(name="root")
+    trunk = robot.body("trunk")
+    trunk.pos, trunk.quat = [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]  # placed by `pos` and `yaw` alone
+    trunk.add_freejoint(name="root")
     joints = [j for j in report.joints if robot.joint(j) is not None]
     for name in joints:
         joint = robot.joint(name)
         joint.damping = [servo.damping, 0.0, 0.0]  # linear: the back-EMF line
         joint.armature, joint.frictionloss = servo.armature, servo.frictionloss
+    _exclude_jointed_neighbours(robot)
     if robot.site(IMU_SITE) is None:  # an MJCF file of this project's robots has them already
         robot.body("trunk").add_site(name=IMU_SITE, size=[0.005, 0, 0])
     length, width = report.foot_size_m

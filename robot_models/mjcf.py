@@ -21,6 +21,7 @@ import numpy as np
 
 from .description import JOINT_AXES, SIDES, ActuatorSpec, RobotDescription, joint_kind, joint_names
 from .digits import add_number_geoms
+from .robot_model import RobotModel
 
 #: Frame names any model must provide for the gait and perception layers.
 REQUIRED_FRAMES = ("trunk", "left_foot", "right_foot", "camera")
@@ -370,7 +371,7 @@ def robot_spec(desc: RobotDescription, *, for_placo: bool = False, look: RobotLo
     return spec
 
 
-def standing_qpos(model: mujoco.MjModel, desc: RobotDescription, prefix: str = "") -> np.ndarray:
+def standing_qpos(model: mujoco.MjModel, desc: RobotModel, prefix: str = "") -> np.ndarray:
     """model.qpos0 with this robot's joints set to the standing pose."""
     qpos = model.qpos0.copy()
     for name, angle in desc.standing_pose().items():
@@ -396,11 +397,11 @@ def write_robot_files(desc: RobotDescription, out_dir: str) -> dict[str, str]:
     paths = {"robot": os.path.join(out_dir, "robot.xml"), "robot_placo": os.path.join(out_dir, "robot_placo.xml")}
     for key, for_placo in (("robot", False), ("robot_placo", True)):
         xml = robot_spec(desc, for_placo=for_placo).to_xml()
-        _atomic_write(paths[key], xml)
+        atomic_write(paths[key], xml)
     return paths
 
 
-def _atomic_write(path: str, text: str) -> None:
+def atomic_write(path: str, text: str) -> None:
     import os
     import tempfile
 

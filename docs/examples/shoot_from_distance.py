@@ -6,6 +6,7 @@ forward kick as soon as the ball is in that kick's region and the goal is roughl
 range, so a long shot happens earlier.  It only adds votes to the ``kick`` VA (voting fusion):
 the line-up keeps driving the gait.
 """
+
 import math
 
 from behaviors import Behavior
@@ -23,8 +24,9 @@ def shoot_from_distance(s, ctx):
         return None
     if abs(math.atan2(goal[1], goal[0])) > math.radians(p["max_angle_deg"]):
         return None
-    votes = {k.name: 1.0 for k in s.kicks
-             if abs(k.direction_robot) < math.radians(20) and k.contains(s.ball.position_robot)}
+    votes = {
+        k.name: 1.0 for k in s.kicks if abs(k.direction_robot) < math.radians(20) and k.contains(s.ball.position_robot)
+    }
     return votes or None
 
 
@@ -34,7 +36,11 @@ def customize(roles, params, config):
     unknown = set(settings) - {"max_range", "max_angle_deg"}
     if unknown:
         raise ValueError(f"unknown key {sorted(unknown)[0]!r} in [plugin]; known keys: max_range, max_angle_deg")
-    shoot = Behavior.leaf("ShootFromDistance", {"kick": shoot_from_distance}, params=settings,
-                          doc="Kick early when the goal is near and ahead")
+    shoot = Behavior.leaf(
+        "ShootFromDistance",
+        {"kick": shoot_from_distance},
+        params=settings,
+        doc="Kick early when the goal is near and ahead",
+    )
     roles["Attacker"] = add_to_state(roles["Attacker"], "LineUp", shoot)
     return roles

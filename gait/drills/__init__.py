@@ -16,7 +16,11 @@ from dataclasses import dataclass, field
 from typing import Any
 from collections.abc import Callable
 
+from robot_models import DARWIN_OP
+from robot_models.robot_model import RobotModel
+
 from gait.determinism import reset_placo_random
+from gait.manager import ManagerConfig
 
 DrillFn = Callable[[int, dict[str, Any]], dict[str, Any]]
 
@@ -82,7 +86,31 @@ def parse_params(spec: DrillSpec, pairs: list[str]) -> dict[str, Any]:
     return params
 
 
-def run_drill(name: str, seed: int, params: dict[str, Any] | None = None) -> dict[str, Any]:
+@dataclass(frozen=True)
+class DrillRobot:
+    """The robot a drill runs: its model, its motion configuration, and how the JSON names it."""
+
+    model: RobotModel
+    config: ManagerConfig
+    label: str
+
+
+def builtin_robot() -> DrillRobot:
+    return DrillRobot(DARWIN_OP, ManagerConfig(), "built-in")
+
+
+_robot: DrillRobot | None = None
+
+
+def drill_robot() -> DrillRobot:
+    """The robot of the drill now running (`run_drill`'s `robot`), the built-in one by default."""
+    return _robot or builtin_robot()
+
+
+def run_drill(
+    name: str, seed: int, params: dict[str, Any] | None = None, robot: DrillRobot | None = None
+) -> dict[str, Any]:
+    global _robot
     specs = registry()
     if name not in specs:
         raise ValueError(f"unknown drill {name!r}; known: {', '.join(sorted(specs))}")
@@ -90,5 +118,10 @@ def run_drill(name: str, seed: int, params: dict[str, Any] | None = None) -> dic
     full = dict(spec.params)
     full.update(params or {})
     reset_placo_random()  # the same seed gives the same drill whatever ran before in this process
-    metrics = spec.fn(int(seed), full)
-    return {"drill": name, "seed": int(seed), "params": full, **metrics}
+    _robot = robot
+    try:
+        metrics = spec.fn(int(seed), full)
+    finally:
+        _robot = None
+    label = (robot or builtin_robot()).label
+    return {"drill": name, "seed": int(seed), "params": full, "robot": label, **metrics}

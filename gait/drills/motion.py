@@ -17,12 +17,12 @@ from robot_models.bench import CONTROL_DT, RobotBench
 from gait.kicks import KICK_TYPES
 from gait.manager import ManagerConfig, MotionMode
 
-from . import drill
+from . import drill, drill_robot
 from .runner import FALLEN_HEIGHT, DrillRunner
 
 
 def _config(params: dict[str, Any]) -> ManagerConfig:
-    cfg = ManagerConfig()
+    cfg = drill_robot().config
     if not params.get("feedback", True):
         cfg = replace(cfg, stabilizer=replace(cfg.stabilizer, enabled=False))
     return cfg
@@ -31,7 +31,8 @@ def _config(params: dict[str, Any]) -> ManagerConfig:
 def _runner(rng: np.random.Generator, params: dict[str, Any], ball_xy=(3.0, 2.5)) -> DrillRunner:
     yaw = float(rng.uniform(-0.1, 0.1))
     x, y = (float(v) for v in rng.uniform(-0.05, 0.05, 2))
-    return DrillRunner(RobotBench(x - 2.0, y, yaw, ball_xy=ball_xy), _config(params))
+    model = drill_robot().model
+    return DrillRunner(RobotBench(x - 2.0, y, yaw, ball_xy=ball_xy, description=model), _config(params), model)
 
 
 def _compose(pose, d):

@@ -8,7 +8,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from robot_models import DARWIN_OP
 from robot_models.bench import CONTROL_DT, RobotBench
+from robot_models.robot_model import RobotModel
 
 from gait.manager import ManagerConfig, MotionManager, MotionMode
 
@@ -29,9 +31,9 @@ class Track:
 
 
 class DrillRunner:
-    def __init__(self, sim: RobotBench, config: ManagerConfig = ManagerConfig()):
+    def __init__(self, sim: RobotBench, config: ManagerConfig = ManagerConfig(), robot: RobotModel = DARWIN_OP):
         self.sim = sim
-        self.manager = MotionManager(config=config)
+        self.manager = MotionManager(robot, config)
         self.track = Track(last_yaw=sim.trunk().yaw)
         self.force: np.ndarray | None = None
 

@@ -14,7 +14,8 @@ from dataclasses import dataclass, field as dc_field
 import mujoco
 import numpy as np
 
-from robot_models import DARWIN_OP, RobotDescription, RobotLook, add_robot, standing_qpos
+from robot_models import DARWIN_OP, RobotLook, standing_qpos
+from robot_models.robot_model import RobotModel
 from robot_models.pitch import BallSpec, FieldSpec
 from robot_models.pitch_mjcf import pitch_spec
 
@@ -48,7 +49,7 @@ class TeamSetup:
     name: str
     robots: tuple[RobotPlacement, ...]
     color: tuple[float, float, float] | None = None
-    description: RobotDescription = DARWIN_OP
+    description: RobotModel = DARWIN_OP
 
     def __post_init__(self) -> None:
         if not self.name.isidentifier():
@@ -185,9 +186,8 @@ def build_world(config: WorldConfig) -> World:
     for team in config.teams:
         for r in team.robots:
             desc = team.description
-            add_robot(
+            desc.add_to(
                 spec,
-                desc,
                 prefix=robot_prefix(team.name, r.number),
                 look=RobotLook(team_color=team.rgb(), number=r.number),
                 pos=(r.x, r.y, desc.standing_sole_height()),

@@ -14,7 +14,32 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--param", action="append", default=[], metavar="KEY=VALUE", help="override a drill parameter (repeatable)"
     )
     p.add_argument("--json", metavar="FILE", help="also write the metrics to FILE (atomically)")
+    add_robot_arguments(p, "the robot the drill runs (default: the built-in one)")
     p.set_defaults(func=run)
+
+
+def add_robot_arguments(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument("--robot", metavar="FILE", help=f"a robot model file (.urdf or MJCF .xml): {what}")
+    p.add_argument(
+        "--robot-config",
+        metavar="ROBOT.toml",
+        help="a TOML with a [robot] table as a team file's ([robot.servo], [robot.camera], [robot.walk]); "
+        "--robot replaces its model",
+    )
+
+
+def robot_section(args: argparse.Namespace):
+    """The [robot] settings the command line gives: --robot-config's, with --robot's model."""
+    import os
+
+    from matches.play.robot_section import RobotSection, load_robot_config
+
+    section = load_robot_config(args.robot_config) if args.robot_config else RobotSection(source="--robot")
+    if args.robot:
+        from dataclasses import replace
+
+        section = replace(section, model=os.path.abspath(args.robot))
+    return section
 
 
 def run(args: argparse.Namespace) -> int:
@@ -33,7 +58,13 @@ def run(args: argparse.Namespace) -> int:
     params = parse_params(specs[args.name], args.param)
     if args.json:  # before the drill runs: a --json that cannot be written is one clear error
         prepare_file(args.json, flag="--json")
-    result = run_drill(args.name, args.seed, params)
+    robot = None
+    if args.robot or args.robot_config:
+        from gait.drills import DrillRobot
+
+        section = robot_section(args)
+        robot = DrillRobot(section.robot(), section.manager_config(), section.label())
+    result = run_drill(args.name, args.seed, params, robot=robot)
     text = json.dumps(result, indent=2, sort_keys=True)
     print(text)
     if args.json:

@@ -35,11 +35,11 @@ def run(args: argparse.Namespace) -> int:
 def _write_builtin(out: str) -> None:
     from matches.arena import build_world, default_3v3
     from robot_models import DARWIN_OP, write_robot_files
-    from robot_models.mjcf import _atomic_write
+    from robot_models.mjcf import atomic_write
 
     paths = write_robot_files(DARWIN_OP, out)
     world_path = os.path.join(out, "world_3v3.xml")
-    _atomic_write(world_path, build_world(default_3v3()).to_xml())
+    atomic_write(world_path, build_world(default_3v3()).to_xml())
     paths["world_3v3"] = world_path
     for key, path in paths.items():
         print(f"{key}: {path}")

@@ -18,7 +18,7 @@ from collections.abc import Callable
 import numpy as np
 
 from behaviors.soccer import build_soccer_robot
-from gait import ManagerConfig, MotionManager, reset_placo_random
+from gait import MotionManager, reset_placo_random
 from matches.robot.agent import Brain, Perceiver, RobotAgent
 from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation
 from matches.robot.messages import MessageConfig
@@ -204,7 +204,7 @@ def _world(setup: MatchSetup) -> World:
                 continue
         else:
             robots = _jittered(kickoff_formation(name, team.robots), setup, name)
-        teams.append(TeamSetup(name, tuple(robots)))
+        teams.append(TeamSetup(name, tuple(robots), description=team.robot.robot()))
     return build_world(WorldConfig(teams=tuple(teams), ball_xy=setup.ball_xy))
 
 
@@ -223,7 +223,7 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
         for r in team.robots:
             name = f"{team.name}_{r.number}"
             io = RobotIO(world.model, name + "/")
-            motion = MotionManager(team.description, ManagerConfig())
+            motion = MotionManager(team.description, team_file.robot.manager_config())
             brain: Brain
             perceiver: Perceiver
             if team_file.brain == "stand":

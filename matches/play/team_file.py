@@ -5,22 +5,27 @@
 robots = 3            # 1..4
 brain = "soccer"      # "soccer": the behavior HSM; "stand": robots that stand still (a baseline)
 
+[robot]               # the team's robot (matches/play/robot_section.py); left out: the built-in one
+model = "kid_description/urdf/robot.urdf"
+
 [attacker]            # every other section is behaviors.soccer.TeamConfig's
 close_enter = 0.5
 ```
 
-With no file, a team is the default soccer team with three robots.
+With no file, a team is the default soccer team with three built-in robots.
 """
 
 from __future__ import annotations
 
 import os
-import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
 from behaviors.soccer.team_config import GaitSection, TeamConfig
 from gait import GaitLimits
+
+from .robot_section import RobotSection
+from .toml_file import read_toml
 
 BRAINS = ("soccer", "stand")
 
@@ -30,6 +35,7 @@ class TeamFile:
     robots: int = 3
     brain: str = "soccer"
     behavior: TeamConfig = field(default_factory=TeamConfig)
+    robot: RobotSection = field(default_factory=RobotSection)
     source: str = "default"
     raw: dict = field(default_factory=dict)
 
@@ -42,7 +48,13 @@ class TeamFile:
 
     def describe(self) -> dict[str, Any]:
         """What result.json records as the config used."""
-        return {"source": self.source, "robots": self.robots, "brain": self.brain, "toml": self.raw}
+        return {
+            "source": self.source,
+            "robots": self.robots,
+            "brain": self.brain,
+            "robot_model": self.robot.label(),
+            "toml": self.raw,
+        }
 
 
 def _check_speeds_within_the_walk(gait: GaitSection, walk: GaitLimits, source: str) -> None:
@@ -64,13 +76,7 @@ def _check_speeds_within_the_walk(gait: GaitSection, walk: GaitLimits, source: s
 def load_team_file(path: str | None) -> TeamFile:
     if path is None:
         return TeamFile()
-    if not os.path.isfile(path):
-        raise ValueError(f"team file {path!r} does not exist")
-    with open(path, "rb") as fh:
-        try:
-            data = tomllib.load(fh)
-        except tomllib.TOMLDecodeError as exc:
-            raise ValueError(f"{path}: not valid TOML: {exc}") from None
+    data = read_toml(path, "team file")
     raw = dict(data)
     stray = sorted(key for key in data if key in {"robots", "brain"})
     if stray:
@@ -80,7 +86,14 @@ def load_team_file(path: str | None) -> TeamFile:
     unknown = set(lineup) - known
     if unknown:
         raise ValueError(f"{path}: unknown key {sorted(unknown)[0]!r} in [lineup]; known keys: brain, robots")
-    behavior = TeamConfig.from_dict(data, base_dir=os.path.dirname(os.path.abspath(path)), source=path)
+    base_dir = os.path.dirname(os.path.abspath(path))
+    robot = RobotSection.from_dict(data.pop("robot"), base_dir=base_dir, source=path) if "robot" in data else None
+    behavior = TeamConfig.from_dict(data, base_dir=base_dir, source=path)
     return TeamFile(
-        robots=lineup.get("robots", 3), brain=lineup.get("brain", "soccer"), behavior=behavior, source=path, raw=raw
+        robots=lineup.get("robots", 3),
+        brain=lineup.get("brain", "soccer"),
+        behavior=behavior,
+        robot=robot or RobotSection(),
+        source=path,
+        raw=raw,
     )

@@ -37,9 +37,15 @@ def _link(
     mesh: str | None = None,
     down: float = 0.0,
 ) -> str:
-    """A link; its collision shape (a box or a mesh), `down` metres below the link's origin."""
-    inertia = '<inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/>'
-    inertial = f'<inertial><mass value="{mass}"/>{inertia}</inertial>' if mass > 0 else ""
+    """A link; its collision shape (a box or a mesh), `down` metres below the link's origin.
+
+    Its mass is spread as a solid box's would be (centred on the shape; a link without a box
+    counts as a 4 cm cube), so that the robot moves like a robot, not like point masses."""
+    sx, sy, sz = box or (0.04, 0.04, 0.04)
+    ixx, iyy, izz = (mass * (a * a + b * b) / 12 for a, b in ((sy, sz), (sx, sz), (sx, sy)))
+    inertia = f'<inertia ixx="{ixx:.3e}" iyy="{iyy:.3e}" izz="{izz:.3e}" ixy="0" ixz="0" iyz="0"/>'
+    centre = f'<origin xyz="0 0 {-down}"/>' if down else ""
+    inertial = f'<inertial>{centre}<mass value="{mass}"/>{inertia}</inertial>' if mass > 0 else ""
     geometry = f'<box size="{box[0]} {box[1]} {box[2]}"/>' if box else f'<mesh filename="{mesh}"/>' if mesh else ""
     origin = f'<origin xyz="0 0 {-down}"/>' if down else ""
     shape = f"<collision>{origin}<geometry>{geometry}</geometry></collision>" if geometry else ""

@@ -1,0 +1,169 @@
+"""A team's robot: the `[robot]` table of a team file (or of a robot config file given to
+`hsm-soccer model` and `hsm-soccer drill` with `--robot-config`).
+
+```toml
+[robot]
+model = "kid_description/urdf/robot.urdf"  # a URDF or MJCF file, relative to this TOML;
+                                           # left out: the built-in DARwIn-like robot
+stand_knee_bend_deg = 50                   # the standing pose (optional)
+stand_feet_spacing = 0.10                  # m between the soles' centres (optional: derived)
+
+[robot.servo]        # the torque-speed line on every joint (defaults: the MX-28's)
+stall_torque = 2.5   # N*m
+no_load_speed = 5.76 # rad/s (or damping = stall_torque / no_load_speed, N*m*s/rad)
+kp = 40.0
+
+[robot.camera]
+horizontal_fov_deg = 58.0
+aspect = 1.3333
+
+[robot.walk]         # gait.walk.WalkConfig fields, over the ones derived from the robot
+com_height = 0.25
+```
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field, fields, replace
+from typing import Any
+
+from gait.derived import manager_config_for
+from gait.manager import ManagerConfig
+from gait.walk import WalkConfig
+from robot_models import DARWIN_OP, ActuatorSpec, CameraSpec
+from robot_models.robot_model import RobotModel
+
+from .toml_file import read_toml
+
+KEYS = ("model", "stand_knee_bend_deg", "stand_feet_spacing", "servo", "camera", "walk")
+SERVO_KEYS = {"stall_torque": "torque_limit", "no_load_speed": "no_load_speed", "kp": "kp"}
+SERVO_EXTRA = ("damping", "armature", "frictionloss")
+CAMERA_KEYS = ("horizontal_fov_deg", "aspect")
+#: WalkConfig fields a robot file may set: the numbers (not the limits or the arm pose).
+WALK_KEYS = tuple(f.name for f in fields(WalkConfig) if f.type in ("float", "int"))
+
+
+def _number(value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{where} must be a positive number, got {value!r}")
+    return float(value)
+
+
+def _table(data: dict, key: str, known: tuple[str, ...], where: str) -> dict:
+    table = data.get(key, {})
+    if not isinstance(table, dict):
+        raise ValueError(f"{where}: [robot.{key}] must be a table")
+    unknown = sorted(set(table) - set(known))
+    if unknown:
+        raise ValueError(f"{where}: unknown key {unknown[0]!r} in [robot.{key}]; known keys: {', '.join(known)}")
+    return {k: _number(v, f"{where}: [robot.{key}] {k}") for k, v in table.items()}
+
+
+@dataclass(frozen=True)
+class RobotSection:
+    """What `[robot]` says; `robot()` loads the model, `manager_config()` its motion settings."""
+
+    model: str | None = None  # absolute path; None: the built-in robot
+    stand: dict[str, float] = field(default_factory=dict)
+    servo: dict[str, float] = field(default_factory=dict)
+    camera: dict[str, float] = field(default_factory=dict)
+    walk: dict[str, float] = field(default_factory=dict)
+    source: str = "default"
+
+    @classmethod
+    def from_dict(cls, data: dict, *, base_dir: str, source: str) -> RobotSection:
+        if not isinstance(data, dict):
+            raise ValueError(f"{source}: [robot] must be a table")
+        unknown = sorted(set(data) - set(KEYS))
+        if unknown:
+            raise ValueError(f"{source}: unknown key {unknown[0]!r} in [robot]; known keys: {', '.join(KEYS)}")
+        model = data.get("model")
+        if model is not None:
+            if not isinstance(model, str) or not model:
+                raise ValueError(f"{source}: [robot] model must be a file name, got {model!r}")
+            model = os.path.normpath(os.path.join(base_dir, os.path.expanduser(model)))
+        stand = {k: _number(data[k], f"{source}: [robot] {k}") for k in KEYS[1:3] if k in data}
+        servo = _table(data, "servo", (*SERVO_KEYS, *SERVO_EXTRA), source)
+        if "damping" in servo and "no_load_speed" in servo:
+            raise ValueError(
+                f"{source}: [robot.servo] give no_load_speed or damping, not both: damping is stall_torque / "
+                "no_load_speed (the servo's torque-speed line)"
+            )
+        return cls(
+            model=model,
+            stand=stand,
+            servo=servo,
+            camera=_table(data, "camera", CAMERA_KEYS, source),
+            walk=_table(data, "walk", WALK_KEYS, source),
+            source=source,
+        )
+
+    def actuator(self) -> ActuatorSpec:
+        base = DARWIN_OP.actuator
+        changes = {SERVO_KEYS[k]: v for k, v in self.servo.items() if k in SERVO_KEYS}
+        changes |= {k: v for k, v in self.servo.items() if k in ("armature", "frictionloss")}
+        spec = replace(base, **changes)
+        if "damping" in self.servo:
+            spec = replace(spec, no_load_speed=spec.torque_limit / self.servo["damping"])
+        return spec
+
+    def camera_spec(self) -> CameraSpec:
+        return replace(DARWIN_OP.camera, **self.camera)
+
+    def robot(self) -> RobotModel:
+        """The robot model (loaded from its file once per section)."""
+        cached = _LOADED.get(self)
+        if cached is None:
+            cached = self._load()
+            _LOADED[self] = cached
+        return cached
+
+    def _load(self) -> RobotModel:
+        if self.model is None:
+            changes: dict[str, Any] = {"actuator": self.actuator(), "camera": self.camera_spec()}
+            changes |= self.stand
+            return (
+                DARWIN_OP
+                if changes == {"actuator": DARWIN_OP.actuator, "camera": DARWIN_OP.camera}
+                else (DARWIN_OP.with_changes(**changes))
+            )
+        from robot_models.file_robot import load_file_robot
+        from robot_models.model_file import RobotFileError
+
+        try:
+            return load_file_robot(
+                self.model,
+                servo=self.actuator(),
+                camera=self.camera_spec(),
+                stand_knee_bend_deg=self.stand.get("stand_knee_bend_deg", 50.0),
+                stand_feet_spacing=self.stand.get("stand_feet_spacing"),
+            )
+        except RobotFileError as exc:
+            raise ValueError(f"{self.source}: [robot] {exc}") from None
+
+    def manager_config(self) -> ManagerConfig:
+        """The motion manager's settings: derived from the robot's geometry, then `[robot.walk]`."""
+        config = manager_config_for(self.robot())
+        if self.walk:
+            walk = replace(config.walk, **{k: type(getattr(config.walk, k))(v) for k, v in self.walk.items()})
+            config = replace(config, walk=walk)
+        return config
+
+    def label(self) -> str:
+        return self.model or "built-in"
+
+    def __hash__(self) -> int:
+        return hash((self.model, *(tuple(sorted(t.items())) for t in (self.stand, self.servo, self.camera, self.walk))))
+
+
+_LOADED: dict[RobotSection, RobotModel] = {}
+
+
+def load_robot_config(path: str) -> RobotSection:
+    """A robot config file: a TOML holding a `[robot]` table, as a team file's."""
+    data = read_toml(path, "robot config")
+    if "robot" not in data:
+        raise ValueError(f"{path}: no [robot] table (see docs/robot.md)")
+    return RobotSection.from_dict(data["robot"], base_dir=os.path.dirname(os.path.abspath(path)), source=path)
