@@ -25,6 +25,9 @@ from .model_file import RobotFileReport, check_robot_file, load_robot_spec
 
 #: m: the sole touch sites' thickness (the contact they collect is the sole's, a few mm deep).
 SOLE_SITE_HALF_HEIGHT = 0.005
+#: m the sole touch sites reach past the foot's outline: a box foot's contacts sit on its corners,
+#: exactly on an outline-sized site's edge, where rounding decides whether they count.
+SOLE_SITE_MARGIN = 0.002
 
 
 def _frame_parent(spec: mujoco.MjSpec, name: str) -> tuple[mujoco.MjsBody, list[float], list[float]]:
@@ -109,7 +112,7 @@ def add_robot_file(
         body.add_site(
             name=f"{side}_sole_touch",
             type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[length / 2, width / 2, SOLE_SITE_HALF_HEIGHT],
+            size=[length / 2 + SOLE_SITE_MARGIN, width / 2 + SOLE_SITE_MARGIN, SOLE_SITE_HALF_HEIGHT],
             pos=at,
             quat=quat,
         )

@@ -3,7 +3,9 @@ tests that load a robot from a file rather than from RobotDescription.
 
 `write_humanoid` lays out a trunk, two six-joint legs, a two-joint head with a camera link and
 (optionally) three-joint arms, named as placo's humanoid expects; the feet are STL meshes
-referenced by ``package://`` URIs, as real URDFs write them. `leg_scale` lengthens the legs.
+referenced by ``package://`` URIs, as real URDFs write them. `leg_scale` lengthens the legs,
+`mass_scale` makes every link heavier, `foot_scale` the feet larger, `forearm` (m) the lower arms
+longer. `second_humanoid` is the robot issue 16 asks to differ from the built-in one.
 """
 
 from __future__ import annotations
@@ -28,6 +30,15 @@ def write_stl_box(path: str, size: tuple[float, float, float]) -> None:
         f.write(b"\0" * 80 + struct.pack("<I", len(faces)))
         for face in faces:
             f.write(struct.pack("<3f", 0.0, 0.0, 0.0) + b"".join(struct.pack("<3f", *v[i]) for i in face) + b"\0\0")
+
+
+#: kg per link (one side's), laid out as a servo-built robot's: the servos' weight sits at the hip
+#: roll, ankle pitch and shoulder links (the built-in robot's figures, robot_models/description.py).
+LINK_MASS = {
+    "trunk": 0.975, "neck": 0.025, "head": 0.16,
+    "hip_yaw": 0.03, "hip_roll": 0.17, "hip_pitch": 0.12, "knee": 0.07, "ankle_pitch": 0.17, "ankle_roll": 0.01,
+    "foot": 0.08, "shoulder_pitch": 0.01, "shoulder_roll": 0.17, "elbow": 0.06,
+}  # fmt: skip
 
 
 def _link(
@@ -66,6 +77,9 @@ def write_humanoid(
     *,
     package: str = "kid_description",
     leg_scale: float = 1.0,
+    mass_scale: float = 1.0,
+    foot_scale: float = 1.0,
+    forearm: float = 0.05,
     arms: bool = True,
     left_foot_frame: bool = True,
 ) -> str:
@@ -73,9 +87,11 @@ def write_humanoid(
     root = os.path.join(folder, package)
     os.makedirs(os.path.join(root, "urdf"), exist_ok=True)
     os.makedirs(os.path.join(root, "meshes"), exist_ok=True)
-    write_stl_box(os.path.join(root, "meshes", "foot.stl"), (0.104, 0.066, 0.02))
+    write_stl_box(os.path.join(root, "meshes", "foot.stl"), (0.104 * foot_scale, 0.066 * foot_scale, 0.02))
     thigh, calf, ankle = 0.093 * leg_scale, 0.093 * leg_scale, 0.033
-    parts = [_link("trunk", 1.0, box=(0.1, 0.12, 0.12))]
+    m = mass_scale
+    mass = {name: m * kg for name, kg in LINK_MASS.items()}
+    parts = [_link("trunk", mass["trunk"], box=(0.1, 0.12, 0.12))]
     for side, y in (("left", 0.037), ("right", -0.037)):
         parent = "trunk"
         offsets = {"hip_yaw": f"0 {y} -0.06", "knee": f"0 0 {-thigh}", "ankle_pitch": f"0 0 {-calf}"}
@@ -84,11 +100,12 @@ def write_humanoid(
             # Thigh and shin boxes hang between their joints, shorter than the bone: no part
             # touches another it is not jointed to.
             bone = {"hip_pitch": thigh, "knee": calf}.get(joint)
-            link = _link(child, 0.1, box=(0.04, 0.04, 0.8 * bone), down=bone / 2) if bone else _link(child, 0.05)
+            kg = mass[joint]
+            link = _link(child, kg, box=(0.04, 0.04, 0.8 * bone), down=bone / 2) if bone else _link(child, kg)
             parts += [link, _joint(f"{side}_{joint}", parent, child, offsets.get(joint, "0 0 0"))]
             parent = child
         foot = f"{side}_foot_link"
-        parts += [_link(foot, 0.08, mesh=f"package://{package}/meshes/foot.stl")]
+        parts += [_link(foot, mass["foot"], mesh=f"package://{package}/meshes/foot.stl")]
         parts += [_joint(f"{side}_foot_fixed", parent, foot, f"0.01 0 {-ankle + 0.01}", kind="fixed")]
         if side == "right" or left_foot_frame:
             parts += [_link(f"{side}_foot"), _joint(f"{side}_sole", foot, f"{side}_foot", "0 0 -0.01", kind="fixed")]
@@ -100,13 +117,23 @@ def write_humanoid(
                 ("elbow", "0 0 -0.06"),
             ):
                 child = f"{side}_{joint}_link"
-                link = _link(child, 0.05, box=(0.03, 0.03, 0.05), down=0.03) if joint == "elbow" else _link(child, 0.05)
+                link = (
+                    _link(child, mass[joint], box=(0.03, 0.03, forearm), down=0.005 + forearm / 2)
+                    if joint == "elbow"
+                    else _link(child, mass[joint])
+                )
                 parts += [link, _joint(f"{side}_{joint}", parent, child, xyz)]
                 parent = child
-    parts += [_link("neck", 0.03), _joint("head_yaw", "trunk", "neck", "0 0 0.08")]
-    parts += [_link("head", 0.15, box=(0.08, 0.08, 0.08)), _joint("head_pitch", "neck", "head", "0 0 0.03")]
+    parts += [_link("neck", mass["neck"]), _joint("head_yaw", "trunk", "neck", "0 0 0.08")]
+    parts += [_link("head", mass["head"], box=(0.08, 0.08, 0.08)), _joint("head_pitch", "neck", "head", "0 0 0.03")]
     parts += [_link("camera"), _joint("camera_fixed", "head", "camera", "0.03 0 0.03", kind="fixed")]
     path = os.path.join(root, "urdf", "robot.urdf")
     with open(path, "w") as f:
         f.write('<?xml version="1.0"?>\n<robot name="kid">\n' + "\n".join(parts) + "\n</robot>\n")
     return path
+
+
+def second_humanoid(folder: str) -> str:
+    """The robot that differs from the built-in one: legs 1.3 times as long, every link a quarter
+    heavier, feet 15 % larger, longer forearms (its servos differ too: SECOND_SERVO)."""
+    return write_humanoid(folder, leg_scale=1.3, mass_scale=1.25, foot_scale=1.15, forearm=0.11)

@@ -20,7 +20,7 @@ def test_a_urdf_humanoid_with_package_meshes_loads_and_is_measured(tmp_path):
     assert report.format == "urdf" and len(report.joints) == 20 and report.has_arms
     assert report.leg_length_m == pytest.approx(2 * 0.093 + 0.033, abs=1e-3)
     assert report.foot_size_m == pytest.approx((0.104, 0.066), abs=1e-3)  # from the STL the URI names
-    assert report.mass_kg == pytest.approx(2.44, abs=1e-6)
+    assert report.mass_kg == pytest.approx(2.94, abs=1e-6)
     assert report.leg_length_m < report.camera_height_m < report.height_m
 
 
@@ -118,3 +118,12 @@ def test_the_cli_checks_a_model_and_fails_cleanly_on_a_bad_one(tmp_path, capsys)
     assert main(["model", "--robot", str(bad)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("hsm-soccer model: error: robot model") and "Traceback" not in err
+
+
+def test_the_cli_prints_what_it_derives_for_a_model_and_its_robot_config(tmp_path, capsys):
+    path = write_humanoid(str(tmp_path), leg_scale=1.3)
+    config = tmp_path / "robot.toml"
+    config.write_text("[robot]\n[robot.servo]\nstall_torque = 3.1\n[robot.walk]\nfoot_height = 0.03\n")
+    assert main(["model", "--robot", path, "--robot-config", str(config)]) == 0
+    text = capsys.readouterr().out
+    assert "servo: stall 3.1 N*m" in text and "legs x1.25" in text and "foot lift 0.030 m" in text

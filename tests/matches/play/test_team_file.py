@@ -21,3 +21,36 @@ def test_a_team_may_walk_slower_than_the_robot_but_not_faster(tmp_path):
     team.write_text(f"[gait]\nmax_turn = {beyond}\n")
     with pytest.raises(ValueError, match=r"\[gait\] max_turn = .* beyond what the robot walks"):
         load_team_file(str(team))
+
+
+def test_a_team_s_robot_comes_from_its_model_file_relative_to_the_toml(tmp_path):
+    team = tmp_path / "team.toml"
+    team.write_text('[robot]\nmodel = "robots/kid.urdf"\n[robot.servo]\nstall_torque = 3.1\ndamping = 0.5\n')
+    section = load_team_file(str(team)).robot
+    assert section.model == str(tmp_path / "robots" / "kid.urdf")
+    servo = section.actuator()
+    assert servo.torque_limit == 3.1 and servo.damping == pytest.approx(0.5)
+    with pytest.raises(ValueError, match=r"robot model .*kid.urdf' does not exist"):
+        section.robot()
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ('[robot]\nmodl = "a.urdf"\n', r"unknown key 'modl' in \[robot\]; known keys: model"),
+        ("[robot.servo]\nstall = 2\n", r"unknown key 'stall' in \[robot.servo\]; known keys: stall_torque"),
+        ("[robot.servo]\nno_load_speed = 5\ndamping = 0.4\n", "give no_load_speed or damping, not both"),
+        ("[robot.walk]\ncom_height = -1\n", r"\[robot.walk\] com_height must be a positive number"),
+    ],
+)
+def test_a_robot_table_mistake_names_the_key(tmp_path, text, message):
+    team = tmp_path / "team.toml"
+    team.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        load_team_file(str(team))
+
+
+def test_a_team_without_a_robot_table_fields_the_built_in_robot():
+    from robot_models import DARWIN_OP
+
+    assert load_team_file(None).robot.robot() is DARWIN_OP
