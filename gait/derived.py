@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 from robot_models import DARWIN_OP
 from robot_models.robot_model import RobotModel
 
+from .kicks import KickTuning
 from .manager import ManagerConfig
 from .model import load_placo_robot
 from .walk import WalkConfig
@@ -77,6 +78,13 @@ def walk_config_for(robot: RobotModel, base: WalkConfig = WalkConfig()) -> WalkC
     )
 
 
+def kick_tuning_for(robot: RobotModel, base: KickTuning = KickTuning()) -> KickTuning:
+    """The kicks' timing rescaled to `robot`; the lean and the ball's place are not derived (a
+    search finds them: gait/drills/kick_search.py) and stay as `base` has them."""
+    s = scale_of(robot)
+    return base if s.length == 1.0 else replace(base, time_scale=base.time_scale * s.time)
+
+
 def manager_config_for(robot: RobotModel, base: ManagerConfig = ManagerConfig()) -> ManagerConfig:
-    """The motion manager's configuration for `robot`: its walk rescaled (walk_config_for)."""
-    return replace(base, walk=walk_config_for(robot, base.walk))
+    """The motion manager's configuration for `robot`: its walk and kicks rescaled."""
+    return replace(base, walk=walk_config_for(robot, base.walk), kick=kick_tuning_for(robot, base.kick))

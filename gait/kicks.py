@@ -105,6 +105,63 @@ class KickType:
         )
 
 
+@dataclass(frozen=True)
+class KickTuning:
+    """How a robot's kicks differ from the scripts below, which were tuned on the built-in robot.
+
+    A robot of another build needs them slower (`time_scale`: sqrt of the leg-length ratio, as a
+    pendulum's period), with the CoM further forward over the support sole while on one foot
+    (`lean_x`) and the ball further ahead (`ball_x`, the region moved forward: a longer foot's
+    toe reaches further). `kicks` names the kick types the robot has (None: all); a kick that
+    tips a robot over is better left out than chosen by the behaviours. Found for a robot by
+    `hsm-soccer tune-kick` (gait/drills/kick_search.py), kept in its `[robot.kick]` table.
+    """
+
+    time_scale: float = 1.0
+    lean_x: float = 0.0  # m
+    ball_x: float = 0.0  # m
+    shot_speed: float = 1.0  # scales the shot key's velocity
+    kicks: tuple[str, ...] | None = None
+
+    def is_identity(self) -> bool:
+        return self == KickTuning()
+
+    def apply(self, kind: KickType) -> KickType:
+        """`kind` with this tuning: its script slowed by `time_scale` (speeds with it), the CoM
+        leaning `lean_x` forward while off the middle, the region `ball_x` further ahead."""
+        ts, shot_t = self.time_scale, kind.shot
+
+        def stretch(keys: tuple[Key, ...], shot_speed: float = 1.0) -> tuple[Key, ...]:
+            out = []
+            for k in keys:
+                gain = shot_speed if any(k.vel) else 1.0
+                vx, vy, vz = (v * gain / ts for v in k.vel)
+                out.append(Key(k.t * ts, k.pos, (vx, vy, vz)))
+            return tuple(out)
+
+        r = kind.region
+        return replace(
+            kind,
+            foot_keys=stretch(kind.foot_keys, self.shot_speed),
+            support_keys=stretch(kind.support_keys),
+            com_keys=tuple((t * ts, x + (self.lean_x if y != 0 else 0.0), y) for t, x, y in kind.com_keys),
+            duration=kind.duration * ts,
+            shot=(shot_t[0] * ts, shot_t[1] * ts),
+            region=KickRegion(r.x_min + self.ball_x, r.x_max + self.ball_x, r.y_min, r.y_max),
+        )
+
+    def kick_set(self, kinds: dict[str, KickType]) -> dict[str, KickType]:
+        """The robot's kicks: those it has, tuned. An unknown name in `kicks` is a ValueError."""
+        if self.kicks is not None:
+            unknown = sorted(set(self.kicks) - set(kinds))
+            if unknown:
+                raise ValueError(f"unknown kick {unknown[0]!r}; known: {', '.join(sorted(kinds))}")
+        if self.is_identity():
+            return kinds
+        chosen = {n: k for n, k in kinds.items() if self.kicks is None or n in self.kicks}
+        return chosen if self.is_identity() else {n: self.apply(k) for n, k in chosen.items()}
+
+
 def _forward_left() -> KickType:
     # Tuned in simulation (docs/gait.md): a lean of the trunk into the shot, or a stronger shot,
     # tips the robot over its support toe; both arms swung back add ~15% ball travel for free.

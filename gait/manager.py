@@ -23,7 +23,7 @@ from robot_models.robot_model import RobotModel
 from robot_models.fall import FallConfig, FallDetector, FallStatus
 
 from .getup import make_getup
-from .kicks import KICK_TYPES, KickMotion, KickSolver
+from .kicks import KICK_TYPES, KickMotion, KickSolver, KickTuning, KickType
 from .limits import validate
 from .motion import Motion, MoveTo
 from .proprioception import JOINTS, Proprioception
@@ -84,6 +84,8 @@ class MotionState:
 @dataclass(frozen=True)
 class ManagerConfig:
     walk: WalkConfig = field(default_factory=WalkConfig)
+    #: The robot's kicks against the built-in scripts (gait/kicks.py; gait/derived.py fills it).
+    kick: KickTuning = field(default_factory=KickTuning)
     fall: FallConfig = field(default_factory=FallConfig)
     stabilizer: StabilizerConfig = field(default_factory=StabilizerConfig)
     stable_gyro: float = 0.25  # rad/s
@@ -111,6 +113,7 @@ class MotionManager:
         self.stabilizer = Stabilizer(config.stabilizer)
         self.state = MotionState()
         self.head_limits = (desc.joint_limits()["head_yaw"], desc.joint_limits()["head_pitch"])
+        self._kicks: dict[str, KickType] | None = None
         self._motion: Motion | None = None
         self._stand = self.walk.stand_targets()
         self._stable_since: float | None = None
@@ -125,6 +128,15 @@ class MotionManager:
     def mode(self) -> MotionMode:
         return self.state.mode
 
+    @property
+    def kicks(self) -> dict[str, KickType]:
+        """This robot's kick types by name (the registry, with the config's tuning)."""
+        if self.config.kick.is_identity():
+            return KICK_TYPES  # live: a kick registered later (gait.kicks.register_kick) is known
+        if self._kicks is None:
+            self._kicks = self.config.kick.kick_set(KICK_TYPES)
+        return self._kicks
+
     def read_odometry(self) -> tuple[float, float, float]:
         """(dx, dy, dyaw) the robot's own motion planned since the last call, robot frame."""
         odo = self.state.odometry
@@ -133,8 +145,8 @@ class MotionManager:
 
     def request_kick(self, name: str) -> str | None:
         """Checks a kick request against the current state; returns the refusal reason or None."""
-        if name not in KICK_TYPES:
-            return f"unknown kick {name!r}; known: {', '.join(sorted(KICK_TYPES))}"
+        if name not in self.kicks:
+            return f"unknown kick {name!r}; known: {', '.join(sorted(self.kicks))}"
         m = self.state.mode
         if m is MotionMode.FALLEN or m is MotionMode.GETTING_UP:
             return f"robot is {m.value}: kicks wait until it stands"
@@ -249,7 +261,7 @@ class MotionManager:
         self._stable_since = None
 
     def _start_kick(self, p: Proprioception, name: str) -> np.ndarray:
-        self._motion = KickMotion(KICK_TYPES[name], self.kick_solver, self._stand)
+        self._motion = KickMotion(self.kicks[name], self.kick_solver, self._stand)
         self._motion.start(p)
         self.state.mode = MotionMode.KICKING
         self.state.kick = name

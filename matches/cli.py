@@ -17,6 +17,7 @@ COMMANDS = [
     "model",
     "snapshot",
     "drill",
+    "tune_kick",
     "perception_eval",
     "hsm_graph",
     "match",

@@ -14,7 +14,6 @@ import numpy as np
 
 from robot_models.bench import CONTROL_DT, RobotBench
 
-from gait.kicks import KICK_TYPES
 from gait.manager import ManagerConfig, MotionMode
 
 from . import drill, drill_robot
@@ -144,10 +143,11 @@ def _ball_travel(r: DrillRunner, start: np.ndarray, wait: float = 8.0) -> np.nda
 def kick(seed: int, params: dict[str, Any]) -> dict[str, Any]:
     rng = np.random.default_rng(seed)
     name = params["kick"]
-    if name not in KICK_TYPES:
-        raise ValueError(f"unknown kick {name!r}; known: {', '.join(sorted(KICK_TYPES))}")
-    kind = KICK_TYPES[name]
     r = _runner(rng, params)
+    kicks = r.manager.kicks
+    if name not in kicks:
+        raise ValueError(f"unknown kick {name!r}; known: {', '.join(sorted(kicks))}")
+    kind = kicks[name]
     r.settle(1.0)
     # Put the ball in the kick's region (its centre plus a seeded offset within a third of it).
     bx, by = kind.region.centre()

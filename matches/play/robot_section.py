@@ -19,6 +19,12 @@ aspect = 1.3333
 
 [robot.walk]         # gait.walk.WalkConfig fields, over the ones derived from the robot
 com_height = 0.25
+
+[robot.kick]         # gait.kicks.KickTuning: what `hsm-soccer tune-kick` finds for the robot
+time_scale = 1.118   # (derived: sqrt of the leg-length ratio)
+lean_x = 0.013       # m
+ball_x = 0.012       # m
+kicks = ["forward_left", "forward_right", "forward_inner_left", "forward_inner_right"]
 ```
 """
 
@@ -30,6 +36,7 @@ from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 from gait.derived import manager_config_for
+from gait.kicks import KICK_TYPES
 from gait.manager import ManagerConfig
 from gait.walk import WalkConfig
 from robot_models import DARWIN_OP, ActuatorSpec, CameraSpec
@@ -37,10 +44,13 @@ from robot_models.robot_model import RobotModel
 
 from .toml_file import read_toml
 
-KEYS = ("model", "stand_knee_bend_deg", "stand_feet_spacing", "servo", "camera", "walk")
+KEYS = ("model", "stand_knee_bend_deg", "stand_feet_spacing", "servo", "camera", "walk", "kick")
 SERVO_KEYS = {"stall_torque": "torque_limit", "no_load_speed": "no_load_speed", "kp": "kp"}
 SERVO_EXTRA = ("damping", "armature", "frictionloss")
 CAMERA_KEYS = ("horizontal_fov_deg", "aspect")
+KICK_KEYS = ("time_scale", "lean_x", "ball_x", "shot_speed", "kicks")
+#: The tuning's offsets may be zero or negative; the scales must be positive.
+KICK_OFFSETS = ("lean_x", "ball_x")
 #: WalkConfig fields a robot file may set: the numbers (not the limits or the arm pose).
 WALK_KEYS = tuple(f.name for f in fields(WalkConfig) if f.type in ("float", "int"))
 
@@ -51,14 +61,35 @@ def _number(value: Any, where: str) -> float:
     return float(value)
 
 
-def _table(data: dict, key: str, known: tuple[str, ...], where: str) -> dict:
+def _raw_table(data: dict, key: str, known: tuple[str, ...], where: str) -> dict:
     table = data.get(key, {})
     if not isinstance(table, dict):
         raise ValueError(f"{where}: [robot.{key}] must be a table")
     unknown = sorted(set(table) - set(known))
     if unknown:
         raise ValueError(f"{where}: unknown key {unknown[0]!r} in [robot.{key}]; known keys: {', '.join(known)}")
-    return {k: _number(v, f"{where}: [robot.{key}] {k}") for k, v in table.items()}
+    return table
+
+
+def _table(data: dict, key: str, known: tuple[str, ...], where: str) -> dict:
+    return {k: _number(v, f"{where}: [robot.{key}] {k}") for k, v in _raw_table(data, key, known, where).items()}
+
+
+def _kick_table(data: dict, where: str) -> dict:
+    out: dict[str, Any] = {}
+    for k, v in _raw_table(data, "kick", KICK_KEYS, where).items():
+        name = f"{where}: [robot.kick] {k}"
+        if k == "kicks":
+            if not isinstance(v, list) or not v or not all(isinstance(x, str) for x in v):
+                raise ValueError(f'{name} must be a list of kick names, such as ["forward_left"]')
+            out[k] = tuple(v)
+        elif k in KICK_OFFSETS:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ValueError(f"{name} must be a number (m), got {v!r}")
+            out[k] = float(v)
+        else:
+            out[k] = _number(v, name)
+    return out
 
 
 @dataclass(frozen=True)
@@ -70,6 +101,7 @@ class RobotSection:
     servo: dict[str, float] = field(default_factory=dict)
     camera: dict[str, float] = field(default_factory=dict)
     walk: dict[str, float] = field(default_factory=dict)
+    kick: dict[str, Any] = field(default_factory=dict)
     source: str = "default"
 
     @classmethod
@@ -97,6 +129,7 @@ class RobotSection:
             servo=servo,
             camera=_table(data, "camera", CAMERA_KEYS, source),
             walk=_table(data, "walk", WALK_KEYS, source),
+            kick=_kick_table(data, source),
             source=source,
         )
 
@@ -149,13 +182,20 @@ class RobotSection:
         if self.walk:
             walk = replace(config.walk, **{k: type(getattr(config.walk, k))(v) for k, v in self.walk.items()})
             config = replace(config, walk=walk)
+        if self.kick:
+            config = replace(config, kick=replace(config.kick, **self.kick))
+            try:
+                config.kick.kick_set(KICK_TYPES)
+            except ValueError as exc:
+                raise ValueError(f"{self.source}: [robot.kick] kicks: {exc}") from None
         return config
 
     def label(self) -> str:
         return self.model or "built-in"
 
     def __hash__(self) -> int:
-        return hash((self.model, *(tuple(sorted(t.items())) for t in (self.stand, self.servo, self.camera, self.walk))))
+        tables = (self.stand, self.servo, self.camera, self.walk, self.kick)
+        return hash((self.model, *(tuple(sorted(t.items())) for t in tables)))
 
 
 _LOADED: dict[RobotSection, RobotModel] = {}

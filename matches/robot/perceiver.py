@@ -14,6 +14,8 @@ robot was placed at, so the behaviors' frame turns with the team.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -35,7 +37,7 @@ from behaviors.soccer.sensors import (
     TeammateInfo,
 )
 from gait import JOINTS
-from gait.kicks import KICK_TYPES
+from gait.kicks import KICK_TYPES, KickType
 from matches.arena.truth import WorldTruth
 from matches.robot.agent import mirror_pose, mirror_xy
 from robot_models.pitch import BallSpec, FieldSpec
@@ -60,10 +62,11 @@ MEASURED_KICK_TRAVEL_M = {
 }
 
 
-def kick_regions() -> tuple[KickRegion, ...]:
-    """The motion layer's kicks as behavior data: where the ball must be, where and how far it goes."""
+def kick_regions(kinds: Iterable[KickType] | None = None) -> tuple[KickRegion, ...]:
+    """A robot's kicks (the motion manager's `kicks`; None: the registry's) as behavior data:
+    where the ball must be, where and how far it goes."""
     out = []
-    for kind in KICK_TYPES.values():
+    for kind in KICK_TYPES.values() if kinds is None else kinds:
         r = kind.region
         out.append(
             KickRegion(
@@ -159,7 +162,9 @@ def field_dims(pitch: FieldSpec, ball: BallSpec) -> FieldDims:
 class SoccerPerceiver:
     """Perception + virtual sensors for one soccer robot."""
 
-    def __init__(self, perception: Any, side_sign: float, field: FieldDims):
+    def __init__(self, perception: Any, side_sign: float, field: FieldDims, kicks: tuple[KickRegion, ...] = KICKS):
+        """`kicks`: the robot's own (kick_regions of its motion manager's kicks)."""
+        self.kicks = kicks
         self.perception = perception
         self.side_sign = side_sign
         self.field = field
@@ -299,7 +304,7 @@ class SoccerPerceiver:
                 head_yaw=view.head[0],
                 head_pitch=view.head[1],
             ),
-            kicks=KICKS,
+            kicks=self.kicks,
             field=self.field,
         )
 

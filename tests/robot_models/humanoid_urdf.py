@@ -135,5 +135,48 @@ def write_humanoid(
 
 def second_humanoid(folder: str) -> str:
     """The robot that differs from the built-in one: legs 1.3 times as long, every link a quarter
-    heavier, feet 15 % larger, longer forearms (its servos differ too: SECOND_SERVO)."""
+    heavier, feet 15 % larger, longer forearms (its servos differ too: SECOND_TEAM_ROBOT)."""
     return write_humanoid(folder, leg_scale=1.3, mass_scale=1.25, foot_scale=1.15, forearm=0.11)
+
+
+#: The second humanoid's `[robot]` table: its servos (3.1 N*m, 6.2 rad/s against the MX-28's 2.5
+#: and 5.76) and the kick tuning `hsm-soccer tune-kick` found for it (docs/robot.md).
+SECOND_TEAM_ROBOT = {
+    "model": "kid_description/urdf/robot.urdf",
+    "servo": {"stall_torque": 3.1, "no_load_speed": 6.2},
+    "kick": {
+        "time_scale": 1.1193,
+        "lean_x": 0.012,
+        "ball_x": 0.006,
+        "kicks": ["forward_left", "forward_right", "forward_inner_left", "forward_inner_right"],
+    },
+}
+#: It falls walking at 0.20 m/s (10 of 10 30-s walks) and walks 0.18 m/s: its team walks 0.16.
+SECOND_TEAM_GAIT = {"max_forward": 0.16}
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    return f'"{v}"' if isinstance(v, str) else repr(v)
+
+
+def write_second_team(folder: str) -> str:
+    """The second humanoid's package and a team file that fields it (`second.toml`), in `folder`."""
+    second_humanoid(folder)
+    lines = ["[robot]"]
+    tables = {k: v for k, v in SECOND_TEAM_ROBOT.items() if isinstance(v, dict)}
+    lines += [f"{k} = {_toml_value(v)}" for k, v in SECOND_TEAM_ROBOT.items() if k not in tables]
+    for name, table in tables.items():
+        lines += ["", f"[robot.{name}]", *(f"{k} = {_toml_value(v)}" for k, v in table.items())]
+    lines += ["", "[gait]", *(f"{k} = {_toml_value(v)}" for k, v in SECOND_TEAM_GAIT.items())]
+    path = os.path.join(folder, "second.toml")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return path
+
+
+if __name__ == "__main__":  # python tests/robot_models/humanoid_urdf.py FOLDER
+    import sys
+
+    print(write_second_team(sys.argv[1]))

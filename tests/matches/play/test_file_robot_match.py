@@ -6,19 +6,15 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "robot_models"))
-from humanoid_urdf import second_humanoid  # noqa: E402
+from humanoid_urdf import write_second_team  # noqa: E402
 
 from matches.cli import main  # noqa: E402
 
 
 def test_a_team_of_file_robots_plays_the_built_in_team_without_a_fault(tmp_path, capsys):
-    second_humanoid(str(tmp_path))
-    team = tmp_path / "second.toml"
-    team.write_text(
-        '[robot]\nmodel = "kid_description/urdf/robot.urdf"\n[robot.servo]\nstall_torque = 3.1\nno_load_speed = 6.2\n'
-    )
+    team = write_second_team(str(tmp_path))
     out = tmp_path / "match"
-    args = ["match", "--home", str(team), "--seconds", "20", "--seed", "3", "--perception", "camera"]
+    args = ["match", "--home", team, "--seconds", "20", "--seed", "3", "--perception", "camera"]
     assert main([*args, "--out", str(out), "--no-rerun"]) == 0
     result = json.loads((out / "result.json").read_text())
     assert result["config"]["home"]["robot_model"].endswith("kid_description/urdf/robot.urdf")
