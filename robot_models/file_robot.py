@@ -98,7 +98,9 @@ class FileRobot:
     def add_to(self, spec, *, prefix, look, pos, yaw) -> None:
         from .file_robot_mjcf import add_robot_file
 
-        add_robot_file(spec, self.path, prefix=prefix, pos=pos, yaw=yaw, servo=self.actuator, camera=self.camera)
+        add_robot_file(
+            spec, self.path, prefix=prefix, pos=pos, yaw=yaw, servo=self.actuator, camera=self.camera, look=look
+        )
 
 
 def load_file_robot(

@@ -9,7 +9,8 @@ armature and friction loss, and a position actuator clipped at the servo's torqu
 joint's range (the torque-speed line of `ActuatorSpec`); the `imu` site at the trunk with
 `imu_quat`, `imu_gyro` and `imu_accel`; `<joint>_pos` encoders; a touch site over each sole
 (`left_foot_touch`, `right_foot_touch`, sized to the measured foot); and `head_camera` at the
-model's `camera` frame, looking along its +x with +z up.
+model's `camera` frame, looking along its +x with +z up; the team colour on every geom but the
+feet, and the player number on the trunk.
 """
 
 from __future__ import annotations
@@ -20,7 +21,8 @@ import mujoco
 import numpy as np
 
 from .description import SIDES, ActuatorSpec, CameraSpec
-from .mjcf import CAMERA_TO_MUJOCO, HEAD_CAMERA, IMU_SITE, add_servos_and_sensors
+from .digits import add_number_geoms
+from .mjcf import CAMERA_TO_MUJOCO, HEAD_CAMERA, IMU_SITE, SOLE_GREY, RobotLook, add_servos_and_sensors
 from .model_file import RobotFileReport, check_robot_file, load_robot_spec
 
 #: m: the sole touch sites' thickness (the contact they collect is the sole's, a few mm deep).
@@ -80,6 +82,34 @@ def _exclude_jointed_neighbours(robot: mujoco.MjSpec) -> None:
             robot.add_exclude(bodyname1=up.name, bodyname2=body.name)
 
 
+def _wear_team_colours(robot: mujoco.MjSpec, look: RobotLook) -> None:
+    """The jersey: every geom in the team colour but the feet (grey soles, as the built-in
+    robot's), and the player number on the trunk's front and back. Perception tells robots and
+    teams apart by these colours (perception/obstacles.py); a robot in the file's own colours
+    would be invisible to every other robot."""
+    feet = {_solid_parent(robot, f"{side}_foot")[0].name for side in SIDES}
+    for geom in robot.geoms:
+        if geom.name.startswith("number_"):
+            continue
+        geom.material = ""
+        geom.rgba = list(SOLE_GREY) if geom.parent.name in feet else [*look.team_color, 1.0]
+    trunk = robot.body("trunk")
+    box = next((g for g in trunk.geoms if g.type == mujoco.mjtGeom.mjGEOM_BOX), None)
+    numbered = any(g.name.startswith("number_") for g in trunk.geoms)  # a file of this project's robots
+    if box is None or numbered:  # the number needs a flat chest to sit on
+        return
+    half_x, _, half_z = box.size
+    for face in (1.0, -1.0):
+        add_number_geoms(
+            trunk,
+            look.number,
+            prefix=f"number_{'front' if face > 0 else 'back'}_",
+            centre=(box.pos[0] + face * (half_x + 0.003), box.pos[1], box.pos[2]),
+            facing=face,
+            height=min(0.06, 1.2 * half_z),
+        )
+
+
 def add_robot_file(
     spec: mujoco.MjSpec,
     path: str,
@@ -89,6 +119,7 @@ def add_robot_file(
     yaw: float = 0.0,
     servo: ActuatorSpec = ActuatorSpec(),
     camera: CameraSpec = CameraSpec(),
+    look: RobotLook = RobotLook(),
 ) -> RobotFileReport:
     """Attaches the robot in `path` to `spec` under `prefix`, its trunk at `pos` turned by `yaw`;
     returns the file's report. A RobotFileError for a model that is not a drivable humanoid."""
@@ -104,6 +135,7 @@ def add_robot_file(
         joint.damping = [servo.damping, 0.0, 0.0]  # linear: the back-EMF line
         joint.armature, joint.frictionloss = servo.armature, servo.frictionloss
     _exclude_jointed_neighbours(robot)
+    _wear_team_colours(robot, look)
     if robot.site(IMU_SITE) is None:  # an MJCF file of this project's robots has them already
         robot.body("trunk").add_site(name=IMU_SITE, size=[0.005, 0, 0])
     length, width = report.foot_size_m

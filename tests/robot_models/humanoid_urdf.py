@@ -65,7 +65,9 @@ def _link(
 
 def _joint(name: str, parent: str, child: str, xyz: str, kind: str = "revolute") -> str:
     axis = f'<axis xyz="{AXES.get(name.split("_", 1)[1], "0 1 0")}"/>' if kind == "revolute" else ""
-    limit = '<limit lower="-2.5" upper="2.5" effort="2.5" velocity="5.6"/>' if kind == "revolute" else ""
+    # Shoulders turn all the way round (as the DARwIn-OP's); every other joint +-2.5 rad.
+    reach = 3.14 if name.endswith("shoulder_pitch") else 2.5
+    limit = f'<limit lower="{-reach}" upper="{reach}" effort="2.5" velocity="5.6"/>' if kind == "revolute" else ""
     return (
         f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
         f'<origin xyz="{xyz}"/>{axis}{limit}</joint>'

@@ -58,3 +58,18 @@ def test_a_pose_the_joint_limits_forbid_names_the_leg_and_what_to_set(tmp_path):
         f.write(text)
     with pytest.raises(RobotFileError, match=r"within the left leg's joint limits; set stand_knee_bend_deg"):
         load_file_robot(path)
+
+
+def test_the_second_humanoid_written_as_mjcf_loads_as_its_urdf_does(tmp_path):
+    """The same robot from an MJCF file (MuJoCo's own writing of the URDF, meshes relative to it)."""
+    urdf = second_humanoid(str(tmp_path))
+    text = load_robot_spec(urdf)[0].to_xml().replace(str(tmp_path) + os.sep, "")
+    assert 'file="kid_description/meshes/foot.stl"' in text
+    mjcf = tmp_path / "second.xml"
+    mjcf.write_text(text)
+    from_urdf, from_mjcf = load_file_robot(urdf), load_file_robot(str(mjcf))
+    assert from_mjcf.report.format == "mjcf" and from_mjcf.report.mass_kg == pytest.approx(from_urdf.report.mass_kg)
+    assert from_mjcf.legs == from_urdf.legs
+    assert from_mjcf.report.foot_size_m == pytest.approx(from_urdf.report.foot_size_m)
+    for name, angle in from_urdf.standing_pose().items():
+        assert from_mjcf.standing_pose()[name] == pytest.approx(angle, abs=1e-6)

@@ -85,3 +85,22 @@ def test_an_mjcf_robot_file_with_its_own_floor_actuators_and_sensors_attaches_wi
     assert [model.geom(g).name for g in floors] == [model.geom(floors[0]).name] and "away_1" not in model.geom(
         floors[0]
     ).name
+
+
+def test_a_file_robot_wears_its_team_s_colour_and_number(tmp_path):
+    """Perception tells robots and teams apart by their jersey colour: a file robot in its own
+    colours would be invisible to every other robot."""
+    from robot_models.mjcf import SOLE_GREY
+
+    spec = pitch_spec()
+    away = RobotLook(team_color=(0.8, 0.1, 0.75), number=7)
+    add_robot_file(spec, write_humanoid(str(tmp_path)), prefix="away_7/", pos=(0, 0, TRUNK_ABOVE_SOLES), look=away)
+    model = spec.compile()
+    rgba = {model.geom(g).name or str(g): model.geom_rgba[g] for g in range(model.ngeom)}
+    trunk = [g for g in range(model.ngeom) if model.body(model.geom_bodyid[g]).name == "away_7/trunk"]
+    shins = [g for g in range(model.ngeom) if model.body(model.geom_bodyid[g]).name == "away_7/left_knee_link"]
+    feet = [g for g in range(model.ngeom) if model.body(model.geom_bodyid[g]).name == "away_7/left_foot_link"]
+    for g in trunk[:1] + shins:
+        assert model.geom_rgba[g] == pytest.approx([0.8, 0.1, 0.75, 1.0])
+    assert all(model.geom_rgba[g] == pytest.approx(SOLE_GREY) for g in feet)
+    assert any(name.startswith("away_7/number_front_0") for name in rgba)
