@@ -19,6 +19,7 @@ getup drill. Lying on a flank, the robot first rolls onto its back (`ROLL`, then
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -296,20 +297,65 @@ class Brace:
         return self.pose.copy()
 
 
-def make_getup(side: str, desc: RobotModel, stand_pose: np.ndarray | None = None):
+#: Where the scripts' phases start (keyframe index): the legs fold under the hips, then the throw.
+FOLD_FROM, THROW_FROM = 3, 5
+FOLD_JOINTS = ("hip_pitch", "knee", "ankle_pitch", "shoulder_pitch", "hip_roll")
+
+
+@dataclass(frozen=True)
+class GetupTuning:
+    """How a robot's get-up from one side differs from the built-in robot's script: slower or
+    faster (`time_scale`, `rise_scale` for the last rise into the stand), the fold deeper or
+    shallower (offsets, rad, on every keyframe from the fold on), the throw's arms and hips
+    (offsets on the throw's keyframes). Found for a robot by `hsm-soccer tune-getup`
+    (gait/drills/getup_search.py), kept in its `[robot.getup_front]` / `[robot.getup_back]`."""
+
+    time_scale: float = 1.0
+    rise_scale: float = 1.0
+    fold_hip_pitch: float = 0.0
+    fold_knee: float = 0.0
+    fold_ankle_pitch: float = 0.0
+    fold_shoulder_pitch: float = 0.0
+    fold_hip_roll: float = 0.0
+    throw_shoulder_pitch: float = 0.0
+    throw_hip_pitch: float = 0.0
+
+    def script(self, script: list[tuple[float, dict[str, float]]]) -> list[tuple[float, dict[str, float]]]:
+        """`script` (left-side keyframes) with this tuning."""
+        out = []
+        for i, (t, pose) in enumerate(script):
+            pose = dict(pose)
+            if i >= FOLD_FROM:
+                for joint in FOLD_JOINTS:
+                    if joint in pose:
+                        pose[joint] += getattr(self, f"fold_{joint}")
+            if i >= THROW_FROM:
+                pose["shoulder_pitch"] = pose.get("shoulder_pitch", 0.0) + self.throw_shoulder_pitch
+                pose["hip_pitch"] = pose.get("hip_pitch", 0.0) + self.throw_hip_pitch
+            out.append((t * self.time_scale, pose))
+        return _with_ankle_roll(out)
+
+
+def make_getup(
+    side: str,
+    desc: RobotModel,
+    stand_pose: np.ndarray | None = None,
+    tuning: GetupTuning = GetupTuning(),
+):
     """The get-up for `side` ('front' or 'back'; lying on a flank uses 'front'), or the Brace.
 
-    The last keyframe is the walk's stand pose (`stand_pose`) or the description's.
+    The last keyframe is the walk's stand pose (`stand_pose`) or the description's; `tuning` is
+    the robot's for that side.
     """
     if side == "brace":
         return Brace(desc)
     if side in ("left", "right"):
         return _roll(side)
     key = "back" if side == "back" else "front"
-    script = GETUP_SCRIPTS[key]
+    script = GETUP_SCRIPTS[key] if tuning == GetupTuning() else tuning.script(GETUP_SCRIPTS[key])
     frames = [Keyframe(t, _both(p)) for t, p in script]
     final = dict(zip(JOINTS, stand_pose)) if stand_pose is not None else desc.standing_pose()
-    frames.append(Keyframe(script[-1][0] + GETUP_RISE[key], final))
+    frames.append(Keyframe(script[-1][0] + GETUP_RISE[key] * tuning.rise_scale, final))
     return KeyframeMotion(f"getup_{side}", frames)
 
 

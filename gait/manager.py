@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -22,7 +22,7 @@ from robot_models import DARWIN_OP
 from robot_models.robot_model import RobotModel
 from robot_models.fall import FallConfig, FallDetector, FallStatus
 
-from .getup import make_getup
+from .getup import GetupTuning, make_getup
 from .kicks import KICK_TYPES, KickMotion, KickSolver, KickTuning, KickType
 from .limits import validate
 from .motion import Motion, MoveTo
@@ -86,6 +86,9 @@ class ManagerConfig:
     walk: WalkConfig = field(default_factory=WalkConfig)
     #: The robot's kicks against the built-in scripts (gait/kicks.py; gait/derived.py fills it).
     kick: KickTuning = field(default_factory=KickTuning)
+    #: The robot's get-ups against the built-in scripts (gait/getup.py), from the front and back.
+    getup_front: GetupTuning = field(default_factory=GetupTuning)
+    getup_back: GetupTuning = field(default_factory=GetupTuning)
     fall: FallConfig = field(default_factory=FallConfig)
     stabilizer: StabilizerConfig = field(default_factory=StabilizerConfig)
     stable_gyro: float = 0.25  # rad/s
@@ -98,6 +101,13 @@ class ManagerConfig:
     getup_retry_pause: float = 1.0  # s
     getup_retry_jitter: float = 1.0  # s
     dt: float = 0.01
+
+    def getup(self, side: str) -> GetupTuning:
+        """The get-up tuning for lying on `side` ('back', else the front's)."""
+        return self.getup_back if side == "back" else self.getup_front
+
+    def with_getup(self, side: str, tuning: GetupTuning) -> ManagerConfig:
+        return replace(self, getup_back=tuning) if side == "back" else replace(self, getup_front=tuning)
 
 
 class MotionManager:
@@ -215,7 +225,8 @@ class MotionManager:
         if status is FallStatus.FALLEN and p.time < self._retry_at:
             return make_getup("brace", self.desc).brace_pose(p)  # lie still: let the way clear first
         if status is FallStatus.FALLEN:
-            self._motion = make_getup(self.fall.side, self.desc, self._stand)
+            side = self.fall.side
+            self._motion = make_getup(side, self.desc, self._stand, self.config.getup(side))
             self._motion.start(p)
             st.mode = MotionMode.GETTING_UP
             return self._motion.step(p, self.dt)

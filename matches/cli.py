@@ -18,6 +18,7 @@ COMMANDS = [
     "snapshot",
     "drill",
     "tune_kick",
+    "tune_getup",
     "perception_eval",
     "hsm_graph",
     "match",

@@ -25,6 +25,10 @@ time_scale = 1.118   # (derived: sqrt of the leg-length ratio)
 lean_x = 0.013       # m
 ball_x = 0.012       # m
 kicks = ["forward_left", "forward_right", "forward_inner_left", "forward_inner_right"]
+
+[robot.getup_front]  # gait.getup.GetupTuning: what `hsm-soccer tune-getup` finds for the robot
+time_scale = 0.96    # (likewise [robot.getup_back])
+fold_knee = 0.086
 ```
 """
 
@@ -36,6 +40,7 @@ from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 from gait.derived import manager_config_for
+from gait.getup import GetupTuning
 from gait.kicks import KICK_TYPES
 from gait.manager import ManagerConfig
 from gait.walk import WalkConfig
@@ -44,7 +49,19 @@ from robot_models.robot_model import RobotModel
 
 from .toml_file import read_toml
 
-KEYS = ("model", "stand_knee_bend_deg", "stand_feet_spacing", "servo", "camera", "walk", "kick")
+KEYS = (
+    "model",
+    "stand_knee_bend_deg",
+    "stand_feet_spacing",
+    "servo",
+    "camera",
+    "walk",
+    "kick",
+    "getup_front",
+    "getup_back",
+)
+GETUP_KEYS = tuple(f.name for f in fields(GetupTuning))
+GETUP_SCALES = ("time_scale", "rise_scale")
 SERVO_KEYS = {"stall_torque": "torque_limit", "no_load_speed": "no_load_speed", "kp": "kp"}
 SERVO_EXTRA = ("damping", "armature", "frictionloss")
 CAMERA_KEYS = ("horizontal_fov_deg", "aspect")
@@ -75,6 +92,19 @@ def _table(data: dict, key: str, known: tuple[str, ...], where: str) -> dict:
     return {k: _number(v, f"{where}: [robot.{key}] {k}") for k, v in _raw_table(data, key, known, where).items()}
 
 
+def _getup_table(data: dict, key: str, where: str) -> dict:
+    out: dict[str, float] = {}
+    for k, v in _raw_table(data, key, GETUP_KEYS, where).items():
+        name = f"{where}: [robot.{key}] {k}"
+        if k in GETUP_SCALES:
+            out[k] = _number(v, name)
+        elif isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ValueError(f"{name} must be a number (rad), got {v!r}")
+        else:
+            out[k] = float(v)
+    return out
+
+
 def _kick_table(data: dict, where: str) -> dict:
     out: dict[str, Any] = {}
     for k, v in _raw_table(data, "kick", KICK_KEYS, where).items():
@@ -102,6 +132,8 @@ class RobotSection:
     camera: dict[str, float] = field(default_factory=dict)
     walk: dict[str, float] = field(default_factory=dict)
     kick: dict[str, Any] = field(default_factory=dict)
+    getup_front: dict[str, float] = field(default_factory=dict)
+    getup_back: dict[str, float] = field(default_factory=dict)
     source: str = "default"
 
     @classmethod
@@ -130,6 +162,8 @@ class RobotSection:
             camera=_table(data, "camera", CAMERA_KEYS, source),
             walk=_table(data, "walk", WALK_KEYS, source),
             kick=_kick_table(data, source),
+            getup_front=_getup_table(data, "getup_front", source),
+            getup_back=_getup_table(data, "getup_back", source),
             source=source,
         )
 
@@ -188,13 +222,16 @@ class RobotSection:
                 config.kick.kick_set(KICK_TYPES)
             except ValueError as exc:
                 raise ValueError(f"{self.source}: [robot.kick] kicks: {exc}") from None
+        for side, table in (("front", self.getup_front), ("back", self.getup_back)):
+            if table:
+                config = config.with_getup(side, replace(config.getup(side), **table))
         return config
 
     def label(self) -> str:
         return self.model or "built-in"
 
     def __hash__(self) -> int:
-        tables = (self.stand, self.servo, self.camera, self.walk, self.kick)
+        tables = (self.stand, self.servo, self.camera, self.walk, self.kick, self.getup_front, self.getup_back)
         return hash((self.model, *(tuple(sorted(t.items())) for t in tables)))
 
 

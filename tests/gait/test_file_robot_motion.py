@@ -7,7 +7,7 @@ import sys
 import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "robot_models"))
-from humanoid_urdf import second_humanoid  # noqa: E402
+from humanoid_urdf import second_humanoid, write_second_team  # noqa: E402
 
 from gait.derived import manager_config_for, scale_of, walk_config_for  # noqa: E402
 from gait.drills import DrillRobot, run_drill  # noqa: E402
@@ -48,3 +48,30 @@ def test_the_second_humanoid_turns_on_the_spot(second):
     out = run_drill("turn", 0, {"wz": 0.8, "duration": 8.0}, robot=second)
     assert out["falls"] == 0
     assert abs(out["yaw_rate_rps"]) >= 0.6
+
+
+@pytest.fixture(scope="module")
+def second_team_robot(tmp_path_factory):
+    """The second humanoid as its team fields it: with the kick and get-up tunings found for it."""
+    from matches.play.robot_section import load_robot_config
+
+    section = load_robot_config(write_second_team(str(tmp_path_factory.mktemp("team"))))
+    return DrillRobot(section.robot(), section.manager_config(), "second humanoid")
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_second_humanoid_kicks_forward_at_least_0_6_m_and_stays_up(second_team_robot, seed):
+    out = run_drill("kick", seed, {"kick": "forward_right"}, robot=second_team_robot)
+    assert not out["fell"] and out["ball_forward_m"] >= 0.6
+    assert abs(out["ball_direction_error_deg"]) <= 10
+
+
+@pytest.mark.parametrize("side", ["front", "back"])
+def test_the_second_humanoid_gets_up_from_the_front_and_the_back(second_team_robot, side):
+    out = run_drill("getup", 0, {"side": side}, robot=second_team_robot)
+    assert out["success"], out
+
+
+def test_the_second_humanoid_has_no_side_kick(second_team_robot):
+    with pytest.raises(ValueError, match="unknown kick 'side_left'"):
+        run_drill("kick", 0, {"kick": "side_left"}, robot=second_team_robot)

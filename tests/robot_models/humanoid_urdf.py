@@ -142,7 +142,8 @@ def second_humanoid(folder: str) -> str:
 
 
 #: The second humanoid's `[robot]` table: its servos (3.1 N*m, 6.2 rad/s against the MX-28's 2.5
-#: and 5.76) and the kick tuning `hsm-soccer tune-kick` found for it (docs/robot.md).
+#: and 5.76) and the kick and get-up tunings `hsm-soccer tune-kick` / `tune-getup` found for it
+#: (docs/robot.md).
 SECOND_TEAM_ROBOT = {
     "model": "kid_description/urdf/robot.urdf",
     "servo": {"stall_torque": 3.1, "no_load_speed": 6.2},
@@ -151,6 +152,29 @@ SECOND_TEAM_ROBOT = {
         "lean_x": 0.012,
         "ball_x": 0.006,
         "kicks": ["forward_left", "forward_right", "forward_inner_left", "forward_inner_right"],
+    },
+    # `hsm-soccer tune-getup` (seed 0, 8 rounds): 6 of 6 stood up from each side.
+    "getup_front": {
+        "time_scale": 0.7842,
+        "rise_scale": 0.7650,
+        "fold_hip_pitch": 0.0352,
+        "fold_knee": 0.2027,
+        "fold_ankle_pitch": -0.2836,
+        "fold_shoulder_pitch": 0.1669,
+        "fold_hip_roll": 0.0842,
+        "throw_shoulder_pitch": 0.0436,
+        "throw_hip_pitch": -0.0005,
+    },
+    "getup_back": {
+        "time_scale": 0.7290,
+        "rise_scale": 0.8032,
+        "fold_hip_pitch": 0.0725,
+        "fold_knee": 0.1646,
+        "fold_ankle_pitch": -0.1078,
+        "fold_shoulder_pitch": -0.1602,
+        "fold_hip_roll": 0.0349,
+        "throw_shoulder_pitch": -0.2916,
+        "throw_hip_pitch": 0.0801,
     },
 }
 #: It falls walking at 0.20 m/s (10 of 10 30-s walks) and walks 0.18 m/s: its team walks 0.16.
