@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 
 from .description import SIDES, ActuatorSpec, CameraSpec
-from .model_file import RobotFileError, RobotFileReport, check_robot_file, load_robot_spec
+from .model_file import ARM_JOINT_NAMES, RobotFileError, RobotFileReport, check_robot_file, load_robot_spec
 
 #: m: the soles' centres stand at least this much wider than a foot, or placo shrinks every step.
 FEET_GAP = 0.034
@@ -113,6 +113,11 @@ def load_file_robot(
 ) -> FileRobot:
     """The robot in `path`, measured and given its standing pose; RobotFileError if it cannot be."""
     report = check_robot_file(path)
+    if not report.has_arms:
+        raise RobotFileError(
+            f"robot model {path!r} has no arms, and the get-ups push the robot up with its hands "
+            f"(gait/getup.py): give it {', '.join(ARM_JOINT_NAMES)}"
+        )
     model = _without_world_extras(path).compile()
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)

@@ -224,6 +224,8 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
             name = f"{team.name}_{r.number}"
             io = RobotIO(world.model, name + "/")
             motion = MotionManager(team.description, team_file.robot.manager_config())
+            camera = team_file.robot.camera_config()
+            size = (camera.width, camera.height)
             brain: Brain
             perceiver: Perceiver
             if team_file.brain == "stand":
@@ -240,7 +242,9 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
                     world=WorldModelConfig(mode=setup.perception),
                     description=team.description,
                     rng=rng,
-                    rig=rig,
+                    camera=camera,
+                    # The rig renders at its own resolution; a camera of another makes its own renderer.
+                    rig=rig if rig is None or (rig.config.width, rig.config.height) == size else None,
                 )
                 perceiver = SoccerPerceiver(
                     perception,

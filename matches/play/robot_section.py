@@ -15,7 +15,8 @@ kp = 40.0
 
 [robot.camera]
 horizontal_fov_deg = 58.0
-aspect = 1.3333
+width = 320          # pixels (the aspect follows: square pixels)
+height = 240
 
 [robot.walk]         # gait.walk.WalkConfig fields, over the ones derived from the robot
 com_height = 0.25
@@ -64,7 +65,7 @@ GETUP_KEYS = tuple(f.name for f in fields(GetupTuning))
 GETUP_SCALES = ("time_scale", "rise_scale")
 SERVO_KEYS = {"stall_torque": "torque_limit", "no_load_speed": "no_load_speed", "kp": "kp"}
 SERVO_EXTRA = ("damping", "armature", "frictionloss")
-CAMERA_KEYS = ("horizontal_fov_deg", "aspect")
+CAMERA_KEYS = ("horizontal_fov_deg", "aspect", "width", "height")
 KICK_KEYS = ("time_scale", "lean_x", "ball_x", "shot_speed", "kicks")
 #: The tuning's offsets may be zero or negative; the scales must be positive.
 KICK_OFFSETS = ("lean_x", "ball_x")
@@ -177,7 +178,30 @@ class RobotSection:
         return spec
 
     def camera_spec(self) -> CameraSpec:
-        return replace(DARWIN_OP.camera, **self.camera)
+        optics = {k: v for k, v in self.camera.items() if k in ("horizontal_fov_deg", "aspect")}
+        if "width" in self.camera or "height" in self.camera:
+            config = self.camera_config()
+            aspect = config.width / config.height
+            if "aspect" in optics and abs(optics["aspect"] - aspect) > 1e-3:
+                raise ValueError(
+                    f"{self.source}: [robot.camera] aspect {optics['aspect']:g} is not width / height "
+                    f"({config.width} / {config.height}); pixels are square: leave aspect out"
+                )
+            optics["aspect"] = aspect
+        return replace(DARWIN_OP.camera, **optics)
+
+    def camera_config(self):
+        """The head camera's resolution (perception.camera.CameraConfig)."""
+        from perception.camera import CameraConfig
+
+        size = {}
+        for key in ("width", "height"):
+            if key in self.camera:
+                value = self.camera[key]
+                if value != int(value):
+                    raise ValueError(f"{self.source}: [robot.camera] {key} must be a whole number of pixels")
+                size[key] = int(value)
+        return CameraConfig(**size)
 
     def robot(self) -> RobotModel:
         """The robot model (loaded from its file once per section)."""

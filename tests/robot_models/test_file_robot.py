@@ -73,3 +73,8 @@ def test_the_second_humanoid_written_as_mjcf_loads_as_its_urdf_does(tmp_path):
     assert from_mjcf.report.foot_size_m == pytest.approx(from_urdf.report.foot_size_m)
     for name, angle in from_urdf.standing_pose().items():
         assert from_mjcf.standing_pose()[name] == pytest.approx(angle, abs=1e-6)
+
+
+def test_a_robot_without_arms_cannot_get_up_and_is_told_what_to_add(tmp_path):
+    with pytest.raises(RobotFileError, match=r"has no arms, and the get-ups .* give it left_shoulder_pitch"):
+        load_file_robot(write_humanoid(str(tmp_path), arms=False))

@@ -54,3 +54,14 @@ def test_a_team_without_a_robot_table_fields_the_built_in_robot():
     from robot_models import DARWIN_OP
 
     assert load_team_file(None).robot.robot() is DARWIN_OP
+
+
+def test_a_robot_camera_s_resolution_sets_its_aspect_and_a_conflicting_aspect_is_refused(tmp_path):
+    team = tmp_path / "team.toml"
+    team.write_text("[robot.camera]\nwidth = 400\nheight = 200\nhorizontal_fov_deg = 70\n")
+    section = load_team_file(str(team)).robot
+    assert (section.camera_config().width, section.camera_config().height) == (400, 200)
+    assert section.camera_spec().aspect == pytest.approx(2.0) and section.camera_spec().horizontal_fov_deg == 70
+    team.write_text("[robot.camera]\nwidth = 400\nheight = 200\naspect = 1.3333\n")
+    with pytest.raises(ValueError, match="aspect 1.3333 is not width / height"):
+        load_team_file(str(team)).robot.camera_spec()
