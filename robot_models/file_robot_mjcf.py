@@ -23,7 +23,7 @@ import numpy as np
 from .description import SIDES, ActuatorSpec, CameraSpec
 from .digits import add_number_geoms
 from .mjcf import CAMERA_TO_MUJOCO, HEAD_CAMERA, IMU_SITE, SOLE_GREY, RobotLook, add_servos_and_sensors
-from .model_file import RobotFileReport, check_robot_file, load_robot_spec
+from .model_file import RobotFileReport, inspect_robot_file
 
 #: m: the sole touch sites' thickness (the contact they collect is the sole's, a few mm deep).
 SOLE_SITE_HALF_HEIGHT = 0.005
@@ -38,22 +38,6 @@ def _frame_parent(spec: mujoco.MjSpec, name: str) -> tuple[mujoco.MjsBody, list[
     if site is not None:
         return site.parent, list(site.pos), list(site.quat)
     return spec.body(name), [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]
-
-
-def _solid_parent(spec: mujoco.MjSpec, name: str) -> tuple[mujoco.MjsBody, list[float], list[float]]:
-    """Like `_frame_parent`, but past bare links fixed to their parent (a URDF's sole frame is
-    such a link): the body whose geoms make the contacts, and the frame's pose in it. A touch
-    sensor counts only the contacts of its own body's geoms."""
-    body, pos, quat = _frame_parent(spec, name)
-    at, turn = np.array(pos, dtype=float), np.array(quat, dtype=float)
-    while not body.geoms and not body.joints and body.parent.name != "world":
-        moved = np.zeros(3)
-        mujoco.mju_rotVecQuat(moved, at, np.array(body.quat, dtype=float))
-        at = moved + np.array(body.pos, dtype=float)
-        composed = np.zeros(4)
-        mujoco.mju_mulQuat(composed, np.array(body.quat, dtype=float), turn)
-        turn, body = composed, body.parent
-    return body, at.tolist(), turn.tolist()
 
 
 def _keep_only_the_robot(robot: mujoco.MjSpec) -> None:
@@ -82,12 +66,11 @@ def _exclude_jointed_neighbours(robot: mujoco.MjSpec) -> None:
             robot.add_exclude(bodyname1=up.name, bodyname2=body.name)
 
 
-def _wear_team_colours(robot: mujoco.MjSpec, look: RobotLook) -> None:
+def _wear_team_colours(robot: mujoco.MjSpec, look: RobotLook, feet: set[str]) -> None:
     """The jersey: every geom in the team colour but the feet (grey soles, as the built-in
     robot's), and the player number on the trunk's front and back. Perception tells robots and
     teams apart by these colours (perception/obstacles.py); a robot in the file's own colours
     would be invisible to every other robot."""
-    feet = {_solid_parent(robot, f"{side}_foot")[0].name for side in SIDES}
     for geom in robot.geoms:
         if geom.name.startswith("number_"):
             continue
@@ -123,8 +106,7 @@ def add_robot_file(
 ) -> RobotFileReport:
     """Attaches the robot in `path` to `spec` under `prefix`, its trunk at `pos` turned by `yaw`;
     returns the file's report. A RobotFileError for a model that is not a drivable humanoid."""
-    report = check_robot_file(path)
-    robot, _ = load_robot_spec(path)
+    robot, report = inspect_robot_file(path)
     _keep_only_the_robot(robot)
     trunk = robot.body("trunk")
     trunk.pos, trunk.quat = [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]  # placed by `pos` and `yaw` alone
@@ -135,18 +117,19 @@ def add_robot_file(
         joint.damping = [servo.damping, 0.0, 0.0]  # linear: the back-EMF line
         joint.armature, joint.frictionloss = servo.armature, servo.frictionloss
     _exclude_jointed_neighbours(robot)
-    _wear_team_colours(robot, look)
+    _wear_team_colours(robot, look, {sole.body for sole in report.soles})
     if robot.site(IMU_SITE) is None:  # an MJCF file of this project's robots has them already
         robot.body("trunk").add_site(name=IMU_SITE, size=[0.005, 0, 0])
     length, width = report.foot_size_m
-    for side in (s for s in SIDES if robot.site(f"{s}_sole_touch") is None):
-        body, at, quat = _solid_parent(robot, f"{side}_foot")
-        body.add_site(
+    for side, sole in zip(SIDES, report.soles):
+        if robot.site(f"{side}_sole_touch") is not None:
+            continue
+        robot.body(sole.body).add_site(
             name=f"{side}_sole_touch",
             type=mujoco.mjtGeom.mjGEOM_BOX,
             size=[length / 2 + SOLE_SITE_MARGIN, width / 2 + SOLE_SITE_MARGIN, SOLE_SITE_HALF_HEIGHT],
-            pos=at,
-            quat=quat,
+            pos=list(sole.pos),
+            quat=list(sole.quat),
         )
     body, at, quat = _frame_parent(robot, "camera")
     lens = np.zeros(4)

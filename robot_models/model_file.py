@@ -52,6 +52,7 @@ class RobotFileReport:
     leg_length_m: float  # hip pitch axis to the sole frame (left leg)
     foot_size_m: tuple[float, float]  # length (x) and width (y) of the left foot's collision geoms
     camera_height_m: float  # above the sole frame
+    soles: tuple[Sole, Sole]  # left, right
 
     def summary(self) -> list[str]:
         """The report as lines for a terminal."""
@@ -168,15 +169,37 @@ def _collides(model: mujoco.MjModel, g: int) -> bool:
     return bool(model.geom_contype[g] or model.geom_conaffinity[g])
 
 
-def _foot_size(model: mujoco.MjModel, data: mujoco.MjData, foot_frame: str) -> tuple[float, float]:
-    """Length and width of the foot's collision geoms at the zero pose: those of the body holding
-    the sole frame or, when that is a bare link on a fixed joint, of the body it is fixed to."""
+@dataclass(frozen=True)
+class Sole:
+    """Where a foot stands: the body whose collision geoms touch the ground (the sole frame's
+    own, or, for a bare link on a fixed joint, the body it is fixed to) and the sole frame's pose
+    in that body."""
+
+    body: str
+    pos: tuple[float, float, float]
+    quat: tuple[float, float, float, float]
+
+
+def _sole(model: mujoco.MjModel, data: mujoco.MjData, foot_frame: str) -> Sole:
     sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, foot_frame)
     body = int(model.site_bodyid[sid]) if sid >= 0 else model.body(foot_frame).id
     while not any(_collides(model, g) for g in range(model.ngeom) if model.geom_bodyid[g] == body):
         if model.body_jntnum[body] > 0 or model.body_parentid[body] == 0:
             raise RobotFileError(f"the foot frame {foot_frame!r} has no collision geometry to stand on")
         body = int(model.body_parentid[body])
+    frame_xmat = data.site(foot_frame).xmat if sid >= 0 else data.body(foot_frame).xmat
+    R_body = data.xmat[body].reshape(3, 3)
+    pos = R_body.T @ (_frame_pos(model, data, foot_frame) - data.xpos[body])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, (R_body.T @ frame_xmat.reshape(3, 3)).flatten())
+    x, y, z = (float(v) for v in pos)
+    w, qx, qy, qz = (float(v) for v in quat)
+    return Sole(model.body(body).name, (x, y, z), (w, qx, qy, qz))
+
+
+def _foot_size(model: mujoco.MjModel, data: mujoco.MjData, sole: Sole) -> tuple[float, float]:
+    """Length and width of the foot's collision geoms at the zero pose."""
+    body = model.body(sole.body).id
     boxes = [
         _geom_bounds(model, data, g) for g in range(model.ngeom) if model.geom_bodyid[g] == body and _collides(model, g)
     ]
@@ -187,6 +210,11 @@ def _foot_size(model: mujoco.MjModel, data: mujoco.MjData, foot_frame: str) -> t
 
 def check_robot_file(path: str) -> RobotFileReport:
     """Loads `path`, checks it has what the project drives, and measures it; RobotFileError else."""
+    return inspect_robot_file(path)[1]
+
+
+def inspect_robot_file(path: str) -> tuple[mujoco.MjSpec, RobotFileReport]:
+    """`check_robot_file`, with the spec it read (still editable: the world builder adds to it)."""
     spec, fmt = load_robot_spec(path)
     try:
         model = spec.compile()
@@ -206,11 +234,12 @@ def check_robot_file(path: str) -> RobotFileReport:
         )
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
+    soles = (_sole(model, data, "left_foot"), _sole(model, data, "right_foot"))
     sole = _frame_pos(model, data, "left_foot")
     hip = data.xanchor[model.joint("left_hip_pitch").id]
     boxes = [_geom_bounds(model, data, g) for g in range(model.ngeom) if model.geom_bodyid[g] != 0]  # not a floor
     lows, highs = [lo[2] for lo, _ in boxes], [hi[2] for _, hi in boxes]
-    return RobotFileReport(
+    return spec, RobotFileReport(
         path=path,
         format=fmt,
         joints=joints,
@@ -219,6 +248,7 @@ def check_robot_file(path: str) -> RobotFileReport:
         mass_kg=float(sum(model.body_mass)),
         height_m=float(max(highs) - min(lows)) if lows else 0.0,
         leg_length_m=float(math.dist(hip, sole)),
-        foot_size_m=_foot_size(model, data, "left_foot"),
+        foot_size_m=_foot_size(model, data, soles[0]),
         camera_height_m=float(_frame_pos(model, data, "camera")[2] - sole[2]),
+        soles=soles,
     )
