@@ -1,0 +1,139 @@
+"""What a kid-size robot's own sensors report, from the simulator's ideal readings (issue 17).
+
+MuJoCo's IMU and encoders are exact. A real DARwIn-OP class robot has a MEMS IMU of the
+MPU-6000 family and MX-28 servos, and computes its orientation itself:
+- gyro: white noise plus a bias that wanders (a random walk), so an integrated heading drifts;
+- accelerometer: white noise plus a fixed bias;
+- orientation: a complementary filter on the robot (Mahony's proportional form): the gyro is
+  integrated, and the accelerometer's gravity direction pulls roll and pitch back. Yaw has
+  nothing to pull it back: it drifts with the gyro's z bias; tilt does not drift;
+- encoders: the MX-28's 4096 ticks per turn, read at the control rate, a few milliseconds late.
+
+`OnRobotSensors.read(true)` turns one ideal `Proprioception` into the robot's. It is seeded: the
+same generator gives the same noise. The figures (docs/robot.md, "Sensor noise") are the
+MPU-6000/6050 datasheet's; the bias walk is chosen so a standing robot's heading drifts by about
+what MEMS gyros of this class drift (a few degrees a minute), as measured in docs/robot.md.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .proprioception import Proprioception
+
+G = 9.81
+
+
+@dataclass(frozen=True)
+class ImuNoise:
+    """MPU-6000-class figures, in SI units."""
+
+    #: Gyro rate noise density: 0.005 deg/s/sqrt(Hz) (MPU-6000 datasheet).
+    gyro_noise_density: float = math.radians(0.005)
+    #: Gyro bias left after the start-up calibration a robot does standing still (rad/s, per axis,
+    #: drawn once): the datasheet's zero-rate tolerance is +-20 deg/s before calibration.
+    gyro_bias_initial: float = math.radians(0.05)
+    #: Gyro bias random walk (rad/s per sqrt(s)): the bias wanders by about 0.02 deg/s a minute.
+    gyro_bias_walk: float = math.radians(0.003)
+    #: Accelerometer noise density: 400 micro-g/sqrt(Hz) (MPU-6000 datasheet).
+    accel_noise_density: float = 400e-6 * G
+    #: Accelerometer bias left after a calibration on level ground (m/s^2, per axis, drawn once;
+    #: the datasheet's zero-g offset is +-50 mg before it). It tilts the robot's "up" by a
+    #: fraction of a degree.
+    accel_bias: float = 0.005 * G
+
+
+@dataclass(frozen=True)
+class EncoderModel:
+    """MX-28: 12-bit magnetic encoder, read over the servo bus."""
+
+    ticks_per_turn: int = 4096
+    latency_s: float = 0.01  # one control period: a bus read returns the last tick's position
+
+
+@dataclass(frozen=True)
+class SensorNoise:
+    """The robot's sensors; `enabled=False` gives the ideal ones (today's, `[sensors] noise = "off"`)."""
+
+    enabled: bool = True
+    imu: ImuNoise = field(default_factory=ImuNoise)
+    encoders: EncoderModel = field(default_factory=EncoderModel)
+    #: Complementary filter gain (1/s): how fast the accelerometer pulls the tilt back. 1/s
+    #: settles a tilt error in a few seconds and keeps a step's accelerations from tipping it.
+    filter_gain: float = 1.0
+    #: Accelerations this far from 1 g (m/s^2) are not trusted for the tilt (steps, impacts).
+    accel_trust: float = 2.0
+
+
+def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
+
+
+def _earth_up_in_body(q: np.ndarray) -> np.ndarray:
+    w, x, y, z = q
+    return np.array([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
+
+
+class OrientationFilter:
+    """Mahony's complementary filter, proportional term only: q' = q * exp(omega_corrected dt / 2)."""
+
+    def __init__(self, q0: np.ndarray, gain: float, accel_trust: float):
+        self.q = np.asarray(q0, dtype=float) / np.linalg.norm(q0)
+        self.gain = gain
+        self.accel_trust = accel_trust
+
+    def update(self, gyro: np.ndarray, accel: np.ndarray, dt: float) -> np.ndarray:
+        omega = np.asarray(gyro, dtype=float).copy()
+        norm = float(np.linalg.norm(accel))
+        if norm > 1e-6 and abs(norm - G) < self.accel_trust:
+            measured = np.asarray(accel, dtype=float) / norm  # specific force at rest: up, in the body
+            omega += self.gain * np.cross(measured, _earth_up_in_body(self.q))
+        angle = float(np.linalg.norm(omega)) * dt
+        if angle > 0.0:
+            axis = omega / np.linalg.norm(omega)
+            turn = np.concatenate([[math.cos(angle / 2)], math.sin(angle / 2) * axis])
+            self.q = _quat_mul(self.q, turn)
+            self.q /= np.linalg.norm(self.q)
+        return self.q.copy()
+
+
+class OnRobotSensors:
+    """One robot's sensors: call `read` once per control tick with the simulator's ideal reading."""
+
+    def __init__(self, config: SensorNoise, rng: np.random.Generator, dt: float = 0.01):
+        self.config = config
+        self.rng = rng
+        self.dt = dt
+        imu = config.imu
+        self.gyro_bias = rng.normal(0.0, imu.gyro_bias_initial, 3)
+        self.accel_bias = rng.normal(0.0, imu.accel_bias, 3)
+        self.filter: OrientationFilter | None = None
+        delay = int(round(config.encoders.latency_s / dt))
+        self._encoders: deque[np.ndarray] = deque(maxlen=delay + 1)
+
+    def read(self, true: Proprioception) -> Proprioception:
+        if not self.config.enabled:
+            return true
+        imu, dt = self.config.imu, self.dt
+        self.gyro_bias = self.gyro_bias + self.rng.normal(0.0, imu.gyro_bias_walk * math.sqrt(dt), 3)
+        gyro = true.imu_gyro + self.gyro_bias + self.rng.normal(0.0, imu.gyro_noise_density / math.sqrt(dt), 3)
+        accel = true.imu_accel + self.accel_bias + self.rng.normal(0.0, imu.accel_noise_density / math.sqrt(dt), 3)
+        if self.filter is None:  # boots aligned with the world: only the heading's drift matters
+            self.filter = OrientationFilter(true.imu_quat, self.config.filter_gain, self.config.accel_trust)
+        quat = self.filter.update(gyro, accel, dt)
+        step = 2.0 * math.pi / self.config.encoders.ticks_per_turn
+        self._encoders.append(np.round(np.asarray(true.joint_pos) / step) * step)
+        return replace(true, joint_pos=self._encoders[0].copy(), imu_quat=quat, imu_gyro=gyro, imu_accel=accel)
