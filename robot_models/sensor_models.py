@@ -11,8 +11,8 @@ MPU-6000 family and MX-28 servos, and computes its orientation itself:
 
 `OnRobotSensors.read(true)` turns one ideal `Proprioception` into the robot's. It is seeded: the
 same generator gives the same noise. The figures (docs/robot.md, "Sensor noise") are the
-MPU-6000/6050 datasheet's; the bias walk is chosen so a standing robot's heading drifts by about
-what MEMS gyros of this class drift (a few degrees a minute), as measured in docs/robot.md.
+MPU-6000/6050 class's: the noise densities from the datasheet, the gyro's bias after a start-up
+calibration and its wander within the class's bias instability (a few to tens of deg/h).
 """
 
 from __future__ import annotations
@@ -35,10 +35,12 @@ class ImuNoise:
     #: Gyro rate noise density: 0.005 deg/s/sqrt(Hz) (MPU-6000 datasheet).
     gyro_noise_density: float = math.radians(0.005)
     #: Gyro bias left after the start-up calibration a robot does standing still (rad/s, per axis,
-    #: drawn once): the datasheet's zero-rate tolerance is +-20 deg/s before calibration.
-    gyro_bias_initial: float = math.radians(0.05)
-    #: Gyro bias random walk (rad/s per sqrt(s)): the bias wanders by about 0.02 deg/s a minute.
-    gyro_bias_walk: float = math.radians(0.003)
+    #: drawn once): 0.01 deg/s = 36 deg/h, the "tens of deg/h" of this class's bias instability
+    #: (the zero-rate offset is up to a few deg/s before calibration).
+    gyro_bias_initial: float = math.radians(0.01)
+    #: Gyro bias random walk (rad/s per sqrt(s)): the bias wanders by about 0.004 deg/s (14 deg/h)
+    #: a minute, within the class's bias instability.
+    gyro_bias_walk: float = math.radians(0.0005)
     #: Accelerometer noise density: 400 micro-g/sqrt(Hz) (MPU-6000 datasheet).
     accel_noise_density: float = 400e-6 * G
     #: Accelerometer bias left after a calibration on level ground (m/s^2, per axis, drawn once;
