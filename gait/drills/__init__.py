@@ -18,6 +18,7 @@ from collections.abc import Callable
 
 from robot_models import DARWIN_OP
 from robot_models.robot_model import RobotModel
+from robot_models.sensor_models import SensorNoise
 
 from gait.determinism import reset_placo_random
 from gait.manager import ManagerConfig
@@ -93,6 +94,7 @@ class DrillRobot:
     model: RobotModel
     config: ManagerConfig
     label: str
+    sensors: SensorNoise = field(default_factory=SensorNoise)
 
 
 def builtin_robot() -> DrillRobot:

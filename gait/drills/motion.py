@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from robot_models.bench import CONTROL_DT, RobotBench
+from robot_models.sensor_models import OnRobotSensors
 
 from gait.manager import ManagerConfig, MotionMode
 
@@ -30,8 +31,12 @@ def _config(params: dict[str, Any]) -> ManagerConfig:
 def _runner(rng: np.random.Generator, params: dict[str, Any], ball_xy=(3.0, 2.5)) -> DrillRunner:
     yaw = float(rng.uniform(-0.1, 0.1))
     x, y = (float(v) for v in rng.uniform(-0.05, 0.05, 2))
-    model = drill_robot().model
-    return DrillRunner(RobotBench(x - 2.0, y, yaw, ball_xy=ball_xy, description=model), _config(params), model)
+    robot = drill_robot()
+    # The sensors draw from a generator spawned off the drill's (spawning draws nothing from it):
+    # the drill's own draws stay as they were.
+    sensors = OnRobotSensors(robot.sensors, rng.spawn(1)[0])
+    bench = RobotBench(x - 2.0, y, yaw, ball_xy=ball_xy, description=robot.model)
+    return DrillRunner(bench, _config(params), robot.model, sensors)
 
 
 def _compose(pose, d):

@@ -11,6 +11,7 @@ import numpy as np
 from robot_models import DARWIN_OP
 from robot_models.bench import CONTROL_DT, RobotBench
 from robot_models.robot_model import RobotModel
+from robot_models.sensor_models import OnRobotSensors
 
 from gait.manager import ManagerConfig, MotionManager, MotionMode
 
@@ -31,14 +32,24 @@ class Track:
 
 
 class DrillRunner:
-    def __init__(self, sim: RobotBench, config: ManagerConfig = ManagerConfig(), robot: RobotModel = DARWIN_OP):
+    def __init__(
+        self,
+        sim: RobotBench,
+        config: ManagerConfig = ManagerConfig(),
+        robot: RobotModel = DARWIN_OP,
+        sensors: OnRobotSensors | None = None,
+    ):
+        """`sensors`: the robot's own (robot_models/sensor_models.py); None: the exact readings."""
         self.sim = sim
+        self.sensors = sensors
         self.manager = MotionManager(robot, config)
         self.track = Track(last_yaw=sim.trunk().yaw)
         self.force: np.ndarray | None = None
 
     def tick(self, gait=(0.0, 0.0, 0.0), kick: str | None = None, head=(0.0, 0.35)) -> None:
         p = self.sim.read()
+        if self.sensors is not None:
+            p = self.sensors.read(p)
         t0 = time.process_time()
         targets = self.manager.tick(p, gait, kick, head)
         self.track.gait_cpu_s += time.process_time() - t0

@@ -22,6 +22,7 @@ from gait import MotionManager, reset_placo_random
 from matches.robot.agent import Brain, Perceiver, RobotAgent
 from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation
 from matches.robot.messages import MessageConfig
+from robot_models.sensor_models import SENSOR_STREAM, OnRobotSensors
 from matches.robot.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain, field_dims, kick_regions
 from matches.play.profiler import NO_TIMER
 from matches.recording.camera_policy import DEFAULT_CAMERA_POLICY, camera_policy
@@ -253,7 +254,18 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
                     kicks=kick_regions(motion.kicks.values()),
                 )
             agents[name] = RobotAgent(
-                name, team.name, r.number, io, motion, brain, perceiver, side, behavior_period_s=1.0 / setup.behavior_hz
+                name,
+                team.name,
+                r.number,
+                io,
+                motion,
+                brain,
+                perceiver,
+                side,
+                behavior_period_s=1.0 / setup.behavior_hz,
+                sensors=OnRobotSensors(
+                    team_file.sensors, np.random.default_rng([setup.seed, k, r.number, SENSOR_STREAM])
+                ),
             )
     return agents
 

@@ -5,6 +5,9 @@
 robots = 3            # 1..4
 brain = "soccer"      # "soccer": the behavior HSM; "stand": robots that stand still (a baseline)
 
+[sensors]             # "on" (default): the robot's own noisy sensors (robot_models/sensor_models.py)
+noise = "on"          # "off": the simulator's exact readings
+
 [robot]               # the team's robot (matches/play/robot_section.py); left out: the built-in one
 model = "kid_description/urdf/robot.urdf"
 
@@ -23,6 +26,7 @@ from typing import Any
 
 from behaviors.soccer.team_config import GaitSection, TeamConfig
 from gait import GaitLimits
+from robot_models.sensor_models import SensorNoise
 
 from .robot_section import RobotSection
 from .toml_file import read_toml
@@ -36,6 +40,7 @@ class TeamFile:
     brain: str = "soccer"
     behavior: TeamConfig = field(default_factory=TeamConfig)
     robot: RobotSection = field(default_factory=RobotSection)
+    sensors: SensorNoise = field(default_factory=SensorNoise)
     source: str = "default"
     raw: dict = field(default_factory=dict)
 
@@ -53,6 +58,7 @@ class TeamFile:
             "robots": self.robots,
             "brain": self.brain,
             "robot_model": self.robot.label(),
+            "sensors": "on" if self.sensors.enabled else "off",
             "toml": self.raw,
         }
 
@@ -73,6 +79,15 @@ def _check_speeds_within_the_walk(gait: GaitSection, walk: GaitLimits, source: s
             )
 
 
+def _sensors(table: Any, path: str) -> SensorNoise:
+    if not isinstance(table, dict) or set(table) - {"noise"}:
+        raise ValueError(f'{path}: [sensors] takes one key, noise = "on" or "off"')
+    noise = table.get("noise", "on")
+    if noise not in ("on", "off"):
+        raise ValueError(f'{path}: [sensors] noise must be "on" or "off", got {noise!r}')
+    return SensorNoise(enabled=noise == "on")
+
+
 def load_team_file(path: str | None) -> TeamFile:
     if path is None:
         return TeamFile()
@@ -87,6 +102,7 @@ def load_team_file(path: str | None) -> TeamFile:
     if unknown:
         raise ValueError(f"{path}: unknown key {sorted(unknown)[0]!r} in [lineup]; known keys: brain, robots")
     base_dir = os.path.dirname(os.path.abspath(path))
+    sensors = _sensors(data.pop("sensors", {}), path)
     robot = RobotSection.from_dict(data.pop("robot"), base_dir=base_dir, source=path) if "robot" in data else None
     behavior = TeamConfig.from_dict(data, base_dir=base_dir, source=path)
     return TeamFile(
@@ -94,6 +110,7 @@ def load_team_file(path: str | None) -> TeamFile:
         brain=lineup.get("brain", "soccer"),
         behavior=behavior,
         robot=robot or RobotSection(),
+        sensors=sensors,
         source=path,
         raw=raw,
     )

@@ -24,6 +24,7 @@ from matches.play.profiler import NO_TIMER
 from robot_models.robot_io import RobotIO
 from matches.arena.truth import WorldTruth
 from robot_models.proprioception import Proprioception
+from robot_models.sensor_models import OnRobotSensors
 
 if TYPE_CHECKING:  # the perceivers import this module for its frame helpers
     from matches.robot.perceiver import PerceptionView
@@ -118,8 +119,12 @@ class RobotAgent:
         perceiver: Perceiver,
         side_sign: float,
         behavior_period_s: float = 0.0,
+        sensors: OnRobotSensors | None = None,
     ):
+        """`sensors`: what the robot's own sensors make of the simulator's exact readings
+        (robot_models/sensor_models.py); None: the exact readings."""
         self.name, self.team, self.number = name, team, number
+        self.sensors = sensors
         # The brain decides at its own rate (like a real robot's cognition loop); the gait runs every
         # control tick on the latest fused commands. 0: every control tick.
         self.behavior_period_s = behavior_period_s
@@ -169,6 +174,8 @@ class RobotAgent:
         timer = self.timer
         with timer.stage("gait"):
             proprio = self.io.read(data)
+            if self.sensors is not None:
+                proprio = self.sensors.read(proprio)
             odometry = self.motion.read_odometry()
         with timer.stage("perception.world_model"):  # render and detect are timed inside, apart
             view = self.perceiver.update(t, proprio, odometry, data, truth, inbox)
