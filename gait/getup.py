@@ -300,6 +300,7 @@ class Brace:
 #: Where the scripts' phases start (keyframe index): the legs fold under the hips, then the throw.
 FOLD_FROM, THROW_FROM = 3, 5
 FOLD_JOINTS = ("hip_pitch", "knee", "ankle_pitch", "shoulder_pitch", "hip_roll")
+THROW_JOINTS = ("shoulder_pitch", "hip_pitch")
 
 
 @dataclass(frozen=True)
@@ -330,8 +331,9 @@ class GetupTuning:
                     if joint in pose:
                         pose[joint] += getattr(self, f"fold_{joint}")
             if i >= THROW_FROM:
-                pose["shoulder_pitch"] = pose.get("shoulder_pitch", 0.0) + self.throw_shoulder_pitch
-                pose["hip_pitch"] = pose.get("hip_pitch", 0.0) + self.throw_hip_pitch
+                for joint in THROW_JOINTS:
+                    if joint in pose:
+                        pose[joint] += getattr(self, f"throw_{joint}")
             out.append((t * self.time_scale, pose))
         return _with_ankle_roll(out)
 
@@ -352,7 +354,7 @@ def make_getup(
     if side in ("left", "right"):
         return _roll(side)
     key = "back" if side == "back" else "front"
-    script = GETUP_SCRIPTS[key] if tuning == GetupTuning() else tuning.script(GETUP_SCRIPTS[key])
+    script = tuning.script(GETUP_SCRIPTS[key])
     frames = [Keyframe(t, _both(p)) for t, p in script]
     final = dict(zip(JOINTS, stand_pose)) if stand_pose is not None else desc.standing_pose()
     frames.append(Keyframe(script[-1][0] + GETUP_RISE[key] * tuning.rise_scale, final))

@@ -140,9 +140,8 @@ class MotionManager:
 
     @property
     def kicks(self) -> dict[str, KickType]:
-        """This robot's kick types by name (the registry, with the config's tuning)."""
-        if self.config.kick.is_identity():
-            return KICK_TYPES  # live: a kick registered later (gait.kicks.register_kick) is known
+        """This robot's kick types by name: the registry with the config's tuning, or with none
+        the registry itself (live: a kick registered later, gait.kicks.register_kick, is known)."""
         if self._kicks is None:
             self._kicks = self.config.kick.kick_set(KICK_TYPES)
         return self._kicks

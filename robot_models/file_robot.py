@@ -19,7 +19,8 @@ import mujoco
 import numpy as np
 
 from .description import SIDES, ActuatorSpec, CameraSpec
-from .model_file import ARM_JOINT_NAMES, RobotFileError, RobotFileReport, check_robot_file, load_robot_spec
+from .file_robot_mjcf import _keep_only_the_robot, add_robot_file
+from .model_file import ARM_JOINT_NAMES, RobotFileError, RobotFileReport, inspect_robot_file, load_robot_spec
 
 #: m: the soles' centres stand at least this much wider than a foot, or placo shrinks every step.
 FEET_GAP = 0.034
@@ -36,8 +37,6 @@ LEG = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 
 
 def _without_world_extras(path: str) -> mujoco.MjSpec:
-    from .file_robot_mjcf import _keep_only_the_robot
-
     spec, _ = load_robot_spec(path)
     _keep_only_the_robot(spec)
     return spec
@@ -96,8 +95,6 @@ class FileRobot:
         return _without_world_extras(self.path).to_xml()
 
     def add_to(self, spec, *, prefix, look, pos, yaw) -> None:
-        from .file_robot_mjcf import add_robot_file
-
         add_robot_file(
             spec, self.path, prefix=prefix, pos=pos, yaw=yaw, servo=self.actuator, camera=self.camera, look=look
         )
@@ -112,13 +109,14 @@ def load_file_robot(
     stand_feet_spacing: float | None = None,
 ) -> FileRobot:
     """The robot in `path`, measured and given its standing pose; RobotFileError if it cannot be."""
-    report = check_robot_file(path)
+    spec, report = inspect_robot_file(path)
     if not report.has_arms:
         raise RobotFileError(
             f"robot model {path!r} has no arms, and the get-ups push the robot up with its hands "
             f"(gait/getup.py): give it {', '.join(ARM_JOINT_NAMES)}"
         )
-    model = _without_world_extras(path).compile()
+    _keep_only_the_robot(spec)
+    model = spec.compile()
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     legs = _leg_geometry(model, data)

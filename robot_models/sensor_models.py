@@ -21,9 +21,10 @@ import math
 from collections import deque
 from dataclasses import dataclass, field, replace
 
+import mujoco
 import numpy as np
 
-from .proprioception import Proprioception
+from .proprioception import Proprioception, earth_up
 
 G = 9.81
 #: Appended to a run's seed for its sensors' generator: the noise draws apart from the others
@@ -76,24 +77,6 @@ class SensorNoise:
     accel_trust: float = 0.5
 
 
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ]
-    )
-
-
-def _earth_up_in_body(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = q
-    return np.array([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
-
-
 class OrientationFilter:
     """Mahony's complementary filter, proportional term only: q' = q * exp(omega_corrected dt / 2)."""
 
@@ -107,13 +90,8 @@ class OrientationFilter:
         norm = float(np.linalg.norm(accel))
         if norm > 1e-6 and abs(norm - G) < self.accel_trust:
             measured = np.asarray(accel, dtype=float) / norm  # specific force at rest: up, in the body
-            omega += self.gain * np.cross(measured, _earth_up_in_body(self.q))
-        angle = float(np.linalg.norm(omega)) * dt
-        if angle > 0.0:
-            axis = omega / np.linalg.norm(omega)
-            turn = np.concatenate([[math.cos(angle / 2)], math.sin(angle / 2) * axis])
-            self.q = _quat_mul(self.q, turn)
-            self.q /= np.linalg.norm(self.q)
+            omega += self.gain * np.cross(measured, earth_up(self.q))
+        mujoco.mju_quatIntegrate(self.q, omega, dt)  # body-frame rate, normalised
         return self.q.copy()
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from matches.commands.robot_args import add_robot_arguments, drill_robot
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("drill", help="run one skill drill (walk, turn, kick, getup, ...) and print metrics")
@@ -16,30 +18,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", metavar="FILE", help="also write the metrics to FILE (atomically)")
     add_robot_arguments(p, "the robot the drill runs (default: the built-in one)")
     p.set_defaults(func=run)
-
-
-def add_robot_arguments(p: argparse.ArgumentParser, what: str) -> None:
-    p.add_argument("--robot", metavar="FILE", help=f"a robot model file (.urdf or MJCF .xml): {what}")
-    p.add_argument(
-        "--robot-config",
-        metavar="ROBOT.toml",
-        help="a TOML with a [robot] table as a team file's ([robot.servo], [robot.camera], [robot.walk]); "
-        "--robot replaces its model",
-    )
-
-
-def robot_section(args: argparse.Namespace):
-    """The [robot] settings the command line gives: --robot-config's, with --robot's model."""
-    import os
-
-    from matches.play.robot_section import RobotSection, load_robot_config
-
-    section = load_robot_config(args.robot_config) if args.robot_config else RobotSection(source="--robot")
-    if args.robot:
-        from dataclasses import replace
-
-        section = replace(section, model=os.path.abspath(args.robot))
-    return section
 
 
 def run(args: argparse.Namespace) -> int:
@@ -58,12 +36,7 @@ def run(args: argparse.Namespace) -> int:
     params = parse_params(specs[args.name], args.param)
     if args.json:  # before the drill runs: a --json that cannot be written is one clear error
         prepare_file(args.json, flag="--json")
-    robot = None
-    if args.robot or args.robot_config:
-        from gait.drills import DrillRobot
-
-        section = robot_section(args)
-        robot = DrillRobot(section.robot(), section.manager_config(), section.label())
+    robot = drill_robot(args) if args.robot or args.robot_config else None
     result = run_drill(args.name, args.seed, params, robot=robot)
     text = json.dumps(result, indent=2, sort_keys=True)
     print(text)

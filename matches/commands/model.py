@@ -29,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     if args.robot is None and args.out is None and args.robot_config is None:
         raise ValueError("give --out DIR (write the built-in robot's files) or --robot FILE (check a model file)")
     if args.robot is not None or args.robot_config is not None:
-        from matches.commands.drill import robot_section
+        from matches.commands.robot_args import robot_section
 
         section = robot_section(args)
         if section.model is not None:

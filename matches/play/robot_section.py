@@ -73,8 +73,11 @@ KICK_OFFSETS = ("lean_x", "ball_x")
 WALK_KEYS = tuple(f.name for f in fields(WalkConfig) if f.type in ("float", "int"))
 
 
-def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+def _number(value: Any, where: str, unit: str | None = None) -> float:
+    """A positive number; with `unit`, any finite one (an offset, in `unit`)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{where} must be a {'number (' + unit + ')' if unit else 'positive number'}, got {value!r}")
+    if unit is None and value <= 0:
         raise ValueError(f"{where} must be a positive number, got {value!r}")
     return float(value)
 
@@ -97,12 +100,7 @@ def _getup_table(data: dict, key: str, where: str) -> dict:
     out: dict[str, float] = {}
     for k, v in _raw_table(data, key, GETUP_KEYS, where).items():
         name = f"{where}: [robot.{key}] {k}"
-        if k in GETUP_SCALES:
-            out[k] = _number(v, name)
-        elif isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise ValueError(f"{name} must be a number (rad), got {v!r}")
-        else:
-            out[k] = float(v)
+        out[k] = _number(v, name, None if k in GETUP_SCALES else "rad")
     return out
 
 
@@ -114,12 +112,8 @@ def _kick_table(data: dict, where: str) -> dict:
             if not isinstance(v, list) or not v or not all(isinstance(x, str) for x in v):
                 raise ValueError(f'{name} must be a list of kick names, such as ["forward_left"]')
             out[k] = tuple(v)
-        elif k in KICK_OFFSETS:
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError(f"{name} must be a number (m), got {v!r}")
-            out[k] = float(v)
         else:
-            out[k] = _number(v, name)
+            out[k] = _number(v, name, "m" if k in KICK_OFFSETS else None)
     return out
 
 
