@@ -94,7 +94,8 @@ class DrillRobot:
     model: RobotModel
     config: ManagerConfig
     label: str
-    sensors: SensorNoise = field(default_factory=SensorNoise)
+    #: Exact by default, as in matches (matches/play/team_file.py).
+    sensors: SensorNoise = field(default_factory=lambda: SensorNoise(enabled=False))
 
 
 def builtin_robot() -> DrillRobot:
