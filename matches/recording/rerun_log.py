@@ -19,6 +19,12 @@ default batching wrote one chunk per log call here (records are 5 Hz, its flush 
 a chunk's ~1.8 kB of schema and metadata made up ~80 % of the file. A match killed hard (SIGKILL, power loss) loses
 the rows not yet flushed, at most the last FLUSH_EVERY_S (10 s) of simulated time; a Ctrl-C or a
 finished match flushes all.
+
+No footer (`write_footer=False`): the file sink keeps an index entry of every chunk in memory
+until it closes, to write the footer (a manifest for random access), and that index was half of
+a long match's memory growth (docs/matches.md, "A full-length match"). Without it the file is
+the same stream, readable by the viewer and by `rerun rrd` as it grows; what a killed match
+leaves has no footer either way.
 """
 
 from __future__ import annotations
@@ -119,7 +125,7 @@ class MatchRecorder:
         self._camera_sampler = CameraSampler(cameras)
         self.images_logged: dict[str, int] = {r: 0 for r in robots}
         self.rec = rr.RecordingStream("hsm-soccer", recording_id=recording_id, batcher_config=BATCHING)
-        sinks = ([rr.FileSink(path)] if path else []) + ([live.sink] if live is not None else [])
+        sinks = ([rr.FileSink(path, write_footer=False)] if path else []) + ([live.sink] if live is not None else [])
         self.rec.set_sinks(*sinks, default_blueprint=_blueprint(robots))
         self._geoms: dict[str, _RobotGeoms] = {}
         self._next_flush = FLUSH_EVERY_S
