@@ -80,6 +80,9 @@ class LocalizationConfig:
     fall_spread_xy: float = 0.25  # m added to the cloud when the robot is up again
     fall_spread_theta: float = 0.3  # rad, on top of the IMU's measured yaw change
     resample_ratio: float = 0.5
+    # A search (reset_among) ends once the cloud is this narrow: one pose, tracked from then on.
+    settled_std_xy: float = 0.3
+    settled_std_theta: float = 0.15
 
     def __post_init__(self) -> None:
         if self.particles < 10:
@@ -193,6 +196,29 @@ class ParticleFilter:
         np.clip(self.scale, 0.5, 1.6, out=self.scale)
         self.w = np.full(n, 1.0 / n)
         self.lost_frames = 0
+        self.searching = False
+
+    @_moves_particles
+    def reset_among(self, poses: Sequence[tuple[float, float, float]], std: tuple[float, float, float]) -> None:
+        """The robot is at one of `poses`, not known which (a touch-line entry, a penalty's
+        re-entry spots): an equal share of the particles around each, and the filter searches
+        (see `searching`) until the cloud has settled on one."""
+        if not poses:
+            raise ValueError("reset_among needs at least one pose")
+        self.reset(poses[0], std)
+        which = np.arange(self.config.particles) % len(poses)
+        centres = np.asarray(poses, dtype=float)[which]
+        self.p[:] = centres + self.rng.normal(size=self.p.shape) * np.asarray(std)
+        self.p[:, 2] = wrap(self.p[:, 2])
+        self.searching = len(poses) > 1
+
+    def _settled(self) -> None:
+        """A search ends once the cloud is one pose: from then on the filter tracks (gated)."""
+        if self.searching:
+            _, cov = self._moments()
+            cfg = self.config
+            if cov[0, 0] + cov[1, 1] < cfg.settled_std_xy**2 and cov[2, 2] < cfg.settled_std_theta**2:
+                self.searching = False
 
     # ---- prediction ----------------------------------------------------------------------------
 
@@ -292,6 +318,8 @@ class ParticleFilter:
         if not posts:
             self.last_gate = GateResult(0, 0, 0.0, False)
             return self.last_gate
+        if self.searching:
+            return self._search_posts(posts)
         mean, cov = self._moments()
         cov = cov + np.diag([cfg.min_std_xy**2, cfg.min_std_xy**2, cfg.min_std_theta**2])
         eps = cfg.outlier_probability
@@ -341,6 +369,47 @@ class ParticleFilter:
         self.last_gate = GateResult(accepted, rejected, moved, limited)
         return self.last_gate
 
+    def _search_posts(self, posts: Sequence[PostObservation]) -> GateResult:
+        """While searching, the cloud has several modes and its mean is none of them, so nothing
+        is gated on it: each particle explains a post by whichever post of the field fits it best
+        (a seen pair by the better of the two goals' pairs), the outlier term keeping one false
+        post from deciding, and the weights move all the way."""
+        eps = self.config.outlier_probability
+        like = np.ones(len(self.w))
+        left = [p for p in posts if p.label == "left"]
+        right = [p for p in posts if p.label == "right"]
+        single = [p for p in posts if p.label not in ("left", "right")] + left[1:] + right[1:]
+        if left and right:
+            pair = np.zeros(len(self.w))
+            for i, j in self._pairs:
+                la = self._post_likelihood(left[0], np.array([i]))[:, 0]
+                ra = self._post_likelihood(right[0], np.array([j]))[:, 0]
+                pair = np.maximum(pair, la * ra)
+            like *= (1 - eps) * pair + eps * eps
+        else:
+            single += left[:1] + right[:1]
+        everything = np.arange(len(self._posts))
+        for p in single:
+            like *= (1 - eps) * self._post_likelihood(p, everything).max(axis=1) + eps
+        moved = self._reweight_fully(like)
+        self.lost_frames = 0
+        self.last_gate = GateResult(len(posts), 0, moved, False)
+        return self.last_gate
+
+    def _reweight_fully(self, like: np.ndarray) -> float:
+        """A search's reweighting: no step cap. Returns how far the mean moved."""
+        before, _ = self._moments()
+        new = self.w * like
+        total = new.sum()
+        if not np.isfinite(total) or total <= 1e-300:
+            return 0.0
+        self.w = new / total
+        if 1.0 / np.sum(self.w**2) < self.config.resample_ratio * len(self.w):
+            self._resample()
+        after, _ = self._moments()
+        self._settled()
+        return float(math.hypot(after[0] - before[0], after[1] - before[1]))
+
     @_moves_particles
     def update_lines(self, points: np.ndarray, ranges: np.ndarray) -> GateResult:
         """Fuse field-line points (robot frame, (N, 2)) through the line distance map.
@@ -359,7 +428,8 @@ class ParticleFilter:
         mean, _ = self._moments()
         c, s = math.cos(mean[2]), math.sin(mean[2])
         d_mean = self._line_map.lookup(mean[0] + c * pts[:, 0] - s * pts[:, 1], mean[1] + s * pts[:, 0] + c * pts[:, 1])
-        if np.mean(d_mean <= cfg.line_gate_m) < cfg.line_gate_fraction:
+        # (a search's mean is no pose the robot could be at: no gate on it)
+        if not self.searching and np.mean(d_mean <= cfg.line_gate_m) < cfg.line_gate_fraction:
             self.last_gate = GateResult(0, n_pts, 0.0, False)
             return self.last_gate
         cp, sp = np.cos(self.p[:, 2])[:, None], np.sin(self.p[:, 2])[:, None]
@@ -369,6 +439,9 @@ class ParticleFilter:
         sigma = cfg.line_sigma_abs + cfg.line_sigma_rel * np.asarray(ranges, dtype=float).reshape(-1)
         cost = ((d / sigma[None, :]) ** 2).sum(axis=1) * min(1.0, cfg.line_effective_points / n_pts)
         like = np.exp(-0.5 * (cost - cost.min()))
+        if self.searching:
+            self.last_gate = GateResult(n_pts, 0, self._reweight_fully(like), False)
+            return self.last_gate
         moved, limited = self._reweight(like, mean)
         self.last_gate = GateResult(n_pts, 0, moved, limited)
         return self.last_gate

@@ -11,6 +11,7 @@ The camera fires at its own rate; between frames the world model only predicts. 
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Sequence
 import math
 
 import mujoco
@@ -130,6 +131,14 @@ class RobotPerception:
         """The robot was placed at `pose` (field frame) by hand: the world model restarts there,
         and the IMU's yaw jump from being turned over is not taken as a turn of the robot."""
         self.world.relocalize(pose)
+        self._placed_by_hand()
+
+    def relocalize_among(self, poses: Sequence[tuple[float, float, float]]) -> None:
+        """The robot was placed at one of `poses` (field frame), not told which (WorldModel's)."""
+        self.world.relocalize_among(poses)
+        self._placed_by_hand()
+
+    def _placed_by_hand(self) -> None:
         self._imu_yaw = None
         self.fall = FallDetector()
         self._yaw_upright = 0.0

@@ -8,7 +8,7 @@ instead of camera frames; `noisy-oracle` corrupts it with the noise model in Noi
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 import math
 from dataclasses import dataclass, field
@@ -161,6 +161,14 @@ class WorldModel:
         filter restarts there (the field is symmetric, so a tracker left alone could lock onto the
         mirrored pose) and what was seen from the old pose (the ball, in the robot frame) is dropped."""
         self.localization.reset(pose, std)
+        self._forget_observations()
+
+    def relocalize_among(
+        self, poses: Sequence[tuple[float, float, float]], std: tuple[float, float, float] = (0.2, 0.1, 0.15)
+    ) -> None:
+        """The robot was put at one of `poses` (field frame) without being told which: the rules'
+        touch-line entry points of its team, or the two penalty re-entry spots."""
+        self.localization.reset_among(poses, std)
         self._forget_observations()
 
     # ---- prediction ----------------------------------------------------------------------------

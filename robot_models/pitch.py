@@ -46,12 +46,27 @@ class FieldSpec:
     def half_width(self) -> float:
         return self.width / 2
 
+    def penalty_reentry_spots(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """Where a robot comes back from a removal penalty, in its team's frame (own goal at -x):
+        on either touch line level with its own penalty mark, facing into the field (x, y, yaw).
+        A real robot knows it is at one of these two, not which: the referee chooses."""
+        x = -(self.half_length - self.penalty_mark_distance)
+        return (x, self.half_width, -math.pi / 2), (x, -self.half_width, math.pi / 2)
+
     def goal_post_centres(self, side: float) -> tuple[tuple[float, float], tuple[float, float]]:
         """(x, y) of the two post centres of the goal at x = side * half_length (side = +1 or -1)."""
         r = self.post_diameter / 2
         x = side * (self.half_length + r)
         y = self.goal_width / 2 + r
         return (x, y), (x, -y)
+
+
+def mirror_pose(pose: tuple[float, float, float], sign: float) -> tuple[float, float, float]:
+    """World frame <-> a team's field frame (x toward its opponent goal): a half turn for away."""
+    x, y, yaw = pose
+    if sign > 0:
+        return (x, y, yaw)
+    return (-x, -y, math.atan2(math.sin(yaw + math.pi), math.cos(yaw + math.pi)))
 
 
 #: A thin hollow shell's moment of inertia in units of m r^2 (the ball's; the shot test in

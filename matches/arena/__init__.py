@@ -12,6 +12,7 @@ from .world import (
     build_world,
     default_3v3,
     kickoff_formation,
+    touchline_entry,
     robot_prefix,
 )
 
@@ -28,5 +29,6 @@ __all__ = [
     "build_world",
     "default_3v3",
     "kickoff_formation",
+    "touchline_entry",
     "robot_prefix",
 ]

@@ -16,7 +16,7 @@ import numpy as np
 
 from robot_models import DARWIN_OP, RobotLook, standing_qpos
 from robot_models.robot_model import RobotModel
-from robot_models.pitch import BallSpec, FieldSpec
+from robot_models.pitch import BallSpec, FieldSpec, mirror_pose
 from robot_models.pitch_mjcf import pitch_spec
 
 
@@ -123,6 +123,21 @@ def kickoff_formation(team: str, count: int = 3) -> tuple[RobotPlacement, ...]:
     return tuple(
         RobotPlacement(number=i + 1, x=mirror * x, y=mirror * y, yaw=yaw) for i, (x, y) in enumerate(slots[:count])
     )
+
+
+#: x (team frame, own goal at -x) where robot n enters from its touch line at READY: the goalie
+#: near its goal, the others in lanes level with their formation slots, so no two cross.
+TOUCHLINE_ENTRY_X = (-4.0, -1.0, -2.5, -3.25)
+
+
+def touchline_entry(team: str, count: int = 3, field: FieldSpec = FieldSpec()) -> tuple[RobotPlacement, ...]:
+    """Where a team's robots stand before the match (KidSize): on the touch line of their own half
+    (home on -y, away on +y), facing into the field, to walk to their kick-off positions at READY."""
+    if not 1 <= count <= MAX_ROBOTS_PER_TEAM:
+        raise ValueError(f"a team has 1 to {MAX_ROBOTS_PER_TEAM} robots, got {count}")
+    sign = 1.0 if team == "home" else -1.0
+    spots = [mirror_pose((x, -field.half_width, math.pi / 2), sign) for x in TOUCHLINE_ENTRY_X[:count]]
+    return tuple(RobotPlacement(number=i + 1, x=x, y=y, yaw=yaw) for i, (x, y, yaw) in enumerate(spots))
 
 
 def default_3v3(**kwargs) -> WorldConfig:

@@ -102,6 +102,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="the half-time break with --halves 2 (default 5; the rules: 300)",
     )
+    p.add_argument(
+        "--entry",
+        choices=["formation", "touchline"],
+        default="formation",
+        help="how robots start: at their kick-off positions, pose known (default), or KidSize: on the touch "
+        "line of their own half, walking in at READY, localization from the team's entry points",
+    )
     p.add_argument("--message-rate", type=float, default=4.0, help="team messages per robot per second")
     p.add_argument("--message-latency", type=float, default=0.1, help="team message latency, seconds")
     p.add_argument("--message-loss", type=float, default=0.05, help="probability a team message is lost")
@@ -160,6 +167,7 @@ def run(args: argparse.Namespace) -> int:
         home=load_team_file(args.home),
         away=load_team_file(args.away),
         halves=args.halves,
+        entry=args.entry,
         progress=sys.stderr.isatty(),
         messages=MessageConfig(rate_hz=args.message_rate, latency_s=args.message_latency, loss=args.message_loss),
         live=None

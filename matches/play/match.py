@@ -20,7 +20,7 @@ import numpy as np
 from behaviors.soccer import build_soccer_robot
 from gait import MotionManager, reset_placo_random
 from matches.robot.agent import Brain, Perceiver, RobotAgent
-from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation
+from matches.arena import RobotPlacement, TeamSetup, World, WorldConfig, build_world, kickoff_formation, touchline_entry
 from matches.robot.messages import MessageConfig
 from robot_models.sensor_models import SENSOR_STREAM, OnRobotSensors
 from matches.robot.perceiver import BlindPerceiver, SoccerPerceiver, StandStillBrain, field_dims, kick_regions
@@ -38,6 +38,9 @@ PERCEPTION_MODES = ("camera", "oracle", "noisy-oracle")
 #: A match with `half_seconds` runs until FINISHED; the simulated time is capped at the planned
 #: phases plus this many extra kick-offs (READY + SET after a goal) per half, so a hung match ends.
 EXTRA_KICKOFFS_PER_HALF = 20
+ENTRY_MODES = ("formation", "touchline")
+#: s: an entry READY ends once every robot has stood still on the field this long.
+ENTRY_STILL_SECONDS = 2.0
 
 
 @dataclass(frozen=True)
@@ -69,6 +72,13 @@ class MatchSetup:
     home: TeamFile = field(default_factory=TeamFile)
     away: TeamFile = field(default_factory=TeamFile)
     ready_seconds: float = 5.0  # the rules allow up to 45 s; short matches use less
+    #: How the robots start (ENTRY_MODES): "formation", standing at their kick-off positions with
+    #: their localization told the pose; "touchline" (KidSize), on the touch line of their own
+    #: half (matches/arena/world.py, touchline_entry), walking in at each half's first READY
+    #: (up to `entry_ready_seconds`, ended once all stand still on the field), their localization
+    #: started from the team's entry points, not told which is theirs.
+    entry: str = "formation"
+    entry_ready_seconds: float = 45.0
     set_seconds: float = 1.0
     halves: int = 1
     #: Seconds of PLAYING per half (the clock runs only in PLAYING; the rules: 600). None: the
@@ -115,6 +125,13 @@ class MatchSetup:
         control_hz = RunnerConfig().control_hz
         if not (math.isfinite(self.behavior_hz) and 0 < self.behavior_hz <= control_hz):
             raise ValueError(f"behavior_hz must be in (0, {control_hz:g}] (the control rate), got {self.behavior_hz}")
+        if self.entry not in ENTRY_MODES:
+            raise ValueError(f"unknown entry {self.entry!r}; choose one of {', '.join(ENTRY_MODES)}")
+        if not (math.isfinite(self.entry_ready_seconds) and self.ready_seconds <= self.entry_ready_seconds <= 45):
+            raise ValueError(
+                f"entry_ready_seconds must be between ready_seconds ({self.ready_seconds:g}) and the rules' 45 s, "
+                f"got {self.entry_ready_seconds}"
+            )
         if not (math.isfinite(self.start_jitter_m) and 0 <= self.start_jitter_m <= 0.3):
             raise ValueError(
                 f"start_jitter_m must be in [0, 0.3] m (robots must stay in their slots), got {self.start_jitter_m}"
@@ -133,20 +150,28 @@ class MatchSetup:
             play = max(
                 1.0, (self.seconds - self._breaks_seconds()) / self.halves - self.ready_seconds - self.set_seconds
             )
+        touchline = self.entry == "touchline"
         return RefereeConfig(
             half_seconds=play,
             halves=self.halves,
             ready_seconds=self.ready_seconds,
             set_seconds=self.set_seconds,
             half_time_seconds=self.half_time_seconds,
+            entry_ready_seconds=self.entry_ready_seconds if touchline else 0.0,
+            entry_ready_still_seconds=ENTRY_STILL_SECONDS if touchline else 0.0,
         )
+
+    def _entry_extra_seconds(self) -> float:
+        """How much longer a half's first READY may be than `ready_seconds`."""
+        return max(0.0, self.entry_ready_seconds - self.ready_seconds) if self.entry == "touchline" else 0.0
 
     def planned_seconds(self) -> float:
         """Simulated seconds of the match without stoppages: `seconds`, or with `half_seconds` each
         half's READY, SET and PLAYING plus the breaks."""
         if self.half_seconds is None:
             return self.seconds
-        return self.halves * (self.ready_seconds + self.set_seconds + self.half_seconds) + self._breaks_seconds()
+        per_half = self.ready_seconds + self._entry_extra_seconds() + self.set_seconds + self.half_seconds
+        return self.halves * per_half + self._breaks_seconds()
 
     def sim_seconds(self) -> float:
         """The runner's limit on simulated time: `seconds`, or with `half_seconds` the planned time
@@ -167,6 +192,8 @@ class MatchSetup:
             "rerun_cameras": self.rerun_cameras,
             "halves": self.halves,
             "ready_seconds": self.ready_seconds,
+            "entry": self.entry,
+            "entry_ready_seconds": self.entry_ready_seconds if self.entry == "touchline" else None,
             "half_seconds": self.referee_config().half_seconds,
             "half_time_seconds": self.half_time_seconds,
             "home": self.home.describe(),
@@ -204,7 +231,8 @@ def _world(setup: MatchSetup) -> World:
             if not robots:
                 continue
         else:
-            robots = _jittered(kickoff_formation(name, team.robots), setup, name)
+            start = touchline_entry if setup.entry == "touchline" else kickoff_formation
+            robots = _jittered(start(name, team.robots), setup, name)
         teams.append(TeamSetup(name, tuple(robots), description=team.robot.robot()))
     return build_world(WorldConfig(teams=tuple(teams), ball_xy=setup.ball_xy))
 
@@ -247,6 +275,9 @@ def make_agents(world: World, setup: MatchSetup, rig: Any = None) -> dict[str, R
                     # The rig renders at its own resolution; a camera of another makes its own renderer.
                     rig=rig if rig is None or (rig.config.width, rig.config.height) == size else None,
                 )
+                if setup.entry == "touchline" and setup.placements is None:
+                    entry = touchline_entry(team.name, len(team.robots), world.config.field)
+                    perception.relocalize_among([(p.x, p.y, p.yaw) for p in entry])
                 perceiver = SoccerPerceiver(
                     perception,
                     side,

@@ -30,7 +30,8 @@ import numpy as np
 
 from behaviors import render_text
 from gait import JOINTS
-from matches.robot.agent import AgentTick, RobotAgent, mirror_pose
+from matches.robot.agent import AgentTick, RobotAgent
+from robot_models.pitch import mirror_pose
 from matches.arena import World
 from matches.arena.truth import WorldTruth, read_truth
 from matches.recording.broadcast import Scoreboard
@@ -373,6 +374,10 @@ class MatchRunner:
                 slot.penalized = p.penalized
                 if slot.agent is not None:
                     slot.agent.reset_after_placement()
+                    if not p.penalized:  # back from a penalty: it knows the rules' spots, not which
+                        sign = self.referee.attacking_sign(slot.team)
+                        spots = self.world.config.field.penalty_reentry_spots()
+                        slot.agent.reentered([mirror_pose(spot, sign) for spot in spots])
         if out.placements:
             mujoco.mj_forward(self.model, self.data)
             return None

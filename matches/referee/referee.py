@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from robot_models.pitch import BallSpec, FieldSpec
+from robot_models.pitch import BallSpec, FieldSpec, mirror_pose
 
 from .game_state import GamePhase, GameStateView, SetPlay
 
@@ -59,6 +59,14 @@ class RefereeConfig:
     placement_clearance_m: float = 0.35
     #: Drills start in PLAYING with the ball free (no READY/SET, no kick-off restrictions).
     start_playing: bool = False
+    #: A half's first READY (robots walking in from the touch line) lasts up to this long; 0:
+    #: `ready_seconds`, as every READY after a goal.
+    entry_ready_seconds: float = 0.0
+    #: That READY ends early once every robot is on the field (0.3 m in from the touch lines)
+    #: and none has moved more than `still_radius_m` for this long: the robots stand in their
+    #: positions, and a simulation need not wait out the clock. 0: never.
+    entry_ready_still_seconds: float = 0.0
+    still_radius_m: float = 0.05
 
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
@@ -199,6 +207,8 @@ class Referee:
         self._robots: dict[str, _RobotRecord] = {}
         self.goals: list[Goal] = []
         self._ends_changed = False  # True in the second half: teams[1] attacks +x
+        self._entry_ready = False  # this READY is a half's first, robots walking in
+        self._still: tuple[float, list[tuple[float, float]]] | None = None  # since, robots' xy then
 
     # ---- queries -----------------------------------------------------------------------------
 
@@ -227,7 +237,7 @@ class Referee:
     def view(self, t: float) -> GameStateView:
         cfg = self.config
         if self.phase == GamePhase.READY:
-            secondary = cfg.ready_seconds - (t - self._phase_since)
+            secondary = self._ready_limit() - (t - self._phase_since)
         elif self.phase == GamePhase.SET:
             secondary = cfg.set_seconds - (t - self._phase_since)
         elif self.phase == GamePhase.HALF_TIME:
@@ -275,9 +285,12 @@ class Referee:
             self.set_play, self.kicking_team, self._ball_in_play = SetPlay.NONE, None, True
         elif self.phase == GamePhase.INITIAL:
             self._enter(GamePhase.READY, t, out)
+            self._entry_ready = self.config.entry_ready_seconds > 0
         elif self.phase == GamePhase.HALF_TIME and t - self._phase_since >= self.config.half_time_seconds:
             self._enter(GamePhase.READY, t, out)
-        elif self.phase == GamePhase.READY and t - self._phase_since >= self.config.ready_seconds:
+            self._entry_ready = self.config.entry_ready_seconds > 0
+        elif self.phase == GamePhase.READY and self._ready_over(t):
+            self._entry_ready = False
             self._enter(GamePhase.SET, t, out)
             out.placements.append(PlaceBall(*self._kickoff_spot))
         elif self.phase == GamePhase.SET and t - self._phase_since >= self.config.set_seconds:
@@ -289,6 +302,30 @@ class Referee:
         if self.phase not in (GamePhase.INITIAL, GamePhase.HALF_TIME, GamePhase.FINISHED):
             self._robot_rules(t, robots, ball_xyz, out)
         return out
+
+    def _ready_limit(self) -> float:
+        return self.config.entry_ready_seconds if self._entry_ready else self.config.ready_seconds
+
+    def _ready_over(self, t: float) -> bool:
+        """READY's time is up, or (the entry READY) every robot has stood still long enough."""
+        cfg = self.config
+        if t - self._phase_since >= self._ready_limit():
+            return True
+        if not self._entry_ready or cfg.entry_ready_still_seconds <= 0:
+            return False
+        xy = self._robot_xy
+        inside = self.field.half_width - cfg.still_radius_m - 0.25  # off the touch line they came from
+        if any(abs(y) > inside or abs(x) > self.field.half_length for x, y in xy):
+            self._still = None
+            return False
+        if (
+            self._still is None
+            or len(xy) != len(self._still[1])
+            or any(math.hypot(x - x0, y - y0) > cfg.still_radius_m for (x, y), (x0, y0) in zip(xy, self._still[1]))
+        ):
+            self._still = (t, list(xy))
+            return False
+        return t - self._still[0] >= cfg.entry_ready_still_seconds
 
     def _enter(self, phase: GamePhase, t: float, out: RefereeOutput) -> None:
         self.phase = phase
@@ -433,11 +470,11 @@ class Referee:
                 if t >= rec.penalized_until:
                     rec.penalized_until = None
                     rec.fallen_since = None
-                    x = -self.attacking_sign(r.team) * (f.half_length - f.penalty_mark_distance)
-                    side = -1.0 if ball_xyz[1] > 0 else 1.0  # the touch line farther from the ball
-                    out.placements.append(
-                        PlaceRobot(r.name, x, side * f.half_width, -side * math.pi / 2, penalized=False)
-                    )
+                    sign = self.attacking_sign(r.team)
+                    spots = [mirror_pose(spot, sign) for spot in f.penalty_reentry_spots()]
+                    # the touch line farther from the ball (+y when level with it)
+                    x, y, yaw = max(spots, key=lambda s: (abs(s[1] - ball_xyz[1]), s[1]))
+                    out.placements.append(PlaceRobot(r.name, x, y, yaw, penalized=False))
                 continue
             if r.fallen:
                 if rec.fallen_since is None:

@@ -21,6 +21,7 @@ import numpy as np
 
 from gait import MotionManager, MotionMode
 from matches.play.profiler import NO_TIMER
+from robot_models.pitch import mirror_pose
 from robot_models.robot_io import RobotIO
 from matches.arena.truth import WorldTruth
 from robot_models.proprioception import Proprioception
@@ -73,6 +74,8 @@ class Perceiver(Protocol):
 
     def change_ends(self, side_sign: float, pose_world: tuple[float, float, float]) -> None: ...
 
+    def reentered(self, spots_world: list[tuple[float, float, float]]) -> None: ...
+
     def use_timer(self, timer: Any) -> None: ...
 
     def prefetch_camera(self, data: mujoco.MjData, t: float) -> bool: ...
@@ -89,14 +92,6 @@ class Brain(Protocol):
     """
 
     def tick(self, sensors: Any, now: float) -> Any: ...
-
-
-def mirror_pose(pose: tuple[float, float, float], sign: float) -> tuple[float, float, float]:
-    """World frame <-> a team's field frame (x toward its opponent goal): a half turn for away."""
-    x, y, yaw = pose
-    if sign > 0:
-        return (x, y, yaw)
-    return (-x, -y, math.atan2(math.sin(yaw + math.pi), math.cos(yaw + math.pi)))
 
 
 def mirror_xy(xy: tuple[float, float] | None, sign: float) -> tuple[float, float] | None:
@@ -159,6 +154,10 @@ class RobotAgent:
         self._was_kicking = False
         self._next_decision_t = -math.inf
         self.perceiver.reset()
+
+    def reentered(self, spots_world: list[tuple[float, float, float]]) -> None:
+        """Back on the field after a penalty, at one of `spots_world`: what the robot is told."""
+        self.perceiver.reentered(spots_world)
 
     def change_ends(self, side_sign: float, pose_world: tuple[float, float, float]) -> None:
         """Half time: the robot now attacks toward `side_sign` and was placed at `pose_world`. Its

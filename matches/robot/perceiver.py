@@ -39,7 +39,8 @@ from behaviors.soccer.sensors import (
 from gait import JOINTS
 from gait.kicks import KICK_TYPES, KickType
 from matches.arena.truth import WorldTruth
-from matches.robot.agent import mirror_pose, mirror_xy
+from matches.robot.agent import mirror_xy
+from robot_models.pitch import mirror_pose
 from robot_models.pitch import BallSpec, FieldSpec
 from perception.ball_rest import BallRest
 from perception.obstacle_memory import ObstacleMemory
@@ -197,6 +198,11 @@ class SoccerPerceiver:
         self.perception.relocalize(pose_world)
         self.reset()
 
+    def reentered(self, spots_world: list[tuple[float, float, float]]) -> None:
+        """Back from a penalty at one of the rules' re-entry spots (world frame), not told which
+        (the runner has already called `reset`)."""
+        self.perception.relocalize_among(spots_world)
+
     def update(
         self,
         t: float,
@@ -333,6 +339,9 @@ class BlindPerceiver:
 
     def change_ends(self, side_sign: float, pose_world: tuple[float, float, float]) -> None:
         """Nothing to turn."""
+
+    def reentered(self, spots_world: list[tuple[float, float, float]]) -> None:
+        """Nothing to localize."""
 
     def update(self, t, proprio, odometry, data, truth, inbox) -> PerceptionView:
         return PerceptionView(snapshot=None, ball_field=None, ball_confidence=0.0, pose_field=None)

@@ -96,3 +96,31 @@ def test_line_points_correct_a_drift_along_the_field():
     est = pf.estimate()
     assert est.x == pytest.approx(true[0], abs=0.06)
     assert LineMap(lm).lookup(np.array([0.0]), np.array([0.0]))[0] < 0.02  # the halfway line
+
+
+def _seen_from(pose, points):
+    """Field points in the robot frame of `pose`."""
+    x, y, th = pose
+    c, s = math.cos(th), math.sin(th)
+    return [(c * (px - x) + s * (py - y), -s * (px - x) + c * (py - y)) for px, py in points]
+
+
+def test_a_prior_over_the_re_entry_spots_finds_the_true_one_from_posts():
+    """Told only the two penalty re-entry spots (either touch line, level with the penalty mark),
+    the filter ends at the one the own goal's posts are seen from, not between the two."""
+    from robot_models.pitch import FieldSpec
+
+    lm = FieldLandmarks()
+    spots = FieldSpec().penalty_reentry_spots()
+    truth = spots[1]  # (-3, -3), facing +y
+    pf = ParticleFilter(lm, (0.0, 0.0, 0.0), np.random.default_rng(3))
+    pf.reset_among(spots, (0.2, 0.1, 0.15))
+    start = pf.estimate()
+    assert start.std_xy > 2.0  # one wide prior: the mean lies between the spots
+    posts = [lm.post_xy(-1.0, "left"), lm.post_xy(-1.0, "right")]
+    for _ in range(150):  # 10 s at 15 frames a second, standing
+        pf.predict(0.0, 0.0, 0.0, dt=1 / 15)
+        pf.update_posts([PostObservation(px, py) for px, py in _seen_from(truth, posts)])
+    est = pf.estimate()
+    assert math.hypot(est.x - truth[0], est.y - truth[1]) < 0.15
+    assert abs(math.remainder(est.theta - truth[2], 2 * math.pi)) < math.radians(5)

@@ -1,5 +1,7 @@
 """The referee's rules, checked with plain numbers (no simulator)."""
 
+import math
+
 import pytest
 
 from matches.referee import (
@@ -229,6 +231,59 @@ def test_second_half_goal_kick_and_penalty_re_entry_follow_the_new_ends():
         placements += ref.update(t + 0.01 + i * 0.01, (0, 0, R), robots(fallen=("home_1",)), []).placements
     back = [p for p in placements if isinstance(p, PlaceRobot) and not p.penalized]
     assert back and back[0].x == pytest.approx(3.0)  # level with its own penalty mark, now at +x
+
+
+ENTRY = RefereeConfig(
+    half_seconds=60, ready_seconds=2, set_seconds=1, entry_ready_seconds=45, entry_ready_still_seconds=2
+)
+
+
+def _ready_ends(ref, positions):
+    """Runs READY with the robots at positions(t); the time SET began (None: not in 60 s)."""
+    t = 0.0
+    while t < 60.0:
+        ref.update(t, (0, 0, R), [RobotTruth(n, n[:4], x, y, False) for n, (x, y) in positions(t).items()], [])
+        if ref.phase == GamePhase.SET:
+            return t
+        t += 0.01
+    return None
+
+
+def test_entry_ready_ends_once_every_robot_stands_still_on_the_field():
+    def walking_in(t):  # 3 m in from the touch line at 0.2 m/s, then standing
+        y = -3.0 + min(3.0, 0.2 * t)
+        return {"home_1": (-1.0, y), "away_1": (1.0, -y)}
+
+    ended = _ready_ends(Referee(("home", "away"), ENTRY), walking_in)
+    assert ended == pytest.approx(15.0 + 2.0, abs=0.05)  # in at 15 s, still for 2 s
+
+
+def test_entry_ready_waits_for_a_robot_still_on_the_touch_line_and_ends_at_its_limit():
+    def one_stays_out(t):
+        return {"home_1": (-1.0, -3.0), "away_1": (1.0, 0.5)}
+
+    assert _ready_ends(Referee(("home", "away"), ENTRY), one_stays_out) == pytest.approx(45.0, abs=0.02)
+
+
+def test_entry_ready_is_each_halfs_first_not_the_ready_after_a_goal():
+    ref = Referee(("home", "away"), ENTRY)
+    ref.update(0.0, (0, 0, R), robots(), [])
+    assert ref.phase == GamePhase.READY
+    assert ref.view(0.0).secondary_seconds_remaining == pytest.approx(ENTRY.entry_ready_seconds)
+    t = to_playing(ref, 0.01)
+    ref.update(t, (1.0, 0, R), robots(), ["home_1"])
+    ref.update(t + 0.01, (2.0, 0, R), robots(), ["away_1"])
+    ref.update(t + 0.02, (4.5 + R + 0.05, 0.3, R), robots(), [])
+    assert ref.phase == GamePhase.READY and ref.score["home"] == 1
+    assert ref.view(t + 0.02).secondary_seconds_remaining == pytest.approx(ENTRY.ready_seconds)
+
+
+def test_penalty_re_entry_spots_are_the_rules():
+    from robot_models.pitch import FieldSpec
+
+    spots = FieldSpec().penalty_reentry_spots()
+    assert sorted((x, y) for x, y, _ in spots) == [(-3.0, -3.0), (-3.0, 3.0)]
+    assert all(math.copysign(1, yaw) == -math.copysign(1, y) for _, y, yaw in spots)  # facing in
 
 
 def test_bad_config_is_refused():
