@@ -64,8 +64,14 @@ class LocalizationConfig:
     max_step_theta: float = 0.08  # rad
     correction_rate_xy: float = 0.5  # m/s: the per-frame cap refills at this rate (no 1 m in 2 s)
     lost_after: int = 20  # frames in a row with a rejected labelled pair
-    lost_spread_xy: float = 0.4  # m added to the cloud when lost
-    lost_spread_theta: float = 0.2
+    lost_spread_xy: float = 1.5  # m: the search around the old estimate when lost
+    lost_spread_theta: float = 0.3
+    lost_keep_share: float = 0.3  # of the old particles, kept in that search
+    # Or, with a pair in view, a search of the poses it is seen from within reach of the old
+    # estimate (m) and its heading (rad), with this spread (x, y, theta).
+    lost_reach_m: float = 3.0
+    lost_heading_rad: float = 1.0
+    lost_pair_std: tuple[float, float, float] = (0.15, 0.15, 0.08)
     min_std_xy: float = 0.02  # the reported covariance never claims better than this
     min_std_theta: float = 0.01
     # Field-line points (line_detector.py) scored against the line distance map (line_map.py).
@@ -83,6 +89,8 @@ class LocalizationConfig:
     # A search (reset_among) ends once the cloud is this narrow: one pose, tracked from then on.
     settled_std_xy: float = 0.3
     settled_std_theta: float = 0.15
+    search_jitter_xy: float = 0.04  # m added to each particle at a search's resampling
+    search_jitter_theta: float = 0.02
 
     def __post_init__(self) -> None:
         if self.particles < 10:
@@ -365,7 +373,7 @@ class ParticleFilter:
         elif pair_rejected:
             self.lost_frames += 1
             if self.lost_frames >= cfg.lost_after:
-                self._widen()
+                self._search_from_pair(left[0], right[0], mean)
         self.last_gate = GateResult(accepted, rejected, moved, limited)
         return self.last_gate
 
@@ -404,8 +412,14 @@ class ParticleFilter:
         if not np.isfinite(total) or total <= 1e-300:
             return 0.0
         self.w = new / total
-        if 1.0 / np.sum(self.w**2) < self.config.resample_ratio * len(self.w):
+        cfg = self.config
+        if 1.0 / np.sum(self.w**2) < cfg.resample_ratio * len(self.w):
             self._resample()
+            # Roughened: copies of a few good particles spread a little, so the cloud keeps
+            # looking between them instead of collapsing onto the best of a sparse first draw.
+            n = len(self.w)
+            self.p[:, :2] += self.rng.normal(0.0, cfg.search_jitter_xy, (n, 2))
+            self.p[:, 2] = wrap(self.p[:, 2] + self.rng.normal(0.0, cfg.search_jitter_theta, n))
         after, _ = self._moments()
         self._settled()
         return float(math.hypot(after[0] - before[0], after[1] - before[1]))
@@ -479,12 +493,55 @@ class ParticleFilter:
         self.p[:, 2] = wrap(self.p[:, 2] + yaw_change + self.rng.normal(0.0, cfg.fall_spread_theta, n))
         self.lost_frames = 0
 
+    def poses_from_pair(self, left: PostObservation, right: PostObservation) -> list[tuple[float, float, float]]:
+        """The robot poses at which a seen pair (left, right) is each goal's pair exactly: the
+        rotation that turns the seen left-to-right vector into the goal's, then the shift."""
+        seen = math.atan2(right.y - left.y, right.x - left.x)
+        out = []
+        for i, j in self._pairs:
+            (lx, ly), (rx, ry) = self._posts[i], self._posts[j]
+            theta = math.atan2(ry - ly, rx - lx) - seen
+            c, s = math.cos(theta), math.sin(theta)
+            x, y = lx - (c * left.x - s * left.y), ly - (s * left.x + c * left.y)
+            out.append((float(x), float(y), float(wrap(theta))))
+        return out
+
+    def _search_from_pair(self, left: PostObservation, right: PostObservation, mean: np.ndarray) -> None:
+        """Lost, with a pair in view: search the poses it is seen from (sensor resetting) that lie
+        within reach of the old estimate and face about where the IMU's heading says, beside the
+        old estimate itself. Those limits leave out the symmetric field's mirrored solution, the
+        other goal's pair. No such pose: the wide search around the old estimate."""
+        cfg = self.config
+        near = [
+            pose
+            for pose in self.poses_from_pair(left, right)
+            if math.hypot(pose[0] - mean[0], pose[1] - mean[1]) <= cfg.lost_reach_m
+            and abs(float(wrap(pose[2] - mean[2]))) <= cfg.lost_heading_rad
+        ]
+        if not near:
+            self._widen()
+            return
+        self.reset_among([(float(mean[0]), float(mean[1]), float(mean[2])), *near], cfg.lost_pair_std)
+        self.searching = True
+
     @_moves_particles
     def _widen(self) -> None:
+        """Lost: search a wide cloud around the old estimate (a kidnap, a shove the odometry never
+        saw). The heading stays near the old one (the IMU's turns are good); a share of the old
+        particles is kept, so that if the robot was not lost after all its posts win again."""
         cfg, n = self.config, self.config.particles
-        self.p[:, :2] += self.rng.normal(0.0, cfg.lost_spread_xy, (n, 2))
-        self.p[:, 2] = wrap(self.p[:, 2] + self.rng.normal(0.0, cfg.lost_spread_theta, n))
+        mean, _ = self._moments()
+        keep = int(n * cfg.lost_keep_share)
+        idx = self.rng.choice(n, size=keep, p=self.w)
+        fresh = np.empty((n - keep, 3))
+        fresh[:, :2] = mean[:2] + self.rng.normal(0.0, cfg.lost_spread_xy, (n - keep, 2))
+        fresh[:, 2] = wrap(mean[2] + self.rng.normal(0.0, cfg.lost_spread_theta, n - keep))
+        scale = np.clip(1.0 + self.rng.normal(size=(n - keep, 3)) * np.asarray(cfg.odom_scale_sigma), 0.5, 1.6)
+        self.p = np.vstack([self.p[idx], fresh])
+        self.scale = np.vstack([self.scale[idx], scale])
+        self.w = np.full(n, 1.0 / n)
         self.lost_frames = 0
+        self.searching = True
 
     @_moves_particles
     def _resample(self) -> None:

@@ -109,6 +109,16 @@ class OnRobotSensors:
         delay = int(round(config.encoders.latency_s / dt))
         self._encoders: deque[np.ndarray] = deque(maxlen=delay + 1)
 
+    def carried(self, yaw: float) -> None:
+        """The robot was lifted and turned by `yaw` (rad, about the vertical) between two reads,
+        by a hand the simulation moves in one step, too fast for any rate: the gyro would have
+        measured that turn, so the orientation estimate turns with it."""
+        if self.filter is not None:
+            turn = np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+            q = np.zeros(4)
+            mujoco.mju_mulQuat(q, turn, self.filter.q)
+            self.filter.q = q / np.linalg.norm(q)
+
     def read(self, true: Proprioception) -> Proprioception:
         if not self.config.enabled:
             return true

@@ -5,16 +5,16 @@ the robots stand on the touch line of their own half, their localization starts 
 entry points (not told which is theirs) and they walk to their kick-off positions at READY. A
 hook samples every robot's world-model pose against the simulator's trunk pose (truth is used
 only to score) and, once per match, kidnaps one field player: it is lifted `kidnap_distance_m`
-away, turned `kidnap_turn_deg`, and set down standing, its filter told nothing. With the robots'
-own sensors on (the default here) the orientation filter does not feel the lift either: a
-teleport has no angular velocity for the gyro to measure.
+away, turned `kidnap_turn_deg`, and set down standing, its filter told nothing. Its IMU's
+orientation turns with it (`OnRobotSensors.carried`): a real gyro measures a carry's turn, and a
+teleport in one step has no rate for the simulated one to measure.
 
 Figures (the JSON keys of `hsm-soccer perception-eval --localization-matches N`):
 - `localized_before_set_share`: robots whose pose error was under `localized_m` and
   `localized_deg` from some moment of READY until SET (`localized_before_set_median_s`: that
   moment's median, from the start of READY; `set_at_s`: when each match's READY ended);
 - `pose_error_median_m`, `pose_error_p95_m`: over PLAYING samples of robots on the field (not
-  penalized, not within `recover_within_s` after their own kidnap);
+  penalized; a kidnapped robot's only until its kidnap, which is scored apart);
 - `wrong_half_share`: the share of those samples whose estimate is nearer the point mirror of the
   truth (the symmetric field's other solution) than the truth, and more than 0.5 m off;
 - `kidnap_recovered_share`: kidnaps after which the error came under `recovered_m` within
@@ -80,6 +80,8 @@ class MatchLocalization:
     play_errors: list[float] = field(default_factory=list)
     wrong_half: int = 0
     kidnaps: list[_Kidnap] = field(default_factory=list)
+    #: (t, robot, phase, error m, heading error deg) of every sample, for looking into a run
+    trace: list[tuple[float, str, str, float, float]] = field(default_factory=list)
 
 
 def _errors(est: tuple[float, float, float], truth) -> tuple[float, float, float]:
@@ -110,6 +112,11 @@ class _Hook:
         phase = runner.referee.phase
         truth = runner._truth()
         cfg = self.config
+        for name, slot in runner.slots.items():
+            pose = slot.last_tick.belief_pose_world if slot.last_tick is not None else None
+            if pose is not None:
+                err, head, _ = _errors(pose, truth.robots[name])
+                self.out.trace.append((round(t, 2), name, phase.value, round(err, 3), round(head, 1)))
         if phase == GamePhase.READY:
             for name, slot in runner.slots.items():
                 pose = slot.last_tick.belief_pose_world if slot.last_tick is not None else None
@@ -129,6 +136,7 @@ class _Hook:
         if not self.kidnapped and t - self.play_start >= cfg.kidnap_after_s:
             self.kidnapped = self._kidnap(runner, t, truth)
         recent = {k.robot for k in self.out.kidnaps if t - k.t <= cfg.recover_within_s}
+        kidnapped = {k.robot for k in self.out.kidnaps}
         for name, slot in runner.slots.items():
             pose = slot.last_tick.belief_pose_world if slot.last_tick is not None else None
             if pose is None or slot.penalized or not slot.active:
@@ -136,6 +144,7 @@ class _Hook:
             err, _, mirrored = _errors(pose, truth.robots[name])
             if name in recent:
                 self._follow_kidnap(name, t, err)
+            if name in kidnapped:  # play figures are the others' (and its own before the kidnap)
                 continue
             self.out.play_errors.append(err)
             if mirrored < err and err > WRONG_HALF_MIN_ERROR_M:
@@ -185,6 +194,8 @@ class _Hook:
         )
         if slot.agent is not None:
             slot.agent.reset_after_placement()  # the legs are set down standing; the filter is told nothing
+            if slot.agent.sensors is not None:  # but the gyro felt the turn, as a real one would
+                slot.agent.sensors.carried(turn)
         mujoco.mj_forward(runner.model, runner.data)
         for other in runner.slots.values():
             if other.agent is not None:

@@ -124,3 +124,23 @@ def test_a_prior_over_the_re_entry_spots_finds_the_true_one_from_posts():
     est = pf.estimate()
     assert math.hypot(est.x - truth[0], est.y - truth[1]) < 0.15
     assert abs(math.remainder(est.theta - truth[2], 2 * math.pi)) < math.radians(5)
+
+
+def test_a_kidnapped_tracker_notices_and_finds_itself_from_posts():
+    """Carried 2 m while tracking (heading kept, as the IMU's turn says): the pairs it sees are
+    rejected, and after `lost_after` frames of that it searches around the old estimate."""
+    lm = FieldLandmarks()
+    truth = (-2.0, 0.0, math.pi)  # facing its own goal from 2.5 m
+    pf = ParticleFilter(lm, (-2.0, 2.0, math.pi), np.random.default_rng(5))
+    seen = _seen_from(truth, [lm.post_xy(-1.0, "left"), lm.post_xy(-1.0, "right")])
+    posts = [PostObservation(*seen[0], "left"), PostObservation(*seen[1], "right")]
+    assert posts[0].y > posts[1].y  # the left post as seen is on the left
+    frames = None
+    for k in range(150):  # 10 s at 15 frames a second
+        pf.predict(0.0, 0.0, 0.0, dt=1 / 15)
+        pf.update_posts(posts)
+        est = pf.estimate()
+        if frames is None and math.hypot(est.x - truth[0], est.y - truth[1]) < 0.15:
+            frames = k
+    assert frames is not None and frames < 60, frames
+    assert math.hypot(est.x - truth[0], est.y - truth[1]) < 0.15 and not pf.searching
