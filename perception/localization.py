@@ -63,7 +63,9 @@ class LocalizationConfig:
     max_step_xy: float = 0.12  # m one frame may move the mean
     max_step_theta: float = 0.08  # rad
     correction_rate_xy: float = 0.5  # m/s: the per-frame cap refills at this rate (no 1 m in 2 s)
-    lost_after: int = 20  # frames in a row with a rejected labelled pair
+    lost_after: int = 20  # frames of rejected posts or unfitting lines, net of the accepted ones
+    lost_forgive: int = 2  # such frames an accepted frame takes back
+    line_lost_points: int = 12  # a frame of this many line points that fit no line is evidence
     lost_spread_xy: float = 1.5  # m: the search around the old estimate when lost
     lost_spread_theta: float = 0.3
     lost_keep_share: float = 0.3  # of the old particles, kept in that search
@@ -90,6 +92,7 @@ class LocalizationConfig:
     settled_std_xy: float = 0.3
     settled_std_theta: float = 0.15
     search_jitter_xy: float = 0.04  # m added to each particle at a search's resampling
+    search_inject_share: float = 0.1  # of the particles put at a seen pair's poses while searching
     search_jitter_theta: float = 0.02
 
     def __post_init__(self) -> None:
@@ -369,11 +372,9 @@ class ParticleFilter:
         moved, limited = 0.0, False
         if accepted:
             moved, limited = self._reweight(like, mean)
-            self.lost_frames = 0
-        elif pair_rejected:
-            self.lost_frames += 1
-            if self.lost_frames >= cfg.lost_after:
-                self._search_from_pair(left[0], right[0], mean)
+            self.lost_frames = max(0, self.lost_frames - cfg.lost_forgive)
+        elif pair_rejected:  # (single posts are too often false ones to tell)
+            self._lost_evidence(mean, (left[0], right[0]))
         self.last_gate = GateResult(accepted, rejected, moved, limited)
         return self.last_gate
 
@@ -388,6 +389,7 @@ class ParticleFilter:
         right = [p for p in posts if p.label == "right"]
         single = [p for p in posts if p.label not in ("left", "right")] + left[1:] + right[1:]
         if left and right:
+            self._inject_pair_poses(left[0], right[0])
             pair = np.zeros(len(self.w))
             for i, j in self._pairs:
                 la = self._post_likelihood(left[0], np.array([i]))[:, 0]
@@ -403,6 +405,35 @@ class ParticleFilter:
         self.lost_frames = 0
         self.last_gate = GateResult(len(posts), 0, moved, False)
         return self.last_gate
+
+    def _pair_poses_near(
+        self, left: PostObservation, right: PostObservation, mean: np.ndarray
+    ) -> list[tuple[float, float, float]]:
+        """The poses a seen pair is seen from within reach of `mean` and facing about its way:
+        that leaves out the symmetric field's mirrored solution (the other goal's pair)."""
+        cfg = self.config
+        return [
+            pose
+            for pose in self.poses_from_pair(left, right)
+            if math.hypot(pose[0] - mean[0], pose[1] - mean[1]) <= cfg.lost_reach_m
+            and abs(float(wrap(pose[2] - mean[2]))) <= cfg.lost_heading_rad
+        ]
+
+    def _inject_pair_poses(self, left: PostObservation, right: PostObservation) -> None:
+        """Sensor resetting within a search: the poses a seen pair is seen from, near the cloud
+        (as in `_search_from_pair`), take the places of its least likely particles."""
+        cfg = self.config
+        mean, _ = self._moments()
+        near = self._pair_poses_near(left, right, mean)
+        if not near:
+            return
+        k = int(len(self.w) * cfg.search_inject_share)
+        worst = np.argsort(self.w)[:k]
+        centres = np.asarray(near, dtype=float)[np.arange(k) % len(near)]
+        self.p[worst] = centres + self.rng.normal(size=(k, 3)) * np.asarray(cfg.lost_pair_std)
+        self.p[worst, 2] = wrap(self.p[worst, 2])
+        self.w[worst] = np.median(self.w)
+        self.w /= self.w.sum()
 
     def _reweight_fully(self, like: np.ndarray) -> float:
         """A search's reweighting: no step cap. Returns how far the mean moved."""
@@ -444,6 +475,8 @@ class ParticleFilter:
         d_mean = self._line_map.lookup(mean[0] + c * pts[:, 0] - s * pts[:, 1], mean[1] + s * pts[:, 0] + c * pts[:, 1])
         # (a search's mean is no pose the robot could be at: no gate on it)
         if not self.searching and np.mean(d_mean <= cfg.line_gate_m) < cfg.line_gate_fraction:
+            if n_pts >= cfg.line_lost_points:
+                self._lost_evidence(mean, None)
             self.last_gate = GateResult(0, n_pts, 0.0, False)
             return self.last_gate
         cp, sp = np.cos(self.p[:, 2])[:, None], np.sin(self.p[:, 2])[:, None]
@@ -453,6 +486,8 @@ class ParticleFilter:
         sigma = cfg.line_sigma_abs + cfg.line_sigma_rel * np.asarray(ranges, dtype=float).reshape(-1)
         cost = ((d / sigma[None, :]) ** 2).sum(axis=1) * min(1.0, cfg.line_effective_points / n_pts)
         like = np.exp(-0.5 * (cost - cost.min()))
+        if n_pts >= cfg.line_lost_points:
+            self.lost_frames = max(0, self.lost_frames - cfg.lost_forgive)
         if self.searching:
             self.last_gate = GateResult(n_pts, 0, self._reweight_fully(like), False)
             return self.last_gate
@@ -506,18 +541,25 @@ class ParticleFilter:
             out.append((float(x), float(y), float(wrap(theta))))
         return out
 
+    def _lost_evidence(self, mean: np.ndarray, pair: tuple[PostObservation, PostObservation] | None) -> None:
+        """A frame whose seen pair was rejected (and no post accepted), or whose many line points
+        fit no line at the estimate: after `lost_after` more of those than accepted frames (each accepted one
+        forgives `lost_forgive`), the robot is lost and searches."""
+        self.lost_frames += 1
+        if self.lost_frames < self.config.lost_after:
+            return
+        if pair is not None:
+            self._search_from_pair(*pair, mean)
+        else:
+            self._widen()
+
     def _search_from_pair(self, left: PostObservation, right: PostObservation, mean: np.ndarray) -> None:
         """Lost, with a pair in view: search the poses it is seen from (sensor resetting) that lie
         within reach of the old estimate and face about where the IMU's heading says, beside the
         old estimate itself. Those limits leave out the symmetric field's mirrored solution, the
         other goal's pair. No such pose: the wide search around the old estimate."""
         cfg = self.config
-        near = [
-            pose
-            for pose in self.poses_from_pair(left, right)
-            if math.hypot(pose[0] - mean[0], pose[1] - mean[1]) <= cfg.lost_reach_m
-            and abs(float(wrap(pose[2] - mean[2]))) <= cfg.lost_heading_rad
-        ]
+        near = self._pair_poses_near(left, right, mean)
         if not near:
             self._widen()
             return
