@@ -63,7 +63,7 @@ class LocalizationConfig:
     max_step_xy: float = 0.12  # m one frame may move the mean
     max_step_theta: float = 0.08  # rad
     correction_rate_xy: float = 0.5  # m/s: the per-frame cap refills at this rate (no 1 m in 2 s)
-    lost_after: int = 20  # frames of rejected posts or unfitting lines, net of the accepted ones
+    lost_after: int = 10  # frames of rejected pairs or unfitting lines, net of the accepted ones
     lost_forgive: int = 2  # such frames an accepted frame takes back
     line_lost_points: int = 12  # a frame of this many line points that fit no line is evidence
     lost_spread_xy: float = 1.5  # m: the search around the old estimate when lost
