@@ -127,7 +127,9 @@ class MatchSetup:
             raise ValueError(f"behavior_hz must be in (0, {control_hz:g}] (the control rate), got {self.behavior_hz}")
         if self.entry not in ENTRY_MODES:
             raise ValueError(f"unknown entry {self.entry!r}; choose one of {', '.join(ENTRY_MODES)}")
-        if not (math.isfinite(self.entry_ready_seconds) and self.ready_seconds <= self.entry_ready_seconds <= 45):
+        if self.entry == "touchline" and not (
+            math.isfinite(self.entry_ready_seconds) and self.ready_seconds <= self.entry_ready_seconds <= 45
+        ):
             raise ValueError(
                 f"entry_ready_seconds must be between ready_seconds ({self.ready_seconds:g}) and the rules' 45 s, "
                 f"got {self.entry_ready_seconds}"
