@@ -63,9 +63,7 @@ class LocalizationConfig:
     max_step_xy: float = 0.12  # m one frame may move the mean
     max_step_theta: float = 0.08  # rad
     correction_rate_xy: float = 0.5  # m/s: the per-frame cap refills at this rate (no 1 m in 2 s)
-    lost_after: int = 10  # frames of rejected pairs or unfitting lines, net of the accepted ones
-    lost_forgive: int = 2  # such frames an accepted frame takes back
-    line_lost_points: int = 12  # a frame of this many line points that fit no line is evidence
+    lost_after: int = 10  # frames in a row with a rejected labelled pair
     lost_spread_xy: float = 1.5  # m: the search around the old estimate when lost
     lost_spread_theta: float = 0.3
     lost_keep_share: float = 0.3  # of the old particles, kept in that search
@@ -372,7 +370,7 @@ class ParticleFilter:
         moved, limited = 0.0, False
         if accepted:
             moved, limited = self._reweight(like, mean)
-            self.lost_frames = max(0, self.lost_frames - cfg.lost_forgive)
+            self.lost_frames = 0
         elif pair_rejected:  # (single posts are too often false ones to tell)
             self._lost_evidence(mean, (left[0], right[0]))
         self.last_gate = GateResult(accepted, rejected, moved, limited)
@@ -475,8 +473,6 @@ class ParticleFilter:
         d_mean = self._line_map.lookup(mean[0] + c * pts[:, 0] - s * pts[:, 1], mean[1] + s * pts[:, 0] + c * pts[:, 1])
         # (a search's mean is no pose the robot could be at: no gate on it)
         if not self.searching and np.mean(d_mean <= cfg.line_gate_m) < cfg.line_gate_fraction:
-            if n_pts >= cfg.line_lost_points:
-                self._lost_evidence(mean, None)
             self.last_gate = GateResult(0, n_pts, 0.0, False)
             return self.last_gate
         cp, sp = np.cos(self.p[:, 2])[:, None], np.sin(self.p[:, 2])[:, None]
@@ -486,8 +482,6 @@ class ParticleFilter:
         sigma = cfg.line_sigma_abs + cfg.line_sigma_rel * np.asarray(ranges, dtype=float).reshape(-1)
         cost = ((d / sigma[None, :]) ** 2).sum(axis=1) * min(1.0, cfg.line_effective_points / n_pts)
         like = np.exp(-0.5 * (cost - cost.min()))
-        if n_pts >= cfg.line_lost_points:
-            self.lost_frames = max(0, self.lost_frames - cfg.lost_forgive)
         if self.searching:
             self.last_gate = GateResult(n_pts, 0, self._reweight_fully(like), False)
             return self.last_gate
@@ -541,17 +535,14 @@ class ParticleFilter:
             out.append((float(x), float(y), float(wrap(theta))))
         return out
 
-    def _lost_evidence(self, mean: np.ndarray, pair: tuple[PostObservation, PostObservation] | None) -> None:
-        """A frame whose seen pair was rejected (and no post accepted), or whose many line points
-        fit no line at the estimate: after `lost_after` more of those than accepted frames (each accepted one
-        forgives `lost_forgive`), the robot is lost and searches."""
+    def _lost_evidence(self, mean: np.ndarray, pair: tuple[PostObservation, PostObservation]) -> None:
+        """A frame whose seen pair was rejected (and no post accepted): after `lost_after` of
+        those in a row the robot is lost and searches. (Line points that fit no line at the
+        estimate told it too, but in camera matches that sent robots searching in play and ending
+        1-2.5 m off; single rejected posts are too often false ones.)"""
         self.lost_frames += 1
-        if self.lost_frames < self.config.lost_after:
-            return
-        if pair is not None:
+        if self.lost_frames >= self.config.lost_after:
             self._search_from_pair(*pair, mean)
-        else:
-            self._widen()
 
     def _search_from_pair(self, left: PostObservation, right: PostObservation, mean: np.ndarray) -> None:
         """Lost, with a pair in view: search the poses it is seen from (sensor resetting) that lie

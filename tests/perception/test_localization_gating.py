@@ -144,23 +144,3 @@ def test_a_kidnapped_tracker_notices_and_finds_itself_from_posts():
             frames = k
     assert frames is not None and frames < 60, frames
     assert math.hypot(est.x - truth[0], est.y - truth[1]) < 0.15 and not pf.searching
-
-
-def test_lines_that_fit_nowhere_near_the_estimate_make_it_search_and_fitting_ones_never_do():
-    lm = FieldLandmarks()
-    truth = (-1.0, 0.6, 0.0)  # 1 m short of the halfway line, looking along +x at it
-    ys = np.linspace(-1.0, 1.0, 14)
-    pts = np.column_stack([np.full_like(ys, -truth[0]), ys])  # the halfway line, 1 m ahead
-    ranges = np.hypot(pts[:, 0], pts[:, 1])
-    right = ParticleFilter(lm, truth, np.random.default_rng(0))
-    wrong = ParticleFilter(lm, (-3.0, 0.6, 0.0), np.random.default_rng(0))  # carried 2 m back
-    searched_at = None
-    for k in range(40):
-        for pf in (right, wrong):
-            pf.predict(0.0, 0.0, 0.0, dt=1 / 15)
-            pf.update_lines(pts, ranges)
-        if searched_at is None and wrong.searching:
-            searched_at = k
-    assert not right.searching and right.lost_frames == 0
-    # (one line cannot say where along the field it is: where the search ends is the posts' job)
-    assert searched_at == wrong.config.lost_after - 1
