@@ -63,7 +63,7 @@ class LocalizationConfig:
     max_step_xy: float = 0.12  # m one frame may move the mean
     max_step_theta: float = 0.08  # rad
     correction_rate_xy: float = 0.5  # m/s: the per-frame cap refills at this rate (no 1 m in 2 s)
-    lost_after: int = 10  # frames in a row with a rejected labelled pair
+    lost_after: int = 10  # frames with a rejected labelled pair, none fitting between them
     lost_spread_xy: float = 1.5  # m: the search around the old estimate when lost
     lost_spread_theta: float = 0.3
     lost_keep_share: float = 0.3  # of the old particles, kept in that search
@@ -368,11 +368,15 @@ class ParticleFilter:
             # Near the gated landmark only: the other goal's posts must not take the particle.
             like *= (1 - eps) * self._post_likelihood(p, np.array([k]))[:, 0] + eps
         moved, limited = 0.0, False
+        # A rejected pair is evidence even when one of its posts passes the gate alone (2 m off,
+        # a far post often does); a fitting pair clears it. Single posts are too often false.
+        if pair_rejected and self._lost_evidence(mean, (left[0], right[0])):
+            self.last_gate = GateResult(accepted, rejected, 0.0, False)
+            return self.last_gate
+        if left and right and not pair_rejected:
+            self.lost_frames = 0
         if accepted:
             moved, limited = self._reweight(like, mean)
-            self.lost_frames = 0
-        elif pair_rejected:  # (single posts are too often false ones to tell)
-            self._lost_evidence(mean, (left[0], right[0]))
         self.last_gate = GateResult(accepted, rejected, moved, limited)
         return self.last_gate
 
@@ -535,14 +539,16 @@ class ParticleFilter:
             out.append((float(x), float(y), float(wrap(theta))))
         return out
 
-    def _lost_evidence(self, mean: np.ndarray, pair: tuple[PostObservation, PostObservation]) -> None:
-        """A frame whose seen pair was rejected (and no post accepted): after `lost_after` of
-        those in a row the robot is lost and searches. (Line points that fit no line at the
-        estimate told it too, but in camera matches that sent robots searching in play and ending
-        1-2.5 m off; single rejected posts are too often false ones.)"""
+    def _lost_evidence(self, mean: np.ndarray, pair: tuple[PostObservation, PostObservation]) -> bool:
+        """A frame whose seen pair was rejected: after `lost_after` of those without a fitting
+        pair between them the robot is lost and searches (returns True). (Line points that fit
+        no line at the estimate told it too, once, but in camera matches that sent robots
+        searching in play and ending 1-2.5 m off.)"""
         self.lost_frames += 1
-        if self.lost_frames >= self.config.lost_after:
-            self._search_from_pair(*pair, mean)
+        if self.lost_frames < self.config.lost_after:
+            return False
+        self._search_from_pair(*pair, mean)
+        return True
 
     def _search_from_pair(self, left: PostObservation, right: PostObservation, mean: np.ndarray) -> None:
         """Lost, with a pair in view: search the poses it is seen from (sensor resetting) that lie
