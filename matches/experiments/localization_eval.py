@@ -249,8 +249,12 @@ def localization_matches(
     if workers <= 1:
         results = [localization_match(s, config) for s in seeds]
     else:
+        import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        # spawn, not fork: the caller may hold EGL contexts (perception-eval renders first), which a
+        # forked child inherits in a broken state
+        spawn = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=workers, mp_context=spawn) as pool:
             results = list(pool.map(localization_match, seeds, [config] * len(seeds)))
     return summarize(results, config)
