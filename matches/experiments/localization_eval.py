@@ -114,19 +114,15 @@ class _Hook:
         cfg = self.config
         for name, slot in runner.slots.items():
             pose = slot.last_tick.belief_pose_world if slot.last_tick is not None else None
-            if pose is not None:
-                err, head, _ = _errors(pose, truth.robots[name])
-                self.out.trace.append((round(t, 2), name, phase.value, round(err, 3), round(head, 1)))
-        if phase == GamePhase.READY:
-            for name, slot in runner.slots.items():
-                pose = slot.last_tick.belief_pose_world if slot.last_tick is not None else None
-                if pose is None:
-                    continue
-                err, head, _ = _errors(pose, truth.robots[name])
+            if pose is None:
+                continue
+            err, head, _ = _errors(pose, truth.robots[name])
+            self.out.trace.append((round(t, 2), name, phase.value, round(err, 3), round(head, 1)))
+            if phase == GamePhase.READY:
                 ok = err < cfg.localized_m and head < cfg.localized_deg
                 since = self._under_since.get(name)
                 self._under_since[name] = (since if since is not None else t) if ok else None
-        elif phase in (GamePhase.SET, GamePhase.PLAYING) and self.out.set_t is None:
+        if phase in (GamePhase.SET, GamePhase.PLAYING) and self.out.set_t is None:
             self.out.set_t = t
             self.out.localized_at = {n: self._under_since.get(n) for n in runner.slots}
         if phase != GamePhase.PLAYING:
