@@ -22,7 +22,7 @@ import placo
 
 from robot_models.robot_model import RobotModel
 
-from .model import load_placo_robot
+from .model import load_placo_robot, reset_placo_robot
 from .motion import Motion
 from .proprioception import JOINTS, Proprioception
 
@@ -288,11 +288,12 @@ def register_kick(kind: KickType) -> None:
 class KickSolver:
     """A whole-body IK of its own (so a kick never disturbs the walk's plan), reset per kick."""
 
-    def __init__(self, desc: RobotModel, walk_config, dt: float = 0.01):
+    def __init__(self, desc: RobotModel, walk_config, dt: float = 0.01, robot: placo.HumanoidRobot | None = None):
         self.desc = desc
         self.walk_config = walk_config
         self.dt = dt
-        self.robot = load_placo_robot(desc)
+        self.robot = robot if robot is not None else load_placo_robot(desc)
+        reset_placo_robot(self.robot)  # a reused model as a loaded one
         self.solver = placo.KinematicsSolver(self.robot)
         self.solver.enable_velocity_limits(True)
         self.solver.dt = dt

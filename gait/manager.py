@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+import placo
 
 from robot_models import DARWIN_OP
 from robot_models.robot_model import RobotModel
@@ -113,12 +114,19 @@ class ManagerConfig:
 class MotionManager:
     """Call `tick` once per control period; it returns the 20 joint targets to send."""
 
-    def __init__(self, desc: RobotModel = DARWIN_OP, config: ManagerConfig = ManagerConfig()):
+    def __init__(
+        self,
+        desc: RobotModel = DARWIN_OP,
+        config: ManagerConfig = ManagerConfig(),
+        placo_robots: tuple[placo.HumanoidRobot, placo.HumanoidRobot] | None = None,
+    ):
+        """`placo_robots`: the walk's and the kicks' placo models to reuse (`afresh`), else loaded."""
         self.desc = desc
         self.config = config
         self.dt = config.dt
-        self.walk = WalkEngine(desc, config.walk, dt=config.dt)
-        self.kick_solver = KickSolver(desc, config.walk, dt=config.dt)
+        walk_robot, kick_robot = placo_robots if placo_robots is not None else (None, None)
+        self.walk = WalkEngine(desc, config.walk, dt=config.dt, robot=walk_robot)
+        self.kick_solver = KickSolver(desc, config.walk, dt=config.dt, robot=kick_robot)
         self.fall = FallDetector(config.fall)
         self.stabilizer = Stabilizer(config.stabilizer)
         self.state = MotionState()
@@ -133,6 +141,18 @@ class MotionManager:
         self._started = False
 
     # ---- public API -------------------------------------------------------------------------------
+
+    def afresh(self) -> MotionManager:
+        """A new manager for this robot, as if just built, planning on this one's placo models.
+
+        Every placo model loaded keeps about 0.9 MB of native memory that is never freed, even
+        once the model is dropped; a match that rebuilt its managers at each placement (half
+        time, penalties) grew by 1.8 MB a robot each time. The walk and the kick solver put a
+        reused model back in its loaded state (`gait.model.reset_placo_robot`), and the robot
+        moves bitwise as with a new manager (tests/gait/test_manager_afresh.py; a 2 x 40 s match
+        gives the same result.json). Use this one no longer.
+        """
+        return MotionManager(self.desc, self.config, placo_robots=(self.walk.robot, self.kick_solver.robot))
 
     @property
     def mode(self) -> MotionMode:

@@ -12,6 +12,7 @@ import os
 import sys
 import tempfile
 
+import numpy as np
 import placo
 
 from robot_models import joint_names
@@ -62,3 +63,19 @@ def load_placo_robot(desc: RobotModel) -> placo.HumanoidRobot:
         raise ValueError(f"placo model lacks frames/joints the gait needs: {missing}")
     robot.set_velocity_limits(desc.actuator.no_load_speed)
     return robot
+
+
+def reset_placo_robot(robot: placo.HumanoidRobot) -> None:
+    """Puts a placo model back in the state `load_placo_robot` returns it in, so a model can be
+    reused instead of loaded again (every load keeps ~0.9 MB of native memory for good).
+
+    placo's `reset()` puts q back to neutral only: the velocities and accelerations of the last
+    solve, the support side and the support frame (which `ensure_on_floor` places the robot by)
+    stay as the last walk or kick left them.
+    """
+    robot.reset()
+    robot.state.qd = np.zeros_like(robot.state.qd)
+    robot.state.qdd = np.zeros_like(robot.state.qdd)
+    robot.update_kinematics()
+    robot.update_support_side("left")  # a loaded model's, which sets the support frame too
+    robot.set_T_world_support(np.eye(4))

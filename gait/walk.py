@@ -23,7 +23,7 @@ from robot_models import DARWIN_OP
 from robot_models.robot_model import RobotModel
 
 from .limits import Clip, GaitLimits, clip
-from .model import load_placo_robot
+from .model import load_placo_robot, reset_placo_robot
 from .proprioception import JOINTS
 
 
@@ -98,11 +98,20 @@ def _yaw(T: np.ndarray) -> float:
 class WalkEngine:
     """Turns a gait vector into 20 joint targets each control tick (`step`)."""
 
-    def __init__(self, desc: RobotModel = DARWIN_OP, config: WalkConfig = WalkConfig(), dt: float = 0.01):
+    def __init__(
+        self,
+        desc: RobotModel = DARWIN_OP,
+        config: WalkConfig = WalkConfig(),
+        dt: float = 0.01,
+        robot: placo.HumanoidRobot | None = None,
+    ):
+        """`robot`: a placo model of `desc` to plan on (reset here), instead of loading one; see
+        `MotionManager.afresh` for why."""
         self.desc = desc
         self.config = config
         self.dt = dt
-        self.robot = load_placo_robot(desc)
+        self.robot = robot if robot is not None else load_placo_robot(desc)
+        self._reset_model()  # before the tasks below read it: a reused model as a loaded one
         # Where each of JOINTS sits in placo's configuration vector: one fancy index per tick
         # instead of 20 get_joint calls.
         self._q_index = np.array([self.robot.get_joint_offset(j) for j in JOINTS])
@@ -158,12 +167,15 @@ class WalkEngine:
 
     # ---- the stand pose ------------------------------------------------------------------------
 
-    def reset_pose(self) -> None:
-        """Puts the kinematic model in the walk's stand pose (feet at the origin), forgets any plan."""
-        self.robot.reset()
+    def _reset_model(self) -> None:
+        reset_placo_robot(self.robot)
         for name, value in self.desc.standing_pose().items():
             self.robot.set_joint(name, value)
         self.robot.update_kinematics()
+
+    def reset_pose(self) -> None:
+        """Puts the kinematic model in the walk's stand pose (feet at the origin), forgets any plan."""
+        self._reset_model()
         self.tasks.reach_initial_pose(
             np.eye(4), self.params.feet_spacing, self.config.com_height, self.config.trunk_pitch
         )

@@ -150,7 +150,7 @@ class RobotAgent:
 
     def reset_after_placement(self) -> None:
         """The referee moved the robot (penalty, re-entry, reset): start motion afresh."""
-        self.motion = MotionManager(self.motion.desc, self.motion.config)
+        self.motion = self.motion.afresh()
         self._was_kicking = False
         self._next_decision_t = -math.inf
         self.perceiver.reset()
