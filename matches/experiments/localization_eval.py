@@ -27,10 +27,8 @@ import math
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
-import mujoco
 import numpy as np
 
-from matches.arena.physics_guard import place_standing
 from matches.referee.game_state import GamePhase
 from robot_models.sensor_models import SensorNoise
 
@@ -178,24 +176,12 @@ class _Hook:
                 break
         else:
             return False
-        place_standing(
-            runner.model,
-            runner.data,
-            slot.slices,
-            runner.standing_qpos,
-            x,
-            y,
-            here.yaw + turn,
-            runner.sole_height[slot.team],
-        )
+        runner.place_robot(slot, x, y, here.yaw + turn)
         if slot.agent is not None:
             slot.agent.reset_after_placement()  # the legs are set down standing; the filter is told nothing
             if slot.agent.sensors is not None:  # but the gyro felt the turn, as a real one would
                 slot.agent.sensors.carried(turn)
-        mujoco.mj_forward(runner.model, runner.data)
-        for other in runner.slots.values():
-            if other.agent is not None:
-                other.agent.discard_camera_prefetch()
+        runner.after_placements()
         self.out.kidnaps.append(_Kidnap(name, t))
         return True
 

@@ -222,16 +222,7 @@ class MatchRunner:
         slot.stats.removed = True
         k = self._names.index(slot.name)
         x = -4.0 + 0.6 * k
-        place_standing(
-            self.model,
-            self.data,
-            slot.slices,
-            self.standing_qpos,
-            x,
-            -(3.0 + 0.8),
-            math.pi / 2,
-            self.sole_height[slot.team],
-        )
+        self.place_robot(slot, x, -(3.0 + 0.8), math.pi / 2)
         self._hold_standing(slot)
 
     def _hold_standing(self, slot: RobotSlot) -> None:
@@ -305,26 +296,28 @@ class MatchRunner:
             contacts = self._referee_tick(t, truth)
             self._stats_tick(t, dt, truth, contacts)
 
+    def place_robot(self, slot: RobotSlot, x: float, y: float, yaw: float) -> None:
+        """Sets the robot down standing at (x, y, yaw), world frame, at rest. Its agent is told
+        nothing here: each caller tells it what a real robot would know. Call
+        `after_placements` once the tick's placements are done."""
+        place_standing(self.model, self.data, slot.slices, self.standing_qpos, x, y, yaw, self.sole_height[slot.team])
+
+    def after_placements(self) -> None:
+        """The world after robots were moved: its derived quantities, and camera frames afresh
+        (those requested this tick show the world before the move)."""
+        mujoco.mj_forward(self.model, self.data)
+        for slot in self.slots.values():
+            if slot.agent is not None:
+                slot.agent.discard_camera_prefetch()
+
     def _reset_robot(self, slot: RobotSlot) -> None:
         # On the touch line of its own half, where a reset robot re-enters.
         x = -self.referee.attacking_sign(slot.team) * self.world.config.field.half_length * 2 / 3
         y = self.world.config.field.half_width * (1.0 if slot.number % 2 else -1.0)
-        place_standing(
-            self.model,
-            self.data,
-            slot.slices,
-            self.standing_qpos,
-            x,
-            y,
-            -math.copysign(math.pi / 2, y),
-            self.sole_height[slot.team],
-        )
+        self.place_robot(slot, x, y, -math.copysign(math.pi / 2, y))
         if slot.agent is not None:
             slot.agent.reset_after_placement()
-        mujoco.mj_forward(self.model, self.data)
-        for other in self.slots.values():  # frames requested this tick show the world before the reset
-            if other.agent is not None:
-                other.agent.discard_camera_prefetch()
+        self.after_placements()
 
     def _referee_tick(self, t: float, truth: WorldTruth) -> tuple[set[str], set[tuple[int, int]]] | None:
         """Runs the referee on this tick's truth and applies what it decides. Returns the contact
@@ -368,9 +361,7 @@ class MatchRunner:
                 self.data.qvel[self.ball_qvel : self.ball_qvel + 6] = 0
             elif isinstance(p, PlaceRobot):
                 slot = self.slots[p.robot]
-                place_standing(
-                    self.model, self.data, slot.slices, self.standing_qpos, p.x, p.y, p.yaw, self.sole_height[slot.team]
-                )
+                self.place_robot(slot, p.x, p.y, p.yaw)
                 slot.penalized = p.penalized
                 if slot.agent is not None:
                     slot.agent.reset_after_placement()
@@ -406,7 +397,7 @@ class MatchRunner:
                 continue
             sign = self.referee.attacking_sign(slot.team)
             pose = mirror_pose(self.start_poses[name], sign)
-            place_standing(self.model, self.data, slot.slices, self.standing_qpos, *pose, self.sole_height[slot.team])
+            self.place_robot(slot, *pose)
             slot.penalized = slot.fallen = False
             if slot.agent is not None:
                 slot.agent.change_ends(sign, pose)
