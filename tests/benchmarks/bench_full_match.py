@@ -7,9 +7,10 @@ Everything after ``--`` goes to ``hsm-soccer match`` unchanged, for example
 own process, so the figures are what a user's run costs. Every ``--poll`` seconds the script reads
 the process's resident memory (/proc) and how far the match has got (the ``sim_seconds`` of the
 result.json the runner checkpoints every 5 simulated seconds). It prints, and writes with --json:
-peak RSS, RSS at simulated minutes 2, 10 and 20, growth after minute 2 (of the match process, and
-apart of its children: the video worker), wall time, real-time
-factor, the sizes of result.json, match.mp4 and match.rrd, and the robot faults the match logged
+peak RSS, RSS at simulated minutes 2, 10 and 20, growth after minute 2 while the match plays (of
+the match process, and apart of its children: the video worker), the peak after play (the report
+and the highlight clips are made once the last second is played; a one-off, not growth), wall
+time, real-time factor, the sizes of result.json, match.mp4 and match.rrd, and the robot faults the match logged
 (a physics reset is one). Prints numbers; not a test. Linux only (it reads /proc).
 """
 
@@ -46,7 +47,10 @@ class Figures:
     real_time_factor: float | None
     peak_rss_mb: float
     rss_at_minute_mb: dict[str, float | None]
+    #: from minute 2 to the end of play: the highest RSS over the first, less one
     growth_after_minute_2: float | None
+    #: the match process once its last second was played (report, highlight clips, closing files)
+    after_play_peak_rss_mb: float | None
     worker_peak_rss_mb: float
     worker_rss_at_minute_mb: dict[str, float | None]
     worker_growth_after_minute_2: float | None
@@ -121,8 +125,10 @@ def measure(out_dir: Path, match_args: list[str], poll_s: float) -> Figures:
     result = json.loads(result_path.read_text()) if result_path.exists() else {}
     sim = float(result.get("sim_seconds", last_sim))
     at = {str(m): _rss_at(samples, 60.0 * m) for m in MINUTE_MARKS}
-    after_2 = [s.rss_mb for s in samples if s.sim_s >= 120.0]
-    growth = (max(after_2) - after_2[0]) / after_2[0] if after_2 else None
+    # The last checkpoint is written as play ends: samples at that simulated second are after play.
+    playing = [s.rss_mb for s in samples if 120.0 <= s.sim_s < sim]
+    after_play = [s.rss_mb for s in samples if s.sim_s >= sim]
+    growth = (max(playing) - playing[0]) / playing[0] if playing else None
     worker_after_2 = [s.worker_rss_mb for s in samples if s.sim_s >= 120.0 and s.worker_rss_mb > 0]
     worker_growth = ((max(worker_after_2) - worker_after_2[0]) / worker_after_2[0]) if worker_after_2 else None
     faults = [f"{name}: {f}" for name, robot in result.get("robots", {}).items() for f in robot.get("faults", [])]
@@ -146,6 +152,7 @@ def measure(out_dir: Path, match_args: list[str], poll_s: float) -> Figures:
         },
         worker_growth_after_minute_2=round(worker_growth, 4) if worker_growth is not None else None,
         growth_after_minute_2=round(growth, 4) if growth is not None else None,
+        after_play_peak_rss_mb=max(after_play) if after_play else None,
         file_mb=sizes,
         score=result.get("score", {}),
         halves=len(result.get("halves", []) or []) or None,
