@@ -42,8 +42,11 @@ class LocalizationConfig:
     particles: int = 300
     # Odometry: per-particle scale factors ~ N(1, sigma), drifting by `odom_scale_drift` per sqrt(s).
     # forward, sideways, turn (turn: the IMU yaw change by default, see RobotPerception.gyro_heading)
-    odom_scale_sigma: tuple[float, float, float] = (0.15, 0.25, 0.05)
-    odom_scale_drift: float = 0.03
+    odom_scale_sigma: tuple[float, float, float] = (0.15, 0.25, 0.02)
+    #: Per sqrt(s): forward, sideways, turn. The turn is the IMU's yaw change, and a MEMS gyro's
+    #: scale error is ~1 %: at the walk's 0.03 a particle's turn factor wandered ~0.15 within a
+    #: minute, and a carried robot's 90 deg turn came out 10-16 deg off (the kidnap eval, seed 2).
+    odom_scale_drift: tuple[float, float, float] = (0.03, 0.03, 0.003)
     odom_trans_noise: float = 0.05  # white std as a fraction of the step's translation
     odom_rot_noise: float = 0.05  # white std as a fraction of the step's rotation
     odom_floor_xy: float = 0.015  # m per sqrt(s): pushes, slip, sway
@@ -250,7 +253,7 @@ class ParticleFilter:
             dx = dy = trans = 0.0
         moving = trans > 1e-6 or abs(dtheta) > 1e-6
         if moving and dt > 0:
-            drift = cfg.odom_scale_drift * math.sqrt(dt)
+            drift = np.asarray(cfg.odom_scale_drift) * math.sqrt(dt)
             self.scale += self.rng.normal(0.0, drift, (n, 3)) + 0.02 * dt * (1.0 - self.scale)
             _clip_inplace(self.scale, 0.5, 1.6)
         root = math.sqrt(dt)

@@ -144,3 +144,19 @@ def test_a_kidnapped_tracker_notices_and_finds_itself_from_posts():
             frames = k
     assert frames is not None and frames < 60, frames
     assert math.hypot(est.x - truth[0], est.y - truth[1]) < 0.15 and not pf.searching
+
+
+def test_a_turn_the_imu_measured_stays_as_sharp_after_a_minute_of_walking():
+    """The turn is the IMU's yaw change, trusted to a gyro's scale (~1 %): a robot carried and
+    turned 90 deg after a minute of walking adds little to its heading's spread (a turn factor
+    drifting as the walk's did added 34-37 deg: rng seeds 2, 3)."""
+    pf = ParticleFilter(FieldLandmarks(), (0.0, 0.0, 0.0), np.random.default_rng(2))
+    for _ in range(900):  # 60 s at 15 Hz, walking 0.1 m/s and turning a little
+        pf.predict(0.1 / 15, 0.0, 0.01, dt=1 / 15)
+    before = pf.estimate()
+    pf.predict(0.0, 0.0, math.pi / 2, dt=1 / 15)
+    after = pf.estimate()
+    turned = math.remainder(after.theta - before.theta, 2 * math.pi)
+    assert abs(math.degrees(turned) - 90.0) < 2.0
+    added = math.degrees(math.sqrt(after.covariance[2][2] - before.covariance[2][2]))
+    assert added < 10.0, f"the carry added {added:.1f} deg of heading spread"  # measured 7.1
