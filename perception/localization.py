@@ -45,7 +45,8 @@ class LocalizationConfig:
     odom_scale_sigma: tuple[float, float, float] = (0.15, 0.25, 0.02)
     #: Per sqrt(s): forward, sideways, turn. The turn is the IMU's yaw change, and a MEMS gyro's
     #: scale error is ~1 %: at the walk's 0.03 a particle's turn factor wandered ~0.15 within a
-    #: minute, and a carried robot's 90 deg turn came out 10-16 deg off (the kidnap eval, seed 2).
+    #: minute, and a 90 deg carry added 34-37 deg of heading spread (tests/perception; in the
+    #: kidnap eval a carried robot's heading was 10-16 deg off, seed 2, likely from this).
     odom_scale_drift: tuple[float, float, float] = (0.03, 0.03, 0.003)
     odom_trans_noise: float = 0.05  # white std as a fraction of the step's translation
     odom_rot_noise: float = 0.05  # white std as a fraction of the step's rotation

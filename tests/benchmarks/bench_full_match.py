@@ -7,11 +7,12 @@ Everything after ``--`` goes to ``hsm-soccer match`` unchanged, for example
 own process, so the figures are what a user's run costs. Every ``--poll`` seconds the script reads
 the process's resident memory (/proc) and how far the match has got (the ``sim_seconds`` of the
 result.json the runner checkpoints every 5 simulated seconds). It prints, and writes with --json:
-peak RSS, RSS at simulated minutes 2, 10 and 20, growth after minute 2 while the match plays (of
-the match process, and apart of its children: the video worker), the peak after play (the report
-and the highlight clips are made once the last second is played; a one-off, not growth), wall
-time, real-time factor, the sizes of result.json, match.mp4 and match.rrd, and the robot faults the match logged
-(a physics reset is one). Prints numbers; not a test. Linux only (it reads /proc).
+peak RSS, RSS at simulated minutes 2, 10 and 20, growth after minute 2 (of the match process while
+the match plays; apart, of its children, the video worker, until they end), the match process's
+peak after play (the report and the highlight clips are made once the last second is played; a
+one-off, not growth), wall time, real-time factor, the sizes of result.json, match.mp4 and
+match.rrd, and the robot faults the match logged (a physics reset is one). Prints numbers; not a
+test. Linux only (it reads /proc).
 """
 
 from __future__ import annotations
