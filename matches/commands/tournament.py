@@ -27,6 +27,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--perception", default="camera", choices=["camera", "oracle", "noisy-oracle"])
     p.add_argument("--seed", type=int, default=0, help="seed of the first match")
     p.add_argument(
+        "--entry",
+        choices=["formation", "touchline"],
+        default="formation",
+        help="how robots start (as hsm-soccer match --entry): at their kick-off positions, or on "
+        "their own half's touch line, walking in at READY",
+    )
+    p.add_argument(
         "--rerun",
         action="store_true",
         help="write each match's rerun recording (head-camera images as match's default, --rerun-cameras low)",
@@ -69,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
         rerun=args.rerun,
         video=args.video,
         ray_address=args.ray_address,
+        entry=args.entry,
     )
     # Before any match: a bad --out is one clear error. Finished matches in it are kept (resumed).
     prepare_dir(

@@ -85,6 +85,7 @@ class TournamentConfig:
     video: bool = False
     retries: int = 1
     ray_address: str | None = None  # None: a local Ray instance; "auto" or host:port for a cluster
+    entry: str = "formation"  # how robots start (matches.play.match.ENTRY_MODES)
 
     def __post_init__(self) -> None:
         if self.matches < 1:
@@ -101,6 +102,10 @@ class TournamentConfig:
 
         if self.perception not in PERCEPTION_MODES:
             raise ValueError(f"unknown perception mode {self.perception!r}")
+        from matches.play.match import ENTRY_MODES
+
+        if self.entry not in ENTRY_MODES:
+            raise ValueError(f"unknown entry {self.entry!r}; choose one of {', '.join(ENTRY_MODES)}")
         for path in (self.home, self.away):
             if path is not None and not os.path.isfile(path):
                 raise ValueError(f"team file {path!r} does not exist")
@@ -118,6 +123,7 @@ class MatchJob:
     perception: str
     rerun: bool
     video: bool
+    entry: str = "formation"
 
 
 def match_dir(out_dir: str, seed: int) -> str:
@@ -139,6 +145,7 @@ def play_match(job: MatchJob) -> dict:
         rerun=job.rerun,
         home=load_team_file(job.home),
         away=load_team_file(job.away),
+        entry=job.entry,
     )
     result = run_match(setup)
     if result.get("partial"):
@@ -213,6 +220,7 @@ def resume_state(job: MatchJob) -> tuple[dict | None, str]:
         result.get("seed") == job.seed
         and config.get("seconds") == job.seconds
         and config.get("perception") == job.perception
+        and config.get("entry", "formation") == job.entry
         and home.get("source") == (job.home or "default")
         and away.get("source") == (job.away or "default")
     )
@@ -428,6 +436,7 @@ def run_tournament(
             perception=config.perception,
             rerun=config.rerun,
             video=config.video,
+            entry=config.entry,
         )
         for k in range(config.matches)
     ]

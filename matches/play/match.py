@@ -233,7 +233,10 @@ def _world(setup: MatchSetup) -> World:
             if not robots:
                 continue
         else:
-            start = touchline_entry if setup.entry == "touchline" else kickoff_formation
+            # A team that cannot walk in is set down at its kick-off positions, as the rules' manual
+            # placement does for robots not in place at SET: a standing team stands in its own half.
+            walks_in = setup.entry == "touchline" and team.brain != "stand"
+            start = touchline_entry if walks_in else kickoff_formation
             robots = _jittered(start(name, team.robots), setup, name)
         teams.append(TeamSetup(name, tuple(robots), description=team.robot.robot()))
     return build_world(WorldConfig(teams=tuple(teams), ball_xy=setup.ball_xy))

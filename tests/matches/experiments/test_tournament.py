@@ -227,9 +227,31 @@ def test_resume_never_trusts_a_result_json_it_cannot_read(tmp_path, text, why):
     assert record is None and why in reason
 
 
+def test_a_match_of_another_entry_is_played_again(tmp_path):
+    """A tournament with touch-line entry does not resume from formation-start results."""
+    job = MatchJob(
+        seed=0,
+        out_dir=str(tmp_path),
+        home=None,
+        away=None,
+        seconds=1.0,
+        perception="oracle",
+        rerun=False,
+        video=False,
+        entry="touchline",
+    )
+    (tmp_path / "result.json").write_text(json.dumps(_GOOD))  # no entry: a formation start
+    assert resume_state(job) == (None, "result.json is of other settings")
+    touchline = {**_GOOD, "config": {**_GOOD["config"], "entry": "touchline"}}
+    (tmp_path / "result.json").write_text(json.dumps(touchline))
+    assert resume_state(job)[0]["home_goals"] == 1
+
+
 def test_bad_tournament_settings_are_refused(tmp_path):
     with pytest.raises(ValueError, match="--matches"):
         TournamentConfig(matches=0, out_dir=str(tmp_path))
+    with pytest.raises(ValueError, match="unknown entry 'sideline'; choose one of formation, touchline"):
+        TournamentConfig(entry="sideline", out_dir=str(tmp_path))
     with pytest.raises(ValueError, match="backend"):
         TournamentConfig(backend="slurm", out_dir=str(tmp_path))
     with pytest.raises(ValueError, match="does not exist"):

@@ -33,3 +33,17 @@ def test_robots_walk_in_from_the_touch_line_and_ready_ends_when_they_stand(tmp_p
             assert math.hypot(xy[0][0] - start[name].x, xy[0][1] - start[name].y) < 0.2  # began on the line
             x, y = xy[at_set]
             assert abs(y) < 2.7 and math.copysign(1, x) == math.copysign(1, slots[name].x), (name, x, y)
+
+
+def test_a_team_that_cannot_walk_in_is_set_down_at_its_kick_off_positions():
+    """A standing team (brain "stand") has no legs to enter with: it stands in its own half, as
+    the rules' manual placement puts robots not in place at SET; the other team walks in."""
+    from matches.play.match import _world
+    from matches.play.team_file import TeamFile
+
+    world = _world(MatchSetup(**ENTRY, away=TeamFile(brain="stand")))
+    teams = {t.name: t.robots for t in world.config.teams}
+    on_the_line = [(p.x, p.y) for p in touchline_entry("home", 3)]
+    in_formation = [(p.x, p.y) for p in kickoff_formation("away", 3)]
+    for robots, expected in ((teams["home"], on_the_line), (teams["away"], in_formation)):
+        assert all(math.hypot(r.x - x, r.y - y) < 0.1 for r, (x, y) in zip(robots, expected))
