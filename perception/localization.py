@@ -185,6 +185,7 @@ class ParticleFilter:
         self.p = np.empty((n, 3))
         self.scale = np.ones((n, 3))
         self.lost_frames = 0
+        self.times_lost = 0  # the lost rule's searches
         self.odometry_jumps = 0  # increments dropped as impossible (a gait odometry fault)
         self.step_budget = config.max_step_xy
         self.last_gate: GateResult | None = None
@@ -530,6 +531,20 @@ class ParticleFilter:
         self.p[:, 2] = wrap(self.p[:, 2] + yaw_change + self.rng.normal(0.0, cfg.fall_spread_theta, n))
         self.lost_frames = 0
 
+    def carried(self) -> None:
+        """The robot was carried by hand (its IMU felt a turn its gait did not make, robot_perception):
+        it may be anywhere near, so search as a lost robot does, around the old estimate with the
+        heading the IMU gives."""
+        self._widen()
+
+    @_moves_particles
+    def mirror(self) -> None:
+        """The robot is at the point mirror of where the cloud is (the field turned half a turn
+        about its centre: what posts and lines cannot tell apart): turn the cloud with it."""
+        self.p[:, :2] *= -1.0
+        self.p[:, 2] = wrap(self.p[:, 2] + math.pi)
+        self.lost_frames = 0
+
     def poses_from_pair(self, left: PostObservation, right: PostObservation) -> list[tuple[float, float, float]]:
         """The robot poses at which a seen pair (left, right) is each goal's pair exactly: the
         rotation that turns the seen left-to-right vector into the goal's, then the shift."""
@@ -551,6 +566,7 @@ class ParticleFilter:
         self.lost_frames += 1
         if self.lost_frames < self.config.lost_after:
             return False
+        self.times_lost += 1
         self._search_from_pair(*pair, mean)
         return True
 

@@ -34,6 +34,13 @@ _NULL = contextlib.nullcontext()
 #: Past this trunk tilt the camera pose is too uncertain to project a frame (walking tilts < 5 deg;
 #: a fall is the robot's fall detector's to call, robot_models/fall.py).
 UNSTEADY_TILT = math.radians(15.0)
+#: The robot was carried (a handler lifted and turned it, a kidnap) when, summed with a leak of
+#: `CARRY_LEAK_S`, both the turn the IMU measured and the part of it the gait did not plan pass
+#: `CARRY_TURN_RAD`, the same way. The IMU's turn alone is a walk's turn (0.8 rad/s planned:
+#: 1.6 rad summed); the difference alone is also a planned turn the robot did not make (stuck
+#: against a robot, wobbling: measured 0.77 rad/s planned, none made, in a camera match).
+CARRY_TURN_RAD = 0.9
+CARRY_LEAK_S = 2.0
 
 
 class RobotPerception:
@@ -66,6 +73,10 @@ class RobotPerception:
         #: misses pushes, contacts and falls (a 3v3 match: 30 deg unseen in a centre-circle shove).
         self.gyro_heading = True
         self._imu_yaw: float | None = None
+        self._imu_turn = 0.0  # rad, leaking: see CARRY_TURN_RAD
+        self._unexplained_turn = 0.0
+        self._turn_time: float | None = None
+        self.carries = 0  # times the robot was found carried
         #: Optional stage timer (anything with `stage(name)` -> context manager, e.g.
         #: matches.play.profiler.StageTimer): times 'perception.render' and 'perception.detect'.
         self.timer = None
@@ -98,7 +109,9 @@ class RobotPerception:
         (the match agent reads it for the gait every tick); None: read here."""
         if self.mode == "camera" and self.gyro_heading:
             imu = proprio.imu_quat if proprio is not None else self.sensors.read_imu(data)
-            odometry = self._with_imu_turn(imu, odometry or Odometry())
+            gait = odometry or Odometry()
+            odometry = self._with_imu_turn(imu, gait)
+            self._watch_for_a_carry(sim_time, odometry.dtheta, gait.dtheta)
         self.world.predict(sim_time, odometry)
         if self.camera.due(sim_time):
             if self.mode == "camera":
@@ -140,8 +153,28 @@ class RobotPerception:
 
     def _placed_by_hand(self) -> None:
         self._imu_yaw = None
+        self._imu_turn = self._unexplained_turn = 0.0
         self.fall = FallDetector()
         self._yaw_upright = 0.0
+
+    def _watch_for_a_carry(self, sim_time: float, imu_turn: float, gait_turn: float) -> None:
+        """Sums the IMU's turn and the part of it the gait did not plan (leaking); when both pass
+        CARRY_TURN_RAD the same way while the robot is upright (a fall turns it too, and has its
+        own widening), the filter searches around its old estimate. A real robot also feels being
+        lifted; this one only feels the turn."""
+        dt = 0.0 if self._turn_time is None else max(0.0, sim_time - self._turn_time)
+        self._turn_time = sim_time
+        if self.fall.status is not FallStatus.UPRIGHT:
+            self._imu_turn = self._unexplained_turn = 0.0
+            return
+        leak = math.exp(-dt / CARRY_LEAK_S)
+        self._imu_turn = self._imu_turn * leak + imu_turn
+        self._unexplained_turn = self._unexplained_turn * leak + (imu_turn - gait_turn)
+        turned, unplanned = self._imu_turn, self._unexplained_turn
+        if min(abs(turned), abs(unplanned)) > CARRY_TURN_RAD and turned * unplanned > 0:
+            self._imu_turn = self._unexplained_turn = 0.0
+            self.carries += 1
+            self.world.localization.carried()
 
     def _with_imu_turn(self, imu_quat, odometry: Odometry) -> Odometry:
         """The odometry with its dtheta replaced by the IMU's yaw change since the last tick."""
@@ -150,6 +183,17 @@ class RobotPerception:
         if previous is None:
             return odometry
         return Odometry(odometry.dx, odometry.dy, math.remainder(yaw - previous, 2 * math.pi))
+
+    def localization_events(self) -> dict[str, int]:
+        """How often the robot's own pose was in doubt, for result.json: found carried, lost (the
+        lost rule's searches), turned by the team's balls (the mirror check), odometry dropped."""
+        pf = self.world.localization
+        return {
+            "carried": self.carries,
+            "lost": pf.times_lost,
+            "mirror_flips": self.world.mirror_check.flips,
+            "odometry_jumps": pf.odometry_jumps,
+        }
 
     def close(self) -> None:
         self.camera.close()

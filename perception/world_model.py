@@ -8,17 +8,19 @@ instead of camera frames; `noisy-oracle` corrupts it with the noise model in Noi
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .ball_detector import BallDetection
 from .ball_filter import BallFilter, BallFilterConfig, measurement_covariance
 from .camera import CameraIntrinsics
 from .field_model import FieldLandmarks
 from .localization import LocalizationConfig, ParticleFilter, PoseEstimate, PostObservation
+from .mirror_check import MirrorCheck, MirrorCheckConfig, SharedBall
 from .pipeline import FrameObservation
 from .projection import project_points
 
@@ -60,6 +62,7 @@ class WorldModelConfig:
     localization: LocalizationConfig = field(default_factory=LocalizationConfig)
     ball: BallFilterConfig = field(default_factory=BallFilterConfig)
     noisy_oracle: NoisyOracleConfig = field(default_factory=NoisyOracleConfig)
+    mirror: MirrorCheckConfig = field(default_factory=MirrorCheckConfig)
     min_ball_confidence: float = 0.3  # a detection below this is not fused
     goal_memory: float = 2.0  # s a goal observation stays in the snapshot
 
@@ -140,6 +143,7 @@ class WorldModel:
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.intrinsics = intrinsics
         self.localization = ParticleFilter(landmarks, initial_pose, self.rng, config.localization)
+        self.mirror_check = MirrorCheck(config.mirror)
         self.time = 0.0
         self._forget_observations()
 
@@ -153,6 +157,8 @@ class WorldModel:
         self._obstacles: tuple[Obstacle, ...] = ()
         self._frame = False
         self._oracle_pose: PoseEstimate | None = None
+        self._shared: tuple[SharedBall, ...] = ()  # the teammates' balls, for the mirror check
+        self.mirror_check.reset()
 
     def relocalize(
         self, pose: tuple[float, float, float], std: tuple[float, float, float] = (0.05, 0.05, 0.03)
@@ -234,6 +240,20 @@ class WorldModel:
         )
         if len(frame.lines):
             self.localization.update_lines(frame.lines.points, frame.lines.ranges)
+        self._check_mirror(det)
+
+    def _check_mirror(self, det: BallDetection | None) -> None:
+        """After a frame: does the ball, as this robot and its teammates see it, say its pose is
+        the mirror image of the true one (perception/mirror_check.py)? Then the cloud turns. The
+        sighting, not the ball filter: a mirrored robot's filter holds its teammates' ball (in its
+        mirrored frame) and rejects its own eyes as an outlier."""
+        if det is None or det.position is None or self.localization.searching:
+            return
+        pose = self.localization.estimate()
+        field_ball = _rot(pose.theta) @ np.asarray(det.position[:2]) + (pose.x, pose.y)
+        ball = (float(field_ball[0]), float(field_ball[1]))
+        if self.mirror_check.update(ball, float(det.confidence), self._shared):
+            self.localization.mirror()
 
     def _should_see_ball(self, frame: FrameObservation) -> bool:
         if self.intrinsics is None:
@@ -292,16 +312,18 @@ class WorldModel:
         rel = _rot(-pose[2]) @ (np.array(o[:2]) - pose[:2])
         return Obstacle((float(rel[0]), float(rel[1])), o[2], float(np.hypot(*rel)), float(math.atan2(rel[1], rel[0])))
 
-    def fuse_teammates_ball(self, shared: Iterable[tuple[tuple[float, float], float, float]]) -> bool:
-        """The most confident of the balls teammates share, each (field position, confidence, age
-        in s), fused as `fuse_teammate_ball` does (the first of equals; none without confidence)."""
+    def fuse_teammates_ball(self, shared: Sequence[SharedBall]) -> bool:
+        """The most confident of the balls teammates share, fused as `fuse_teammate_ball` does
+        (the first of equals; none without confidence). They are kept for the next frame's
+        mirror check."""
+        self._shared = tuple(shared)
         best = None
-        for position, confidence, age in shared:
-            if confidence > 0 and (best is None or confidence > best[1]):
-                best = (position, confidence, age)
+        for b in self._shared:
+            if b.confidence > 0 and (best is None or b.confidence > best.confidence):
+                best = b
         if best is None:
             return False
-        return self.fuse_teammate_ball(best[0], best[1], max(0.0, best[2]))
+        return self.fuse_teammate_ball(best.position, best.confidence, max(0.0, best.age_s))
 
     def fuse_teammate_ball(
         self, position_field: tuple[float, float], confidence: float, age: float = 0.0, sigma: float = 0.2

@@ -38,6 +38,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--noise", choices=["on", "off"], default="on", help="the robots' own sensors in those matches (default on)"
     )
+    p.add_argument(
+        "--mirror",
+        choices=["on", "off"],
+        default="off",
+        help="also turn one robot's filter to the mirror image of its pose in those matches, and report "
+        "whether it finds itself (mirror_recovered_share; default off: it disturbs the play figures)",
+    )
     p.add_argument("--workers", type=int, default=1, help="processes for the localization matches (default 1)")
     p.add_argument("--dump", help="folder for annotated PNGs of every scene (for looking at failures)")
     p.set_defaults(func=run)
@@ -56,7 +63,9 @@ def run(args: argparse.Namespace) -> int:
     if args.localization_matches:
         from matches.experiments.localization_eval import LocalizationEvalConfig
 
-        match_config = LocalizationEvalConfig(play_seconds=args.play_seconds, noise=args.noise == "on")
+        match_config = LocalizationEvalConfig(
+            play_seconds=args.play_seconds, noise=args.noise == "on", mirror=args.mirror == "on"
+        )
     if args.localization < 0 or not math.isfinite(args.localization):
         raise ValueError(f"--localization must be a non-negative number of seconds, got {args.localization}")
     config = CameraConfig(width=args.width, height=args.height)

@@ -18,7 +18,11 @@ Figures (the JSON keys of `hsm-soccer perception-eval --localization-matches N`)
 - `wrong_half_share`: the share of those samples whose estimate is nearer the point mirror of the
   truth (the symmetric field's other solution) than the truth, and more than 0.5 m off;
 - `kidnap_recovered_share`: kidnaps after which the error came under `recovered_m` within
-  `recover_within_s` and stayed there `recovered_hold_s`.
+  `recover_within_s` and stayed there `recovered_hold_s`;
+- `mirror_recovered_share` (with `mirror`): the same for a field player of the other team whose filter is turned
+  to the point mirror of its pose at the kidnap's moment (the robot is not moved): the symmetric
+  field's other solution, which posts and lines cannot tell from the true one; only what the team
+  sees of the ball can (perception/mirror_check.py).
 """
 
 from __future__ import annotations
@@ -41,6 +45,10 @@ WRONG_HALF_MIN_ERROR_M = 0.5
 class LocalizationEvalConfig:
     play_seconds: float = 60.0  # PLAYING sampled per match after the entry
     noise: bool = True  # the robots' own sensors (robot_models/sensor_models.py)
+    #: Also turn a robot's filter to the mirror image (mirror_recovered_share). Off by default: the
+    #: mirrored robot plays toward its own goal until it finds itself, and the others' figures
+    #: with it were worse (docs/perception.md).
+    mirror: bool = False
     localized_m: float = 0.2
     localized_deg: float = 10.0
     kidnap_after_s: float = 15.0  # of PLAYING
@@ -78,6 +86,7 @@ class MatchLocalization:
     play_errors: list[float] = field(default_factory=list)
     wrong_half: int = 0
     kidnaps: list[_Kidnap] = field(default_factory=list)
+    mirrors: list[_Kidnap] = field(default_factory=list)
     #: (t, robot, phase, error m, heading error deg) of every sample, for looking into a run
     trace: list[tuple[float, str, str, float, float]] = field(default_factory=list)
 
@@ -129,15 +138,18 @@ class _Hook:
             self.play_start = t
         if not self.kidnapped and t - self.play_start >= cfg.kidnap_after_s:
             self.kidnapped = self._kidnap(runner, t, truth)
-        recent = {k.robot for k in self.out.kidnaps if t - k.t <= cfg.recover_within_s}
-        kidnapped = {k.robot for k in self.out.kidnaps}
+            if self.kidnapped and cfg.mirror:
+                self._mirror(runner, t)
+        moved = self.out.kidnaps + self.out.mirrors
+        recent = {k.robot: k for k in moved if t - k.t <= cfg.recover_within_s}
+        kidnapped = {k.robot for k in moved}
         for name, slot in runner.slots.items():
             pose = slot.last_tick.belief_pose_world if slot.last_tick is not None else None
             if pose is None or slot.penalized or not slot.active:
                 continue
             err, _, mirrored = _errors(pose, truth.robots[name])
             if name in recent:
-                self._follow_kidnap(name, t, err)
+                self._follow_kidnap(recent[name], t, err)
             if name in kidnapped:  # play figures are the others' (and its own before the kidnap)
                 continue
             self.out.play_errors.append(err)
@@ -145,8 +157,7 @@ class _Hook:
                 self.out.wrong_half += 1
         return False
 
-    def _follow_kidnap(self, name: str, t: float, err: float) -> None:
-        k = next(k for k in reversed(self.out.kidnaps) if k.robot == name)
+    def _follow_kidnap(self, k: _Kidnap, t: float, err: float) -> None:
         k.errors.append(err)
         if k.recovered_at is not None:
             return
@@ -185,6 +196,21 @@ class _Hook:
         self.out.kidnaps.append(_Kidnap(name, t))
         return True
 
+    def _mirror(self, runner: Any, t: float) -> None:
+        """Turn the filter of a field player of the other team than the kidnapped one's to the
+        point mirror of its pose: the robot stays where it is, its belief is the other solution."""
+        team = self.out.kidnaps[-1].robot.split("_")[0]
+        names = [
+            n
+            for n, s in runner.slots.items()
+            if not n.startswith(team) and s.number != 1 and s.active and not s.penalized and not s.fallen
+        ]
+        if not names:
+            return
+        name = names[int(self.rng.integers(len(names)))]
+        runner.slots[name].agent.perceiver.perception.world.localization.mirror()
+        self.out.mirrors.append(_Kidnap(name, t))
+
 
 def localization_match(seed: int, config: LocalizationEvalConfig = LocalizationEvalConfig()) -> MatchLocalization:
     """One camera match with touch-line entry and one kidnap; the hook's samples."""
@@ -205,7 +231,11 @@ def summarize(matches: list[MatchLocalization], config: LocalizationEvalConfig) 
     at = [v for m in matches for v in m.localized_at.values() if v is not None]  # READY starts at 0
     errors = np.array([e for m in matches for e in m.play_errors])
     kidnaps = [k for m in matches for k in m.kidnaps]
-    recovered = [k for k in kidnaps if k.recovered_at is not None and k.recovered_at - k.t <= config.recover_within_s]
+    mirrors = [k for m in matches for k in m.mirrors]
+
+    def recovered(moved: list[_Kidnap]) -> list[_Kidnap]:
+        return [k for k in moved if k.recovered_at is not None and k.recovered_at - k.t <= config.recover_within_s]
+
     return {
         "matches": len(matches),
         "seeds": [m.seed for m in matches],
@@ -219,8 +249,11 @@ def summarize(matches: list[MatchLocalization], config: LocalizationEvalConfig) 
         "pose_error_p95_m": float(np.percentile(errors, 95)) if errors.size else None,
         "wrong_half_share": (sum(m.wrong_half for m in matches) / errors.size) if errors.size else None,
         "kidnaps": len(kidnaps),
-        "kidnap_recovered_share": (len(recovered) / len(kidnaps)) if kidnaps else None,
+        "kidnap_recovered_share": (len(recovered(kidnaps)) / len(kidnaps)) if kidnaps else None,
         "kidnap_recovery_s": [None if k.recovered_at is None else round(k.recovered_at - k.t, 2) for k in kidnaps],
+        "mirrors": len(mirrors),
+        "mirror_recovered_share": (len(recovered(mirrors)) / len(mirrors)) if mirrors else None,
+        "mirror_recovery_s": [None if k.recovered_at is None else round(k.recovered_at - k.t, 2) for k in mirrors],
     }
 
 

@@ -639,6 +639,10 @@ class MatchRunner:
         wall = time.perf_counter() - self.wall_start
         minutes = sim / 60.0
         robots = {name: slot.stats.as_dict(minutes) for name, slot in self.slots.items()}
+        for name, slot in self.slots.items():
+            events = slot.agent.perceiver.localization_events() if slot.agent is not None else None
+            if events is not None:
+                robots[name]["localization"] = events
         teams = {
             team: {
                 "longest_double_attacker_s": round(m.longest_double_attacker_s, 3),

@@ -45,6 +45,7 @@ from robot_models.pitch import BallSpec, FieldSpec
 from perception.ball_rest import BallRest
 from perception.obstacle_memory import ObstacleMemory
 from perception.opponent_goal import opponent_goal
+from perception.mirror_check import SharedBall
 from perception.world_model import Odometry, OracleTruth
 
 _HEAD_YAW, _HEAD_PITCH = JOINTS.index("head_yaw"), JOINTS.index("head_pitch")
@@ -186,6 +187,10 @@ class SoccerPerceiver:
     def close(self) -> None:
         self.perception.close()
 
+    def localization_events(self) -> dict[str, int] | None:
+        """The camera robot's doubts about its own pose (RobotPerception); None in the oracle modes."""
+        return self.perception.localization_events() if self.mode == "camera" else None
+
     def reset(self) -> None:
         """After the referee placed the robot: forget nearby robots and the ball's rest; localization
         re-converges from posts."""
@@ -241,14 +246,16 @@ class SoccerPerceiver:
             head=(float(proprio.joint_pos[_HEAD_YAW]), float(proprio.joint_pos[_HEAD_PITCH])),
         )
 
-    def _shared_balls(self, inbox: dict, now: float) -> list[tuple[tuple[float, float], float, float]]:
-        """The teammates' balls from their messages: world-frame position, confidence, age."""
+    def _shared_balls(self, inbox: dict, now: float) -> list[SharedBall]:
+        """The teammates' balls from their messages, in the world frame."""
         out = []
         for msg in inbox.values():
             p = msg.payload
             if p.ball_field is not None:  # which one has weight is the world model's to say
-                xy = mirror_xy(p.ball_field, self.side_sign)
-                out.append((tuple(np.asarray(xy, dtype=float)), float(p.ball_confidence), now - msg.sent_at))
+                x, y = np.asarray(mirror_xy(p.ball_field, self.side_sign), dtype=float)
+                out.append(
+                    SharedBall((float(x), float(y)), float(p.ball_confidence), now - msg.sent_at, p.role == "Goalie")
+                )
         return out
 
     def _oracle_truth(self, truth: WorldTruth | None) -> OracleTruth:
@@ -336,6 +343,9 @@ class BlindPerceiver:
 
     def reset(self) -> None:
         """Nothing to forget."""
+
+    def localization_events(self) -> None:
+        """No localization."""
 
     def change_ends(self, side_sign: float, pose_world: tuple[float, float, float]) -> None:
         """Nothing to turn."""

@@ -8,6 +8,7 @@ import pytest
 from perception.ball_filter import BallFilter
 from perception.field_model import FieldLandmarks
 from perception.localization import ParticleFilter, PostObservation
+from perception.mirror_check import SharedBall
 from perception.world_model import OracleTruth, WorldModel, WorldModelConfig
 
 
@@ -89,8 +90,8 @@ def test_teammate_ball_fills_in_when_ours_is_lost():
 
 def test_of_several_shared_balls_the_most_confident_is_fused():
     wm = WorldModel(FieldLandmarks(), (0.0, 0.0, 0.0))
-    assert not wm.fuse_teammates_ball([((2.0, 0.0), 0.0, 0.0)])  # no confidence: nothing to borrow
-    shared = [((2.0, 0.0), 0.4, 0.1), ((-1.0, 1.5), 0.9, 0.1), ((3.0, -1.0), 0.6, 0.0)]
+    assert not wm.fuse_teammates_ball([SharedBall((2.0, 0.0), 0.0, 0.0)])  # no confidence: nothing to borrow
+    shared = [SharedBall((2.0, 0.0), 0.4, 0.1), SharedBall((-1.0, 1.5), 0.9, 0.1), SharedBall((3.0, -1.0), 0.6, 0.0)]
     assert wm.fuse_teammates_ball(shared)
     assert wm.snapshot().ball.position_field == pytest.approx((-1.0, 1.5), abs=0.05)
 

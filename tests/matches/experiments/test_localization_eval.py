@@ -15,6 +15,7 @@ def test_figures_count_what_their_names_say():
     b = MatchLocalization(seed=1, set_t=18.0, localized_at={"r1": 1.0})
     b.play_errors = [0.1] * 100
     b.kidnaps = [_Kidnap("r1", 30.0, recovered_at=55.0)]  # back, but after more than 20 s
+    b.mirrors = [_Kidnap("r3", 30.0, recovered_at=33.5)]
     out = summarize([a, b], cfg)
     assert out["robots_at_set"] == 4 and out["localized_before_set_share"] == pytest.approx(0.75)
     assert out["localized_before_set_median_s"] == pytest.approx(2.0)
@@ -22,6 +23,7 @@ def test_figures_count_what_their_names_say():
     assert out["wrong_half_share"] == pytest.approx(3 / 200)
     assert out["kidnaps"] == 3 and out["kidnap_recovered_share"] == pytest.approx(1 / 3)
     assert out["kidnap_recovery_s"] == [12.0, None, 25.0]
+    assert out["mirrors"] == 1 and out["mirror_recovered_share"] == 1.0 and out["mirror_recovery_s"] == [3.5]
 
 
 def test_a_config_whose_kidnap_cannot_be_followed_is_refused():
