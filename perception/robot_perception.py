@@ -75,7 +75,6 @@ class RobotPerception:
         self._imu_yaw: float | None = None
         self._imu_turn = 0.0  # rad, leaking: see CARRY_TURN_RAD
         self._unexplained_turn = 0.0
-        self._turn_time: float | None = None
         self.carries = 0  # times the robot was found carried
         #: Optional stage timer (anything with `stage(name)` -> context manager, e.g.
         #: matches.play.profiler.StageTimer): times 'perception.render' and 'perception.detect'.
@@ -162,8 +161,7 @@ class RobotPerception:
         CARRY_TURN_RAD the same way while the robot is upright (a fall turns it too, and has its
         own widening), the filter searches around its old estimate. A real robot also feels being
         lifted; this one only feels the turn."""
-        dt = 0.0 if self._turn_time is None else max(0.0, sim_time - self._turn_time)
-        self._turn_time = sim_time
+        dt = max(0.0, sim_time - self.world.time)  # since the last tick (predict has not run yet)
         if self.fall.status is not FallStatus.UPRIGHT:
             self._imu_turn = self._unexplained_turn = 0.0
             return

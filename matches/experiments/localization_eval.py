@@ -99,6 +99,11 @@ def _errors(est: tuple[float, float, float], truth) -> tuple[float, float, float
     return err, head, mirrored
 
 
+def _field_players_standing(runner: Any) -> list[str]:
+    """The robots a kidnap or a mirror may pick: not the goalie, on the field and on their feet."""
+    return [n for n, s in runner.slots.items() if s.number != 1 and s.active and not s.penalized and not s.fallen]
+
+
 class _Hook:
     """The match's stop_when hook: samples, kidnaps, never stops the match early."""
 
@@ -172,7 +177,7 @@ class _Hook:
         """Lift a field player (not the goalie, not penalized or down) and set it down elsewhere."""
         cfg = self.config
         field_spec = runner.world.config.field
-        names = [n for n, s in runner.slots.items() if s.number != 1 and s.active and not s.penalized and not s.fallen]
+        names = _field_players_standing(runner)
         if not names:
             return False
         name = names[int(self.rng.integers(len(names)))]
@@ -200,11 +205,7 @@ class _Hook:
         """Turn the filter of a field player of the other team than the kidnapped one's to the
         point mirror of its pose: the robot stays where it is, its belief is the other solution."""
         team = self.out.kidnaps[-1].robot.split("_")[0]
-        names = [
-            n
-            for n, s in runner.slots.items()
-            if not n.startswith(team) and s.number != 1 and s.active and not s.penalized and not s.fallen
-        ]
+        names = [n for n in _field_players_standing(runner) if not n.startswith(team)]
         if not names:
             return
         name = names[int(self.rng.integers(len(names)))]
@@ -236,6 +237,9 @@ def summarize(matches: list[MatchLocalization], config: LocalizationEvalConfig) 
     def recovered(moved: list[_Kidnap]) -> list[_Kidnap]:
         return [k for k in moved if k.recovered_at is not None and k.recovered_at - k.t <= config.recover_within_s]
 
+    def recovery_s(moved: list[_Kidnap]) -> list[float | None]:
+        return [None if k.recovered_at is None else round(k.recovered_at - k.t, 2) for k in moved]
+
     return {
         "matches": len(matches),
         "seeds": [m.seed for m in matches],
@@ -250,10 +254,10 @@ def summarize(matches: list[MatchLocalization], config: LocalizationEvalConfig) 
         "wrong_half_share": (sum(m.wrong_half for m in matches) / errors.size) if errors.size else None,
         "kidnaps": len(kidnaps),
         "kidnap_recovered_share": (len(recovered(kidnaps)) / len(kidnaps)) if kidnaps else None,
-        "kidnap_recovery_s": [None if k.recovered_at is None else round(k.recovered_at - k.t, 2) for k in kidnaps],
+        "kidnap_recovery_s": recovery_s(kidnaps),
         "mirrors": len(mirrors),
         "mirror_recovered_share": (len(recovered(mirrors)) / len(mirrors)) if mirrors else None,
-        "mirror_recovery_s": [None if k.recovered_at is None else round(k.recovered_at - k.t, 2) for k in mirrors],
+        "mirror_recovery_s": recovery_s(mirrors),
     }
 
 
