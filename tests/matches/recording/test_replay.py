@@ -70,8 +70,29 @@ def test_replay_renders_a_browser_playable_25_fps_video_the_same_bytes_twice(pla
     assert probe["codec"] == "h264" and (probe["width"], probe["height"]) == (960, 540)
     assert probe["frames"] == written["frames"]
     assert abs(probe["frames"] - 25 * (log.end - log.start)) <= 1
-    assert _sha(first) == _sha(second)
+    assert _sha(first) == _sha(second), _first_difference(first, second)
     assert not os.path.exists(f"{first}.part")
+
+
+def _first_difference(a, b) -> str:
+    """Which decoded frames of two videos differ, and by how much: what a failure needs to be
+    traced (this test failed once under load, cause not found: docs/matches.md)."""
+    import av
+
+    def frames(path):
+        with av.open(str(path)) as container:
+            return [f.to_ndarray(format="rgb24") for f in container.decode(container.streams.video[0])]
+
+    fa, fb = frames(a), frames(b)
+    differ = [k for k, (x, y) in enumerate(zip(fa, fb)) if not np.array_equal(x, y)]
+    if not differ:
+        return f"the bytes differ, every decoded frame is the same ({len(fa)} and {len(fb)} frames)"
+    k = differ[0]
+    delta = np.abs(fa[k].astype(int) - fb[k].astype(int))
+    return (
+        f"{len(differ)} of {min(len(fa), len(fb))} frames differ ({len(fa)} and {len(fb)} frames), "
+        f"first {k}: max pixel difference {delta.max()}, {(delta.max(axis=2) > 0).sum()} pixels"
+    )
 
 
 def test_the_match_video_is_the_replay_of_its_log_at_25_fps(played, tmp_path):
