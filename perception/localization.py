@@ -70,6 +70,10 @@ class LocalizationConfig:
     lost_after: int = 10  # frames with a rejected labelled pair, none fitting between them
     lost_spread_xy: float = 1.5  # m: the search around the old estimate when lost
     lost_spread_theta: float = 0.3
+    #: rad: the heading spread of a carry's search. The IMU measured the carry's turn (a gyro's
+    #: scale error is ~1 %), so it is the lost search's narrowed; then a single post seen pins
+    #: the position (at 0.3 rad a post 3.6 m off left a 0.6 m arc of poses that fit it).
+    carry_spread_theta: float = 0.08
     lost_keep_share: float = 0.3  # of the old particles, kept in that search
     # Or, with a pair in view, a search of the poses it is seen from within reach of the old
     # estimate (m) and its heading (rad), with this spread (x, y, theta).
@@ -93,6 +97,13 @@ class LocalizationConfig:
     # A search (reset_among) ends once the cloud is this narrow: one pose, tracked from then on.
     settled_std_xy: float = 0.3
     settled_std_theta: float = 0.15
+    #: A wide search (a carry, or lost with no pair in view) ends only after this many of its
+    #: frames saw goal posts: line points alone fit many poses of the field's repeating lines (in
+    #: the kidnap eval carried robots' searches settled within 1 s on lines, 1.3-4.5 m off).
+    settle_post_frames: int = 3
+    #: m: the spread of the poses a single post puts particles at in a wide search (each at the
+    #: heading of a particle drawn from the cloud, which the IMU keeps good).
+    single_post_std_xy: float = 0.1
     search_jitter_xy: float = 0.04  # m added to each particle at a search's resampling
     search_inject_share: float = 0.1  # of the particles put at a seen pair's poses while searching
     search_jitter_theta: float = 0.02
@@ -185,6 +196,8 @@ class ParticleFilter:
         self.p = np.empty((n, 3))
         self.scale = np.ones((n, 3))
         self.lost_frames = 0
+        self.wide_search = False  # searching from `_widen`, not from a few known poses
+        self.search_post_frames = 0  # frames of the current search that saw posts
         self.times_lost = 0  # the lost rule's searches
         self.odometry_jumps = 0  # increments dropped as impossible (a gait odometry fault)
         self.step_budget = config.max_step_xy
@@ -193,6 +206,7 @@ class ParticleFilter:
         self._line_map: LineMap | None = None
         posts = landmarks.all_posts()
         self._posts = np.array([xy for _, _, xy in posts])  # (4, 2)
+        self._post_labels = [label for _, label, _ in posts]
         # Pairs (left, right) as seen from the field, one per goal.
         self._pairs = [
             (i, j)
@@ -210,6 +224,8 @@ class ParticleFilter:
         np.clip(self.scale, 0.5, 1.6, out=self.scale)
         self.w = np.full(n, 1.0 / n)
         self.lost_frames = 0
+        self.wide_search = False
+        self.search_post_frames = 0
         self.searching = False
 
     @_moves_particles
@@ -227,8 +243,9 @@ class ParticleFilter:
         self.searching = len(poses) > 1
 
     def _settled(self) -> None:
-        """A search ends once the cloud is one pose: from then on the filter tracks (gated)."""
-        if self.searching:
+        """A search ends once the cloud is one pose (a wide one also once it has seen posts,
+        `settle_post_frames`): from then on the filter tracks (gated)."""
+        if self.searching and (not self.wide_search or self.search_post_frames >= self.config.settle_post_frames):
             _, cov = self._moments()
             cfg = self.config
             if cov[0, 0] + cov[1, 1] < cfg.settled_std_xy**2 and cov[2, 2] < cfg.settled_std_theta**2:
@@ -395,6 +412,9 @@ class ParticleFilter:
         left = [p for p in posts if p.label == "left"]
         right = [p for p in posts if p.label == "right"]
         single = [p for p in posts if p.label not in ("left", "right")] + left[1:] + right[1:]
+        self.search_post_frames += 1
+        if self.wide_search and not (left and right):
+            self._inject_post_poses(posts)
         if left and right:
             self._inject_pair_poses(left[0], right[0])
             pair = np.zeros(len(self.w))
@@ -438,6 +458,40 @@ class ParticleFilter:
         worst = np.argsort(self.w)[:k]
         centres = np.asarray(near, dtype=float)[np.arange(k) % len(near)]
         self.p[worst] = centres + self.rng.normal(size=(k, 3)) * np.asarray(cfg.lost_pair_std)
+        self.p[worst, 2] = wrap(self.p[worst, 2])
+        self.w[worst] = np.median(self.w)
+        self.w /= self.w.sum()
+
+    def _inject_post_poses(self, posts: Sequence[PostObservation]) -> None:
+        """Sensor resetting from single posts in a wide search: at the cloud's heading (the
+        IMU's, good after a carry) a post seen is one of the field's posts (of its label, if it
+        has one), so the robot stands at one of a few points; those within reach of the cloud
+        take the places of its least likely particles, each drawn at its own heading and range."""
+        cfg = self.config
+        mean, _ = self._moments()
+        labels = [lab for _, lab, _ in self.landmarks.all_posts()]
+        candidates = [
+            (p, k) for p in posts for k, lab in enumerate(labels) if p.label not in ("left", "right") or p.label == lab
+        ]
+        n_inject = int(len(self.w) * cfg.search_inject_share)
+        if not candidates or n_inject == 0:
+            return
+        th = self.p[self.rng.choice(len(self.w), size=n_inject, p=self.w), 2]
+        pick = np.arange(n_inject) % len(candidates)
+        obs = np.array([(candidates[i][0].x, candidates[i][0].y) for i in pick])
+        obs *= 1.0 + self.rng.normal(0.0, cfg.range_sigma_rel, (n_inject, 1))
+        post = self._posts[[candidates[i][1] for i in pick]]
+        c, s = np.cos(th), np.sin(th)
+        x = post[:, 0] - (c * obs[:, 0] - s * obs[:, 1])
+        y = post[:, 1] - (s * obs[:, 0] + c * obs[:, 1])
+        poses = np.column_stack([x, y, th])
+        poses[:, :2] += self.rng.normal(0.0, cfg.single_post_std_xy, (n_inject, 2))
+        near = np.hypot(poses[:, 0] - mean[0], poses[:, 1] - mean[1]) <= cfg.lost_reach_m
+        poses = poses[near]
+        if len(poses) == 0:
+            return
+        worst = np.argsort(self.w)[: len(poses)]
+        self.p[worst] = poses
         self.p[worst, 2] = wrap(self.p[worst, 2])
         self.w[worst] = np.median(self.w)
         self.w /= self.w.sum()
@@ -535,7 +589,7 @@ class ParticleFilter:
         """The robot was carried by hand (its IMU felt a turn its gait did not make, robot_perception):
         it may be anywhere near, so search as a lost robot does, around the old estimate with the
         heading the IMU gives."""
-        self._widen()
+        self._widen(self.config.carry_spread_theta)
 
     @_moves_particles
     def mirror(self) -> None:
@@ -584,7 +638,7 @@ class ParticleFilter:
         self.searching = True
 
     @_moves_particles
-    def _widen(self) -> None:
+    def _widen(self, spread_theta: float | None = None) -> None:
         """Lost: search a wide cloud around the old estimate (a kidnap, a shove the odometry never
         saw). The heading stays near the old one (the IMU's turns are good); a share of the old
         particles is kept, so that if the robot was not lost after all its posts win again."""
@@ -594,13 +648,15 @@ class ParticleFilter:
         idx = self.rng.choice(n, size=keep, p=self.w)
         fresh = np.empty((n - keep, 3))
         fresh[:, :2] = mean[:2] + self.rng.normal(0.0, cfg.lost_spread_xy, (n - keep, 2))
-        fresh[:, 2] = wrap(mean[2] + self.rng.normal(0.0, cfg.lost_spread_theta, n - keep))
+        spread = cfg.lost_spread_theta if spread_theta is None else spread_theta
+        fresh[:, 2] = wrap(mean[2] + self.rng.normal(0.0, spread, n - keep))
         scale = np.clip(1.0 + self.rng.normal(size=(n - keep, 3)) * np.asarray(cfg.odom_scale_sigma), 0.5, 1.6)
         self.p = np.vstack([self.p[idx], fresh])
         self.scale = np.vstack([self.scale[idx], scale])
         self.w = np.full(n, 1.0 / n)
         self.lost_frames = 0
-        self.searching = True
+        self.search_post_frames = 0
+        self.searching = self.wide_search = True
 
     @_moves_particles
     def _resample(self) -> None:

@@ -160,3 +160,46 @@ def test_a_turn_the_imu_measured_stays_as_sharp_after_a_minute_of_walking():
     assert abs(math.degrees(turned) - 90.0) < 2.0
     added = math.degrees(math.sqrt(after.covariance[2][2] - before.covariance[2][2]))
     assert added < 10.0, f"the carry added {added:.1f} deg of heading spread"  # measured 7.1
+
+
+def test_a_carried_robot_finds_itself_from_one_post_at_its_heading():
+    """Carried 2 m, it sees only one post, 3-4 m off, labelled: at the IMU's heading that post is
+    one point of the field, and the search puts particles there (single-post sensor resetting),
+    where the post fits exactly; its estimate ends there, not where the cloud began."""
+    lm = FieldLandmarks()
+    post = lm.post_xy(1.0, "right")  # (4.5, -1.3)
+    cases = ((0, (1.0, -0.5, -0.3), (1.0, 1.5, -0.3)), (1, (1.5, -2.0, 0.2), (0.0, -0.6, 0.2)))
+    for seed, truth, old in cases:
+        pf = ParticleFilter(lm, old, np.random.default_rng(seed))
+        pf.carried()
+        seen = [PostObservation(*_seen_from(truth, [post])[0], "right")]
+        for _ in range(150):  # 10 s at 15 frames a second, standing
+            pf.predict(0.0, 0.0, 0.0, dt=1 / 15)
+            pf.update_posts(seen)
+        est = pf.estimate()
+        assert math.hypot(est.x - truth[0], est.y - truth[1]) < 0.25, (seed, est)
+
+
+def test_a_carried_robots_search_does_not_settle_on_line_points_alone():
+    """Field lines repeat: carried robots' searches settled on line points alone 1.3-4.5 m off.
+    A wide search ends only once it has seen posts (`settle_post_frames`)."""
+    lm = FieldLandmarks()
+    truth = (3.2, 0.0, 0.0)
+    pf = ParticleFilter(lm, truth, np.random.default_rng(2))
+    pf.carried()
+    ys = np.linspace(-1.0, 1.0, 12)
+    line_x = lm.half_length - lm.pitch.goal_area_depth + lm.line_width / 2
+    pts = np.array(_seen_from(truth, [(line_x, y) for y in ys]))
+    for _ in range(60):  # 4 s of line frames
+        pf.predict(0.0, 0.0, 0.0, dt=1 / 15)
+        pf.update_lines(pts, np.hypot(pts[:, 0], pts[:, 1]))
+    assert pf.searching
+    seen = _seen_from(truth, [lm.post_xy(1.0, "left"), lm.post_xy(1.0, "right")])
+    posts = [PostObservation(*seen[0], "left"), PostObservation(*seen[1], "right")]
+    for _ in range(30):
+        pf.predict(0.0, 0.0, 0.0, dt=1 / 15)
+        pf.update_posts(posts)
+        pf.update_lines(pts, np.hypot(pts[:, 0], pts[:, 1]))
+    est = pf.estimate()
+    assert not pf.searching
+    assert math.hypot(est.x - truth[0], est.y - truth[1]) < 0.15
