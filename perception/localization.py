@@ -469,9 +469,11 @@ class ParticleFilter:
         take the places of its least likely particles, each drawn at its own heading and range."""
         cfg = self.config
         mean, _ = self._moments()
-        labels = [lab for _, lab, _ in self.landmarks.all_posts()]
         candidates = [
-            (p, k) for p in posts for k, lab in enumerate(labels) if p.label not in ("left", "right") or p.label == lab
+            (p, k)
+            for p in posts
+            for k, lab in enumerate(self._post_labels)
+            if p.label not in ("left", "right") or p.label == lab
         ]
         n_inject = int(len(self.w) * cfg.search_inject_share)
         if not candidates or n_inject == 0:
