@@ -455,9 +455,14 @@ class ParticleFilter:
         if not near:
             return
         k = int(len(self.w) * cfg.search_inject_share)
-        worst = np.argsort(self.w)[:k]
         centres = np.asarray(near, dtype=float)[np.arange(k) % len(near)]
-        self.p[worst] = centres + self.rng.normal(size=(k, 3)) * np.asarray(cfg.lost_pair_std)
+        self._replace_least_likely(centres + self.rng.normal(size=(k, 3)) * np.asarray(cfg.lost_pair_std))
+
+    def _replace_least_likely(self, poses: np.ndarray) -> None:
+        """Sensor resetting's last step: `poses` take the places of the least likely particles,
+        at the median weight, so that the next frames decide between them and the cloud."""
+        worst = np.argsort(self.w)[: len(poses)]
+        self.p[worst] = poses
         self.p[worst, 2] = wrap(self.p[worst, 2])
         self.w[worst] = np.median(self.w)
         self.w /= self.w.sum()
@@ -489,14 +494,8 @@ class ParticleFilter:
         poses = np.column_stack([x, y, th])
         poses[:, :2] += self.rng.normal(0.0, cfg.single_post_std_xy, (n_inject, 2))
         near = np.hypot(poses[:, 0] - mean[0], poses[:, 1] - mean[1]) <= cfg.lost_reach_m
-        poses = poses[near]
-        if len(poses) == 0:
-            return
-        worst = np.argsort(self.w)[: len(poses)]
-        self.p[worst] = poses
-        self.p[worst, 2] = wrap(self.p[worst, 2])
-        self.w[worst] = np.median(self.w)
-        self.w /= self.w.sum()
+        if near.any():
+            self._replace_least_likely(poses[near])
 
     def _reweight_fully(self, like: np.ndarray) -> float:
         """A search's reweighting: no step cap. Returns how far the mean moved."""
