@@ -168,7 +168,8 @@ def guard_pose(s: SoccerSensors, ctx: Any) -> Pose2:
 
 
 def block_pose(s: SoccerSensors, ctx: Any) -> Pose2 | None:
-    """Goalie: where the rolling ball will cross the guard line (None if it is not coming)."""
+    """Goalie: where the rolling ball will cross the guard line (None if it is not coming, or
+    would stop before it: a far ball's velocity estimate is mostly range noise)."""
     p = ctx.params
     f = s.field
     b = ball_field(s, p)
@@ -176,6 +177,9 @@ def block_pose(s: SoccerSensors, ctx: Any) -> Pose2 | None:
     if b is None or vx >= -1e-3:
         return None
     x = -f.half_length + p["guard_offset"]
+    roll = (vx * vx + vy * vy) / (2.0 * p["ball_deceleration"])  # how far it rolls before it stops
+    if (b[0] - x) * math.hypot(vx, vy) / -vx > roll + p["block_reach_margin"]:
+        return None
     y = b[1] + vy * (x - b[0]) / vx
     y = clamp(y, -(f.goal_half_width - 0.15), f.goal_half_width - 0.15)
     return (x, y, 0.0)

@@ -173,7 +173,13 @@ class GoalieSection:
     clear_leave: float = 0.8
     first_enter_s: float = 1.0  # s: clears only when this much sooner at the ball than every field teammate ...
     first_leave_s: float = -0.5  # ... and leaves it to a teammate that gets there this much sooner
-    block_speed: float = 0.3  # m/s toward the goal: block (side-step to the crossing)
+    block_speed: float = 0.3  # m/s toward the goal: block (side-step to the crossing) ...
+    #: ... if the ball, slowing as it rolls, still gets to within this much of the guard line. A ball
+    #: 5 m away "moving" at 0.4 m/s is the camera's range noise (the goalie's estimate jitters by
+    #: 0.15-0.25 m/s there with the robots' own sensors), not a shot: it would stop 4.8 m short.
+    block_reach_margin: float = 0.25
+    #: m/s^2: a rolling ball's deceleration on this turf (../shared/FACTS.md: 2 m/s stops in 3.99 m).
+    ball_deceleration: float = 0.5
 
 
 @dataclass(frozen=True)
