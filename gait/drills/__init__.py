@@ -94,7 +94,8 @@ class DrillRobot:
     model: RobotModel
     config: ManagerConfig
     label: str
-    #: Exact by default, as in matches (matches/play/team_file.py).
+    #: Exact by default, as in matches (matches/play/team_file.py); `hsm-soccer drill --sensors on`
+    #: gives the robot its own noisy IMU and encoders (robot_models/sensor_models.py).
     sensors: SensorNoise = field(default_factory=lambda: SensorNoise(enabled=False))
 
 
@@ -126,5 +127,6 @@ def run_drill(
         metrics = spec.fn(int(seed), full)
     finally:
         _robot = None
-    label = (robot or builtin_robot()).label
-    return {"drill": name, "seed": int(seed), "params": full, "robot": label, **metrics}
+    used = robot or builtin_robot()
+    sensors = "on" if used.sensors.enabled else "off"
+    return {"drill": name, "seed": int(seed), "params": full, "robot": used.label, "sensors": sensors, **metrics}

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from dataclasses import replace
 
 from matches.commands.robot_args import add_robot_arguments, drill_robot
 
@@ -16,6 +17,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--param", action="append", default=[], metavar="KEY=VALUE", help="override a drill parameter (repeatable)"
     )
     p.add_argument("--json", metavar="FILE", help="also write the metrics to FILE (atomically)")
+    p.add_argument(
+        "--sensors",
+        choices=("on", "off"),
+        default="off",
+        help="off (default, as in matches): the simulator's exact readings; on: the robot's own noisy IMU "
+        'and encoders (a team file\'s [sensors] noise = "on")',
+    )
     add_robot_arguments(p, "the robot the drill runs (default: the built-in one)")
     p.set_defaults(func=run)
 
@@ -24,6 +32,8 @@ def run(args: argparse.Namespace) -> int:
     from matches.drills import parse_params, registry, run_drill
     from matches.recording.output_dir import prepare_file
     from matches.play.results import write_json_atomic
+    from gait.drills import builtin_robot
+    from robot_models.sensor_models import SensorNoise
 
     specs = registry()
     if args.name == "list":
@@ -36,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
     params = parse_params(specs[args.name], args.param)
     if args.json:  # before the drill runs: a --json that cannot be written is one clear error
         prepare_file(args.json, flag="--json")
-    robot = drill_robot(args) if args.robot or args.robot_config else None
+    robot = drill_robot(args) if args.robot or args.robot_config else builtin_robot()
+    robot = replace(robot, sensors=SensorNoise(enabled=args.sensors == "on"))
     result = run_drill(args.name, args.seed, params, robot=robot)
     text = json.dumps(result, indent=2, sort_keys=True)
     print(text)

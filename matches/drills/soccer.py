@@ -16,6 +16,7 @@ from matches.play import match as play  # run_match looked up at each call, neve
 from matches.play.match import MatchSetup
 from matches.referee import RefereeConfig
 from matches.play.team_file import TeamFile
+from gait.drills import drill_robot
 
 from . import drill
 
@@ -78,7 +79,7 @@ def score(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         seed=seed,
         perception=params["perception"],
         rerun=False,
-        home=TeamFile(robots=1),
+        home=TeamFile(robots=1, sensors=drill_robot().sensors),
         placements={"home": (RobotPlacement(2, float(x), float(y), yaw),)},
         ball_xy=(bx, by),
         fixed_roles={"home_2": "Attacker"},
@@ -107,8 +108,8 @@ def finish(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         seed=seed,
         perception=params["perception"],
         rerun=False,
-        home=TeamFile(robots=1),
-        away=TeamFile(robots=1),
+        home=TeamFile(robots=1, sensors=drill_robot().sensors),
+        away=TeamFile(robots=1, sensors=drill_robot().sensors),
         placements={"home": (RobotPlacement(2, x, y, yaw),), "away": (RobotPlacement(1, 4.1, 0.0, math.pi),)},
         ball_xy=(bx, by),
         fixed_roles={"home_2": "Attacker", "away_1": "Goalie"},
@@ -139,8 +140,8 @@ def avoid(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         seed=seed,
         perception=params["perception"],
         rerun=False,
-        home=TeamFile(robots=1),
-        away=TeamFile(robots=1, brain="stand"),
+        home=TeamFile(robots=1, sensors=drill_robot().sensors),
+        away=TeamFile(robots=1, brain="stand", sensors=drill_robot().sensors),
         placements={
             "home": (RobotPlacement(2, ax, ay, heading),),
             "away": (RobotPlacement(2, ox, oy, heading + math.pi),),

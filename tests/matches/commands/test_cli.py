@@ -116,3 +116,19 @@ def test_match_length_flags_halves_and_conflicts(tmp_path, capsys, monkeypatch):
         err = capsys.readouterr().err
         assert says in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert len(setups) == 3
+
+
+def test_a_drill_runs_with_the_robots_own_sensors_on_request_and_says_which(tmp_path):
+    import json
+
+    def walk(*flags):
+        out = tmp_path / f"walk{len(flags)}.json"
+        assert main(["drill", "walk", "--seed", "3", "--param", "duration=4", "--json", str(out), *flags]) == 0
+        return json.loads(out.read_text())
+
+    exact, noisy = walk(), walk("--sensors", "on")
+    assert exact["sensors"] == "off" and noisy["sensors"] == "on"
+    assert not exact["fell"] and not noisy["fell"]
+    # The gait's feedback reads the noisy IMU and encoders: the same seed walks a little differently.
+    assert exact["distance_m"] != noisy["distance_m"]
+    assert abs(exact["distance_m"] - noisy["distance_m"]) < 0.1
