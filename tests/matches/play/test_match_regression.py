@@ -230,36 +230,45 @@ def _score_against_stand_still(seed: int) -> dict:
     os.environ.setdefault("MUJOCO_GL", "egl")
     setup = MatchSetup(seconds=180, seed=seed, perception="camera", rerun=False, away=STAND)
     result = run_match(setup, stop_when=lambda runner: runner.referee.score["home"] > 0)
-    return {"seed": seed, "home": result["score"]["home"], "t": result["sim_seconds"]}
+    return {"seed": seed, "scored": result["score"]["home"] > 0, "t": result["sim_seconds"]}
 
 
-def test_our_team_scores_against_a_team_that_stands_still():
-    """>= 4 of 5 seeds score within 3 simulated minutes, camera perception (two processes).
+def _seeds_that_score(play, seeds: list[int], needed: int) -> list[dict]:
+    """`play(seed)` (a dict with "scored") for seeds in order, two at a time in processes of their
+    own (the CI box has two cores), until the verdict "at least `needed` score" is in.
 
-    Deterministic (same seeds, same results); docs/matches.md has the measured times. A seed's
-    match is started only while the ones in play could not decide the verdict by themselves:
-    when the first four all score, the fifth is never played.
+    Deterministic (same seeds, same results, whichever process plays which). A seed is started
+    only while the ones in play could not decide the verdict by themselves: when the first
+    `needed` all score, the rest are never played.
     """
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-    seeds, needed = list(range(1, 6)), 4
+    seeds = list(seeds)
     allowed_misses = len(seeds) - needed
-    outcomes, playing = [], set()
+    outcomes: list[dict] = []
+    playing: set = set()
     # spawn, not fork: this process already holds EGL contexts and rerun threads, which a forked
     # child inherits in a broken state (it hangs).
     with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as pool:
         while True:
-            scored = sum(o["home"] > 0 for o in outcomes)
+            scored = sum(o["scored"] for o in outcomes)
             undecided = scored < needed and len(outcomes) - scored <= allowed_misses
             while undecided and seeds and len(playing) < 2 and scored + len(playing) < needed:
-                playing.add(pool.submit(_score_against_stand_still, seeds.pop(0)))
+                playing.add(pool.submit(play, seeds.pop(0)))
             if not playing:
                 break
             done, playing = wait(playing, return_when=FIRST_COMPLETED)
             outcomes += [f.result() for f in done]
-    scored = [o for o in outcomes if o["home"] > 0]
-    assert len(scored) >= needed, sorted(outcomes, key=lambda o: o["seed"])
+    return sorted(outcomes, key=lambda o: o["seed"])
+
+
+def test_our_team_scores_against_a_team_that_stands_still():
+    """>= 4 of 5 seeds score within 3 simulated minutes, camera perception.
+
+    docs/matches.md has the measured times."""
+    outcomes = _seeds_that_score(_score_against_stand_still, list(range(1, 6)), 4)
+    assert sum(o["scored"] for o in outcomes) >= 4, outcomes
 
 
 @pytest.mark.parametrize("hz", [0.0, -5.0, 250.0, float("nan")])
@@ -295,13 +304,13 @@ def test_two_default_teams_do_not_pile_up():
 FINISH_SEEDS, FINISH_NEEDED = range(1, 13), 6
 
 
-def test_a_lone_attacker_scores_past_a_goalie_from_the_centre():
+def _finish(seed: int) -> dict:
     from matches.drills import run_drill
 
-    scored, missed = 0, 0
-    for seed in FINISH_SEEDS:
-        if scored >= FINISH_NEEDED or missed > len(FINISH_SEEDS) - FINISH_NEEDED:
-            break  # the verdict is in
-        result = run_drill("finish", seed, {"perception": "oracle"})
-        scored, missed = scored + result["scored"], missed + (not result["scored"])
-    assert scored >= FINISH_NEEDED, (scored, missed)
+    result = run_drill("finish", seed, {"perception": "oracle"})
+    return {"seed": seed, "scored": result["scored"], "t": result["time_to_goal_s"]}
+
+
+def test_a_lone_attacker_scores_past_a_goalie_from_the_centre():
+    outcomes = _seeds_that_score(_finish, list(FINISH_SEEDS), FINISH_NEEDED)
+    assert sum(o["scored"] for o in outcomes) >= FINISH_NEEDED, outcomes
