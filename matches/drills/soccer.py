@@ -20,6 +20,12 @@ from gait.drills import drill_robot
 
 from . import drill
 
+
+def _drill_team(brain: str = "soccer") -> TeamFile:
+    """A drill's one-robot team, with the sensors the drill runs (`hsm-soccer drill --sensors`)."""
+    return TeamFile(robots=1, brain=brain, sensors=drill_robot().sensors)
+
+
 #: The attacker "reaches" the ball when its trunk is this close to the ball centre.
 REACH_DISTANCE_M = 0.35
 
@@ -79,7 +85,7 @@ def score(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         seed=seed,
         perception=params["perception"],
         rerun=False,
-        home=TeamFile(robots=1, sensors=drill_robot().sensors),
+        home=_drill_team(),
         placements={"home": (RobotPlacement(2, float(x), float(y), yaw),)},
         ball_xy=(bx, by),
         fixed_roles={"home_2": "Attacker"},
@@ -108,8 +114,8 @@ def finish(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         seed=seed,
         perception=params["perception"],
         rerun=False,
-        home=TeamFile(robots=1, sensors=drill_robot().sensors),
-        away=TeamFile(robots=1, sensors=drill_robot().sensors),
+        home=_drill_team(),
+        away=_drill_team(),
         placements={"home": (RobotPlacement(2, x, y, yaw),), "away": (RobotPlacement(1, 4.1, 0.0, math.pi),)},
         ball_xy=(bx, by),
         fixed_roles={"home_2": "Attacker", "away_1": "Goalie"},
@@ -140,8 +146,8 @@ def avoid(seed: int, params: dict[str, Any]) -> dict[str, Any]:
         seed=seed,
         perception=params["perception"],
         rerun=False,
-        home=TeamFile(robots=1, sensors=drill_robot().sensors),
-        away=TeamFile(robots=1, brain="stand", sensors=drill_robot().sensors),
+        home=_drill_team(),
+        away=_drill_team(brain="stand"),
         placements={
             "home": (RobotPlacement(2, ax, ay, heading),),
             "away": (RobotPlacement(2, ox, oy, heading + math.pi),),

@@ -97,9 +97,8 @@ def test_drill_robot_with_fixed_role_plays_attacker_even_as_player_one():
         build_soccer_robot(role="Striker")
 
 
-def _goalie_sees(ball_field, velocity_field, t=0.0, robot=None):
+def _goalie_sees(ball_field, velocity_field):
     """Player 1 at its guard spot, PLAYING, seeing the ball at `ball_field` rolling at `velocity_field`."""
-    robot = robot or build_soccer_robot()
     pose = (-4.15, 0.0, 0.0)
     rel = (ball_field[0] - pose[0], ball_field[1] - pose[1])
     sensors = SoccerSensors(
@@ -115,14 +114,14 @@ def _goalie_sees(ball_field, velocity_field, t=0.0, robot=None):
             seconds_since_seen=0.0,
         ),
     )
-    return robot, robot.tick(sensors, t)
+    return build_soccer_robot().tick(sensors, 0.0)
 
 
 def test_the_goalie_blocks_a_shot_that_reaches_it_not_a_far_balls_velocity_noise():
     # A shot 1.2 m out at 1.2 m/s rolls ~1.4 m: it reaches the goalie's line.
-    _, cmd = _goalie_sees((-3.0, 0.3), (-1.2, 0.0))
+    cmd = _goalie_sees((-3.0, 0.3), (-1.2, 0.0))
     assert cmd.result.state_of("Goalie") == "Block"
     # A ball 5 m out whose estimate says 0.4 m/s toward the goal (the camera's range noise there)
     # would stop 4.8 m short: the goalie keeps guarding.
-    _, cmd = _goalie_sees((1.0, 0.3), (-0.4, 0.0))
+    cmd = _goalie_sees((1.0, 0.3), (-0.4, 0.0))
     assert cmd.result.state_of("Goalie") == "Guard"

@@ -263,12 +263,15 @@ def _seeds_that_score(play, seeds: list[int], needed: int) -> list[dict]:
     return sorted(outcomes, key=lambda o: o["seed"])
 
 
+STAND_STILL_SEEDS, STAND_STILL_NEEDED = range(1, 6), 4
+
+
 def test_our_team_scores_against_a_team_that_stands_still():
     """>= 4 of 5 seeds score within 3 simulated minutes, camera perception.
 
     docs/matches.md has the measured times."""
-    outcomes = _seeds_that_score(_score_against_stand_still, list(range(1, 6)), 4)
-    assert sum(o["scored"] for o in outcomes) >= 4, outcomes
+    outcomes = _seeds_that_score(_score_against_stand_still, list(STAND_STILL_SEEDS), STAND_STILL_NEEDED)
+    assert sum(o["scored"] for o in outcomes) >= STAND_STILL_NEEDED, outcomes
 
 
 @pytest.mark.parametrize("hz", [0.0, -5.0, 250.0, float("nan")])
