@@ -21,7 +21,7 @@ from collections.abc import Mapping
 
 from .geometry import Vec2, bearing
 from .sensors import SoccerSensors
-from .world import escape_aim_robot, goal_target_robot, open_aim_robot, shot_blocked
+from .world import escape_aim_robot, goal_target_robot, open_aim_robot, own_line_clearance, shot_blocked
 
 #: s: how long a pass decision outlives the last sight of the robot that blocked the shot.
 AIM_MEMORY_S = 4.0
@@ -72,6 +72,7 @@ class ShotAim:
 
     def __init__(self, p: Mapping[str, float], memory_s: float = AIM_MEMORY_S) -> None:
         self.corridor, self.reach = p["shot_corridor"], p["shot_check_range"]
+        self.own_line = {k: p[k] for k in ("own_line_m", "own_line_side_m", "own_line_out_deg")}
         self.memory_s = memory_s
         self._decisions: dict[str, _Decision] = {}
         self._tick: dict[str, tuple[float, Vec2, Aim]] = {}
@@ -89,6 +90,10 @@ class ShotAim:
         return aim
 
     def _decide(self, s: SoccerSensors, ball: Vec2, key: str) -> Aim:
+        out = own_line_clearance(s, self.own_line, ball)
+        if out is not None:  # a ball on our own goal line: out along it, whatever else is about
+            self._decisions.pop(key, None)
+            return Aim(out)
         fresh = fresh_aim(s, ball, self.corridor, self.reach)
         goal = goal_target_robot(s)
         now = s.now

@@ -23,6 +23,7 @@ from behaviors.engine.hysteresis import Hysteresis, Threshold
 
 from . import skills as sk
 from . import targets
+from .detour import clear_of_attacker
 from .geometry import norm, wrap
 from .sensors import SoccerSensors
 from .team_config import pick
@@ -406,7 +407,9 @@ def make_clear_ball(
 
 
 def make_supporter(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
-    walk = sk.make_walk_to_pose(p, "WalkToSupportPose", targets.support_pose, "supporter", "spacing", "roles")
+    walk = sk.make_walk_to_pose(
+        p, "WalkToSupportPose", targets.support_pose, "supporter", "spacing", "roles", detour=clear_of_attacker
+    )
     return Behavior(
         "Supporter",
         [
@@ -420,7 +423,9 @@ def make_supporter(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
 def make_defender(p: Mapping[str, Any], k: Skills, c: Conditions) -> Behavior:
     """Holds the line from the ball to our goal; never goes for the ball (that is the Attacker's,
     and the role assignment makes the defender the Attacker when it is the nearest)."""
-    walk = sk.make_walk_to_pose(p, "WalkToDefendPose", targets.defend_pose, "defender", "spacing", "roles")
+    walk = sk.make_walk_to_pose(
+        p, "WalkToDefendPose", targets.defend_pose, "defender", "spacing", "roles", detour=clear_of_attacker
+    )
     return Behavior(
         "Defender",
         [

@@ -21,10 +21,18 @@ from behaviors.engine.hysteresis import Hysteresis
 
 from .commands import HeadTarget
 from .aim import Aim, ShotAim, aim_of, fresh_aim
-from .geometry import Vec2, bearing, clamp, field_to_robot, norm, wrap
+from .geometry import Vec2, bearing, clamp, field_to_robot, norm, robot_to_field, wrap
 from .sensors import KickRegion, Obstacle, SoccerSensors
 from .team_config import pick
-from .world import ball_pinned_at_goal, ball_robot, goal_target_robot, open_aim_robot, own_ball_ok, robots_around
+from .world import (
+    ball_pinned_at_goal,
+    ball_robot,
+    goal_target_robot,
+    open_aim_robot,
+    own_ball_ok,
+    own_line_clearance,
+    robots_around,
+)
 
 HEAD_TRACK_PRIORITY = 2.0
 HEAD_LOOK_PRIORITY = 1.0
@@ -99,14 +107,20 @@ def approach_target(s: SoccerSensors, p: Mapping[str, float], ball: Vec2) -> Vec
     If the robot is between the ball and the goal the target swings to the side so it walks around
     the ball instead of pushing it toward its own goal.
     """
-    goal = goal_target_robot(s)
-    if goal is None or norm(ball) < p["close_enter"]:
+    if norm(ball) < p["close_enter"]:
         return ball
-    ux, uy = goal[0] - ball[0], goal[1] - ball[1]
-    L = math.hypot(ux, uy)
-    if L < 1e-6:
-        return ball
-    ux, uy = ux / L, uy / L
+    out = own_line_clearance(s, p, ball)
+    if out is not None:  # a ball on our own goal line: from where it is played out along the line
+        ux, uy = math.cos(out), math.sin(out)
+    else:
+        goal = goal_target_robot(s)
+        if goal is None:
+            return ball
+        ux, uy = goal[0] - ball[0], goal[1] - ball[1]
+        L = math.hypot(ux, uy)
+        if L < 1e-6:
+            return ball
+        ux, uy = ux / L, uy / L
     off = p["approach_offset"]
     tx, ty = ball[0] - off * ux, ball[1] - off * uy
     ahead = -(ball[0] * ux + ball[1] * uy)  # >0: robot is nearer the goal than the ball
@@ -258,6 +272,9 @@ def shot_aim(s: SoccerSensors, p: Mapping[str, Any], ball: Vec2) -> Aim:
     keeper = aim_of(p)
     if keeper is not None:
         return keeper(s, ball)
+    out = own_line_clearance(s, p, ball)
+    if out is not None:
+        return Aim(out)
     return fresh_aim(s, ball, p["shot_corridor"], p["shot_check_range"])
 
 
@@ -416,8 +433,30 @@ JAM_ANGLE = math.radians(50.0)
 
 
 def free_kicks(s: SoccerSensors, ball: Vec2) -> list:
-    """The kicks that do not drive the ball into a robot standing at it."""
-    return [k for k in s.kicks if not kick_jammed(s, ball, k)]
+    """The kicks that do not drive the ball into a robot standing at it, nor into our own goal."""
+    return [k for k in s.kicks if not kick_jammed(s, ball, k) and not into_own_goal(s, ball, k)]
+
+
+def into_own_goal(s: SoccerSensors, ball: Vec2, kick: KickRegion) -> bool:
+    """The kick, from where this robot believes it stands, would send the ball across our own goal
+    line between the posts (``OWN_GOAL_REACH`` times its measured distance, for the spread)."""
+    if s.pose.confidence <= 0:
+        return False
+    f = s.field
+    bx, by = robot_to_field(s.pose.pose_field, ball)
+    a = s.pose.yaw_field + kick.direction_robot
+    ex, ey = bx + OWN_GOAL_REACH * kick.distance * math.cos(a), by + OWN_GOAL_REACH * kick.distance * math.sin(a)
+    line = -f.half_length
+    if ex >= line or bx <= line:
+        return False
+    y = by + (ey - by) * (line - bx) / (ex - bx)
+    return abs(y) < f.goal_half_width + OWN_GOAL_MARGIN
+
+
+#: A kick's reach is checked to this many times its measured distance ...
+OWN_GOAL_REACH = 1.5
+#: ... and a ball crossing the line this near a post counts as going in.
+OWN_GOAL_MARGIN = 0.2
 
 
 def nearest_kick(ball: Vec2, kicks) -> KickRegion | None:
@@ -509,7 +548,10 @@ def team_ball_known(s: SoccerSensors, ctx: Any) -> bool:
 
 # --- poses -----------------------------------------------------------------------------------
 def walk_to_pose(s: SoccerSensors, ctx: Any) -> tuple | None:
-    """Walk to ``params['target'](s, ctx)`` (field pose); face the target yaw when close."""
+    """Walk to ``params['target'](s, ctx)`` (field pose); face the target yaw when close.
+
+    ``params['detour']`` (optional): ``(s, ctx, target_xy) -> xy``, the next point on the way
+    there (detour.py: round the Attacker's lane), followed while the robot is not yet close."""
     p = ctx.params
     target = p["target"](s, ctx)
     if target is None or s.pose.confidence <= 0:
@@ -517,6 +559,11 @@ def walk_to_pose(s: SoccerSensors, ctx: Any) -> tuple | None:
     tx, ty, tyaw = target
     rel = field_to_robot(s.pose.pose_field, (tx, ty))
     d = norm(rel)
+    way = p.get("detour")
+    if way is not None and d >= 0.6:
+        via = field_to_robot(s.pose.pose_field, way(s, ctx, (tx, ty)))
+        if norm((via[0] - rel[0], via[1] - rel[1])) > 1e-6:
+            return walk_to_point(p, via, bearing(via), p["walk_gain"])
     if d < p["tolerance"]:
         err = wrap(tyaw - s.pose.yaw_field)
         return limit_gait(p, 0.0, 0.0, p["turn_gain"] * err) if abs(err) > 0.1 else (0.0, 0.0, 0.0)
@@ -697,12 +744,23 @@ def make_search_ball(params: Mapping[str, Any], avoid: Behavior | None = None) -
 
 
 def make_walk_to_pose(
-    params: Mapping[str, Any], name: str, target: Callable[[SoccerSensors, Any], Any], *sections: str
+    params: Mapping[str, Any],
+    name: str,
+    target: Callable[[SoccerSensors, Any], Any],
+    *sections: str,
+    detour: Callable[[SoccerSensors, Any, Vec2], Vec2] | None = None,
 ) -> Behavior:
-    """Walk to ``target(s, ctx)``; ``sections``: the config sections the target function reads."""
+    """Walk to ``target(s, ctx)``; ``sections``: the config sections the target function reads;
+    ``detour``: the way there (None: straight)."""
+    extra = {"detour": detour} if detour is not None else {}
     return Behavior.leaf(
         name,
         {"gait": walk_to_pose},
-        params={**pick(params, "gait", "ball", *sections), "tolerance": params["tolerance"], "target": target},
+        params={
+            **pick(params, "gait", "ball", *sections),
+            "tolerance": params["tolerance"],
+            "target": target,
+            **extra,
+        },
         doc="Walk to a field pose",
     )

@@ -107,6 +107,33 @@ def goal_target_robot(s: SoccerSensors) -> Vec2 | None:
 NEAR_CLEARANCE = 0.1
 
 
+def own_line_clearance(s: SoccerSensors, p: Mapping[str, float], ball: Vec2) -> float | None:
+    """Where to play a ball lying on our own goal line (robot-frame direction, rad), or None.
+
+    A ball within ``own_line_m`` of our goal line, in front of the goal (``own_line_side_m`` past
+    either post), is played out along the line, away from the goal's middle and tilted
+    ``own_line_out_deg`` up-field. Lined up toward the opponents' goal, the robot had to get
+    between the ball and the line: it walked round the ball and pushed it in (both goals of ten
+    600 s default matches were the home goalie's, clearing a ball 0.1-0.2 m from its line).
+    """
+    if s.pose.confidence <= 0:
+        return None
+    bx, by = robot_to_field(s.pose.pose_field, ball)
+    f = s.field
+    if bx > -f.half_length + p["own_line_m"] or abs(by) > f.goal_half_width + p["own_line_side_m"]:
+        return None
+    if abs(by) >= OWN_LINE_MIDDLE_M:
+        side = 1.0 if by > 0 else -1.0
+    else:  # near the middle: away from the side the robot stands on, so it need not walk round
+        side = 1.0 if by >= s.pose.y_field else -1.0
+    out = side * (0.5 * math.pi - math.radians(p["own_line_out_deg"]))
+    return math.remainder(out - s.pose.yaw_field, math.tau)
+
+
+#: m: a ball this near the middle of our goal is cleared to the side away from the robot.
+OWN_LINE_MIDDLE_M = 0.15
+
+
 def shot_blocked(s: SoccerSensors, ball: Vec2, aim: Vec2, corridor: float, check_range: float) -> bool:
     """A seen robot stands in the ball's path to ``aim`` (robot frame), within ``check_range`` of the ball.
 
