@@ -202,6 +202,7 @@ class ParticleFilter:
         self.odometry_jumps = 0  # increments dropped as impossible (a gait odometry fault)
         self.step_budget = config.max_step_xy
         self.last_gate: GateResult | None = None
+        self._before_carry: tuple | None = None  # the cloud before a carry's search (not_carried)
         self.reset(initial, initial_std)
         self._line_map: LineMap | None = None
         posts = landmarks.all_posts()
@@ -589,8 +590,28 @@ class ParticleFilter:
     def carried(self) -> None:
         """The robot was carried by hand (its IMU felt a turn its gait did not make, robot_perception):
         it may be anywhere near, so search as a lost robot does, around the old estimate with the
-        heading the IMU gives."""
+        heading the IMU gives. The cloud before the search is kept for `not_carried`."""
+        self._before_carry = (
+            self.p.copy(),
+            self.w.copy(),
+            self.scale.copy(),
+            (self.lost_frames, self.wide_search, self.search_post_frames, self.searching),
+        )
         self._widen(self.config.carry_spread_theta)
+
+    @_moves_particles
+    def not_carried(self) -> None:
+        """The turn taken for a carry was the start of a fall: back to the cloud before the search
+        (the fall's own widening, `after_fall`, follows once the robot is up)."""
+        if self._before_carry is None:
+            return
+        self.p, self.w, self.scale, flags = self._before_carry
+        self.lost_frames, self.wide_search, self.search_post_frames, self.searching = flags
+        self._before_carry = None
+
+    def carry_confirmed(self) -> None:
+        """The robot stayed up after the carry's turn: the search stands; the old cloud is dropped."""
+        self._before_carry = None
 
     @_moves_particles
     def mirror(self) -> None:

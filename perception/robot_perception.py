@@ -41,6 +41,12 @@ UNSTEADY_TILT = math.radians(15.0)
 #: against a robot, wobbling: measured 0.77 rad/s planned, none made, in a camera match).
 CARRY_TURN_RAD = 0.9
 CARRY_LEAK_S = 2.0
+#: s: a carry's search starts at once, but is undone if the robot falls within this time of the
+#: turn. A robot that starts to fall turns too, before its fall detector calls the fall (a camera
+#: match with the robots' own sensors: a dribbler tipping over against an opponent was "carried"
+#: 0.6 s before it lay; its search settled 3.9 m off, in the wrong half, and it walked into its
+#: Attacker). The fall's own widening (after_fall) is the one a fall needs.
+CARRY_CONFIRM_S = 1.5
 
 
 class RobotPerception:
@@ -76,6 +82,7 @@ class RobotPerception:
         self._imu_turn = 0.0  # rad, leaking: see CARRY_TURN_RAD
         self._unexplained_turn = 0.0
         self.carries = 0  # times the robot was found carried
+        self._carry_felt_at: float | None = None  # the turn of a carry that a fall may still undo
         #: Optional stage timer (anything with `stage(name)` -> context manager, e.g.
         #: matches.play.profiler.StageTimer): times 'perception.render' and 'perception.detect'.
         self.timer = None
@@ -153,26 +160,37 @@ class RobotPerception:
     def _placed_by_hand(self) -> None:
         self._imu_yaw = None
         self._imu_turn = self._unexplained_turn = 0.0
+        self._carry_felt_at = None
         self.fall = FallDetector()
         self._yaw_upright = 0.0
 
     def _watch_for_a_carry(self, sim_time: float, imu_turn: float, gait_turn: float) -> None:
         """Sums the IMU's turn and the part of it the gait did not plan (leaking); when both pass
         CARRY_TURN_RAD the same way while the robot is upright (a fall turns it too, and has its
-        own widening), the filter searches around its old estimate. A real robot also feels being
-        lifted; this one only feels the turn."""
+        own widening), the filter searches around its old estimate; a fall within
+        ``CARRY_CONFIRM_S`` undoes that. A real robot also feels being lifted; this one only feels
+        the turn."""
         dt = max(0.0, sim_time - self.world.time)  # since the last tick (predict has not run yet)
         if self.fall.status is not FallStatus.UPRIGHT:
             self._imu_turn = self._unexplained_turn = 0.0
+            if self._carry_felt_at is not None:  # it was falling, not carried
+                self._carry_felt_at = None
+                self.carries -= 1
+                self.world.localization.not_carried()
             return
+        if self._carry_felt_at is not None and sim_time - self._carry_felt_at >= CARRY_CONFIRM_S:
+            self._carry_felt_at = None
+            self.world.localization.carry_confirmed()
         leak = math.exp(-dt / CARRY_LEAK_S)
         self._imu_turn = self._imu_turn * leak + imu_turn
         self._unexplained_turn = self._unexplained_turn * leak + (imu_turn - gait_turn)
         turned, unplanned = self._imu_turn, self._unexplained_turn
         if min(abs(turned), abs(unplanned)) > CARRY_TURN_RAD and turned * unplanned > 0:
             self._imu_turn = self._unexplained_turn = 0.0
-            self.carries += 1
-            self.world.localization.carried()
+            if self._carry_felt_at is None:  # (a second turn while one may be undone is the same carry)
+                self._carry_felt_at = sim_time
+                self.carries += 1
+                self.world.localization.carried()
 
     def _with_imu_turn(self, imu_quat, odometry: Odometry) -> Odometry:
         """The odometry with its dtheta replaced by the IMU's yaw change since the last tick."""

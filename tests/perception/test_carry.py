@@ -7,15 +7,17 @@ import mujoco
 import numpy as np
 
 from perception.field_model import FieldLandmarks
-from perception.robot_perception import CARRY_TURN_RAD, RobotPerception
+from perception.robot_perception import CARRY_CONFIRM_S, CARRY_TURN_RAD, RobotPerception
 from perception.world_model import Odometry
 from robot_models.bench import RobotBench
+from robot_models.fall import FallStatus
 
 
-def _turn_robot(bench: RobotBench, yaw: float) -> None:
-    """Turn the standing robot about the vertical by `yaw` in one step (a hand, not a gait)."""
+def _turn_robot(bench: RobotBench, yaw: float, axis: tuple[float, float, float] = (0.0, 0.0, 1.0)) -> None:
+    """Turn the standing robot about ``axis`` (world; the vertical) by `yaw` in one step (a hand, not a gait)."""
     q = bench.data.qpos[bench.root_qadr + 3 : bench.root_qadr + 7].copy()
-    turn = np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+    s = math.sin(yaw / 2)
+    turn = np.array([math.cos(yaw / 2), axis[0] * s, axis[1] * s, axis[2] * s])
     out = np.zeros(4)
     mujoco.mju_mulQuat(out, turn, q)
     bench.data.qpos[bench.root_qadr + 3 : bench.root_qadr + 7] = out
@@ -38,6 +40,11 @@ def test_a_turn_the_gait_did_not_make_is_a_carry_and_the_filter_searches():
     t += 0.01
     perception.step(bench.data, t, Odometry())
     assert perception.carries == 1 and perception.world.localization.searching
+    # Still up CARRY_CONFIRM_S later: the search stands (a fall before then would undo it).
+    for _ in range(int(CARRY_CONFIRM_S / 0.01) + 10):
+        t += 0.01
+        perception.step(bench.data, t, Odometry())
+    assert perception.carries == 1
     pose = perception.world.pose()
     assert abs(math.remainder(pose.theta - math.pi / 2, 2 * math.pi)) < 0.3  # the IMU's heading
 
@@ -65,3 +72,28 @@ def test_a_planned_turn_the_robot_did_not_make_is_no_carry():
         t += 0.01
         perception.step(bench.data, t, Odometry(0.0, 0.0, -0.008))
     assert perception.carries == 0 and not perception.world.localization.searching
+
+
+def test_a_turn_that_ends_in_a_fall_is_no_carry():
+    """A dribbler tipping over against an opponent turned 1 rad, unplanned, 0.6 s before its fall
+    detector called the fall (a camera match): taken for a carry, its search settled 3.9 m off."""
+    bench = RobotBench()
+    perception = _perception(bench)
+    t = 0.0
+    for _ in range(5):
+        t += 0.01
+        perception.step(bench.data, t, Odometry())
+    before = perception.world.pose()
+    _turn_robot(bench, 1.2)  # the twist as it starts to go over ...
+    for _ in range(30):
+        t += 0.01
+        perception.step(bench.data, t, Odometry())
+    assert perception.carries == 1 and perception.world.localization.searching  # taken for a carry ...
+    _turn_robot(bench, math.pi / 2, axis=(1.0, 0.0, 0.0))  # ... but it goes down on its side
+    for _ in range(300):  # 3 s: down, and long past CARRY_CONFIRM_S
+        t += 0.01
+        perception.step(bench.data, t, Odometry())
+    assert perception.fall.status is not FallStatus.UPRIGHT
+    assert perception.carries == 0 and not perception.world.localization.searching
+    after = perception.world.pose()
+    assert math.hypot(after.x - before.x, after.y - before.y) < 0.05  # the cloud from before the turn
