@@ -18,8 +18,9 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from .geometry import Vec2, clamp
+from .geometry import Vec2, distance_to_segment
 from .sensors import SoccerSensors
+from .targets import away_from_segment
 from .world import ball_field, fresh_teammates
 
 #: m: how far ahead the heading is checked (and where the waypoint is put along it).
@@ -29,13 +30,6 @@ DETOUR_STEP_RAD = math.radians(10.0)
 DETOUR_MAX_RAD = math.radians(130.0)
 #: m between checked points along a heading.
 CHECK_STEP_M = 0.1
-
-
-def distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> float:
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    L2 = dx * dx + dy * dy
-    u = 0.0 if L2 < 1e-12 else clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / L2, 0.0, 1.0)
-    return math.hypot(p[0] - a[0] - u * dx, p[1] - a[1] - u * dy)
 
 
 def _stays_out(me: Vec2, heading: float, length: float, a: Vec2, b: Vec2, clearance: float) -> bool:
@@ -63,7 +57,7 @@ def around_lane(me: Vec2, target: Vec2, attacker: Vec2, ball: Vec2, clearance: f
         # Inside the lane: no point of the way may be deeper in than here; step out if it would be.
         if _stays_out(me, direct, min(d, LOOK_AHEAD_M), attacker, ball, here - 1e-6):
             return target
-        return _step_out(me, attacker, ball, clearance)
+        return away_from_segment(*me, attacker, ball, clearance + 0.1, prefer=1.0)
     if _stays_out(me, direct, min(d, LOOK_AHEAD_M), attacker, ball, clearance):
         return target
     length = min(d, LOOK_AHEAD_M)
@@ -80,20 +74,6 @@ def around_lane(me: Vec2, target: Vec2, attacker: Vec2, ball: Vec2, clearance: f
             return (me[0] + math.cos(h) * LOOK_AHEAD_M, me[1] + math.sin(h) * LOOK_AHEAD_M)
         k += 1
     return target  # boxed in: AvoidObstacle and the brake are all there is
-
-
-def _step_out(me: Vec2, a: Vec2, b: Vec2, clearance: float) -> Vec2:
-    """The nearest point ``clearance`` from the segment a-b, straight out from it through ``me``."""
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    L2 = dx * dx + dy * dy
-    u = 0.0 if L2 < 1e-12 else clamp(((me[0] - a[0]) * dx + (me[1] - a[1]) * dy) / L2, 0.0, 1.0)
-    cx, cy = a[0] + u * dx, a[1] + u * dy
-    ox, oy = me[0] - cx, me[1] - cy
-    r = math.hypot(ox, oy)
-    if r < 1e-6:  # on the line itself: either side; the left of a -> b
-        L = math.sqrt(L2) if L2 > 1e-12 else 1.0
-        ox, oy, r = -dy / L, dx / L, 1.0
-    return (cx + ox / r * (clearance + 0.1), cy + oy / r * (clearance + 0.1))
 
 
 def clear_of_attacker(s: SoccerSensors, ctx: Any, target: Vec2) -> Vec2:

@@ -40,3 +40,16 @@ def bearing(p: Vec2) -> float:
 
 def norm(p: Vec2) -> float:
     return math.hypot(p[0], p[1])
+
+
+def closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2:
+    """The point of the segment a-b nearest to ``p`` (``a`` itself for a segment of no length)."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    L2 = dx * dx + dy * dy
+    u = 0.0 if L2 < 1e-12 else clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / L2, 0.0, 1.0)
+    return (a[0] + u * dx, a[1] + u * dy)
+
+
+def distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> float:
+    c = closest_on_segment(p, a, b)
+    return math.hypot(p[0] - c[0], p[1] - c[1])

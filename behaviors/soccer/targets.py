@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from .geometry import Vec2, clamp
+from .geometry import Vec2, clamp, closest_on_segment
 from .sensors import SoccerSensors
 from .world import ball_field, fresh_teammates
 
@@ -50,8 +50,9 @@ def _at_least(x: float, y: float, c: Vec2, r: float, away: Vec2) -> Vec2:
     return (c[0] + dx / d * r, c[1] + dy / d * r)
 
 
-def _away_from_segment(x: float, y: float, a: Vec2, b: Vec2, clearance: float, prefer: float) -> Vec2:
-    """(x, y) moved sideways until it is ``clearance`` from the segment a-b (unchanged if it is).
+def away_from_segment(x: float, y: float, a: Vec2, b: Vec2, clearance: float, prefer: float) -> Vec2:
+    """(x, y) moved straight out from the segment a-b until it is ``clearance`` from it (unchanged
+    if it is).
 
     ``prefer``: +1 or -1, the side of a->b to move to when the point lies on the line itself.
     """
@@ -59,8 +60,7 @@ def _away_from_segment(x: float, y: float, a: Vec2, b: Vec2, clearance: float, p
     L2 = dx * dx + dy * dy
     if L2 < 1e-9:
         return (x, y)
-    u = clamp(((x - a[0]) * dx + (y - a[1]) * dy) / L2, 0.0, 1.0)
-    cx, cy = a[0] + u * dx, a[1] + u * dy
+    cx, cy = closest_on_segment((x, y), a, b)
     ox, oy = x - cx, y - cy
     d = math.hypot(ox, oy)
     if d >= clearance:
@@ -84,7 +84,7 @@ def keep_clear(s: SoccerSensors, ctx: Any, x: float, y: float, ball: Vec2 | None
     if ball is not None:
         for m in mates:
             if m.role == "Attacker":
-                x, y = _away_from_segment(x, y, m.pose_field[:2], ball, p["lane_clearance"], side)
+                x, y = away_from_segment(x, y, m.pose_field[:2], ball, p["lane_clearance"], side)
         x, y = _at_least(x, y, ball, p["ball_clearance"], (-1.0, 0.0))
     for m in mates:
         x, y = _at_least(x, y, m.pose_field[:2], p["teammate_spacing"], (0.0, side))

@@ -6,7 +6,8 @@ import pytest
 
 from behaviors.soccer import BallBelief, GameInfo, MotionInfo, PoseBelief, RobotId, SoccerSensors, TeammateInfo
 from behaviors.soccer import build_soccer_robot
-from behaviors.soccer.detour import around_lane, distance_to_segment
+from behaviors.soccer.detour import around_lane
+from behaviors.soccer.geometry import distance_to_segment
 from behaviors.soccer.geometry import field_to_robot, wrap
 
 # Seed 2 of session 22's own-sensor matches, in the away team's field frame: the ball near its
