@@ -31,6 +31,11 @@ G = 9.81
 #: (start jitter, ball offsets), so they stay as they were.
 SENSOR_STREAM = 17
 
+#: A change of the true orientation between two reads this much larger (rad) than the true rate
+#: explains is a move by hand. A falling robot's rate changes within a tick by far less; a hand
+#: move is a teleport of tenths of a radian and more.
+HAND_TURN_RAD = 0.1
+
 
 @dataclass(frozen=True)
 class ImuNoise:
@@ -68,9 +73,12 @@ class SensorNoise:
     enabled: bool = True
     imu: ImuNoise = field(default_factory=ImuNoise)
     encoders: EncoderModel = field(default_factory=EncoderModel)
-    #: Complementary filter gain (1/s): how fast the accelerometer pulls the tilt back. 1/s
-    #: settles a tilt error in a few seconds and keeps a step's accelerations from tipping it.
-    filter_gain: float = 1.0
+    #: Complementary filter gain (1/s): how fast the accelerometer pulls the tilt back. A walking
+    #: trunk's accelerations are often near 1 g in size but not in direction, and at 1/s they
+    #: tipped the estimate 0.8 deg (median; p99 2.5 deg) off the truth while walking, which moves
+    #: a ball seen 1 m away by 4 cm; 0.05/s (a 20 s time constant) keeps it at 0.2 deg (p99 0.6),
+    #: and the gyro's bias (0.01 deg/s) leaves 0.2 deg at most (bench probe, three seeds).
+    filter_gain: float = 0.05
     #: Accelerations this far from 1 g (m/s^2) are not trusted for the tilt (steps, impacts).
     #: 2 m/s^2 let a side-step's sway tilt the estimate, and the ankle feedback with it: 1 of 10
     #: side-step drills fell (0 with ideal sensors); at 0.5, 0 of 10, every drill as with ideal ones.
@@ -106,18 +114,29 @@ class OnRobotSensors:
         self.gyro_bias = rng.normal(0.0, imu.gyro_bias_initial, 3)
         self.accel_bias = rng.normal(0.0, imu.accel_bias, 3)
         self.filter: OrientationFilter | None = None
+        self._last_true: np.ndarray | None = None
         delay = int(round(config.encoders.latency_s / dt))
         self._encoders: deque[np.ndarray] = deque(maxlen=delay + 1)
 
-    def carried(self, yaw: float) -> None:
-        """The robot was lifted and turned by `yaw` (rad, about the vertical) between two reads,
-        by a hand the simulation moves in one step, too fast for any rate: the gyro would have
-        measured that turn, so the orientation estimate turns with it."""
-        if self.filter is not None:
-            turn = np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
-            q = np.zeros(4)
-            mujoco.mju_mulQuat(q, turn, self.filter.q)
-            self.filter.q = q / np.linalg.norm(q)
+    def _moved_by_hand(self, true: Proprioception) -> None:
+        """A robot placed by hand (the referee's re-entry, a drill laying it down, a kidnap) is
+        moved by the simulation in one step, which MuJoCo's gyro never sees. A real gyro would
+        have measured that turn, so the estimate turns by it: the part of the true orientation's
+        change since the last read that the true angular rate does not explain."""
+        last, q = self._last_true, np.asarray(true.imu_quat, dtype=float)
+        self._last_true = q.copy()
+        if last is None or self.filter is None:
+            return
+        predicted = last.copy()
+        mujoco.mju_quatIntegrate(predicted, np.asarray(true.imu_gyro, dtype=float), self.dt)
+        hand, inverse = np.zeros(4), np.zeros(4)
+        mujoco.mju_negQuat(inverse, predicted)
+        mujoco.mju_mulQuat(hand, q / np.linalg.norm(q), inverse)  # world frame: q = hand * predicted
+        if 2.0 * math.acos(min(1.0, abs(float(hand[0])))) < HAND_TURN_RAD:
+            return
+        moved = np.zeros(4)
+        mujoco.mju_mulQuat(moved, hand, self.filter.q)
+        self.filter.q = moved / np.linalg.norm(moved)
 
     def read(self, true: Proprioception) -> Proprioception:
         if not self.config.enabled:
@@ -128,6 +147,7 @@ class OnRobotSensors:
         accel = true.imu_accel + self.accel_bias + self.rng.normal(0.0, imu.accel_noise_density / math.sqrt(dt), 3)
         if self.filter is None:  # boots aligned with the world: only the heading's drift matters
             self.filter = OrientationFilter(true.imu_quat, self.config.filter_gain, self.config.accel_trust)
+        self._moved_by_hand(true)
         quat = self.filter.update(gyro, accel, dt)
         step = 2.0 * math.pi / self.config.encoders.ticks_per_turn
         self._encoders.append(np.round(np.asarray(true.joint_pos) / step) * step)

@@ -194,9 +194,9 @@ class _Hook:
             return False
         runner.place_robot(slot, x, y, here.yaw + turn)
         if slot.agent is not None:
-            slot.agent.reset_after_placement()  # the legs are set down standing; the filter is told nothing
-            if slot.agent.sensors is not None:  # but the gyro felt the turn, as a real one would
-                slot.agent.sensors.carried(turn)
+            # The legs are set down standing; the filter is told nothing (the robot's own gyro
+            # feels the turn: OnRobotSensors sees the move by hand).
+            slot.agent.reset_after_placement()
         runner.after_placements()
         self.out.kidnaps.append(_Kidnap(name, t))
         return True

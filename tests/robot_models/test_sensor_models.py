@@ -60,3 +60,34 @@ def test_encoders_read_whole_ticks_one_control_period_late():
     for i in (1, 2, 3):
         assert np.all(np.abs(seen[i] - 0.1 * (i - 1)) <= tick / 2 + 1e-12)  # the previous tick's angle
         assert np.allclose(seen[i] / tick, np.round(seen[i] / tick))
+
+
+def _about(axis: tuple[float, float, float], angle: float) -> np.ndarray:
+    c, s = math.cos(angle / 2), math.sin(angle / 2)
+    return np.array([c, s * axis[0], s * axis[1], s * axis[2]])
+
+
+def test_a_move_by_hand_turns_the_estimate_as_a_real_gyro_would_have():
+    """The simulation places a robot in one step (a penalty's re-entry, a drill laying it down, a
+    kidnap), which MuJoCo's gyro never sees; the robot's estimate must follow at once, or with a
+    slow filter it would believe itself lying (or upright) for tens of seconds."""
+    sensors = OnRobotSensors(SensorNoise(), np.random.default_rng(0))
+    for i in range(50):
+        sensors.read(Proprioception(time=0.01 * i))
+    lying = _about((0.0, 1.0, 0.0), math.pi / 2)  # laid on its front by hand
+    seen = sensors.read(Proprioception(time=0.5, imu_quat=lying))
+    assert math.degrees(seen.tilt()) == pytest.approx(90.0, abs=1.0)
+    turned = _about((0.0, 0.0, 1.0), 1.5)  # set down upright again, turned
+    seen = sensors.read(Proprioception(time=0.51, imu_quat=turned))
+    assert math.degrees(seen.tilt()) < 1.0
+    assert imu_yaw(seen.imu_quat) == pytest.approx(1.5, abs=0.02)
+
+
+def test_a_turn_the_gyro_measures_is_not_counted_twice():
+    sensors = OnRobotSensors(SensorNoise(), np.random.default_rng(1))
+    rate, q = 3.0, np.array([1.0, 0.0, 0.0, 0.0])  # 3 rad/s about z, 1 s: a fast turn, not a hand
+    for i in range(101):
+        yaw = rate * 0.01 * i
+        q = _about((0.0, 0.0, 1.0), yaw)
+        seen = sensors.read(Proprioception(time=0.01 * i, imu_quat=q, imu_gyro=np.array([0.0, 0.0, rate])))
+    assert math.remainder(imu_yaw(seen.imu_quat) - 3.0, 2 * math.pi) == pytest.approx(0.0, abs=0.05)
