@@ -94,9 +94,9 @@ class DrillRobot:
     model: RobotModel
     config: ManagerConfig
     label: str
-    #: Exact by default, as in matches (matches/play/team_file.py); `hsm-soccer drill --sensors on`
-    #: gives the robot its own noisy IMU and encoders (robot_models/sensor_models.py).
-    sensors: SensorNoise = field(default_factory=lambda: SensorNoise(enabled=False))
+    #: The robot's own noisy IMU and encoders by default, as in matches (robot_models/sensor_models.py,
+    #: matches/play/team_file.py); `hsm-soccer drill --sensors off` gives the exact readings.
+    sensors: SensorNoise = field(default_factory=SensorNoise)
 
 
 def builtin_robot() -> DrillRobot:

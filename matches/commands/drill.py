@@ -20,9 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--sensors",
         choices=("on", "off"),
-        default="off",
-        help="off (default, as in matches): the simulator's exact readings; on: the robot's own noisy IMU "
-        'and encoders (a team file\'s [sensors] noise = "on")',
+        default="on",
+        help="on (default, as in matches): the robot's own noisy IMU and encoders; off: the simulator's "
+        'exact readings (a team file\'s [sensors] noise = "off")',
     )
     add_robot_arguments(p, "the robot the drill runs (default: the built-in one)")
     p.set_defaults(func=run)

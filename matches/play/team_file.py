@@ -5,8 +5,8 @@
 robots = 3            # 1..4
 brain = "soccer"      # "soccer": the behavior HSM; "stand": robots that stand still (a baseline)
 
-[sensors]             # "on": the robot's own noisy sensors (robot_models/sensor_models.py)
-noise = "off"         # "off" (default): the simulator's exact readings
+[sensors]             # "on" (default): the robot's own noisy sensors (robot_models/sensor_models.py)
+noise = "off"         # "off": the simulator's exact readings
 
 [robot]               # the team's robot (matches/play/robot_section.py); left out: the built-in one
 model = "kid_description/urdf/robot.urdf"
@@ -41,7 +41,7 @@ class TeamFile:
     behavior: TeamConfig = field(default_factory=TeamConfig)
     robot: RobotSection = field(default_factory=RobotSection)
     #: Off by default: with them on, default matches fell more (docs/matches.md, 5 seeds).
-    sensors: SensorNoise = field(default_factory=lambda: SensorNoise(enabled=False))
+    sensors: SensorNoise = field(default_factory=SensorNoise)
     source: str = "default"
     raw: dict = field(default_factory=dict)
 
@@ -83,7 +83,7 @@ def _check_speeds_within_the_walk(gait: GaitSection, walk: GaitLimits, source: s
 def _sensors(table: Any, path: str) -> SensorNoise:
     if not isinstance(table, dict) or set(table) - {"noise"}:
         raise ValueError(f'{path}: [sensors] takes one key, noise = "on" or "off"')
-    noise = table.get("noise", "off")
+    noise = table.get("noise", "on")
     if noise not in ("on", "off"):
         raise ValueError(f'{path}: [sensors] noise must be "on" or "off", got {noise!r}')
     return SensorNoise(enabled=noise == "on")

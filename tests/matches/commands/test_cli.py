@@ -118,7 +118,7 @@ def test_match_length_flags_halves_and_conflicts(tmp_path, capsys, monkeypatch):
     assert len(setups) == 3
 
 
-def test_a_drill_runs_with_the_robots_own_sensors_on_request_and_says_which(tmp_path):
+def test_a_drill_runs_with_the_robots_own_sensors_unless_asked_off_and_says_which(tmp_path):
     import json
 
     def walk(*flags):
@@ -126,7 +126,7 @@ def test_a_drill_runs_with_the_robots_own_sensors_on_request_and_says_which(tmp_
         assert main(["drill", "walk", "--seed", "3", "--param", "duration=4", "--json", str(out), *flags]) == 0
         return json.loads(out.read_text())
 
-    exact, noisy = walk(), walk("--sensors", "on")
+    exact, noisy = walk("--sensors", "off"), walk()
     assert exact["sensors"] == "off" and noisy["sensors"] == "on"
     assert not exact["fell"] and not noisy["fell"]
     # The gait's feedback reads the noisy IMU and encoders: the same seed walks a little differently.

@@ -67,11 +67,14 @@ def test_a_robot_camera_s_resolution_sets_its_aspect_and_a_conflicting_aspect_is
         load_team_file(str(team)).robot.camera_spec()
 
 
-def test_a_team_s_sensors_are_exact_unless_it_says_on(tmp_path):
-    assert not load_team_file(None).sensors.enabled and load_team_file(None).describe()["sensors"] == "off"
+def test_a_team_s_sensors_are_its_own_unless_it_says_off(tmp_path):
+    assert load_team_file(None).sensors.enabled and load_team_file(None).describe()["sensors"] == "on"
     team = tmp_path / "team.toml"
-    team.write_text('[sensors]\nnoise = "on"\n')
+    team.write_text("[lineup]\nrobots = 3\n")
     assert load_team_file(str(team)).sensors.enabled
+    team.write_text('[sensors]\nnoise = "off"\n')
+    assert not load_team_file(str(team)).sensors.enabled
+    assert load_team_file(str(team)).describe()["sensors"] == "off"
     team.write_text('[sensors]\nnoise = "some"\n')
     with pytest.raises(ValueError, match=r'\[sensors\] noise must be "on" or "off"'):
         load_team_file(str(team))
