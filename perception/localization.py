@@ -600,12 +600,14 @@ class ParticleFilter:
         self._widen(self.config.carry_spread_theta)
 
     @_moves_particles
-    def not_carried(self) -> None:
-        """The turn taken for a carry was the start of a fall: back to the cloud before the search
-        (the fall's own widening, `after_fall`, follows once the robot is up)."""
+    def not_carried(self, turned: float = 0.0) -> None:
+        """The turn taken for a carry was the start of a fall: back to the cloud before the search,
+        turned by what the IMU measured since (``turned``, rad; the fall's own widening,
+        `after_fall`, follows once the robot is up)."""
         if self._before_carry is None:
             return
         self.p, self.w, self.scale, flags = self._before_carry
+        self.p[:, 2] = wrap(self.p[:, 2] + turned)
         self.lost_frames, self.wide_search, self.search_post_frames, self.searching = flags
         self._before_carry = None
 

@@ -47,6 +47,11 @@ CARRY_LEAK_S = 2.0
 #: 0.6 s before it lay; its search settled 3.9 m off, in the wrong half, and it walked into its
 #: Attacker). The fall's own widening (after_fall) is the one a fall needs.
 CARRY_CONFIRM_S = 1.5
+#: rad/s about the vertical: no fall turns the trunk this fast (a fall's twist is a few rad/s); a
+#: turn faster than this within one tick is a hand's, and its carry is not undone by a fall after
+#: it (the localization eval's kidnap: 90 deg in one step; the robot set down then fell 1 s
+#: later, and the undo put it back 2 m off, where it stayed for the rest of the eval).
+HAND_YAW_RATE = 20.0
 
 
 class RobotPerception:
@@ -83,6 +88,7 @@ class RobotPerception:
         self._unexplained_turn = 0.0
         self.carries = 0  # times the robot was found carried
         self._carry_felt_at: float | None = None  # the turn of a carry that a fall may still undo
+        self._yaw_at_carry = 0.0  # the IMU's yaw that the cloud kept for that undo has
         #: Optional stage timer (anything with `stage(name)` -> context manager, e.g.
         #: matches.play.profiler.StageTimer): times 'perception.render' and 'perception.detect'.
         self.timer = None
@@ -161,6 +167,7 @@ class RobotPerception:
         self._imu_yaw = None
         self._imu_turn = self._unexplained_turn = 0.0
         self._carry_felt_at = None
+        self._yaw_at_carry = 0.0
         self.fall = FallDetector()
         self._yaw_upright = 0.0
 
@@ -176,7 +183,10 @@ class RobotPerception:
             if self._carry_felt_at is not None:  # it was falling, not carried
                 self._carry_felt_at = None
                 self.carries -= 1
-                self.world.localization.not_carried()
+                # Back to the cloud from before the search, turned as the IMU turned since (this
+                # tick's turn is still to come, in predict): a kidnap's turn, or the fall's, is real.
+                turned = 0.0 if self._imu_yaw is None else self._imu_yaw - imu_turn - self._yaw_at_carry
+                self.world.localization.not_carried(math.remainder(turned, 2 * math.pi))
             return
         if self._carry_felt_at is not None and sim_time - self._carry_felt_at >= CARRY_CONFIRM_S:
             self._carry_felt_at = None
@@ -189,8 +199,12 @@ class RobotPerception:
             self._imu_turn = self._unexplained_turn = 0.0
             if self._carry_felt_at is None:  # (a second turn while one may be undone is the same carry)
                 self._carry_felt_at = sim_time
+                self._yaw_at_carry = (self._imu_yaw or 0.0) - imu_turn  # the heading the kept cloud has
                 self.carries += 1
                 self.world.localization.carried()
+                if dt > 0 and abs(imu_turn) > HAND_YAW_RATE * dt:
+                    self._carry_felt_at = None
+                    self.world.localization.carry_confirmed()
 
     def _with_imu_turn(self, imu_quat, odometry: Odometry) -> Odometry:
         """The odometry with its dtheta replaced by the IMU's yaw change since the last tick."""
