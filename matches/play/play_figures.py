@@ -6,6 +6,11 @@ and the robots' own outputs (who started a kick); `play_figures` turns it and th
 per-team counts into result.json's `play` section. Tournament and ablation summaries average
 these per-match figures with 95 % intervals.
 
+A kick's *gain* is how far it moved the ball toward the goal its team attacks: from the kick's
+start until ``KICK_GAIN_S`` later, or until another robot touches the ball or the referee places
+it. A kick whose gain is below ``-KICK_BACK_M`` went *back*, toward the kicker's own goal. The
+mean gain per kick and the share of kicks that went back say whether kicks move play forward.
+
 A *shot* is a kick whose ball path crosses the attacked goal line between the posts: while the
 kicker is the last robot to have touched the ball, the ball's straight rolling path (its stopping
 distance from the rolling deceleration below) reaches the goal mouth, or the ball crosses it. The
@@ -34,6 +39,11 @@ PATH_MARGIN = 1.1
 SHOT_WINDOW_S = 6.0
 #: Below this speed the ball is not rolling anywhere.
 ROLLING_SPEED = 0.1
+#: A kick's gain is measured this long after it starts: the ball is struck about 1.25 s into
+#: the kick and a 1 m kick rolls for about 2 s.
+KICK_GAIN_S = 4.0
+#: A kick that moved the ball this far toward the kicker's own goal went back.
+KICK_BACK_M = 0.2
 
 
 def per_ten_minutes(count: float, playing_s: float) -> float | None:
@@ -80,6 +90,14 @@ def path_reaches_goal(
 
 
 @dataclass
+class _Gain:
+    robot: str
+    attack_sign: float
+    start_x: float
+    until: float
+
+
+@dataclass
 class PlayTracker:
     """Shots, idle ball and PLAYING time, tick by tick."""
 
@@ -90,7 +108,11 @@ class PlayTracker:
     shots: dict[str, int] = field(default_factory=dict)
     #: Each shot as it was counted: {"t", "team", "robot"} (result.json "shot_events", highlights).
     shot_events: list[dict] = field(default_factory=list)
+    #: Each finished kick's gain (m toward the goal its team attacks), in order.
+    kick_gains: list[float] = field(default_factory=list)
     _kicks: list[_Kick] = field(default_factory=list)
+    _gains: list[_Gain] = field(default_factory=list)
+    _last_ball: tuple[float, float] | None = None
     _last_touch_t: float | None = None
     _last_toucher: str | None = None
 
@@ -109,6 +131,7 @@ class PlayTracker:
         """`kicks_started`: (robot, team, attack sign) of each kick that began this tick;
         `restarted`: the referee placed the ball this tick (a goal, an out, a dropped ball);
         `ball_spin`: the ball's angular velocity (world frame), None for a ball known to roll."""
+        self._track_gains(t, ball, touching, kicks_started, restarted)
         if touching:
             self._last_touch_t = t
             self._last_toucher = sorted(touching)[-1] if self._last_toucher not in touching else self._last_toucher
@@ -139,6 +162,29 @@ class PlayTracker:
                 continue
             kept.append(k)
         self._kicks = kept
+
+    def _track_gains(
+        self,
+        t: float,
+        ball: tuple[float, float],
+        touching: set[str],
+        kicks_started: list[tuple[str, str, float]],
+        restarted: bool,
+    ) -> None:
+        """Ends the gains of kicks whose time is up, whose ball another robot touched, or whose ball
+        the referee placed (at the ball's last position before the placement), then starts new ones."""
+        last = self._last_ball if restarted and self._last_ball is not None else ball
+        open_gains = []
+        for g in self._gains:
+            if restarted or t >= g.until or (touching and g.robot not in touching):
+                self.kick_gains.append(g.attack_sign * (last[0] - g.start_x))
+            else:
+                open_gains.append(g)
+        self._gains = open_gains
+        for robot, _team, sign in kicks_started:
+            self._gains = [g for g in self._gains if g.robot != robot]
+            self._gains.append(_Gain(robot, sign, ball[0], t + KICK_GAIN_S))
+        self._last_ball = ball
 
 
 def play_figures(
@@ -190,8 +236,14 @@ def play_figures(
         "teammate_contacts_per_team_per_10min": per_ten_minutes(teammate / max(1, len(teams)), p),
         "opponent_contacts_per_10min": per_ten_minutes(opponent, p),
         "idle_ball_share": round(tracker.idle_s / p, 4) if p > 0 else None,
+        "ball_gain_per_kick_m": _mean(tracker.kick_gains),
+        "kicks_back_share": _mean([1.0 if g < -KICK_BACK_M else 0.0 for g in tracker.kick_gains]),
         "teams": per_team,
     }
+
+
+def _mean(values: list[float]) -> float | None:
+    return round(sum(values) / len(values), 3) if values else None
 
 
 #: The per-match figures of `play` that tournament and ablation summaries average (key: label).
@@ -204,6 +256,13 @@ SUMMARY_FIGURES = {
     "teammate_contacts_per_team_per_10min": "teammate contacts per team per 10 min",
     "opponent_contacts_per_10min": "opponent contacts per 10 min",
     "idle_ball_share": "idle-ball share of PLAYING",
+    "ball_gain_per_kick_m": "ball gain toward the attacked goal per kick",
+    "kicks_back_share": "share of kicks that sent the ball back",
 }
 #: Units of the figures that are not a rate per 10 minutes of PLAYING.
-PLAY_UNITS = {"fallen_penalties": "penalties", "idle_ball_share": "share"}
+PLAY_UNITS = {
+    "fallen_penalties": "penalties",
+    "idle_ball_share": "share",
+    "ball_gain_per_kick_m": "m",
+    "kicks_back_share": "share",
+}

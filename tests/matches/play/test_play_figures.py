@@ -125,3 +125,30 @@ def test_a_ball_that_leaves_the_foot_sliding_is_judged_by_the_speed_it_will_roll
     for tr, spin in ((sliding, (0.0, 0.0, 0.0)), (rolls, rolling)):
         tr.on_tick(0.0, DT, True, (2.5, 0.0), (2.0, 0.0), {"home_2"}, [("home_2", "home", +1.0)], False, spin)
     assert sliding.shots == {"home": 0} and rolls.shots == {"home": 1}
+
+
+def _figures(tr: PlayTracker) -> dict:
+    return play_figures(tr, {}, [], {}, {})
+
+
+def test_a_kick_gains_how_far_it_moves_the_ball_toward_the_goal_its_team_attacks():
+    home = PlayTracker(SPEC, R)  # home attacks +x: 0.25 m/s for the 4 s measured
+    _roll(home, 0.0, 5.0, (0.0, 0.0), (0.25, 0.1), touching={"home_2"}, kicks=[("home_2", "home", +1.0)])
+    away = PlayTracker(SPEC, R)  # away attacks -x: the same ball path is a loss for it
+    _roll(away, 0.0, 5.0, (0.0, 0.0), (0.25, 0.1), touching={"away_2"}, kicks=[("away_2", "away", -1.0)])
+    assert _figures(home)["ball_gain_per_kick_m"] == pytest.approx(1.0, abs=0.01)
+    assert _figures(home)["kicks_back_share"] == 0.0
+    assert _figures(away)["ball_gain_per_kick_m"] == pytest.approx(-1.0, abs=0.01)
+    assert _figures(away)["kicks_back_share"] == 1.0
+
+
+def test_a_kick_s_gain_ends_at_another_robot_s_touch_or_the_referee_s_placement():
+    touched = PlayTracker(SPEC, R)
+    _roll(touched, 0.0, 1.0, (0.0, 0.0), (0.5, 0.0), touching={"home_2"}, kicks=[("home_2", "home", +1.0)])
+    _roll(touched, 1.0, 4.0, (0.5, 0.0), (-0.5, 0.0), touching={"away_3"})  # the opponent plays it back
+    assert touched.kick_gains == [pytest.approx(0.5, abs=0.01)]
+    placed = PlayTracker(SPEC, R)
+    _roll(placed, 0.0, 1.0, (0.0, 2.5), (0.0, 0.5), touching={"home_2"}, kicks=[("home_2", "home", +1.0)])
+    placed.on_tick(1.0, DT, True, (-1.0, 3.0), (0.0, 0.0), set(), [], True)  # out: a throw-in further back
+    assert placed.kick_gains == [pytest.approx(0.0, abs=0.01)]
+    assert _figures(PlayTracker(SPEC, R))["ball_gain_per_kick_m"] is None  # no kick: no figure
