@@ -10,6 +10,7 @@ A kick's *gain* is how far it moved the ball toward the goal its team attacks: f
 start until ``KICK_GAIN_S`` later, or until another robot touches the ball or the referee places
 it. A kick whose gain is below ``-KICK_BACK_M`` went *back*, toward the kicker's own goal. The
 mean gain per kick and the share of kicks that went back say whether kicks move play forward.
+A kick still being measured when the match ends is not counted.
 
 A *shot* is a kick whose ball path crosses the attacked goal line between the posts: while the
 kicker is the last robot to have touched the ball, the ball's straight rolling path (its stopping
