@@ -62,11 +62,24 @@ def _rollout(seed: int, steps: int) -> tuple[list, list]:
         env.close()
 
 
+def _first_difference(first: list, second: list) -> str | None:
+    """Where two rollouts' observations part first: the step, the robot and the entries by name
+    (so an intermittent failure says what to trace), or None when they agree."""
+    for step, (a, b) in enumerate(zip(first, second)):
+        if a.keys() != b.keys():
+            return f"step {step}: agents {sorted(a)} against {sorted(b)}"
+        for agent in a:
+            differ = np.flatnonzero(a[agent] != b[agent])
+            if differ.size:
+                entries = ", ".join(f"{OBSERVATION_NAMES[i]} {a[agent][i]!r} vs {b[agent][i]!r}" for i in differ[:6])
+                return f"step {step}, {agent}: {differ.size} entries differ: {entries}"
+    return None
+
+
 def test_the_same_seed_and_actions_give_the_same_observations_and_rewards():
     first, second = _rollout(7, 40), _rollout(7, 40)
     assert len(first[0]) == len(second[0]) == 41
-    for a, b in zip(first[0], second[0]):
-        assert a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+    assert _first_difference(first[0], second[0]) is None
     assert first[1] == second[1]
     other = _rollout(8, 40)[0]
     assert any(not np.array_equal(a[k], b[k]) for a, b in zip(first[0], other) for k in a)  # the seed matters
