@@ -245,7 +245,7 @@ class MotionManager:
             return make_getup("brace", self.desc).brace_pose(p)  # lie still: let the way clear first
         if status is FallStatus.FALLEN:
             side = self.fall.side
-            self._motion = make_getup(side, self.desc, self._stand, self.config.getup(side))
+            self._motion = make_getup(side, self.desc, self._stand, self.config.getup(side), self._failed_getups)
             self._motion.start(p)
             st.mode = MotionMode.GETTING_UP
             return self._motion.step(p, self.dt)

@@ -109,15 +109,22 @@ class RobotBench:
         mujoco.mj_forward(self.model, self.data)
 
     def lay_down(self, face: str) -> None:
-        """Puts the robot lying on its front ('front') or back ('back'), joints at their targets."""
-        pitch = math.pi / 2 if face == "front" else -math.pi / 2
+        """Puts the robot lying on its front ('front'), back ('back') or a flank ('left',
+        'right': that side down), joints at their targets."""
+        if face not in ("front", "back", "left", "right"):
+            raise ValueError(f"lay_down: face must be front, back, left or right, got {face!r}")
         q = self.data.qpos
         yaw = self.trunk().yaw
         qy = np.array([math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)])
-        qp = np.array([math.cos(pitch / 2), 0, math.sin(pitch / 2), 0])
+        if face in ("front", "back"):
+            pitch = math.pi / 2 if face == "front" else -math.pi / 2
+            qp = np.array([math.cos(pitch / 2), 0, math.sin(pitch / 2), 0])
+        else:
+            roll = math.pi / 2 if face == "right" else -math.pi / 2
+            qp = np.array([math.cos(roll / 2), math.sin(roll / 2), 0, 0])
         quat = np.zeros(4)
         mujoco.mju_mulQuat(quat, qy, qp)
-        q[self.root_qadr + 2] = 0.08
+        q[self.root_qadr + 2] = 0.08 if face in ("front", "back") else 0.09
         q[self.root_qadr + 3 : self.root_qadr + 7] = quat
         self.data.qvel[self.root_vadr : self.root_vadr + 6] = 0.0
         mujoco.mj_forward(self.model, self.data)

@@ -151,9 +151,17 @@ class SupporterSection:
 
 @dataclass(frozen=True)
 class DefenderSection:
-    distance_from_goal: float = 2.2  # m from own goal centre along the ball line
+    """Where the Defender stands on the line from our goal to the ball.
+
+    Out to ``distance_from_goal`` and as far as field x ``max_x`` (just past the centre line), so
+    with the ball in midfield it stands ``ball_clearance`` goal-side of it and stops the
+    opponents' kicks and rebounds there. At 2.2 m and x <= -0.5 it stood 4-7 m from a midfield
+    ball; the pushed-up line halved opponent contacts (98 -> 48 per 10 min) and lowered falls
+    (2.21 -> 1.87 per robot) over 10 oracle 600 s matches (docs/matches.md, session 26)."""
+
+    distance_from_goal: float = 3.8  # m from own goal centre along the ball line
     min_distance_from_goal: float = 1.4  # m: stays out of the goal area, clear of the goalie
-    max_x: float = -0.5  # never beyond this field x
+    max_x: float = 1.0  # never beyond this field x
 
 
 @dataclass(frozen=True)

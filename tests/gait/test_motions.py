@@ -70,19 +70,42 @@ def test_push_is_detected_as_a_fall_with_its_side():
 
 
 @pytest.mark.parametrize("side", ["left", "right"])
-def test_lying_on_a_flank_starts_a_roll_onto_the_back(side):
+def test_lying_on_a_flank_starts_a_roll_that_swings_the_other_way_after_a_failed_try(side):
     from gait.getup import make_getup
+    from gait.proprioception import JOINTS, Proprioception
     from robot_models import DARWIN_OP
 
-    m = make_getup(side, DARWIN_OP)
-    assert m.name == f"roll_{side}" and 0.5 <= m.duration <= 2.0
-    # The arm on top swings back over the trunk (it tips the body onto the back).
     upper = "right" if side == "left" else "left"
-    from gait.proprioception import JOINTS, Proprioception
 
-    m.start(Proprioception(time=0.0))
-    q = m.step(Proprioception(time=0.0), m.duration)
-    assert q[JOINTS.index(f"{upper}_shoulder_pitch")] > 1.0
+    def upper_arm_pitch(attempt: int) -> tuple[str, float]:
+        m = make_getup(side, DARWIN_OP, attempt=attempt)
+        assert 0.5 <= m.duration <= 2.0
+        m.start(Proprioception(time=0.0))
+        return m.name, m.step(Proprioception(time=0.0), m.duration)[JOINTS.index(f"{upper}_shoulder_pitch")]
+
+    # First the arm on top swings forward with the legs, then (after a failed try) back over
+    # the trunk, and so on in turn.
+    assert upper_arm_pitch(0) == (f"roll_{side}_swung_forward", pytest.approx(-1.43))
+    assert upper_arm_pitch(1) == (f"roll_{side}", pytest.approx(1.43))
+    assert upper_arm_pitch(2)[0] == f"roll_{side}_swung_forward"
+
+
+@pytest.mark.parametrize("side, behind_m", [("right", 0.12), ("left", 0.14)])
+def test_a_robot_on_its_flank_with_a_ball_against_its_back_gets_up(side, behind_m):
+    """The roll onto the back was stopped by the ball there, five times, until a "fallen for
+    20 s" penalty (a 120 s match, seed 3); the first roll now swings forward."""
+    sim = RobotBench(ball_xy=(-behind_m, 0.0))
+    r = DrillRunner(sim)
+    r.run(0.5)
+    sim.lay_down(side)
+    r.track.down = True
+    for _ in range(1500):  # 15 s: the get-up from a flank took 9 s here
+        r.tick()
+        if r.manager.state.getups > 0 and r.manager.mode is MotionMode.STANDING:
+            break
+    assert r.manager.state.getups == 1, r.manager.state
+    r.run(1.0)
+    assert sim.trunk().z > 0.2 and r.manager.mode is MotionMode.STANDING
 
 
 def test_manager_refuses_kick_while_walking_and_while_fallen():
