@@ -13,9 +13,9 @@ kid-size robots too. The sequence for both sides:
    between the knees so the CoM can pass over the feet; from that squat, rise into the stand.
 
 Measured (docs/gait.md): 20/20 from the front (5.8 s) and 20/20 from the back (5.4 s) in the
-getup drill. Lying on a flank, the robot first rolls onto its back (`ROLL`, then the back get-up);
-when that roll failed (a ball or a robot against its back), the next try swings the other way
-(`ROLL_SWUNG_FORWARD`).
+getup drill. Lying on a flank, the robot first rolls off it with the legs and upper arm swung
+forward (`ROLL` with `ROLL_SWUNG_FORWARD`), and after a failed try with them swung back (`ROLL`),
+in turn; then the front or back get-up.
 """
 
 from __future__ import annotations
@@ -281,13 +281,12 @@ ROLL = [
     (1.0, dict()),
 ]
 _ROLL_UPPER = dict(shoulder_pitch=1.43, shoulder_roll=0.49)
-#: The roll's second way, for a try after a failed one: hips flexed (legs forward) and the upper
-#: arm swung forward. With a ball 0.10-0.16 m behind the back, `ROLL` left the robot on its flank
-#: for 25 s in 5 of 8 placements (both flanks), this one stood it up in all 8 within 9.2 s
-#: (docs/gait.md, session 26). A 120 s match (seed 3) lost a robot to a "fallen for 20 s" penalty
-#: that way: five rolls onto the back, each stopped by the ball and a robot beside it.
+#: The roll's other way, tried first: hips flexed (legs forward) and the upper arm's pitch
+#: mirrored (swung forward). With a ball 0.10-0.16 m behind the back, `ROLL` alone left the robot
+#: on its flank for 25 s in 5 of 8 placements (both flanks), this one first stood it up in all 8
+#: within 9.2 s (docs/gait.md, session 26). A 120 s match (seed 3) lost a robot to a "fallen for
+#: 20 s" penalty that way: five rolls onto the back, each stopped by the ball and a robot beside it.
 ROLL_SWUNG_FORWARD = dict(hip_pitch=-1.2)
-_ROLL_UPPER_SWUNG_FORWARD = dict(shoulder_pitch=-1.43, shoulder_roll=0.49)
 
 #: Time from the last keyframe into the walk's stand pose (s).
 GETUP_RISE = {"front": 1.13, "back": 1.04}
@@ -379,14 +378,14 @@ def _roll(side: str, swung_forward: bool = False) -> KeyframeMotion:
     `ROLL`, or with `swung_forward` the legs and upper arm brought forward instead."""
     upper = "right" if side == "left" else "left"
     sign = 1.0 if upper == "left" else -1.0
-    arm = _ROLL_UPPER_SWUNG_FORWARD if swung_forward else _ROLL_UPPER
+    arm_pitch = -_ROLL_UPPER["shoulder_pitch"] if swung_forward else _ROLL_UPPER["shoulder_pitch"]
     frames = []
     for t, pose in ROLL:
         if pose and swung_forward:
             pose = {**pose, **ROLL_SWUNG_FORWARD}
         full = _both(pose)
         if pose:
-            full[f"{upper}_shoulder_pitch"] = arm["shoulder_pitch"]
-            full[f"{upper}_shoulder_roll"] = sign * arm["shoulder_roll"]
+            full[f"{upper}_shoulder_pitch"] = arm_pitch
+            full[f"{upper}_shoulder_roll"] = sign * _ROLL_UPPER["shoulder_roll"]
         frames.append(Keyframe(t, full))
     return KeyframeMotion(f"roll_{side}_swung_forward" if swung_forward else f"roll_{side}", frames)

@@ -116,15 +116,13 @@ class RobotBench:
         q = self.data.qpos
         yaw = self.trunk().yaw
         qy = np.array([math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)])
-        if face in ("front", "back"):
-            pitch = math.pi / 2 if face == "front" else -math.pi / 2
-            qp = np.array([math.cos(pitch / 2), 0, math.sin(pitch / 2), 0])
-        else:
-            roll = math.pi / 2 if face == "right" else -math.pi / 2
-            qp = np.array([math.cos(roll / 2), math.sin(roll / 2), 0, 0])
+        on_flank = face in ("left", "right")
+        angle = math.pi / 4 if face in ("front", "right") else -math.pi / 4  # half of +-90 deg
+        axis = (1.0, 0.0) if on_flank else (0.0, 1.0)  # roll about x for a flank, pitch about y
+        qp = np.array([math.cos(angle), axis[0] * math.sin(angle), axis[1] * math.sin(angle), 0.0])
         quat = np.zeros(4)
         mujoco.mju_mulQuat(quat, qy, qp)
-        q[self.root_qadr + 2] = 0.08 if face in ("front", "back") else 0.09
+        q[self.root_qadr + 2] = 0.09 if on_flank else 0.08
         q[self.root_qadr + 3 : self.root_qadr + 7] = quat
         self.data.qvel[self.root_vadr : self.root_vadr + 6] = 0.0
         mujoco.mj_forward(self.model, self.data)
